@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(trajmicro VERSION 0.1.0 LANGUAGES CXX)
+
+# Host-only parts (dataset readers, CLI, tests, benchmarks) are skipped for firmware builds.
+option(TRAJMICRO_BUILD_HOST "Build host tools, tests and benchmarks" ON)
+option(TRAJMICRO_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TRAJMICRO_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+# Numeric contract (DESIGN.md "Numbers"): no implicit FMA contraction anywhere; sqrt must not
+# call libm to set errno (it compiles to the IEEE square-root instruction instead).
+add_compile_options(-ffp-contract=off -fno-math-errno -Wall -Wextra -Wpedantic -Wshadow
+                    -Wconversion -Wno-sign-conversion -Werror)
+
+# Firmware-grade flags for core, kernels and (later) generated code.
+add_library(trajmicro_firmware_flags INTERFACE)
+target_compile_options(trajmicro_firmware_flags INTERFACE -fno-exceptions -fno-rtti)
+target_compile_features(trajmicro_firmware_flags INTERFACE cxx_std_17)
+
+add_subdirectory(kernels)
+add_subdirectory(core)
+
+if(TRAJMICRO_BUILD_HOST)
+  find_package(nlohmann_json 3.10 REQUIRED)
+  find_package(CLI11 2.1 REQUIRED)
+  add_subdirectory(core/host)
+  add_subdirectory(tools/trajmicro)
+  if(TRAJMICRO_BUILD_TESTS)
+    enable_testing()
+    find_package(GTest 1.12 REQUIRED)
+    add_subdirectory(tests)
+  endif()
+  if(TRAJMICRO_BUILD_BENCH)
+    find_package(benchmark 1.7 REQUIRED)
+    add_subdirectory(bench)
+  endif()
+endif()

@@ -1,0 +1,88 @@
+// Host-side evaluation harness: windows -> Scene -> predictor -> sampler -> metrics.
+//
+// Every window of a split is turned into a Scene (positions cast to float), validated and passed
+// to the predictor; K futures are sampled with the key (seed, window index in the split); each
+// agent's best-of-K, mean-of-K and mean-trajectory errors are averaged over all agents of all
+// windows (the released evaluation's convention). A window that the predictor or the sampler
+// rejects is counted in `rejected_windows` with its Status and left out of the averages.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "trajmicro/host/dataset.hpp"
+#include "trajmicro/metrics.hpp"
+#include "trajmicro/prediction.hpp"
+#include "trajmicro/scene.hpp"
+#include "trajmicro/status.hpp"
+
+namespace trajmicro::host {
+
+// Capacity of the host harness; larger windows are rejected with kTooManyAgents and counted.
+inline constexpr int kHostMaxAgents = 128;
+inline constexpr int kHostMaxSamples = 100;
+
+using HostScene = Scene<kHostMaxAgents>;
+using HostPrediction = Prediction<kHostMaxAgents, kHostMaxSamples>;
+using HostTruth = GroundTruth<kHostMaxAgents>;
+
+// The predictor interface of the host harness. Firmware predictors implement
+// `Status predict(const Scene<M>&, Prediction<M, S>&) const`; PredictorAdapter wraps one.
+class HostPredictor {
+ public:
+  virtual ~HostPredictor() = default;
+  virtual Status predict(const HostScene& scene, HostPrediction& prediction) = 0;
+};
+
+template <typename Model>
+class PredictorAdapter final : public HostPredictor {
+ public:
+  explicit PredictorAdapter(Model model) : model_(std::move(model)) {}
+  Status predict(const HostScene& scene, HostPrediction& prediction) override {
+    return model_.predict(scene, prediction);
+  }
+
+ private:
+  Model model_;
+};
+
+// Fills the scene (observed steps 0..7) and the truth (steps 8..19) of a window.
+Status window_to_scene(const SceneWindow& window, HostScene& scene, HostTruth& truth);
+
+struct EvalOptions {
+  int samples = 20;
+  std::uint64_t seed = 0;
+  float metric_scale = 1.0f;  // multiplies errors (10 for SDD, published protocol)
+  // Called after each window with (done, total); may be empty.
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+struct SplitMetrics {
+  std::string split;
+  std::size_t windows = 0;  // evaluated
+  std::size_t agents = 0;
+  std::size_t rejected_windows = 0;
+  std::map<std::string, std::size_t> rejected_by_status;
+  double best_ade = 0, best_fde = 0;  // best-of-K
+  double mean_ade = 0, mean_fde = 0;  // mean-of-K
+  double traj_ade = 0, traj_fde = 0;  // mean trajectory
+  double wall_seconds = 0;
+};
+
+SplitMetrics evaluate_split(HostPredictor& predictor, const SplitData& split, const EvalOptions& options);
+
+// Unweighted mean of the per-split numbers (the field's ETH/UCY "AVG" convention).
+SplitMetrics average_of_splits(const std::vector<SplitMetrics>& splits, const std::string& name);
+
+// Per-step log sigma of an isotropic Gaussian around the constant-velocity mean, fitted by
+// maximum likelihood to the windows of a training split: sigma_t^2 = mean over agents and both
+// axes of (true displacement at future step t - last observed displacement)^2.
+std::array<float, kPredLen> fit_cv_log_sigma(const std::vector<SceneWindow>& train_windows);
+
+}  // namespace trajmicro::host

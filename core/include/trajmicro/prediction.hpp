@@ -1,0 +1,34 @@
+// Prediction<MaxAgents, MaxSamples>: what a predictor and the sampler produce for one scene.
+//
+// head[step][agent] holds the model's raw 5-number output for the displacement of that future
+// step: mean (mean_dx, mean_dy), sx = exp(log_sx), sy = exp(log_sy), rho = tanh(rho_raw); the
+// displacement is bivariate normal with covariance [[sx^2, rho sx sy], [rho sx sy, sy^2]].
+// samples[k][agent][step] are absolute positions (last observed position + cumulative sum of the
+// sampled displacements), in the scene's units.
+#pragma once
+
+#include "trajmicro/scene.hpp"
+
+namespace trajmicro {
+
+struct StepGaussian {
+  float mean_dx;
+  float mean_dy;
+  float log_sx;
+  float log_sy;
+  float rho_raw;
+};
+
+template <int MaxAgents, int MaxSamples>
+struct Prediction {
+  static_assert(MaxSamples >= 1, "Prediction needs room for at least one sample");
+  static constexpr int kMaxAgents = MaxAgents;
+  static constexpr int kMaxSamples = MaxSamples;
+
+  int num_agents = 0;
+  int num_samples = 0;
+  StepGaussian head[kPredLen][MaxAgents];
+  Point samples[MaxSamples][MaxAgents][kPredLen];
+};
+
+}  // namespace trajmicro

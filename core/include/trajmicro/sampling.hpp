@@ -1,0 +1,120 @@
+// Sampling K futures from the 5-number Gaussian head.
+//
+// For sample k, agent i, step t the Philox block keyed by (seed; window, i, t, k) gives two
+// uniforms; Box-Muller turns them into standard normals z0, z1 (det::log, det::sincos_turns, IEEE
+// sqrt), and the step displacement is
+//   dx = mean_dx + sx * z0,   dy = mean_dy + sy * (rho * z0 + sqrt(1 - rho^2) * z1)
+// (the Cholesky factor of [[sx^2, rho sx sy], [rho sx sy, sy^2]]), sx = exp(log_sx),
+// sy = exp(log_sy), rho = tanh(rho_raw). Positions are the last observed position plus the
+// running sum of displacements, accumulated in step order. A log sigma of -Inf means zero spread
+// (every sample equals the mean): deterministic predictors use it.
+#pragma once
+
+#include <cstdint>
+
+#include "trajmicro/kernels/det_math.hpp"
+#include "trajmicro/prediction.hpp"
+#include "trajmicro/rng.hpp"
+#include "trajmicro/scene.hpp"
+#include "trajmicro/status.hpp"
+#include "trajmicro/validate.hpp"
+
+namespace trajmicro {
+
+struct SampleKey {
+  std::uint64_t seed = 0;
+  std::uint32_t window = 0;  // index of the scene in its evaluation set (or a frame counter)
+};
+
+// Two independent standard normals from one Philox block (Box-Muller on its first two words).
+inline void standard_normal_pair(const Philox4x32Block& block, float* z0, float* z1) {
+  const float u1 = uniform_oc(block.v[0]);
+  const float u2 = uniform_co(block.v[1]);
+  const float radius = __builtin_sqrtf(-2.0f * det::log(u1));
+  float s, c;
+  det::sincos_turns(u2, &s, &c);
+  *z0 = radius * c;
+  *z1 = radius * s;
+}
+
+namespace detail {
+inline bool head_entry_valid(const StepGaussian& g) {
+  // Means must be finite; a log sigma may be -Inf (zero spread) but not NaN or +Inf.
+  const float neg_inf = -__builtin_inff();
+  return is_finite_bits(g.mean_dx) && is_finite_bits(g.mean_dy) && is_finite_bits(g.rho_raw) &&
+         (is_finite_bits(g.log_sx) || g.log_sx == neg_inf) &&
+         (is_finite_bits(g.log_sy) || g.log_sy == neg_inf);
+}
+}  // namespace detail
+
+// Fills prediction.samples[0..num_samples) for the scene's agents from prediction.head.
+// Errors (outputs untouched): invalid scene -> its validation Status; num_samples outside
+// [1, MaxSamples] or prediction.num_agents != scene.num_agents -> kInvalidArgument; a NaN / +Inf
+// head entry -> kNonFiniteInput.
+template <int MaxAgents, int MaxSamples>
+Status sample_futures(const Scene<MaxAgents>& scene, Prediction<MaxAgents, MaxSamples>& prediction,
+                      int num_samples, SampleKey key) {
+  const Status scene_status = validate_scene(scene);
+  if (scene_status != Status::kOk) return scene_status;
+  if (num_samples < 1 || num_samples > MaxSamples) return Status::kInvalidArgument;
+  const int n = scene.num_agents;
+  if (prediction.num_agents != n) return Status::kInvalidArgument;
+  for (int t = 0; t < kPredLen; ++t) {
+    for (int i = 0; i < n; ++i) {
+      if (!detail::head_entry_valid(prediction.head[t][i])) return Status::kNonFiniteInput;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    // Per-step Cholesky factors do not depend on k: compute them once per agent.
+    float sx[kPredLen], sy[kPredLen], rho[kPredLen], rho_c[kPredLen];
+    for (int t = 0; t < kPredLen; ++t) {
+      const StepGaussian& g = prediction.head[t][i];
+      sx[t] = det::exp(g.log_sx);
+      sy[t] = det::exp(g.log_sy);
+      rho[t] = det::tanh(g.rho_raw);
+      rho_c[t] = __builtin_sqrtf(1.0f - rho[t] * rho[t]);
+    }
+    const Point last = scene.positions[i][kObsLen - 1];
+    for (int k = 0; k < num_samples; ++k) {
+      float x = last.x;
+      float y = last.y;
+      for (int t = 0; t < kPredLen; ++t) {
+        const StepGaussian& g = prediction.head[t][i];
+        float z0, z1;
+        standard_normal_pair(draw_block(key.seed, SampleCounter{key.window, static_cast<std::uint32_t>(i),
+                                                                static_cast<std::uint32_t>(t),
+                                                                static_cast<std::uint32_t>(k)}),
+                             &z0, &z1);
+        const float dx = g.mean_dx + sx[t] * z0;
+        const float dy = g.mean_dy + sy[t] * (rho[t] * z0 + rho_c[t] * z1);
+        x = x + dx;
+        y = y + dy;
+        prediction.samples[k][i][t] = Point{x, y};
+      }
+    }
+  }
+  prediction.num_samples = num_samples;
+  return Status::kOk;
+}
+
+// The trajectory of the predicted means: last observed position + running sum of (mean_dx,
+// mean_dy). Seed free; regression checks compare it exactly.
+template <int MaxAgents, int MaxSamples>
+Status mean_trajectory(const Scene<MaxAgents>& scene, const Prediction<MaxAgents, MaxSamples>& prediction,
+                       Point (&out)[MaxAgents][kPredLen]) {
+  const Status scene_status = validate_scene(scene);
+  if (scene_status != Status::kOk) return scene_status;
+  if (prediction.num_agents != scene.num_agents) return Status::kInvalidArgument;
+  for (int i = 0; i < scene.num_agents; ++i) {
+    float x = scene.positions[i][kObsLen - 1].x;
+    float y = scene.positions[i][kObsLen - 1].y;
+    for (int t = 0; t < kPredLen; ++t) {
+      x = x + prediction.head[t][i].mean_dx;
+      y = y + prediction.head[t][i].mean_dy;
+      out[i][t] = Point{x, y};
+    }
+  }
+  return Status::kOk;
+}
+
+}  // namespace trajmicro

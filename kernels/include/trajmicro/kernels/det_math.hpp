@@ -1,0 +1,25 @@
+// Deterministic float32 math: the project's own transcendentals, so the forward pass and the
+// sampler give the same bits on every target and never call libm.
+//
+// Every function uses only IEEE-754 float additions, multiplications, divisions and bit
+// manipulation, evaluated in a fixed order (the project builds with -ffp-contract=off, and all
+// targets evaluate float in float: FLT_EVAL_METHOD == 0). Accuracy against a long-double oracle,
+// measured over dense grids by tests/kernels/det_math_test.cpp, is stated per function (ulp of
+// the correctly rounded result); special values (+-0, +-Inf, NaN, subnormals) are tested there.
+#pragma once
+
+namespace trajmicro::det {
+
+// e^x. NaN -> NaN, +Inf -> +Inf, -Inf -> +0, overflow -> +Inf, underflow -> 0 or a subnormal.
+float exp(float x);
+// e^x - 1, accurate near 0 (relative error bound holds for tiny x).
+float expm1(float x);
+// Natural logarithm. x < 0 or NaN -> NaN, +-0 -> -Inf, +Inf -> +Inf; subnormal x handled.
+float log(float x);
+// Hyperbolic tangent; odd, |result| <= 1. NaN -> NaN, +-Inf -> +-1.
+float tanh(float x);
+// sin(2 pi t) and cos(2 pi t) for t in turns (any finite t; t - round(t) is exact in float, so
+// large t loses nothing beyond its own resolution). NaN or Inf t -> NaN in both outputs.
+void sincos_turns(float t, float* sin_out, float* cos_out);
+
+}  // namespace trajmicro::det

@@ -1,0 +1,190 @@
+// Deterministic float32 transcendentals. Polynomials are truncated Taylor series evaluated with
+// Horner's rule after an exact (or single-rounding) range reduction; the truncation error of each
+// is far below one ulp on its reduced range, so the error is rounding in the evaluation only.
+#include "trajmicro/kernels/det_math.hpp"
+
+#include <cstdint>
+
+namespace trajmicro::det {
+namespace {
+
+std::uint32_t bits_of(float v) {
+  std::uint32_t b;
+  __builtin_memcpy(&b, &v, sizeof b);
+  return b;
+}
+float float_of(std::uint32_t b) {
+  float v;
+  __builtin_memcpy(&v, &b, sizeof v);
+  return v;
+}
+bool is_nan(float v) { return (bits_of(v) & 0x7fffffffu) > 0x7f800000u; }
+float quiet_nan() { return float_of(0x7fc00000u); }
+float infinity() { return float_of(0x7f800000u); }
+// 2^k for k in [-126, 127], built from the exponent field (exact).
+float pow2(int k) { return float_of(static_cast<std::uint32_t>(k + 127) << 23); }
+
+// Round to nearest integer value (ties to even), valid only for |v| < 2^22, without libm: adding and
+// subtracting 1.5 * 2^23 pushes the fraction out of the significand in round-to-nearest mode.
+float round_small(float v) {
+  const float shifter = 12582912.0f;  // 1.5 * 2^23
+  return (v + shifter) - shifter;
+}
+
+// Cody-Waite split of ln 2: kLn2Hi has 15 significant bits, so k * kLn2Hi is exact for |k| < 2^9.
+constexpr float kLn2Hi = 0.693145751953125f;      // 0x3f317200
+constexpr float kLn2Lo = 1.428606765330187e-06f;  // ln 2 - kLn2Hi
+constexpr float kLog2e = 1.44269502162933349609375f;
+
+// e^r for |r| <= ln2/2 + small: Taylor to degree 7 (truncation < 6e-9 relative).
+float exp_reduced(float r) {
+  float p = 1.0f / 5040.0f;
+  p = p * r + 1.0f / 720.0f;
+  p = p * r + 1.0f / 120.0f;
+  p = p * r + 1.0f / 24.0f;
+  p = p * r + 1.0f / 6.0f;
+  p = p * r + 0.5f;
+  p = p * r + 1.0f;
+  p = p * r + 1.0f;
+  return p;
+}
+
+// sin(x), cos(x) for |x| <= pi/4: Taylor to degree 9 / 10 (truncation < 2e-9 relative).
+float sin_reduced(float x) {
+  const float x2 = x * x;
+  float p = 1.0f / 362880.0f;
+  p = p * x2 - 1.0f / 5040.0f;
+  p = p * x2 + 1.0f / 120.0f;
+  p = p * x2 - 1.0f / 6.0f;
+  return x + (x * x2) * p;
+}
+float cos_reduced(float x) {
+  const float x2 = x * x;
+  float p = -1.0f / 3628800.0f;
+  p = p * x2 + 1.0f / 40320.0f;
+  p = p * x2 - 1.0f / 720.0f;
+  p = p * x2 + 1.0f / 24.0f;
+  p = p * x2 - 0.5f;
+  return 1.0f + x2 * p;
+}
+
+}  // namespace
+
+float exp(float x) {
+  if (is_nan(x)) return x;
+  if (x > 88.72283935546875f) return infinity();  // above ln(FLT_MAX) rounded up
+  if (x < -103.97208404541015625f) return 0.0f;   // e^x < 2^-150: rounds to +0
+  const float kf = x * kLog2e;
+  const int k = static_cast<int>(kf + (kf >= 0.0f ? 0.5f : -0.5f));
+  const float kk = static_cast<float>(k);
+  const float r = (x - kk * kLn2Hi) - kk * kLn2Lo;
+  float p = exp_reduced(r);
+  if (k > 127) return (p * pow2(127)) * pow2(k - 127);
+  if (k < -126) {
+    // Scale in two steps so only the last multiply rounds (into the subnormal range).
+    p = p * pow2(k + 100);
+    return p * pow2(-100);
+  }
+  return p * pow2(k);
+}
+
+float expm1(float x) {
+  if (is_nan(x)) return x;
+  const float ax = x < 0.0f ? -x : x;
+  if (ax < 1.0f) {
+    // Taylor to degree 11 on |x| < 1 (truncation < 2e-9 relative); no cancellation near 0.
+    float p = 1.0f / 39916800.0f;
+    p = p * x + 1.0f / 3628800.0f;
+    p = p * x + 1.0f / 362880.0f;
+    p = p * x + 1.0f / 40320.0f;
+    p = p * x + 1.0f / 5040.0f;
+    p = p * x + 1.0f / 720.0f;
+    p = p * x + 1.0f / 120.0f;
+    p = p * x + 1.0f / 24.0f;
+    p = p * x + 1.0f / 6.0f;
+    p = p * x + 0.5f;
+    return x + (x * x) * p;
+  }
+  if (x < -17.5f) return -1.0f;  // e^x < 2^-25: -1 + e^x rounds to -1
+  return exp(x) - 1.0f;
+}
+
+float log(float x) {
+  if (is_nan(x)) return x;
+  if (x < 0.0f) return quiet_nan();
+  if (x == 0.0f) return -infinity();
+  if (x == infinity()) return x;
+  int e = 0;
+  if (x < 1.17549435e-38f) {  // subnormal: normalise exactly by 2^23
+    x = x * 8388608.0f;
+    e = -23;
+  }
+  const std::uint32_t b = bits_of(x);
+  e += static_cast<int>((b >> 23) & 0xffu) - 127;
+  float m = float_of((b & 0x007fffffu) | 0x3f800000u);  // [1, 2)
+  if (m > 1.41421353816986083984375f) {
+    m = m * 0.5f;  // [sqrt(2)/2, sqrt(2)]
+    e += 1;
+  }
+  const float f = m - 1.0f;  // exact (Sterbenz)
+  const float s = f / (2.0f + f);
+  const float s2 = s * s;
+  // log(m) = 2 atanh(s) = 2s (1 + s^2/3 + s^4/5 + ...), |s| <= 0.1716: degree 12 leaves < 3e-10.
+  float p = 1.0f / 13.0f;
+  p = p * s2 + 1.0f / 11.0f;
+  p = p * s2 + 1.0f / 9.0f;
+  p = p * s2 + 1.0f / 7.0f;
+  p = p * s2 + 1.0f / 5.0f;
+  p = p * s2 + 1.0f / 3.0f;
+  const float two_s = s + s;
+  const float log_m = two_s + (two_s * s2) * p;
+  if (e == 0) return log_m;
+  const float ef = static_cast<float>(e);
+  return ef * kLn2Hi + (ef * kLn2Lo + log_m);
+}
+
+float tanh(float x) {
+  if (is_nan(x)) return x;
+  const float ax = x < 0.0f ? -x : x;
+  float t;
+  if (ax > 9.0109f) {
+    t = 1.0f;  // 1 - tanh(9.0109) < 2^-25
+  } else {
+    const float e = expm1(ax + ax);
+    t = e / (e + 2.0f);
+  }
+  return x < 0.0f ? -t : t;
+}
+
+void sincos_turns(float t, float* sin_out, float* cos_out) {
+  if ((bits_of(t) & 0x7f800000u) == 0x7f800000u) {  // NaN or Inf
+    *sin_out = quiet_nan();
+    *cos_out = quiet_nan();
+    return;
+  }
+  const float at = t < 0.0f ? -t : t;
+  // r = t - round(t) in [-1/2, 1/2], exact. Floats of magnitude >= 2^23 are integers; those in
+  // [2^22, 2^23) are integers or halves (lowest significand bit set <=> a half).
+  float r;
+  if (at >= 8388608.0f) {
+    r = 0.0f;
+  } else if (at >= 4194304.0f) {
+    r = (bits_of(t) & 1u) ? (t < 0.0f ? -0.5f : 0.5f) : 0.0f;
+  } else {
+    r = t - round_small(t);
+  }
+  const float q = round_small(r * 4.0f);  // quadrant in {-2, ..., 2}
+  const float f = r - q * 0.25f;          // exact, |f| <= 1/8
+  const float x = f * 6.28318548202514648438f;
+  const float s = sin_reduced(x);
+  const float c = cos_reduced(x);
+  const int quadrant = static_cast<int>(q) & 3;
+  switch (quadrant) {
+    case 0: *sin_out = s;  *cos_out = c;  break;
+    case 1: *sin_out = c;  *cos_out = -s; break;
+    case 2: *sin_out = -s; *cos_out = -c; break;
+    default: *sin_out = -c; *cos_out = s; break;
+  }
+}
+
+}  // namespace trajmicro::det

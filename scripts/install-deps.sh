@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs the C++ build and test dependencies from Debian's archive. Idempotent: packages that are
+# already present are left alone, and apt-get is only called when something is missing.
+#   cmake, ninja-build, g++  - the build (ninja keeps incremental rebuilds fast on 2 cores)
+#   libeigen3-dev            - fixed-size / Map linear algebra inside kernels (EIGEN_NO_MALLOC)
+#   googletest, libgtest-dev - unit tests
+#   libbenchmark-dev         - bench/ (Google Benchmark)
+#   nlohmann-json3-dev       - JSON: --json output of the CLI, later spec and safetensors headers
+#   libcli11-dev             - command-line parsing of the host tools
+set -euo pipefail
+
+packages=(cmake ninja-build g++ libeigen3-dev googletest libgtest-dev libbenchmark-dev
+          nlohmann-json3-dev libcli11-dev)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

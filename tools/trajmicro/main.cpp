@@ -1,0 +1,321 @@
+// trajmicro: host command-line tool.
+//   trajmicro eval    --model <name> --data <dir> [--split s ...] [--samples 20] [--seed S] [--json]
+//   trajmicro windows --data <dir> [--split s ...] [--json]
+// --data takes the eth-ucy folder (all five leave-one-out splits, or those named by --split), one
+// split folder (with test/), or the sdd folder.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "trajmicro/constant_velocity.hpp"
+#include "trajmicro/host/dataset.hpp"
+#include "trajmicro/host/evaluate.hpp"
+
+namespace fs = std::filesystem;
+using namespace trajmicro;
+using namespace trajmicro::host;
+
+namespace {
+
+const std::vector<std::string> kEthUcySplits = {"eth", "hotel", "univ", "zara1", "zara2"};
+
+struct SplitSource {
+  std::string name;
+  fs::path dir;  // holds test/ (and train/, val/)
+  DatasetFormat format;
+};
+
+struct DataSelection {
+  std::vector<SplitSource> splits;
+  bool eth_ucy_average = false;  // all five ETH/UCY splits present: print their average
+  std::string error;
+};
+
+// Tab-separated first line -> ETH/UCY; otherwise SDD.
+std::optional<DatasetFormat> sniff_format(const fs::path& test_dir) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(test_dir, ec)) {
+    if (entry.path().extension() != ".txt") continue;
+    std::ifstream in(entry.path());
+    std::string line;
+    if (std::getline(in, line)) {
+      return line.find('\t') != std::string::npos ? DatasetFormat::kEthUcy : DatasetFormat::kSdd;
+    }
+  }
+  return std::nullopt;
+}
+
+DataSelection select_data(const fs::path& data, const std::vector<std::string>& wanted) {
+  DataSelection sel;
+  std::error_code ec;
+  if (fs::is_directory(data / "test", ec)) {
+    const auto format = sniff_format(data / "test");
+    if (!format) {
+      sel.error = (data / "test").string() + ": no readable .txt track file";
+      return sel;
+    }
+    std::string name = *format == DatasetFormat::kSdd ? "sdd" : fs::absolute(data).lexically_normal().filename().string();
+    if (name.empty()) name = fs::absolute(data).lexically_normal().parent_path().filename().string();
+    sel.splits.push_back(SplitSource{name, data, *format});
+    return sel;
+  }
+  const std::vector<std::string>& names = wanted.empty() ? kEthUcySplits : wanted;
+  for (const auto& name : names) {
+    if (!fs::is_directory(data / name / "test", ec)) {
+      if (!wanted.empty()) {
+        sel.error = (data / name / "test").string() + ": no such split folder";
+        return sel;
+      }
+      continue;
+    }
+    const auto format = sniff_format(data / name / "test");
+    if (!format) {
+      sel.error = (data / name / "test").string() + ": no readable .txt track file";
+      return sel;
+    }
+    sel.splits.push_back(SplitSource{name, data / name, *format});
+  }
+  if (sel.splits.empty()) sel.error = data.string() + ": no split folders with a test/ folder found";
+  sel.eth_ucy_average = sel.splits.size() == kEthUcySplits.size();
+  return sel;
+}
+
+WindowOptions window_options_for(DatasetFormat format, double sdd_divisor) {
+  WindowOptions o;
+  o.coordinate_divisor = format == DatasetFormat::kSdd ? sdd_divisor : 1.0;
+  return o;
+}
+
+void print_diagnostics(const std::vector<Diagnostic>& diagnostics, const std::string& split) {
+  if (diagnostics.empty()) return;
+  std::fprintf(stderr, "%s: %zu malformed line(s) skipped\n", split.c_str(), diagnostics.size());
+  const std::size_t shown = std::min<std::size_t>(diagnostics.size(), 5);
+  for (std::size_t i = 0; i < shown; ++i) {
+    const auto& d = diagnostics[i];
+    std::fprintf(stderr, "  %s:%zu: %s\n", d.file.c_str(), d.line, d.message.c_str());
+  }
+}
+
+class ProgressBar {
+ public:
+  ProgressBar(bool enabled, std::string label) : enabled_(enabled), label_(std::move(label)) {}
+  void update(std::size_t done, std::size_t total) {
+    if (!enabled_ || total == 0) return;
+    const int percent = static_cast<int>(100 * done / total);
+    if (percent == last_percent_ && done != total) return;
+    last_percent_ = percent;
+    constexpr int kWidth = 30;
+    const int filled = percent * kWidth / 100;
+    std::fprintf(stderr, "\r%-6s [%.*s%*s] %3d%% %zu/%zu", label_.c_str(), filled,
+                 "##############################", kWidth - filled, "", percent, done, total);
+    if (done == total) std::fprintf(stderr, "\r%*s\r", 60 + static_cast<int>(label_.size()), "");
+    std::fflush(stderr);
+  }
+
+ private:
+  bool enabled_;
+  std::string label_;
+  int last_percent_ = -1;
+};
+
+nlohmann::ordered_json metrics_json(const SplitMetrics& m) {
+  nlohmann::ordered_json j;
+  j["windows"] = m.windows;
+  j["agents"] = m.agents;
+  j["rejected_windows"] = m.rejected_windows;
+  j["best_of_k.ade"] = m.best_ade;
+  j["best_of_k.fde"] = m.best_fde;
+  j["mean_of_k.ade"] = m.mean_ade;
+  j["mean_of_k.fde"] = m.mean_fde;
+  j["mean_traj.ade"] = m.traj_ade;
+  j["mean_traj.fde"] = m.traj_fde;
+  j["wall_s"] = m.wall_seconds;
+  return j;
+}
+
+void print_metrics_row(const SplitMetrics& m, const char* unit) {
+  std::printf("%-8s %8zu %8zu %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f  %-4s %8.2f\n", m.split.c_str(), m.windows,
+              m.agents, m.best_ade, m.best_fde, m.mean_ade, m.mean_fde, m.traj_ade, m.traj_fde, unit,
+              m.wall_seconds);
+}
+
+struct CommonArgs {
+  std::string data;
+  std::vector<std::string> splits;
+  bool json = false;
+  bool strict = false;
+  double sdd_divisor = 10.0;
+};
+
+int run_eval(const CommonArgs& args, const std::string& model, int samples, std::uint64_t seed, bool progress) {
+  if (model != "cv" && model != "cv-gauss") {
+    std::fprintf(stderr, "eval: unknown model '%s' (available: cv, cv-gauss)\n", model.c_str());
+    return 2;
+  }
+  if (samples < 1 || samples > kHostMaxSamples) {
+    std::fprintf(stderr, "eval: --samples must be in [1, %d]\n", kHostMaxSamples);
+    return 2;
+  }
+  const DataSelection sel = select_data(args.data, args.splits);
+  if (!sel.error.empty()) {
+    std::fprintf(stderr, "eval: %s\n", sel.error.c_str());
+    return 2;
+  }
+  const MalformedPolicy policy = args.strict ? MalformedPolicy::kFail : MalformedPolicy::kSkipAndReport;
+  const bool show_progress = progress && isatty(2) != 0;
+
+  std::vector<SplitMetrics> results;
+  std::vector<const char*> units;
+  nlohmann::ordered_json out;
+  out["model"] = model;
+  out["samples"] = samples;
+  out["seed"] = seed;
+  out["sampler"] = "per-step iid bivariate normal, Philox4x32-10 keyed by (seed, window, agent, step, sample)";
+  out["protocol"] = "deployable (no future ground truth used); identical to published for this model";
+  nlohmann::ordered_json fitted;
+
+  for (const auto& src : sel.splits) {
+    const WindowOptions wopt = window_options_for(src.format, args.sdd_divisor);
+    const SplitData test = load_split(src.dir / "test", src.name, src.format, wopt, policy);
+    print_diagnostics(test.diagnostics, src.name + "/test");
+    if (!test.ok) {
+      std::fprintf(stderr, "eval: cannot read %s\n", (src.dir / "test").string().c_str());
+      return 1;
+    }
+    std::unique_ptr<HostPredictor> predictor;
+    if (model == "cv") {
+      predictor = std::make_unique<PredictorAdapter<ConstantVelocity>>(ConstantVelocity());
+    } else {
+      const SplitData train = load_split(src.dir / "train", src.name, src.format, wopt, policy);
+      print_diagnostics(train.diagnostics, src.name + "/train");
+      if (!train.ok) {
+        std::fprintf(stderr, "eval: cv-gauss needs %s to fit its spread\n", (src.dir / "train").string().c_str());
+        return 1;
+      }
+      const auto log_sigma = fit_cv_log_sigma(train.windows);
+      float ls[kPredLen];
+      for (int t = 0; t < kPredLen; ++t) ls[t] = log_sigma[static_cast<std::size_t>(t)];
+      predictor = std::make_unique<PredictorAdapter<ConstantVelocity>>(ConstantVelocity(ls));
+      fitted[src.name] = log_sigma;
+    }
+    ProgressBar bar(show_progress, src.name);
+    EvalOptions eopt;
+    eopt.samples = samples;
+    eopt.seed = seed;
+    eopt.metric_scale = static_cast<float>(wopt.coordinate_divisor);
+    eopt.progress = [&bar](std::size_t done, std::size_t total) { bar.update(done, total); };
+    SplitMetrics m = evaluate_split(*predictor, test, eopt);
+    if (m.rejected_windows > 0) {
+      for (const auto& [status, count] : m.rejected_by_status) {
+        std::fprintf(stderr, "%s: %zu window(s) rejected: %s\n", src.name.c_str(), count, status.c_str());
+      }
+    }
+    results.push_back(m);
+    units.push_back(src.format == DatasetFormat::kSdd ? "px" : "m");
+  }
+
+  std::vector<SplitMetrics> eth_ucy;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (sel.splits[i].format == DatasetFormat::kEthUcy) eth_ucy.push_back(results[i]);
+  }
+  const bool with_average = sel.eth_ucy_average && eth_ucy.size() == kEthUcySplits.size();
+  const SplitMetrics average = average_of_splits(eth_ucy, "avg");
+
+  if (args.json) {
+    nlohmann::ordered_json splits;
+    for (const auto& m : results) splits[m.split] = metrics_json(m);
+    out["splits"] = splits;
+    if (with_average) out["eth_ucy_average"] = metrics_json(average);
+    if (!fitted.empty()) out["fitted_log_sigma"] = fitted;
+    std::printf("%s\n", out.dump(2).c_str());
+    return 0;
+  }
+  std::printf("model %s | K = %d samples | seed %llu | %s\n", model.c_str(), samples,
+              static_cast<unsigned long long>(seed), out["protocol"].get<std::string>().c_str());
+  std::printf("%-8s %8s %8s %9s %9s %9s %9s %9s %9s  %-4s %8s\n", "split", "windows", "agents", "minADE", "minFDE",
+              "avgADE", "avgFDE", "trajADE", "trajFDE", "unit", "wall_s");
+  for (std::size_t i = 0; i < results.size(); ++i) print_metrics_row(results[i], units[i]);
+  if (with_average) print_metrics_row(average, "m");
+  std::printf("minADE/minFDE: best-of-K (min taken separately); avgADE/avgFDE: mean over K; "
+              "traj: predicted mean trajectory (seed free)\n");
+  return 0;
+}
+
+int run_windows(const CommonArgs& args) {
+  const DataSelection sel = select_data(args.data, args.splits);
+  if (!sel.error.empty()) {
+    std::fprintf(stderr, "windows: %s\n", sel.error.c_str());
+    return 2;
+  }
+  const MalformedPolicy policy = args.strict ? MalformedPolicy::kFail : MalformedPolicy::kSkipAndReport;
+  nlohmann::ordered_json out;
+  if (!args.json) {
+    std::printf("%-8s %-6s %8s %8s %6s %6s %10s %10s\n", "split", "part", "windows", "agents", "min_n", "max_n",
+                "gap_drops", "dup_drops");
+  }
+  for (const auto& src : sel.splits) {
+    for (const char* part : {"train", "val", "test"}) {
+      std::error_code ec;
+      if (!fs::is_directory(src.dir / part, ec)) continue;
+      const SplitData d = load_split(src.dir / part, src.name, src.format,
+                                     window_options_for(src.format, args.sdd_divisor), policy);
+      print_diagnostics(d.diagnostics, src.name + "/" + part);
+      if (!d.ok) return 1;
+      const WindowStats& s = d.stats;
+      if (args.json) {
+        out[src.name][part] = {{"windows", s.windows},   {"agents", s.agents},
+                               {"min_agents", s.min_agents}, {"max_agents", s.max_agents},
+                               {"dropped_for_gap", s.dropped_for_gap},
+                               {"dropped_for_duplicate", s.dropped_for_duplicate}, {"files", d.files}};
+      } else {
+        std::printf("%-8s %-6s %8zu %8zu %6d %6d %10zu %10zu\n", src.name.c_str(), part, s.windows, s.agents,
+                    s.min_agents, s.max_agents, s.dropped_for_gap, s.dropped_for_duplicate);
+      }
+    }
+  }
+  if (args.json) std::printf("%s\n", out.dump(2).c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"trajmicro: multi-agent trajectory prediction for firmware (host tool)"};
+  app.require_subcommand(1);
+
+  CommonArgs common;
+  std::string model;
+  int samples = 20;
+  std::uint64_t seed = 0;
+  bool no_progress = false;
+
+  auto add_common = [&](CLI::App* sub) {
+    sub->add_option("--data", common.data, "eth-ucy folder, one split folder, or sdd folder")->required();
+    sub->add_option("--split", common.splits, "ETH/UCY split(s): eth hotel univ zara1 zara2");
+    sub->add_flag("--json", common.json, "machine-readable output (one JSON object)");
+    sub->add_flag("--strict", common.strict, "fail on the first malformed data line instead of skipping it");
+    sub->add_option("--sdd-divisor", common.sdd_divisor, "SDD coordinate divisor (published protocol: 10)")
+        ->check(CLI::PositiveNumber);
+  };
+
+  CLI::App* eval = app.add_subcommand("eval", "evaluate a model on benchmark test splits");
+  add_common(eval);
+  eval->add_option("--model", model, "cv | cv-gauss")->required();
+  eval->add_option("--samples", samples, "K futures per agent")->capture_default_str();
+  eval->add_option("--seed", seed, "sampling seed")->capture_default_str();
+  eval->add_flag("--no-progress", no_progress, "never draw the progress bar");
+
+  CLI::App* windows = app.add_subcommand("windows", "count scene windows and agents per split");
+  add_common(windows);
+
+  CLI11_PARSE(app, argc, argv);
+  if (eval->parsed()) return run_eval(common, model, samples, seed, !no_progress && !common.json);
+  return run_windows(common);
+}
