@@ -19,6 +19,13 @@ add_library(trajmicro_firmware_flags INTERFACE)
 target_compile_options(trajmicro_firmware_flags INTERFACE -fno-exceptions -fno-rtti)
 target_compile_features(trajmicro_firmware_flags INTERFACE cxx_std_17)
 
+# Eigen is header-only: kernels may use it with fixed sizes or Map over caller buffers, never with
+# heap storage (EIGEN_NO_MALLOC makes any hidden allocation an assertion failure).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+add_library(trajmicro_eigen INTERFACE)
+target_link_libraries(trajmicro_eigen INTERFACE Eigen3::Eigen)
+target_compile_definitions(trajmicro_eigen INTERFACE EIGEN_NO_MALLOC)
+
 add_subdirectory(kernels)
 add_subdirectory(core)
 

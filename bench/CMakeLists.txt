@@ -1,1 +1,3 @@
-
+add_executable(trajmicro_bench bench_core.cpp)
+target_link_libraries(trajmicro_bench PRIVATE trajmicro_core benchmark::benchmark)
+target_compile_features(trajmicro_bench PRIVATE cxx_std_20)

@@ -1,6 +1,6 @@
 # Firmware-safe public API: Scene, Prediction, Status, validation, RNG, sampling, metrics and the
 # constant-velocity baseline. C++17, no exceptions, no RTTI, no heap.
-add_library(trajmicro_core STATIC src/status.cpp)
+add_library(trajmicro_core STATIC src/status.cpp src/firmware_instantiation.cpp)
 add_library(trajmicro::core ALIAS trajmicro_core)
 target_include_directories(trajmicro_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(trajmicro_core PUBLIC trajmicro_kernels PRIVATE trajmicro_firmware_flags)

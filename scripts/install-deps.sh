@@ -2,15 +2,17 @@
 # Installs the C++ build and test dependencies from Debian's archive. Idempotent: packages that are
 # already present are left alone, and apt-get is only called when something is missing.
 #   cmake, ninja-build, g++  - the build (ninja keeps incremental rebuilds fast on 2 cores)
+#   clang                    - second host compiler: the tests prove both give the same bits
 #   libeigen3-dev            - fixed-size / Map linear algebra inside kernels (EIGEN_NO_MALLOC)
 #   googletest, libgtest-dev - unit tests
 #   libbenchmark-dev         - bench/ (Google Benchmark)
 #   nlohmann-json3-dev       - JSON: --json output of the CLI, later spec and safetensors headers
 #   libcli11-dev             - command-line parsing of the host tools
+#   binutils                 - nm, for the firmware symbol check
 set -euo pipefail
 
-packages=(cmake ninja-build g++ libeigen3-dev googletest libgtest-dev libbenchmark-dev
-          nlohmann-json3-dev libcli11-dev)
+packages=(cmake ninja-build g++ clang libeigen3-dev googletest libgtest-dev libbenchmark-dev
+          nlohmann-json3-dev libcli11-dev binutils)
 
 missing=()
 for p in "${packages[@]}"; do

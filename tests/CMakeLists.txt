@@ -1,1 +1,37 @@
+include(GoogleTest)
 
+# Replaces the global allocation functions of the test binary (see support/alloc_guard.hpp).
+add_library(trajmicro_alloc_guard OBJECT support/alloc_guard.cpp)
+target_compile_features(trajmicro_alloc_guard PRIVATE cxx_std_20)
+
+add_executable(trajmicro_tests
+  core/validate_test.cpp
+  core/rng_sampling_test.cpp
+  core/metrics_cv_test.cpp
+  core/no_allocation_test.cpp
+  kernels/det_math_test.cpp
+  host/dataset_test.cpp
+  host/benchmark_data_test.cpp
+  host/evaluate_test.cpp
+  $<TARGET_OBJECTS:trajmicro_alloc_guard>)
+target_link_libraries(trajmicro_tests PRIVATE trajmicro_host GTest::gtest GTest::gtest_main)
+target_compile_features(trajmicro_tests PRIVATE cxx_std_20)
+target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(trajmicro_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The CLI end to end on the shipped synthetic scenes: it must run, and its JSON must carry the keys.
+add_test(NAME cli.eval_synthetic_json
+         COMMAND trajmicro eval --model cv-gauss --data ${PROJECT_SOURCE_DIR}/tests/data/synthetic --json)
+set_tests_properties(cli.eval_synthetic_json PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"best_of_k.ade\".*\"mean_of_k.fde\".*\"mean_traj.ade\"")
+add_test(NAME cli.rejects_unknown_model
+         COMMAND trajmicro eval --model nope --data ${PROJECT_SOURCE_DIR}/tests/data/synthetic)
+set_tests_properties(cli.rejects_unknown_model PROPERTIES WILL_FAIL TRUE)
+
+# Firmware libraries must not reference heap, libm transcendentals, iostream, exceptions or RTTI.
+# (Sanitizer builds add their own runtime references, so the check runs on plain builds only.)
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_test(NAME firmware.symbols
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_firmware_symbols.sh $<TARGET_FILE:trajmicro_core>
+                   $<TARGET_FILE:trajmicro_kernels>)
+endif()

@@ -90,6 +90,7 @@ float exp(float x) {
 
 float expm1(float x) {
   if (is_nan(x)) return x;
+  if (x == 0.0f) return x;  // keeps the sign of zero
   const float ax = x < 0.0f ? -x : x;
   if (ax < 1.0f) {
     // Taylor to degree 11 on |x| < 1 (truncation < 2e-9 relative); no cancellation near 0.
@@ -145,7 +146,7 @@ float log(float x) {
 
 float tanh(float x) {
   if (is_nan(x)) return x;
-  const float ax = x < 0.0f ? -x : x;
+  const float ax = float_of(bits_of(x) & 0x7fffffffu);
   float t;
   if (ax > 9.0109f) {
     t = 1.0f;  // 1 - tanh(9.0109) < 2^-25
@@ -153,7 +154,7 @@ float tanh(float x) {
     const float e = expm1(ax + ax);
     t = e / (e + 2.0f);
   }
-  return x < 0.0f ? -t : t;
+  return (bits_of(x) >> 31) != 0u ? -t : t;  // sign bit, so tanh(-0) = -0
 }
 
 void sincos_turns(float t, float* sin_out, float* cos_out) {

@@ -30,7 +30,7 @@ class ConstantVelocity {
   Status predict(const Scene<MaxAgents>& scene, Prediction<MaxAgents, MaxSamples>& prediction) const {
     const Status status = validate_scene(scene);
     if (status != Status::kOk) return status;
-    for (int i = 0; i < scene.num_agents; ++i) {
+    for (int i = 0; i < scene.live_agents(); ++i) {
       const Point a = scene.positions[i][kObsLen - 2];
       const Point b = scene.positions[i][kObsLen - 1];
       const float vx = b.x - a.x;

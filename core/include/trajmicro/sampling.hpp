@@ -57,7 +57,7 @@ Status sample_futures(const Scene<MaxAgents>& scene, Prediction<MaxAgents, MaxSa
   const Status scene_status = validate_scene(scene);
   if (scene_status != Status::kOk) return scene_status;
   if (num_samples < 1 || num_samples > MaxSamples) return Status::kInvalidArgument;
-  const int n = scene.num_agents;
+  const int n = scene.live_agents();
   if (prediction.num_agents != n) return Status::kInvalidArgument;
   for (int t = 0; t < kPredLen; ++t) {
     for (int i = 0; i < n; ++i) {
@@ -105,7 +105,7 @@ Status mean_trajectory(const Scene<MaxAgents>& scene, const Prediction<MaxAgents
   const Status scene_status = validate_scene(scene);
   if (scene_status != Status::kOk) return scene_status;
   if (prediction.num_agents != scene.num_agents) return Status::kInvalidArgument;
-  for (int i = 0; i < scene.num_agents; ++i) {
+  for (int i = 0; i < scene.live_agents(); ++i) {
     float x = scene.positions[i][kObsLen - 1].x;
     float y = scene.positions[i][kObsLen - 1].y;
     for (int t = 0; t < kPredLen; ++t) {

@@ -38,6 +38,10 @@ struct Scene {
   std::int8_t class_ids[MaxAgents];  // kNoClass where the source has no class
 
   static constexpr std::uint8_t kAllObserved = static_cast<std::uint8_t>((1u << kObsLen) - 1u);
+
+  // The loop bound for code that runs after validation: num_agents clamped to [0, MaxAgents], so
+  // the bound is provably in range for the compiler too.
+  int live_agents() const { return num_agents < 0 ? 0 : (num_agents > MaxAgents ? MaxAgents : num_agents); }
 };
 
 }  // namespace trajmicro

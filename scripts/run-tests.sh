@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs the dependencies, then builds and runs every test in each build flavour:
+#   release (g++ -O3), debug (g++ -O0), asan (ASan + UBSan), clang-release (clang++ -O3).
+# The bit-exactness regression tests run in all four, so the same bits are proved across
+# optimisation levels and compilers. Usage: scripts/run-tests.sh [preset ...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+presets=("$@")
+[ "${#presets[@]}" -gt 0 ] || presets=(release debug asan clang-release)
+for preset in "${presets[@]}"; do
+  echo "=== ${preset} ==="
+  cmake --preset "${preset}" >/dev/null
+  cmake --build --preset "${preset}"
+  ctest --preset "${preset}"
+done

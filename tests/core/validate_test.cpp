@@ -1,0 +1,127 @@
+// Every bad-input class of DESIGN.md "Bad input" at the Scene level, plus the valid edge cases.
+#include "trajmicro/validate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "../support/scene_builders.hpp"
+
+namespace trajmicro {
+namespace {
+
+constexpr int kCap = 8;
+using TestScene = Scene<kCap>;
+
+TEST(ValidateScene, AcceptsWellFormedScene) {
+  const TestScene s = test::make_linear_scene<kCap>(3);
+  EXPECT_EQ(validate_scene(s), Status::kOk);
+}
+
+TEST(ValidateScene, AcceptsFullCapacity) {
+  const TestScene s = test::make_linear_scene<kCap>(kCap);
+  EXPECT_EQ(validate_scene(s), Status::kOk);
+}
+
+TEST(ValidateScene, RejectsZeroAgents) {
+  TestScene s = test::make_linear_scene<kCap>(2);
+  s.num_agents = 0;
+  EXPECT_EQ(validate_scene(s), Status::kNoAgents);
+}
+
+TEST(ValidateScene, RejectsMoreAgentsThanCapacity) {
+  TestScene s = test::make_linear_scene<kCap>(kCap);
+  s.num_agents = kCap + 1;
+  EXPECT_EQ(validate_scene(s), Status::kTooManyAgents);
+}
+
+TEST(ValidateScene, RejectsNegativeCount) {
+  TestScene s = test::make_linear_scene<kCap>(2);
+  s.num_agents = -1;
+  EXPECT_EQ(validate_scene(s), Status::kInvalidArgument);
+}
+
+TEST(ValidateScene, RejectsNaNAndInfWithLocation) {
+  const float bad_values[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                              -std::numeric_limits<float>::infinity()};
+  for (const float bad : bad_values) {
+    for (const bool in_x : {true, false}) {
+      TestScene s = test::make_linear_scene<kCap>(3);
+      (in_x ? s.positions[2][5].x : s.positions[2][5].y) = bad;
+      ValidationDetail d;
+      EXPECT_EQ(validate_scene(s, &d), Status::kNonFiniteInput);
+      EXPECT_EQ(d.agent, 2);
+      EXPECT_EQ(d.step, 5);
+    }
+  }
+}
+
+TEST(ValidateScene, IgnoresGarbageBeyondLiveAgents) {
+  TestScene s = test::make_linear_scene<kCap>(kCap);
+  s.num_agents = 2;
+  s.positions[5][0].x = std::numeric_limits<float>::quiet_NaN();
+  s.agent_ids[6] = s.agent_ids[0];
+  s.observed_mask[7] = 0;
+  EXPECT_EQ(validate_scene(s), Status::kOk);
+}
+
+TEST(ValidateScene, RejectsAbsurdCoordinates) {
+  TestScene s = test::make_linear_scene<kCap>(2);
+  s.positions[1][0].x = kMaxAbsCoordinate;  // the bound itself is allowed
+  s.positions[1][1].y = -kMaxAbsCoordinate;
+  EXPECT_EQ(validate_scene(s), Status::kOk);
+  s.positions[1][3].y = -1.0000001e6f;
+  ValidationDetail d;
+  EXPECT_EQ(validate_scene(s, &d), Status::kCoordinateOutOfRange);
+  EXPECT_EQ(d.agent, 1);
+  EXPECT_EQ(d.step, 3);
+  s.positions[1][3].y = 0.0f;
+  s.positions[0][7].x = 3.0e7f;
+  EXPECT_EQ(validate_scene(s), Status::kCoordinateOutOfRange);
+}
+
+TEST(ValidateScene, RejectsTrackGap) {
+  TestScene s = test::make_linear_scene<kCap>(3);
+  s.observed_mask[1] = static_cast<std::uint8_t>(TestScene::kAllObserved & ~(1u << 4));
+  ValidationDetail d;
+  EXPECT_EQ(validate_scene(s, &d), Status::kTrackGap);
+  EXPECT_EQ(d.agent, 1);
+  EXPECT_EQ(d.step, 4);
+}
+
+TEST(ValidateScene, RejectsDuplicatedAgentId) {
+  TestScene s = test::make_linear_scene<kCap>(4);
+  s.agent_ids[3] = s.agent_ids[1];
+  ValidationDetail d;
+  EXPECT_EQ(validate_scene(s, &d), Status::kDuplicateAgentId);
+  EXPECT_EQ(d.agent, 3);
+  EXPECT_EQ(d.other_agent, 1);
+}
+
+TEST(ValidateScene, RejectsInvalidClassId) {
+  TestScene s = test::make_linear_scene<kCap>(2);
+  s.class_ids[0] = static_cast<std::int8_t>(AgentClass::kBiker);
+  EXPECT_EQ(validate_scene(s), Status::kOk);
+  s.class_ids[1] = kNumAgentClasses;
+  EXPECT_EQ(validate_scene(s), Status::kInvalidClassId);
+  s.class_ids[1] = -2;
+  EXPECT_EQ(validate_scene(s), Status::kInvalidClassId);
+}
+
+TEST(ValidateScene, AcceptsStationaryAndCoincidentAgents) {
+  TestScene s = test::make_linear_scene<kCap>(3);
+  for (int t = 0; t < kObsLen; ++t) {
+    s.positions[0][t] = Point{4.0f, 4.0f};  // stationary: zero velocity
+    s.positions[1][t] = Point{4.0f, 4.0f};  // on top of agent 0
+  }
+  EXPECT_EQ(validate_scene(s), Status::kOk);
+}
+
+TEST(StatusName, NamesEveryCode) {
+  EXPECT_STREQ(status_name(Status::kOk), "ok");
+  EXPECT_STREQ(status_name(Status::kTrackGap), "track_gap");
+  EXPECT_STREQ(status_name(static_cast<Status>(200)), "unknown");
+}
+
+}  // namespace
+}  // namespace trajmicro

@@ -1,0 +1,119 @@
+#include "trajmicro/host/evaluate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "trajmicro/constant_velocity.hpp"
+
+namespace trajmicro::host {
+namespace {
+
+SplitData synthetic(const char* part) {
+  return load_split(std::string(TRAJMICRO_SOURCE_DIR "/tests/data/synthetic/") + part, "synthetic",
+                    DatasetFormat::kEthUcy, WindowOptions{}, MalformedPolicy::kFail);
+}
+
+// A split whose every agent walks a straight line at constant speed.
+SplitData straight_walkers() {
+  std::string text;
+  for (int f = 0; f < 24; ++f) {
+    for (int a = 1; a <= 3; ++a) {
+      text += std::to_string(f * 10) + "\t" + std::to_string(a) + "\t" + std::to_string(0.25 * f * a) + "\t" +
+              std::to_string(1.0 - 0.5 * f) + "\n";
+    }
+  }
+  const ReadResult r = parse_track_text(text, "straight.txt", DatasetFormat::kEthUcy, MalformedPolicy::kFail);
+  SplitData d;
+  d.name = "straight";
+  d.ok = r.ok;
+  d.windows = build_windows(r.rows, "straight.txt", WindowOptions{}, &d.stats);
+  return d;
+}
+
+TEST(Evaluate, ConstantVelocityIsExactOnStraightLines) {
+  const SplitData d = straight_walkers();
+  ASSERT_EQ(d.windows.size(), 5u);
+  PredictorAdapter<ConstantVelocity> cv{ConstantVelocity()};
+  const SplitMetrics m = evaluate_split(cv, d, EvalOptions{});
+  EXPECT_EQ(m.windows, 5u);
+  EXPECT_EQ(m.agents, 15u);
+  EXPECT_EQ(m.rejected_windows, 0u);
+  // Coordinates are multiples of 0.25 and 0.5: exact in float, so errors are exactly zero.
+  EXPECT_EQ(m.best_ade, 0.0);
+  EXPECT_EQ(m.traj_fde, 0.0);
+}
+
+TEST(Evaluate, DeterministicCvHasEqualMetricsAndGaussianImprovesBestOfK) {
+  const SplitData test = synthetic("test");
+  ASSERT_TRUE(test.ok);
+  PredictorAdapter<ConstantVelocity> cv{ConstantVelocity()};
+  const SplitMetrics det = evaluate_split(cv, test, EvalOptions{});
+  EXPECT_EQ(det.agents, 91u);
+  EXPECT_GT(det.traj_ade, 0.0);
+  EXPECT_DOUBLE_EQ(det.best_ade, det.traj_ade);
+  EXPECT_NEAR(det.mean_fde, det.traj_fde, 1e-6 * det.traj_fde);  // a float mean of K equal values
+
+  const SplitData train = synthetic("train");
+  ASSERT_TRUE(train.ok);
+  const auto log_sigma = fit_cv_log_sigma(train.windows);
+  for (int t = 1; t < kPredLen; ++t) EXPECT_GT(log_sigma[t], log_sigma[t - 1]) << "spread grows with the horizon";
+  float ls[kPredLen];
+  for (int t = 0; t < kPredLen; ++t) ls[t] = log_sigma[t];
+  PredictorAdapter<ConstantVelocity> gauss{ConstantVelocity(ls)};
+  EvalOptions opt;
+  opt.seed = 3;
+  const SplitMetrics g1 = evaluate_split(gauss, test, opt);
+  const SplitMetrics g2 = evaluate_split(gauss, test, opt);
+  EXPECT_EQ(g1.best_ade, g2.best_ade);  // same seed, same bits
+  EXPECT_EQ(g1.mean_fde, g2.mean_fde);
+  EXPECT_DOUBLE_EQ(g1.traj_ade, det.traj_ade);  // the mean trajectory is seed free
+  EXPECT_GT(g1.mean_ade, g1.best_ade);
+  // On the curved training tracks, where constant velocity is systematically wrong, 20 draws of the
+  // fitted spread beat the single mean on both best-of-K metrics.
+  const SplitMetrics det_curved = evaluate_split(cv, train, opt);
+  const SplitMetrics g_curved = evaluate_split(gauss, train, opt);
+  EXPECT_LT(g_curved.best_ade, det_curved.best_ade);
+  EXPECT_LT(g_curved.best_fde, det_curved.best_fde);
+  opt.seed = 4;
+  const SplitMetrics g3 = evaluate_split(gauss, test, opt);
+  EXPECT_NE(g3.best_ade, g1.best_ade);
+}
+
+TEST(Evaluate, FittedSigmaIsMaximumLikelihood) {
+  // Two agents whose displacement jumps by +d then -d: residual variance per axis = d^2 / 2.
+  std::string text;
+  for (int f = 0; f < 20; ++f) {
+    const double x = f < 8 ? 0.0 : (f % 2 == 0 ? 0.5 : 0.0);
+    text += std::to_string(f) + "\t1\t" + std::to_string(x) + "\t0\n";
+    text += std::to_string(f) + "\t2\t" + std::to_string(x) + "\t3\n";
+  }
+  const ReadResult r = parse_track_text(text, "jitter.txt", DatasetFormat::kEthUcy, MalformedPolicy::kFail);
+  WindowStats stats;
+  const auto windows = build_windows(r.rows, "jitter.txt", WindowOptions{}, &stats);
+  ASSERT_EQ(windows.size(), 1u);
+  const auto log_sigma = fit_cv_log_sigma(windows);
+  // Every future step's residual is +-0.5 in x and 0 in y: sigma^2 = 0.25 / 2.
+  for (int t = 0; t < kPredLen; ++t) EXPECT_NEAR(log_sigma[t], 0.5 * std::log(0.125), 1e-6);
+}
+
+TEST(Evaluate, OversizedWindowIsRejectedAndCounted) {
+  std::string text;
+  for (int f = 0; f < 20; ++f) {
+    for (int a = 0; a < kHostMaxAgents + 1; ++a) text += std::to_string(f) + "\t" + std::to_string(a) + "\t1\t1\n";
+  }
+  const ReadResult r = parse_track_text(text, "crowd.txt", DatasetFormat::kEthUcy, MalformedPolicy::kFail);
+  SplitData d;
+  d.name = "crowd";
+  d.windows = build_windows(r.rows, "crowd.txt", WindowOptions{}, &d.stats);
+  ASSERT_EQ(d.windows.size(), 1u);
+  PredictorAdapter<ConstantVelocity> cv{ConstantVelocity()};
+  const SplitMetrics m = evaluate_split(cv, d, EvalOptions{});
+  EXPECT_EQ(m.windows, 0u);
+  EXPECT_EQ(m.rejected_windows, 1u);
+  EXPECT_EQ(m.rejected_by_status.at("too_many_agents"), 1u);
+}
+
+}  // namespace
+}  // namespace trajmicro::host

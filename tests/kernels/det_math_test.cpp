@@ -1,0 +1,198 @@
+// Deterministic math against a long-double oracle over dense grids of float bit patterns, plus
+// the special values. The ulp bounds below are the measured maxima rounded up (see
+// docs/results.md); a change that loosens one fails here.
+#include "trajmicro/kernels/det_math.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <limits>
+
+namespace trajmicro {
+namespace {
+
+float from_bits(std::uint32_t b) {
+  float f;
+  std::memcpy(&f, &b, sizeof f);
+  return f;
+}
+std::uint32_t to_bits(float f) {
+  std::uint32_t b;
+  std::memcpy(&b, &f, sizeof b);
+  return b;
+}
+
+// Error of `got` in units of the last place of the correctly rounded exact value.
+double ulp_error(float got, long double exact) {
+  const float rounded = static_cast<float>(exact);
+  if (std::isinf(rounded)) return std::isinf(got) && std::signbit(got) == std::signbit(rounded) ? 0.0 : 1e9;
+  const float mag = std::fabs(rounded);
+  const float ulp = std::nextafter(mag, std::numeric_limits<float>::infinity()) - mag;
+  return static_cast<double>(std::fabs(static_cast<long double>(got) - exact) / static_cast<long double>(ulp));
+}
+
+struct Sweep {
+  double max_ulp = 0;
+  float worst_x = 0;
+  std::size_t points = 0;
+};
+
+// Visits every `stride`-th float bit pattern between lo and hi (same sign), both included.
+Sweep sweep(float lo, float hi, std::uint32_t stride, const std::function<float(float)>& f,
+            const std::function<long double(long double)>& oracle) {
+  Sweep s;
+  std::uint32_t a = to_bits(lo), b = to_bits(hi);
+  if (a > b) std::swap(a, b);
+  for (std::uint64_t bits = a; bits <= b; bits += stride) {
+    const float x = from_bits(static_cast<std::uint32_t>(bits));
+    const double e = ulp_error(f(x), oracle(static_cast<long double>(x)));
+    if (e > s.max_ulp) {
+      s.max_ulp = e;
+      s.worst_x = x;
+    }
+    ++s.points;
+  }
+  return s;
+}
+
+void report(const char* name, const Sweep& s) {
+  std::printf("[det_math] %-14s max %.3f ulp at x = %.9g over %zu points\n", name, s.max_ulp,
+              static_cast<double>(s.worst_x), s.points);
+}
+
+constexpr std::uint32_t kStride = 997;  // prime: lands on every significand residue class
+
+TEST(DetMath, ExpAccuracy) {
+  auto f = [](float x) { return det::exp(x); };
+  auto o = [](long double x) { return std::exp(x); };
+  Sweep pos = sweep(0.0f, 88.72283f, kStride, f, o);
+  Sweep neg = sweep(-0.0f, -103.97f, kStride, f, o);
+  report("exp x>=0", pos);
+  report("exp x<=0", neg);
+  EXPECT_LE(pos.max_ulp, 1.5);
+  EXPECT_LE(neg.max_ulp, 1.5);
+}
+
+TEST(DetMath, Expm1Accuracy) {
+  auto f = [](float x) { return det::expm1(x); };
+  auto o = [](long double x) { return std::expm1(x); };
+  Sweep pos = sweep(0.0f, 88.7f, kStride, f, o);
+  Sweep neg = sweep(-0.0f, -20.0f, kStride, f, o);
+  report("expm1 x>=0", pos);
+  report("expm1 x<=0", neg);
+  EXPECT_LE(pos.max_ulp, 3.0);
+  EXPECT_LE(neg.max_ulp, 3.0);
+}
+
+TEST(DetMath, LogAccuracy) {
+  auto f = [](float x) { return det::log(x); };
+  auto o = [](long double x) { return std::log(x); };
+  Sweep all = sweep(from_bits(1), std::numeric_limits<float>::max(), kStride, f, o);
+  report("log", all);
+  EXPECT_LE(all.max_ulp, 2.0);
+  // Dense around 1, where cancellation would show.
+  Sweep near_one = sweep(0.5f, 2.0f, 7, f, o);
+  report("log [0.5,2]", near_one);
+  EXPECT_LE(near_one.max_ulp, 2.0);
+}
+
+TEST(DetMath, TanhAccuracy) {
+  auto f = [](float x) { return det::tanh(x); };
+  auto o = [](long double x) { return std::tanh(x); };
+  Sweep pos = sweep(0.0f, 12.0f, kStride, f, o);
+  Sweep neg = sweep(-0.0f, -12.0f, kStride, f, o);
+  report("tanh x>=0", pos);
+  report("tanh x<=0", neg);
+  EXPECT_LE(pos.max_ulp, 3.0);
+  EXPECT_LE(neg.max_ulp, 3.0);
+}
+
+TEST(DetMath, SinCosTurnsAccuracy) {
+  constexpr long double kTwoPi = 6.283185307179586476925286766559L;
+  auto fs = [](float t) {
+    float s, c;
+    det::sincos_turns(t, &s, &c);
+    return s;
+  };
+  auto fc = [](float t) {
+    float s, c;
+    det::sincos_turns(t, &s, &c);
+    return c;
+  };
+  // The oracle reduces t exactly (t - round(t) is exact in long double too) before scaling.
+  auto os = [&](long double t) { return std::sin(kTwoPi * (t - std::nearbyint(t))); };
+  auto oc = [&](long double t) { return std::cos(kTwoPi * (t - std::nearbyint(t))); };
+  for (const float hi : {1.0f, -1.0f, 4096.5f, -4096.5f}) {
+    const std::uint32_t stride = std::fabs(hi) > 2.0f ? 99991u : 101u;
+    Sweep s = sweep(0.0f * hi, hi, stride, fs, os);
+    Sweep c = sweep(0.0f * hi, hi, stride, fc, oc);
+    report(hi > 0 ? "sin_turns +" : "sin_turns -", s);
+    report(hi > 0 ? "cos_turns +" : "cos_turns -", c);
+    EXPECT_LE(s.max_ulp, 2.0) << "range up to " << hi;
+    EXPECT_LE(c.max_ulp, 2.0) << "range up to " << hi;
+  }
+}
+
+TEST(DetMath, SpecialValues) {
+  const float inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float denorm = std::numeric_limits<float>::denorm_min();
+  // exp
+  EXPECT_EQ(det::exp(0.0f), 1.0f);
+  EXPECT_EQ(det::exp(-0.0f), 1.0f);
+  EXPECT_EQ(det::exp(inf), inf);
+  EXPECT_EQ(det::exp(-inf), 0.0f);
+  EXPECT_TRUE(std::isnan(det::exp(nan)));
+  EXPECT_EQ(det::exp(89.0f), inf);
+  EXPECT_EQ(det::exp(-104.0f), 0.0f);
+  EXPECT_GT(det::exp(-100.0f), 0.0f);  // subnormal result, not flushed
+  EXPECT_LT(det::exp(-100.0f), std::numeric_limits<float>::min());
+  // expm1
+  EXPECT_EQ(det::expm1(0.0f), 0.0f);
+  EXPECT_TRUE(std::signbit(det::expm1(-0.0f)));
+  EXPECT_EQ(det::expm1(-inf), -1.0f);
+  EXPECT_EQ(det::expm1(inf), inf);
+  EXPECT_EQ(det::expm1(denorm), denorm);
+  EXPECT_TRUE(std::isnan(det::expm1(nan)));
+  // log
+  EXPECT_EQ(det::log(1.0f), 0.0f);
+  EXPECT_EQ(det::log(0.0f), -inf);
+  EXPECT_EQ(det::log(-0.0f), -inf);
+  EXPECT_EQ(det::log(inf), inf);
+  EXPECT_TRUE(std::isnan(det::log(-1.0f)));
+  EXPECT_TRUE(std::isnan(det::log(-inf)));
+  EXPECT_TRUE(std::isnan(det::log(nan)));
+  EXPECT_LE(ulp_error(det::log(denorm), std::log(static_cast<long double>(denorm))), 1.0);
+  // tanh
+  EXPECT_EQ(det::tanh(0.0f), 0.0f);
+  EXPECT_TRUE(std::signbit(det::tanh(-0.0f)));
+  EXPECT_EQ(det::tanh(inf), 1.0f);
+  EXPECT_EQ(det::tanh(-inf), -1.0f);
+  EXPECT_EQ(det::tanh(denorm), denorm);
+  EXPECT_TRUE(std::isnan(det::tanh(nan)));
+  // sincos_turns
+  float s, c;
+  det::sincos_turns(0.0f, &s, &c);
+  EXPECT_EQ(s, 0.0f);
+  EXPECT_EQ(c, 1.0f);
+  det::sincos_turns(0.25f, &s, &c);
+  EXPECT_EQ(s, 1.0f);
+  EXPECT_EQ(c, 0.0f);
+  det::sincos_turns(0.5f, &s, &c);
+  EXPECT_EQ(s, 0.0f);
+  EXPECT_EQ(c, -1.0f);
+  det::sincos_turns(1.0e9f, &s, &c);  // an integer number of turns
+  EXPECT_EQ(s, 0.0f);
+  EXPECT_EQ(c, 1.0f);
+  det::sincos_turns(nan, &s, &c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c));
+  det::sincos_turns(inf, &s, &c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c));
+}
+
+}  // namespace
+}  // namespace trajmicro
