@@ -32,10 +32,11 @@ struct Fixture {
     truth.num_agents = n;
     for (int i = 0; i < n; ++i) {
       for (int t = 0; t < kObsLen; ++t) {
-        scene.positions[i][t] = Point{0.3f * static_cast<float>(i) + 0.4f * static_cast<float>(t),
-                                      1.0f - 0.1f * static_cast<float>(i * t)};
+        scene.positions[i][t] =
+            Point{0.3f * static_cast<float>(i) + 0.4f * static_cast<float>(t), 1.0f - 0.1f * static_cast<float>(i * t)};
       }
-      for (int t = 0; t < kPredLen; ++t) truth.future[i][t] = Point{static_cast<float>(t), 0.5f * static_cast<float>(i)};
+      for (int t = 0; t < kPredLen; ++t)
+        truth.future[i][t] = Point{static_cast<float>(t), 0.5f * static_cast<float>(i)};
       scene.observed_mask[i] = Scene<kCap>::kAllObserved;
       scene.agent_ids[i] = i;
       scene.class_ids[i] = kNoClass;
@@ -94,7 +95,8 @@ BENCHMARK(BM_MeanTrajectoryAndMetrics)->Apply(agent_counts);
 // the forward path).
 std::vector<float> math_inputs(float lo, float hi) {
   std::vector<float> v(4096);
-  for (std::size_t i = 0; i < v.size(); ++i) v[i] = lo + (hi - lo) * static_cast<float>(i) / static_cast<float>(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    v[i] = lo + (hi - lo) * static_cast<float>(i) / static_cast<float>(v.size());
   return v;
 }
 

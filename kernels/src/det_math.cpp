@@ -181,10 +181,22 @@ void sincos_turns(float t, float* sin_out, float* cos_out) {
   const float c = cos_reduced(x);
   const int quadrant = static_cast<int>(q) & 3;
   switch (quadrant) {
-    case 0: *sin_out = s;  *cos_out = c;  break;
-    case 1: *sin_out = c;  *cos_out = -s; break;
-    case 2: *sin_out = -s; *cos_out = -c; break;
-    default: *sin_out = -c; *cos_out = s; break;
+    case 0:
+      *sin_out = s;
+      *cos_out = c;
+      break;
+    case 1:
+      *sin_out = c;
+      *cos_out = -s;
+      break;
+    case 2:
+      *sin_out = -s;
+      *cos_out = -c;
+      break;
+    default:
+      *sin_out = -c;
+      *cos_out = s;
+      break;
   }
 }
 

@@ -16,7 +16,9 @@ std::filesystem::path data_root() {
   return TRAJMICRO_SOURCE_DIR "/../shared/data";
 }
 
-bool have_data() { return std::filesystem::is_directory(data_root() / "eth-ucy") && std::filesystem::is_directory(data_root() / "sdd"); }
+bool have_data() {
+  return std::filesystem::is_directory(data_root() / "eth-ucy") && std::filesystem::is_directory(data_root() / "sdd");
+}
 
 struct SplitCount {
   const char* split;
@@ -44,7 +46,8 @@ TEST(BenchmarkData, SddTestSplitMatchesReferenceCounts) {
   if (!have_data()) GTEST_SKIP() << "benchmark data not found at " << data_root();
   WindowOptions options;
   options.coordinate_divisor = 10.0;
-  const SplitData d = load_split(data_root() / "sdd" / "test", "sdd", DatasetFormat::kSdd, options, MalformedPolicy::kFail);
+  const SplitData d =
+      load_split(data_root() / "sdd" / "test", "sdd", DatasetFormat::kSdd, options, MalformedPolicy::kFail);
   ASSERT_TRUE(d.ok);
   EXPECT_EQ(d.files.size(), 17u);
   EXPECT_EQ(d.stats.windows, 9435u);

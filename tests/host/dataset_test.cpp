@@ -86,8 +86,8 @@ TEST(ReadTracks, ReportsEveryMalformedLineClassWithFileAndLine) {
 }
 
 TEST(ReadTracks, MissingFileIsAnErrorNotACrash) {
-  const ReadResult r = read_track_file("/nonexistent/trajmicro/none.txt", DatasetFormat::kEthUcy,
-                                       MalformedPolicy::kSkipAndReport);
+  const ReadResult r =
+      read_track_file("/nonexistent/trajmicro/none.txt", DatasetFormat::kEthUcy, MalformedPolicy::kSkipAndReport);
   EXPECT_FALSE(r.ok);
   ASSERT_EQ(r.diagnostics.size(), 1u);
   EXPECT_EQ(r.diagnostics[0].line, 0u);
@@ -102,8 +102,8 @@ TEST(ReadTracks, BinaryGarbageDoesNotCrash) {
   EXPECT_EQ(r.lines_skipped, r.lines_read);
 }
 
-std::vector<SceneWindow> windows_of(const std::string& text, WindowStats* stats, DatasetFormat format = DatasetFormat::kEthUcy,
-                                    double divisor = 1.0) {
+std::vector<SceneWindow> windows_of(const std::string& text, WindowStats* stats,
+                                    DatasetFormat format = DatasetFormat::kEthUcy, double divisor = 1.0) {
   const ReadResult r = parse_track_text(text, "t.txt", format, MalformedPolicy::kFail);
   EXPECT_TRUE(r.ok);
   WindowOptions options;
@@ -209,8 +209,8 @@ TEST(Windows, FramesAreUniqueSortedIdsNotFileOrder) {
 }
 
 TEST(Windows, ShippedSyntheticScenes) {
-  const SplitData d = load_split(TRAJMICRO_SOURCE_DIR "/tests/data/synthetic/test", "synthetic",
-                                 DatasetFormat::kEthUcy, WindowOptions{}, MalformedPolicy::kFail);
+  const SplitData d = load_split(TRAJMICRO_SOURCE_DIR "/tests/data/synthetic/test", "synthetic", DatasetFormat::kEthUcy,
+                                 WindowOptions{}, MalformedPolicy::kFail);
   ASSERT_TRUE(d.ok);
   // Counts derived from the generator's construction (scripts/make_synthetic_scenes.py).
   EXPECT_EQ(d.stats.windows, 21u);
@@ -220,8 +220,8 @@ TEST(Windows, ShippedSyntheticScenes) {
 }
 
 TEST(Windows, LoadSplitReportsMissingDirectory) {
-  const SplitData d = load_split("/nonexistent/trajmicro", "x", DatasetFormat::kEthUcy, WindowOptions{},
-                                 MalformedPolicy::kFail);
+  const SplitData d =
+      load_split("/nonexistent/trajmicro", "x", DatasetFormat::kEthUcy, WindowOptions{}, MalformedPolicy::kFail);
   EXPECT_FALSE(d.ok);
   ASSERT_FALSE(d.diagnostics.empty());
 }

@@ -1,17 +1,18 @@
 // trajmicro: host command-line tool.
-//   trajmicro eval    --model <name> --data <dir> [--split s ...] [--samples 20] [--seed S] [--json]
+//   trajmicro eval    --model <name> --data <dir> [--split s ...] [--samples 20] [--seed S]
+//                     [--seeds N] [--json]
 //   trajmicro windows --data <dir> [--split s ...] [--json]
 // --data takes the eth-ucy folder (all five leave-one-out splits, or those named by --split), one
 // split folder (with test/), or the sdd folder.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "trajmicro/constant_velocity.hpp"
@@ -61,7 +62,8 @@ DataSelection select_data(const fs::path& data, const std::vector<std::string>& 
       sel.error = (data / "test").string() + ": no readable .txt track file";
       return sel;
     }
-    std::string name = *format == DatasetFormat::kSdd ? "sdd" : fs::absolute(data).lexically_normal().filename().string();
+    std::string name =
+        *format == DatasetFormat::kSdd ? "sdd" : fs::absolute(data).lexically_normal().filename().string();
     if (name.empty()) name = fs::absolute(data).lexically_normal().parent_path().filename().string();
     sel.splits.push_back(SplitSource{name, data, *format});
     return sel;
@@ -113,8 +115,8 @@ class ProgressBar {
     last_percent_ = percent;
     constexpr int kWidth = 30;
     const int filled = percent * kWidth / 100;
-    std::fprintf(stderr, "\r%-6s [%.*s%*s] %3d%% %zu/%zu", label_.c_str(), filled,
-                 "##############################", kWidth - filled, "", percent, done, total);
+    std::fprintf(stderr, "\r%-6s [%.*s%*s] %3d%% %zu/%zu", label_.c_str(), filled, "##############################",
+                 kWidth - filled, "", percent, done, total);
     if (done == total) std::fprintf(stderr, "\r%*s\r", 60 + static_cast<int>(label_.size()), "");
     std::fflush(stderr);
   }
@@ -125,25 +127,33 @@ class ProgressBar {
   int last_percent_ = -1;
 };
 
-nlohmann::ordered_json metrics_json(const SplitMetrics& m) {
+nlohmann::ordered_json metrics_json(const SeedSummary& s, bool with_std) {
+  const SplitMetrics& m = s.mean;
   nlohmann::ordered_json j;
   j["windows"] = m.windows;
   j["agents"] = m.agents;
   j["rejected_windows"] = m.rejected_windows;
-  j["best_of_k.ade"] = m.best_ade;
-  j["best_of_k.fde"] = m.best_fde;
-  j["mean_of_k.ade"] = m.mean_ade;
-  j["mean_of_k.fde"] = m.mean_fde;
-  j["mean_traj.ade"] = m.traj_ade;
-  j["mean_traj.fde"] = m.traj_fde;
+  const std::pair<const char*, double SplitMetrics::*> fields[] = {
+      {"best_of_k.ade", &SplitMetrics::best_ade}, {"best_of_k.fde", &SplitMetrics::best_fde},
+      {"mean_of_k.ade", &SplitMetrics::mean_ade}, {"mean_of_k.fde", &SplitMetrics::mean_fde},
+      {"mean_traj.ade", &SplitMetrics::traj_ade}, {"mean_traj.fde", &SplitMetrics::traj_fde}};
+  for (const auto& [name, field] : fields) j[name] = m.*field;
+  if (with_std) {
+    for (const auto& [name, field] : fields) j[std::string(name) + "_std"] = s.std.*field;
+  }
   j["wall_s"] = m.wall_seconds;
   return j;
 }
 
-void print_metrics_row(const SplitMetrics& m, const char* unit) {
-  std::printf("%-8s %8zu %8zu %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f  %-4s %8.2f\n", m.split.c_str(), m.windows,
-              m.agents, m.best_ade, m.best_fde, m.mean_ade, m.mean_fde, m.traj_ade, m.traj_fde, unit,
-              m.wall_seconds);
+void print_metrics_rows(const SeedSummary& s, const char* unit, bool with_std) {
+  const SplitMetrics& m = s.mean;
+  std::printf("%-8s %8zu %8zu %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f  %-4s %8.2f\n", m.split.c_str(), m.windows, m.agents,
+              m.best_ade, m.best_fde, m.mean_ade, m.mean_fde, m.traj_ade, m.traj_fde, unit, m.wall_seconds);
+  if (with_std) {
+    const SplitMetrics& d = s.std;
+    std::printf("%-8s %8s %8s %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f\n", "  +-std", "", "", d.best_ade, d.best_fde,
+                d.mean_ade, d.mean_fde, d.traj_ade, d.traj_fde);
+  }
 }
 
 struct CommonArgs {
@@ -154,9 +164,14 @@ struct CommonArgs {
   double sdd_divisor = 10.0;
 };
 
-int run_eval(const CommonArgs& args, const std::string& model, int samples, std::uint64_t seed, bool progress) {
+int run_eval(const CommonArgs& args, const std::string& model, int samples, std::uint64_t seed, int num_seeds,
+             bool progress) {
   if (model != "cv" && model != "cv-gauss") {
     std::fprintf(stderr, "eval: unknown model '%s' (available: cv, cv-gauss)\n", model.c_str());
+    return 2;
+  }
+  if (num_seeds < 1) {
+    std::fprintf(stderr, "eval: --seeds must be at least 1\n");
     return 2;
   }
   if (samples < 1 || samples > kHostMaxSamples) {
@@ -171,12 +186,14 @@ int run_eval(const CommonArgs& args, const std::string& model, int samples, std:
   const MalformedPolicy policy = args.strict ? MalformedPolicy::kFail : MalformedPolicy::kSkipAndReport;
   const bool show_progress = progress && isatty(2) != 0;
 
-  std::vector<SplitMetrics> results;
+  // runs[s][split]: the evaluation with seed + s.
+  std::vector<std::vector<SplitMetrics>> runs(static_cast<std::size_t>(num_seeds));
   std::vector<const char*> units;
   nlohmann::ordered_json out;
   out["model"] = model;
   out["samples"] = samples;
   out["seed"] = seed;
+  out["seeds"] = num_seeds;
   out["sampler"] = "per-step iid bivariate normal, Philox4x32-10 keyed by (seed, window, agent, step, sample)";
   out["protocol"] = "deployable (no future ground truth used); identical to published for this model";
   nlohmann::ordered_json fitted;
@@ -205,46 +222,65 @@ int run_eval(const CommonArgs& args, const std::string& model, int samples, std:
       predictor = std::make_unique<PredictorAdapter<ConstantVelocity>>(ConstantVelocity(ls));
       fitted[src.name] = log_sigma;
     }
-    ProgressBar bar(show_progress, src.name);
-    EvalOptions eopt;
-    eopt.samples = samples;
-    eopt.seed = seed;
-    eopt.metric_scale = static_cast<float>(wopt.coordinate_divisor);
-    eopt.progress = [&bar](std::size_t done, std::size_t total) { bar.update(done, total); };
-    SplitMetrics m = evaluate_split(*predictor, test, eopt);
-    if (m.rejected_windows > 0) {
-      for (const auto& [status, count] : m.rejected_by_status) {
-        std::fprintf(stderr, "%s: %zu window(s) rejected: %s\n", src.name.c_str(), count, status.c_str());
+    for (int k = 0; k < num_seeds; ++k) {
+      ProgressBar bar(show_progress, num_seeds > 1 ? src.name + "#" + std::to_string(k) : src.name);
+      EvalOptions eopt;
+      eopt.samples = samples;
+      eopt.seed = seed + static_cast<std::uint64_t>(k);
+      eopt.metric_scale = static_cast<float>(wopt.coordinate_divisor);
+      eopt.progress = [&bar](std::size_t done, std::size_t total) { bar.update(done, total); };
+      SplitMetrics m = evaluate_split(*predictor, test, eopt);
+      if (k == 0) {
+        for (const auto& [status, count] : m.rejected_by_status) {
+          std::fprintf(stderr, "%s: %zu window(s) rejected: %s\n", src.name.c_str(), count, status.c_str());
+        }
       }
+      runs[static_cast<std::size_t>(k)].push_back(m);
     }
-    results.push_back(m);
     units.push_back(src.format == DatasetFormat::kSdd ? "px" : "m");
   }
 
-  std::vector<SplitMetrics> eth_ucy;
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    if (sel.splits[i].format == DatasetFormat::kEthUcy) eth_ucy.push_back(results[i]);
+  // Per seed: the ETH/UCY average of that seed's splits; then mean +- std over seeds.
+  const std::size_t num_splits = sel.splits.size();
+  const bool with_average = sel.eth_ucy_average;
+  std::vector<SplitMetrics> averages;
+  for (const auto& per_seed : runs) {
+    std::vector<SplitMetrics> eth_ucy;
+    for (std::size_t i = 0; i < num_splits; ++i) {
+      if (sel.splits[i].format == DatasetFormat::kEthUcy) eth_ucy.push_back(per_seed[i]);
+    }
+    averages.push_back(average_of_splits(eth_ucy, "avg"));
   }
-  const bool with_average = sel.eth_ucy_average && eth_ucy.size() == kEthUcySplits.size();
-  const SplitMetrics average = average_of_splits(eth_ucy, "avg");
+  std::vector<SeedSummary> summaries;
+  for (std::size_t i = 0; i < num_splits; ++i) {
+    std::vector<SplitMetrics> over_seeds;
+    for (const auto& per_seed : runs) over_seeds.push_back(per_seed[i]);
+    summaries.push_back(summarize_seeds(over_seeds));
+  }
+  const SeedSummary average = summarize_seeds(averages);
 
   if (args.json) {
     nlohmann::ordered_json splits;
-    for (const auto& m : results) splits[m.split] = metrics_json(m);
+    for (const auto& s : summaries) splits[s.mean.split] = metrics_json(s, num_seeds > 1);
     out["splits"] = splits;
-    if (with_average) out["eth_ucy_average"] = metrics_json(average);
+    if (with_average) out["eth_ucy_average"] = metrics_json(average, num_seeds > 1);
     if (!fitted.empty()) out["fitted_log_sigma"] = fitted;
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
-  std::printf("model %s | K = %d samples | seed %llu | %s\n", model.c_str(), samples,
-              static_cast<unsigned long long>(seed), out["protocol"].get<std::string>().c_str());
+  std::printf("model %s | K = %d samples | seed %llu", model.c_str(), samples, static_cast<unsigned long long>(seed));
+  if (num_seeds > 1) {
+    std::printf("..%llu (mean, then +-std over %d seeds)", static_cast<unsigned long long>(seed) + num_seeds - 1,
+                num_seeds);
+  }
+  std::printf(" | %s\n", out["protocol"].get<std::string>().c_str());
   std::printf("%-8s %8s %8s %9s %9s %9s %9s %9s %9s  %-4s %8s\n", "split", "windows", "agents", "minADE", "minFDE",
               "avgADE", "avgFDE", "trajADE", "trajFDE", "unit", "wall_s");
-  for (std::size_t i = 0; i < results.size(); ++i) print_metrics_row(results[i], units[i]);
-  if (with_average) print_metrics_row(average, "m");
-  std::printf("minADE/minFDE: best-of-K (min taken separately); avgADE/avgFDE: mean over K; "
-              "traj: predicted mean trajectory (seed free)\n");
+  for (std::size_t i = 0; i < num_splits; ++i) print_metrics_rows(summaries[i], units[i], num_seeds > 1);
+  if (with_average) print_metrics_rows(average, "m", num_seeds > 1);
+  std::printf(
+      "minADE/minFDE: best-of-K (min taken separately); avgADE/avgFDE: mean over K; "
+      "traj: predicted mean trajectory (seed free)\n");
   return 0;
 }
 
@@ -264,16 +300,19 @@ int run_windows(const CommonArgs& args) {
     for (const char* part : {"train", "val", "test"}) {
       std::error_code ec;
       if (!fs::is_directory(src.dir / part, ec)) continue;
-      const SplitData d = load_split(src.dir / part, src.name, src.format,
-                                     window_options_for(src.format, args.sdd_divisor), policy);
+      const SplitData d =
+          load_split(src.dir / part, src.name, src.format, window_options_for(src.format, args.sdd_divisor), policy);
       print_diagnostics(d.diagnostics, src.name + "/" + part);
       if (!d.ok) return 1;
       const WindowStats& s = d.stats;
       if (args.json) {
-        out[src.name][part] = {{"windows", s.windows},   {"agents", s.agents},
-                               {"min_agents", s.min_agents}, {"max_agents", s.max_agents},
+        out[src.name][part] = {{"windows", s.windows},
+                               {"agents", s.agents},
+                               {"min_agents", s.min_agents},
+                               {"max_agents", s.max_agents},
                                {"dropped_for_gap", s.dropped_for_gap},
-                               {"dropped_for_duplicate", s.dropped_for_duplicate}, {"files", d.files}};
+                               {"dropped_for_duplicate", s.dropped_for_duplicate},
+                               {"files", d.files}};
       } else {
         std::printf("%-8s %-6s %8zu %8zu %6d %6d %10zu %10zu\n", src.name.c_str(), part, s.windows, s.agents,
                     s.min_agents, s.max_agents, s.dropped_for_gap, s.dropped_for_duplicate);
@@ -294,6 +333,7 @@ int main(int argc, char** argv) {
   std::string model;
   int samples = 20;
   std::uint64_t seed = 0;
+  int num_seeds = 1;
   bool no_progress = false;
 
   auto add_common = [&](CLI::App* sub) {
@@ -309,13 +349,14 @@ int main(int argc, char** argv) {
   add_common(eval);
   eval->add_option("--model", model, "cv | cv-gauss")->required();
   eval->add_option("--samples", samples, "K futures per agent")->capture_default_str();
-  eval->add_option("--seed", seed, "sampling seed")->capture_default_str();
+  eval->add_option("--seed", seed, "sampling seed (first seed with --seeds)")->capture_default_str();
+  eval->add_option("--seeds", num_seeds, "evaluate seeds seed..seed+N-1, report mean and std")->capture_default_str();
   eval->add_flag("--no-progress", no_progress, "never draw the progress bar");
 
   CLI::App* windows = app.add_subcommand("windows", "count scene windows and agents per split");
   add_common(windows);
 
   CLI11_PARSE(app, argc, argv);
-  if (eval->parsed()) return run_eval(common, model, samples, seed, !no_progress && !common.json);
+  if (eval->parsed()) return run_eval(common, model, samples, seed, num_seeds, !no_progress && !common.json);
   return run_windows(common);
 }

@@ -166,7 +166,8 @@ std::vector<SceneWindow> build_windows(const std::vector<TrackRow>& rows, const 
   std::unordered_map<std::int64_t, int> dense_agent;
   std::vector<int> row_agent(rows.size());
   for (std::size_t r = 0; r < rows.size(); ++r) {
-    const auto f = static_cast<std::size_t>(std::lower_bound(frames.begin(), frames.end(), rows[r].frame) - frames.begin());
+    const auto f =
+        static_cast<std::size_t>(std::lower_bound(frames.begin(), frames.end(), rows[r].frame) - frames.begin());
     frame_rows[f].push_back(r);
     const auto id = static_cast<std::int64_t>(rows[r].agent_id);
     const auto [it, inserted] = dense_agent.emplace(id, static_cast<int>(dense_agent.size()));
@@ -212,7 +213,8 @@ std::vector<SceneWindow> build_windows(const std::vector<TrackRow>& rows, const 
       }
     }
     if (kept.size() <= 1) continue;
-    std::sort(kept.begin(), kept.end(), [&](int a, int b) { return rows[first_row[a]].agent_id < rows[first_row[b]].agent_id; });
+    std::sort(kept.begin(), kept.end(),
+              [&](int a, int b) { return rows[first_row[a]].agent_id < rows[first_row[b]].agent_id; });
     SceneWindow w;
     w.file = file;
     w.start_index = s;
@@ -223,7 +225,8 @@ std::vector<SceneWindow> build_windows(const std::vector<TrackRow>& rows, const 
       w.class_ids.push_back(rows[first_row[a]].class_id);
       for (int t = 0; t < kSeqLen; ++t) {
         const TrackRow& row = rows[step_row[a][static_cast<std::size_t>(t)]];
-        w.positions.push_back(Point2d{round4(row.x) / options.coordinate_divisor, round4(row.y) / options.coordinate_divisor});
+        w.positions.push_back(
+            Point2d{round4(row.x) / options.coordinate_divisor, round4(row.y) / options.coordinate_divisor});
       }
     }
     const int n = w.num_agents();

@@ -56,7 +56,8 @@ SplitMetrics evaluate_split(HostPredictor& predictor, const SplitData& split, co
     }
     if (status == Status::kOk) status = mean_trajectory(scene, buffers->prediction, buffers->mean_traj);
     if (status == Status::kOk) {
-      status = compute_agent_errors(buffers->prediction, buffers->mean_traj, buffers->truth, options.metric_scale, errs);
+      status =
+          compute_agent_errors(buffers->prediction, buffers->mean_traj, buffers->truth, options.metric_scale, errs);
     }
     if (status != Status::kOk) {
       ++m.rejected_windows;
@@ -112,6 +113,29 @@ SplitMetrics average_of_splits(const std::vector<SplitMetrics>& splits, const st
   avg.traj_ade /= k;
   avg.traj_fde /= k;
   return avg;
+}
+
+SeedSummary summarize_seeds(const std::vector<SplitMetrics>& runs) {
+  SeedSummary out;
+  out.runs = runs.size();
+  if (runs.empty()) return out;
+  out.mean = runs.front();
+  out.std.split = runs.front().split;
+  out.mean.wall_seconds = 0;
+  double SplitMetrics::*fields[] = {&SplitMetrics::best_ade, &SplitMetrics::best_fde, &SplitMetrics::mean_ade,
+                                    &SplitMetrics::mean_fde, &SplitMetrics::traj_ade, &SplitMetrics::traj_fde};
+  for (const auto& r : runs) out.mean.wall_seconds += r.wall_seconds;
+  const double n = static_cast<double>(runs.size());
+  for (auto field : fields) {
+    double sum = 0;
+    for (const auto& r : runs) sum += r.*field;
+    const double mean = sum / n;
+    double sq = 0;
+    for (const auto& r : runs) sq += (r.*field - mean) * (r.*field - mean);
+    out.mean.*field = mean;
+    out.std.*field = runs.size() > 1 ? std::sqrt(sq / (n - 1.0)) : 0.0;
+  }
+  return out;
 }
 
 std::array<float, kPredLen> fit_cv_log_sigma(const std::vector<SceneWindow>& train_windows) {

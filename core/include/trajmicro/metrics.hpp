@@ -35,8 +35,7 @@ inline float step_error(Point a, Point b) {
   const float dy = a.y - b.y;
   return __builtin_sqrtf(dx * dx + dy * dy);
 }
-inline void trajectory_errors(const Point (&traj)[kPredLen], const Point (&truth)[kPredLen], float* ade,
-                              float* fde) {
+inline void trajectory_errors(const Point (&traj)[kPredLen], const Point (&truth)[kPredLen], float* ade, float* fde) {
   float sum = 0.0f;
   float last = 0.0f;
   for (int t = 0; t < kPredLen; ++t) {
@@ -72,8 +71,8 @@ Status compute_agent_errors(const Prediction<MaxAgents, MaxSamples>& prediction,
     float traj_ade, traj_fde;
     detail::trajectory_errors(mean_traj[i], truth.future[i], &traj_ade, &traj_fde);
     const float k_f = static_cast<float>(num_k);
-    errors[i] = AgentErrors{best_ade * scale,         best_fde * scale,  (sum_ade / k_f) * scale,
-                            (sum_fde / k_f) * scale,  traj_ade * scale,  traj_fde * scale};
+    errors[i] = AgentErrors{best_ade * scale,        best_fde * scale, (sum_ade / k_f) * scale,
+                            (sum_fde / k_f) * scale, traj_ade * scale, traj_fde * scale};
   }
   return Status::kOk;
 }

@@ -41,9 +41,7 @@ inline Philox4x32Block philox4x32_10(Philox4x32Block counter, std::uint32_t key0
 // The 24 high bits of a draw as a float in [0, 1) (exact: 24 bits fit the significand).
 inline float uniform_co(std::uint32_t bits) { return static_cast<float>(bits >> 8) * 5.9604644775390625e-08f; }
 // ... and in (0, 1], for logarithms.
-inline float uniform_oc(std::uint32_t bits) {
-  return static_cast<float>((bits >> 8) + 1u) * 5.9604644775390625e-08f;
-}
+inline float uniform_oc(std::uint32_t bits) { return static_cast<float>((bits >> 8) + 1u) * 5.9604644775390625e-08f; }
 
 // Key of one sample draw. The seed is the key; the rest is the counter.
 struct SampleCounter {
@@ -54,8 +52,8 @@ struct SampleCounter {
 };
 
 inline Philox4x32Block draw_block(std::uint64_t seed, SampleCounter c) {
-  return philox4x32_10(Philox4x32Block{{c.window, c.agent, c.step, c.sample}},
-                       static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32));
+  return philox4x32_10(Philox4x32Block{{c.window, c.agent, c.step, c.sample}}, static_cast<std::uint32_t>(seed),
+                       static_cast<std::uint32_t>(seed >> 32));
 }
 
 }  // namespace trajmicro

@@ -42,8 +42,7 @@ inline bool head_entry_valid(const StepGaussian& g) {
   // Means must be finite; a log sigma may be -Inf (zero spread) but not NaN or +Inf.
   const float neg_inf = -__builtin_inff();
   return is_finite_bits(g.mean_dx) && is_finite_bits(g.mean_dy) && is_finite_bits(g.rho_raw) &&
-         (is_finite_bits(g.log_sx) || g.log_sx == neg_inf) &&
-         (is_finite_bits(g.log_sy) || g.log_sy == neg_inf);
+         (is_finite_bits(g.log_sx) || g.log_sx == neg_inf) && (is_finite_bits(g.log_sy) || g.log_sy == neg_inf);
 }
 }  // namespace detail
 
@@ -52,8 +51,8 @@ inline bool head_entry_valid(const StepGaussian& g) {
 // [1, MaxSamples] or prediction.num_agents != scene.num_agents -> kInvalidArgument; a NaN / +Inf
 // head entry -> kNonFiniteInput.
 template <int MaxAgents, int MaxSamples>
-Status sample_futures(const Scene<MaxAgents>& scene, Prediction<MaxAgents, MaxSamples>& prediction,
-                      int num_samples, SampleKey key) {
+Status sample_futures(const Scene<MaxAgents>& scene, Prediction<MaxAgents, MaxSamples>& prediction, int num_samples,
+                      SampleKey key) {
   const Status scene_status = validate_scene(scene);
   if (scene_status != Status::kOk) return scene_status;
   if (num_samples < 1 || num_samples > MaxSamples) return Status::kInvalidArgument;
@@ -81,10 +80,10 @@ Status sample_futures(const Scene<MaxAgents>& scene, Prediction<MaxAgents, MaxSa
       for (int t = 0; t < kPredLen; ++t) {
         const StepGaussian& g = prediction.head[t][i];
         float z0, z1;
-        standard_normal_pair(draw_block(key.seed, SampleCounter{key.window, static_cast<std::uint32_t>(i),
-                                                                static_cast<std::uint32_t>(t),
-                                                                static_cast<std::uint32_t>(k)}),
-                             &z0, &z1);
+        standard_normal_pair(
+            draw_block(key.seed, SampleCounter{key.window, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(t),
+                                               static_cast<std::uint32_t>(k)}),
+            &z0, &z1);
         const float dx = g.mean_dx + sx[t] * z0;
         const float dy = g.mean_dy + sy[t] * (rho[t] * z0 + rho_c[t] * z1);
         x = x + dx;

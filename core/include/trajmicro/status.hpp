@@ -8,14 +8,14 @@ namespace trajmicro {
 
 enum class Status : std::uint8_t {
   kOk = 0,
-  kNoAgents,            // scene.num_agents == 0
-  kTooManyAgents,       // scene.num_agents > the compile-time capacity
-  kNonFiniteInput,      // a NaN or +-Inf coordinate among the live agents
-  kCoordinateOutOfRange,// |x| or |y| above kMaxAbsCoordinate
-  kTrackGap,            // a live agent misses one of the T observed steps
-  kDuplicateAgentId,    // two live agents carry the same id
-  kInvalidClassId,      // class id outside [0, kNumAgentClasses) and not kNoClass
-  kInvalidArgument,     // a size or option outside its documented range (e.g. samples > capacity)
+  kNoAgents,              // scene.num_agents == 0
+  kTooManyAgents,         // scene.num_agents > the compile-time capacity
+  kNonFiniteInput,        // a NaN or +-Inf coordinate among the live agents
+  kCoordinateOutOfRange,  // |x| or |y| above kMaxAbsCoordinate
+  kTrackGap,              // a live agent misses one of the T observed steps
+  kDuplicateAgentId,      // two live agents carry the same id
+  kInvalidClassId,        // class id outside [0, kNumAgentClasses) and not kNoClass
+  kInvalidArgument,       // a size or option outside its documented range (e.g. samples > capacity)
 };
 
 // A short, static, human-readable name (no allocation); "unknown" for values outside the enum.

@@ -80,6 +80,15 @@ SplitMetrics evaluate_split(HostPredictor& predictor, const SplitData& split, co
 // Unweighted mean of the per-split numbers (the field's ETH/UCY "AVG" convention).
 SplitMetrics average_of_splits(const std::vector<SplitMetrics>& splits, const std::string& name);
 
+// Mean and sample standard deviation (n - 1) over runs that differ only in their seed: counts and
+// the seed-free mean-trajectory errors are taken from the first run, wall time is summed.
+struct SeedSummary {
+  SplitMetrics mean;
+  SplitMetrics std;  // only the six error fields are set
+  std::size_t runs = 0;
+};
+SeedSummary summarize_seeds(const std::vector<SplitMetrics>& runs);
+
 // Per-step log sigma of an isotropic Gaussian around the constant-velocity mean, fitted by
 // maximum likelihood to the windows of a training split: sigma_t^2 = mean over agents and both
 // axes of (true displacement at future step t - last observed displacement)^2.
