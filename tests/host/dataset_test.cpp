@@ -208,6 +208,23 @@ TEST(Windows, FramesAreUniqueSortedIdsNotFileOrder) {
   EXPECT_DOUBLE_EQ(w[1].at(0, 0).x, 0.1 * 1 + 1);
 }
 
+TEST(Windows, WindowAcrossAHoleInFrameIdsIsKeptAndCounted) {
+  // Frame ids 0..90 and 200..300 (step 10): no row for 100..190. The 20 unique frames of the one
+  // window span the hole, as in the released loader; the window is counted as irregular.
+  std::string text;
+  for (int k = 0; k < 21; ++k) {
+    const int frame = k < 10 ? 10 * k : 200 + 10 * (k - 10);
+    for (int a = 1; a <= 2; ++a) text += std::to_string(frame) + "\t" + std::to_string(a) + "\t1\t1\n";
+  }
+  WindowStats stats;
+  const auto w = windows_of(text, &stats);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(stats.irregular_step_windows, 2u);
+  WindowStats regular;
+  windows_of(eth_rows(21, 1, 2), &regular);
+  EXPECT_EQ(regular.irregular_step_windows, 0u);
+}
+
 TEST(Windows, ShippedSyntheticScenes) {
   const SplitData d = load_split(TRAJMICRO_SOURCE_DIR "/tests/data/synthetic/test", "synthetic", DatasetFormat::kEthUcy,
                                  WindowOptions{}, MalformedPolicy::kFail);

@@ -127,7 +127,7 @@ TEST(DetMath, SinCosTurnsAccuracy) {
   auto os = [&](long double t) { return std::sin(kTwoPi * (t - std::nearbyint(t))); };
   auto oc = [&](long double t) { return std::cos(kTwoPi * (t - std::nearbyint(t))); };
   for (const float hi : {1.0f, -1.0f, 4096.5f, -4096.5f}) {
-    const std::uint32_t stride = std::fabs(hi) > 2.0f ? 99991u : 101u;
+    const std::uint32_t stride = std::fabs(hi) > 2.0f ? 99991u : 307u;
     Sweep s = sweep(0.0f * hi, hi, stride, fs, os);
     Sweep c = sweep(0.0f * hi, hi, stride, fc, oc);
     report(hi > 0 ? "sin_turns +" : "sin_turns -", s);

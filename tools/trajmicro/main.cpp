@@ -293,8 +293,8 @@ int run_windows(const CommonArgs& args) {
   const MalformedPolicy policy = args.strict ? MalformedPolicy::kFail : MalformedPolicy::kSkipAndReport;
   nlohmann::ordered_json out;
   if (!args.json) {
-    std::printf("%-8s %-6s %8s %8s %6s %6s %10s %10s\n", "split", "part", "windows", "agents", "min_n", "max_n",
-                "gap_drops", "dup_drops");
+    std::printf("%-8s %-6s %8s %8s %6s %6s %10s %10s %10s\n", "split", "part", "windows", "agents", "min_n", "max_n",
+                "gap_drops", "dup_drops", "irregular");
   }
   for (const auto& src : sel.splits) {
     for (const char* part : {"train", "val", "test"}) {
@@ -312,10 +312,11 @@ int run_windows(const CommonArgs& args) {
                                {"max_agents", s.max_agents},
                                {"dropped_for_gap", s.dropped_for_gap},
                                {"dropped_for_duplicate", s.dropped_for_duplicate},
+                               {"irregular_step_windows", s.irregular_step_windows},
                                {"files", d.files}};
       } else {
-        std::printf("%-8s %-6s %8zu %8zu %6d %6d %10zu %10zu\n", src.name.c_str(), part, s.windows, s.agents,
-                    s.min_agents, s.max_agents, s.dropped_for_gap, s.dropped_for_duplicate);
+        std::printf("%-8s %-6s %8zu %8zu %6d %6d %10zu %10zu %10zu\n", src.name.c_str(), part, s.windows, s.agents,
+                    s.min_agents, s.max_agents, s.dropped_for_gap, s.dropped_for_duplicate, s.irregular_step_windows);
       }
     }
   }

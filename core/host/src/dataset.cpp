@@ -78,6 +78,7 @@ void WindowStats::add(const WindowStats& other) {
   agents += other.agents;
   dropped_for_gap += other.dropped_for_gap;
   dropped_for_duplicate += other.dropped_for_duplicate;
+  irregular_step_windows += other.irregular_step_windows;
 }
 
 ReadResult parse_track_text(std::string_view text, const std::string& file_label, DatasetFormat format,
@@ -227,6 +228,13 @@ std::vector<SceneWindow> build_windows(const std::vector<TrackRow>& rows, const 
         const TrackRow& row = rows[step_row[a][static_cast<std::size_t>(t)]];
         w.positions.push_back(
             Point2d{round4(row.x) / options.coordinate_divisor, round4(row.y) / options.coordinate_divisor});
+      }
+    }
+    const double step = frames[s + 1] - frames[s];
+    for (std::size_t t = 2; t < kSeqLen; ++t) {
+      if (frames[s + t] - frames[s + t - 1] != step) {
+        ++local.irregular_step_windows;
+        break;
       }
     }
     const int n = w.num_agents();

@@ -86,6 +86,10 @@ struct WindowStats {
   // misses a frame in between, or has two rows in one frame.
   std::size_t dropped_for_gap = 0;
   std::size_t dropped_for_duplicate = 0;
+  // Kept windows whose 20 frame ids are not equally spaced: the recording has no row at all for
+  // some frame ids, and the standard loader's window (20 consecutive *unique* frames) spans the
+  // hole, so its steps are not all 0.4 s apart. Counted, not dropped, to match the released loader.
+  std::size_t irregular_step_windows = 0;
   void add(const WindowStats& other);
 };
 
