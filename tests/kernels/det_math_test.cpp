@@ -11,6 +11,7 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <string>
 
 namespace trajmicro {
 namespace {
@@ -66,26 +67,30 @@ void report(const char* name, const Sweep& s) {
 
 constexpr std::uint32_t kStride = 997;  // prime: lands on every significand residue class
 
+// Sweeps [0, hi] and [-0, lo] separately, reports both and checks both against one bound.
+void check_both_signs(const char* name, float hi, float lo, double bound, const std::function<float(float)>& f,
+                      const std::function<long double(long double)>& oracle) {
+  const Sweep pos = sweep(0.0f, hi, kStride, f, oracle);
+  const Sweep neg = sweep(-0.0f, lo, kStride, f, oracle);
+  report((std::string(name) + " x>=0").c_str(), pos);
+  report((std::string(name) + " x<=0").c_str(), neg);
+  EXPECT_LE(pos.max_ulp, bound) << name << " worst at " << pos.worst_x;
+  EXPECT_LE(neg.max_ulp, bound) << name << " worst at " << neg.worst_x;
+}
+
 TEST(DetMath, ExpAccuracy) {
-  auto f = [](float x) { return det::exp(x); };
-  auto o = [](long double x) { return std::exp(x); };
-  Sweep pos = sweep(0.0f, 88.72283f, kStride, f, o);
-  Sweep neg = sweep(-0.0f, -103.97f, kStride, f, o);
-  report("exp x>=0", pos);
-  report("exp x<=0", neg);
-  EXPECT_LE(pos.max_ulp, 1.5);
-  EXPECT_LE(neg.max_ulp, 1.5);
+  check_both_signs(
+      "exp", 88.72283f, -103.97f, 1.5, [](float x) { return det::exp(x); }, [](long double x) { return std::exp(x); });
 }
 
 TEST(DetMath, Expm1Accuracy) {
-  auto f = [](float x) { return det::expm1(x); };
-  auto o = [](long double x) { return std::expm1(x); };
-  Sweep pos = sweep(0.0f, 88.7f, kStride, f, o);
-  Sweep neg = sweep(-0.0f, -20.0f, kStride, f, o);
-  report("expm1 x>=0", pos);
-  report("expm1 x<=0", neg);
-  EXPECT_LE(pos.max_ulp, 3.0);
-  EXPECT_LE(neg.max_ulp, 3.0);
+  check_both_signs(
+      "expm1", 88.7f, -20.0f, 3.0, [](float x) { return det::expm1(x); }, [](long double x) { return std::expm1(x); });
+}
+
+TEST(DetMath, TanhAccuracy) {
+  check_both_signs(
+      "tanh", 12.0f, -12.0f, 3.0, [](float x) { return det::tanh(x); }, [](long double x) { return std::tanh(x); });
 }
 
 TEST(DetMath, LogAccuracy) {
@@ -98,17 +103,6 @@ TEST(DetMath, LogAccuracy) {
   Sweep near_one = sweep(0.5f, 2.0f, 7, f, o);
   report("log [0.5,2]", near_one);
   EXPECT_LE(near_one.max_ulp, 2.0);
-}
-
-TEST(DetMath, TanhAccuracy) {
-  auto f = [](float x) { return det::tanh(x); };
-  auto o = [](long double x) { return std::tanh(x); };
-  Sweep pos = sweep(0.0f, 12.0f, kStride, f, o);
-  Sweep neg = sweep(-0.0f, -12.0f, kStride, f, o);
-  report("tanh x>=0", pos);
-  report("tanh x<=0", neg);
-  EXPECT_LE(pos.max_ulp, 3.0);
-  EXPECT_LE(neg.max_ulp, 3.0);
 }
 
 TEST(DetMath, SinCosTurnsAccuracy) {
