@@ -1,7 +1,7 @@
 // trajmicro: host command-line tool.
 //   trajmicro eval    --model <name> --data <dir> [--split s ...] [--samples 20] [--seed S]
 //                     [--seeds N] [--json]
-//   trajmicro windows --data <dir> [--split s ...] [--json]
+//   trajmicro windows --data <dir> [--split s ...] [--json] [--dump K]
 // --data takes the eth-ucy folder (all five leave-one-out splits, or those named by --split), one
 // split folder (with test/), or the sdd folder.
 #include <CLI/CLI.hpp>
@@ -284,13 +284,45 @@ int run_eval(const CommonArgs& args, const std::string& model, int samples, std:
   return 0;
 }
 
-int run_windows(const CommonArgs& args) {
+// One window of the first selected split's test part as JSON (for cross-checks with training/).
+int dump_window(const SplitSource& src, const CommonArgs& args, MalformedPolicy policy, long index) {
+  const SplitData d =
+      load_split(src.dir / "test", src.name, src.format, window_options_for(src.format, args.sdd_divisor), policy);
+  print_diagnostics(d.diagnostics, src.name + "/test");
+  if (!d.ok) return 1;
+  if (index < 0 || static_cast<std::size_t>(index) >= d.windows.size()) {
+    std::fprintf(stderr, "windows: --dump %ld out of range (%zu windows)\n", index, d.windows.size());
+    return 2;
+  }
+  const SceneWindow& w = d.windows[static_cast<std::size_t>(index)];
+  nlohmann::ordered_json j;
+  j["split"] = src.name;
+  j["index"] = index;
+  j["file"] = w.file;
+  j["start_index"] = w.start_index;
+  j["start_frame"] = w.start_frame;
+  j["agent_ids"] = w.agent_ids;
+  std::vector<int> classes(w.class_ids.begin(), w.class_ids.end());
+  j["class_ids"] = classes;
+  nlohmann::ordered_json positions = nlohmann::ordered_json::array();
+  for (int a = 0; a < w.num_agents(); ++a) {
+    nlohmann::ordered_json track = nlohmann::ordered_json::array();
+    for (int t = 0; t < kSeqLen; ++t) track.push_back({w.at(a, t).x, w.at(a, t).y});
+    positions.push_back(track);
+  }
+  j["positions"] = positions;
+  std::printf("%s\n", j.dump().c_str());
+  return 0;
+}
+
+int run_windows(const CommonArgs& args, long dump_index) {
   const DataSelection sel = select_data(args.data, args.splits);
   if (!sel.error.empty()) {
     std::fprintf(stderr, "windows: %s\n", sel.error.c_str());
     return 2;
   }
   const MalformedPolicy policy = args.strict ? MalformedPolicy::kFail : MalformedPolicy::kSkipAndReport;
+  if (dump_index >= 0) return dump_window(sel.splits.front(), args, policy, dump_index);
   nlohmann::ordered_json out;
   if (!args.json) {
     std::printf("%-8s %-6s %8s %8s %6s %6s %10s %10s %10s\n", "split", "part", "windows", "agents", "min_n", "max_n",
@@ -356,8 +388,11 @@ int main(int argc, char** argv) {
 
   CLI::App* windows = app.add_subcommand("windows", "count scene windows and agents per split");
   add_common(windows);
+  long dump_index = -1;
+  windows->add_option("--dump", dump_index, "print window K of the (first) test split as JSON")
+      ->check(CLI::NonNegativeNumber);
 
   CLI11_PARSE(app, argc, argv);
   if (eval->parsed()) return run_eval(common, model, samples, seed, num_seeds, !no_progress && !common.json);
-  return run_windows(common);
+  return run_windows(common, dump_index);
 }
