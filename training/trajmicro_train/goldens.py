@@ -1,0 +1,188 @@
+"""Golden vectors for the C++ tests: model input and every intermediate of the PyTorch reference.
+
+    cd training && /usr/bin/python3 -m trajmicro_train.goldens            # writes ../tests/golden/
+    cd training && /usr/bin/python3 -m trajmicro_train.goldens --check    # regenerates, compares bytes
+
+Scenes: real SDD test windows (the smallest, the largest and two in between) and synthetic edge
+cases built from formulas, not RNG (two agents, a stationary agent, two agents at identical
+positions, 64 agents). Each scene is one .safetensors file holding
+  input                (T, N, 9)  the model input V: (t + 1, dx, dy, class one-hot)
+  positions            (N, 20, 2) float32 positions in model units (observed 8 + true future 12)
+  class_ids            (N,) int32
+and every intermediate the model records (see SGCN.forward) but the mask logits, plus `output`
+(12, N, 5). index.json
+names the model, the weights file and its sha256, each scene's source, its sha256, and the
+tolerances the C++ side must meet. One thread, deterministic algorithms: on the same machine the
+bytes reproduce exactly.
+"""
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import math
+import os
+import sys
+from typing import Dict, List, Tuple
+
+import numpy as np
+import torch
+
+from . import data as tdata
+from . import safetensors_io
+from .model import SGCN, features_from_window, load_official
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+PROJECT = os.path.dirname(os.path.dirname(HERE))
+SHARED = os.path.join(PROJECT, "..", "shared")
+OFFICIAL = os.path.join(SHARED, "checkpoints", "multiclass-sgcn-sdd", "val_best.pth")
+OUT = os.path.join(PROJECT, "tests", "golden")
+SET_NAME = "mcsgcn-sdd-official"
+TOLERANCE = {"relative": 1e-5, "absolute_floor": 1e-6,
+             "note": "|cpp - golden| <= relative * |golden| + absolute_floor, per element"}
+
+
+def sha256_file(path: str) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def synthetic_window(name: str) -> tdata.Window:
+    """Edge-case scenes in SDD model units (pixels / 10), built from closed-form tracks."""
+    t = np.arange(tdata.SEQ_LEN, dtype=np.float64)
+    tracks: List[np.ndarray] = []
+    classes: List[int] = []
+    ped, biker, car = (tdata.SDD_CLASSES.index(c) for c in ("Pedestrian", "Biker", "Car"))
+    if name == "two_agents":
+        tracks = [np.stack([10 + 0.12 * t, 20 + 0.0 * t], -1), np.stack([14 - 0.1 * t, 20.5 + 0.01 * t], -1)]
+        classes = [ped, biker]
+    elif name == "stationary_agent":
+        tracks = [np.stack([30 + 0 * t, 40 + 0 * t], -1), np.stack([25 + 0.3 * t, 38 + 0.05 * t], -1),
+                  np.stack([35 - 0.2 * t, 44 - 0.1 * t], -1)]
+        classes = [ped, car, ped]
+    elif name == "coincident_agents":
+        shared_track = np.stack([50 + 0.1 * t, 60 + 0.08 * t], -1)
+        tracks = [shared_track, shared_track.copy(), np.stack([52 - 0.05 * t, 61 + 0 * t], -1)]
+        classes = [ped, ped, biker]
+    elif name == "crowd_64":
+        for i in range(64):
+            row, col = divmod(i, 8)
+            angle = 2 * math.pi * i / 64
+            speed = 0.05 + 0.01 * (i % 7)
+            curve = 0.002 * ((i % 5) - 2)
+            x = 5 * col + speed * math.cos(angle) * t + curve * t * t
+            y = 5 * row + speed * math.sin(angle) * t - curve * t * t
+            tracks.append(np.stack([x, y], -1))
+            classes.append(i % len(tdata.SDD_CLASSES))
+    else:
+        raise KeyError(name)
+    positions = np.round(np.stack(tracks), 4)
+    return tdata.Window(file=f"synthetic:{name}", start_index=0, start_frame=0.0,
+                        agent_ids=np.arange(len(tracks), dtype=np.int64),
+                        class_ids=np.array(classes, dtype=np.int8), positions=positions)
+
+
+def pick_real_windows(windows: List[tdata.Window]) -> List[Tuple[str, int]]:
+    sizes = np.array([w.num_agents for w in windows])
+    picks = [("smallest", int(np.argmin(sizes))), ("largest", int(np.argmax(sizes)))]
+    for n in (6, 12):
+        picks.append((f"n{n}", int(np.flatnonzero(sizes == n)[0])))
+    return picks
+
+
+def scene_tensors(model: SGCN, window: tdata.Window) -> Dict[str, np.ndarray]:
+    rel = window.displacements()
+    rel_obs = torch.from_numpy(rel[:, :tdata.OBS_LEN]).float()
+    classes = torch.from_numpy(window.class_ids.astype(np.int64))
+    v = features_from_window(rel_obs, classes, model.class_features)
+    inter: Dict[str, torch.Tensor] = {}
+    with torch.no_grad():
+        model(v, inter)
+    # The pre-sigmoid mask logits are not stored: they are not among MODELS.md's named stages and
+    # would add a fifth (T, 4, N, N) map per scene (the 64-agent scene alone would grow by 0.5 MB).
+    tensors = {name: value.numpy().astype(np.float32) for name, value in inter.items()
+               if not name.startswith("mask_logits")}
+    tensors["input"] = v.numpy()
+    tensors["positions"] = window.positions.astype(np.float32)
+    tensors["class_ids"] = window.class_ids.astype(np.int32)
+    return tensors
+
+
+def build(out_dir: str, check: bool) -> int:
+    torch.set_num_threads(1)
+    torch.use_deterministic_algorithms(True)
+    model = SGCN(class_features=True, mask="adaptive").eval()
+    unused = load_official(model, torch.load(OFFICIAL, map_location="cpu"))
+    sdd_test = os.path.join(SHARED, "data", "sdd", "test")
+    windows = tdata.load_split(sdd_test)
+
+    scenes = []
+    for label, index in pick_real_windows(windows):
+        w = windows[index]
+        scenes.append((f"sdd_test_{label}_n{w.num_agents}", w,
+                       {"dataset": "sdd", "split": "test", "window_index": index, "file": w.file,
+                        "start_index": w.start_index, "coordinate_divisor": 10}))
+    for name in ("two_agents", "stationary_agent", "coincident_agents", "crowd_64"):
+        scenes.append((f"synthetic_{name}", synthetic_window(name),
+                       {"synthetic": name, "generator": "trajmicro_train.goldens.synthetic_window"}))
+
+    set_dir = os.path.join(out_dir, SET_NAME)
+    os.makedirs(set_dir, exist_ok=True)
+    index = {
+        "generator": "training/trajmicro_train/goldens.py",
+        "torch": torch.__version__,
+        "numpy": np.__version__,
+        "model": "multiclass-sgcn",
+        "config": {"class_features": True, "mask": "adaptive"},
+        "weights": {"path": "../shared/checkpoints/multiclass-sgcn-sdd/val_best.pth", "sha256": sha256_file(OFFICIAL),
+                    "safetensors_path": "../shared/checkpoints/multiclass-sgcn-sdd/val_best.safetensors",
+                    "safetensors_sha256": sha256_file(OFFICIAL.replace(".pth", ".safetensors")),
+                    "unused_tensors": unused},
+        "units": "SDD model units: pixels / 10 (published protocol); errors x 10 give pixels",
+        "tolerance": TOLERANCE,
+        "scenes": [],
+    }
+    mismatches = 0
+    for name, window, source in scenes:
+        tensors = scene_tensors(model, window)
+        blob = safetensors_io.dumps(tensors, {"scene": name, "model": "multiclass-sgcn"})
+        rel_path = f"{SET_NAME}/{name}.safetensors"
+        path = os.path.join(out_dir, rel_path)
+        if check:
+            with open(path, "rb") as f:
+                same = f.read() == blob
+            print(f"{'same' if same else 'DIFFERENT'}  {rel_path}")
+            mismatches += 0 if same else 1
+        else:
+            with open(path, "wb") as f:
+                f.write(blob)
+        index["scenes"].append({"name": name, "file": rel_path, "num_agents": window.num_agents, "source": source,
+                                "sha256": hashlib.sha256(blob).hexdigest(), "bytes": len(blob)})
+    text = json.dumps(index, indent=2, sort_keys=False) + "\n"
+    index_path = os.path.join(out_dir, "index.json")
+    if check:
+        with open(index_path) as f:
+            same = f.read() == text
+        print(f"{'same' if same else 'DIFFERENT'}  index.json")
+        mismatches += 0 if same else 1
+        return 1 if mismatches else 0
+    with open(index_path, "w") as f:
+        f.write(text)
+    total = sum(s["bytes"] for s in index["scenes"])
+    print(f"wrote {len(scenes)} scenes, {total / 1e6:.2f} MB, to {out_dir}")
+    return 0
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description="write or check the golden vectors")
+    parser.add_argument("--out", default=OUT)
+    parser.add_argument("--check", action="store_true", help="regenerate in memory and compare with the files")
+    args = parser.parse_args(argv)
+    return build(args.out, args.check)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
