@@ -120,3 +120,14 @@ def test_official_model_on_sdd_subset_is_in_the_published_range():
     assert m["mean_traj.ade"] == m2["mean_traj.ade"]
     assert m["best_of_k.ade"] < m["mean_of_k.ade"] < 3 * m["best_of_k.ade"]
     assert 3.0 < m["best_of_k.ade"] < 30.0
+
+
+@pytest.mark.parametrize("class_features,mask", [(True, "adaptive"), (False, "fixed")])
+def test_batched_forward_equals_scene_by_scene(class_features, mask):
+    torch.manual_seed(3)
+    model = SGCN(class_features, mask).eval()
+    scenes = [random_scene(6, class_features, seed=s) for s in range(3)]
+    with torch.no_grad():
+        batched = model(torch.stack(scenes))
+        for i, v in enumerate(scenes):
+            torch.testing.assert_close(batched[i], model(v), rtol=1e-6, atol=1e-7)

@@ -117,66 +117,82 @@ class SGCN(nn.Module):
         self.output = nn.Linear(GCN_WIDTH, 5)
 
     def _threshold(self, m: torch.Tensor) -> torch.Tensor:
+        """m: (B, outer, heads, L, L) sigmoid values -> survivors keep their value, the rest 0."""
         if self.mask == "fixed":
             return torch.where(m > 0.5, m, torch.zeros_like(m))
-        return torch.where(m > m.mean(dim=1, keepdim=True), m, torch.zeros_like(m))
+        return torch.where(m > m.mean(dim=2, keepdim=True), m, torch.zeros_like(m))
 
     def forward(self, v: torch.Tensor, intermediates: Optional[Dict[str, torch.Tensor]] = None) -> torch.Tensor:
-        """v: (T, N, num_features). If `intermediates` is a dict, every named stage is stored in it."""
+        """v: (T, N, F) for one scene -> (12, N, 5); or (B, T, N, F) for B scenes of equal N ->
+        (B, 12, N, 5), computed scene by scene exactly as B = 1 (batching only merges leading dims).
+        If `intermediates` is a dict, every named stage is stored in it (without the batch dim for
+        a single scene)."""
+        if v.dim() == 3:
+            single = {} if intermediates is not None else None
+            out = self.forward_batch(v.unsqueeze(0), single)
+            if intermediates is not None:
+                intermediates.update({k: t[0] for k, t in single.items()})
+            return out[0]
+        return self.forward_batch(v, intermediates)
+
+    def forward_batch(self, v: torch.Tensor, intermediates: Optional[Dict[str, torch.Tensor]] = None) -> torch.Tensor:
         keep = intermediates is not None
 
         def record(name: str, value: torch.Tensor) -> None:
             if keep:
                 intermediates[name] = value.detach().clone()
 
-        t_len, n, f = v.shape
+        b, t_len, n, f = v.shape
         assert t_len == self.obs_len and f == self.num_features, (v.shape, self.num_features)
-        spatial_in = v[:, :, 1:]                       # (T, N, 2 + C)
-        temporal_in = v.permute(1, 0, 2)               # (N, T, 3 + C)
-        a_s = self.spatial_attn(spatial_in)            # (T, 4, N, N)
-        a_t = self.temporal_attn(temporal_in)          # (N, 4, T, T)
+        spatial_in = v[..., 1:].reshape(b * t_len, n, f - 1)                # per (scene, step) over agents
+        temporal_in = v.permute(0, 2, 1, 3).reshape(b * n, t_len, f)        # per (scene, agent) over steps
+        a_s = self.spatial_attn(spatial_in).view(b, t_len, HEADS, n, n)     # (B, T, 4, N, N)
+        a_t = self.temporal_attn(temporal_in).view(b, n, HEADS, t_len, t_len)  # (B, N, 4, T, T)
         record("attention_spatial", a_s)
         record("attention_temporal", a_t)
 
-        heads_outer = a_s.permute(1, 0, 2, 3)          # (4, T, N, N): T as channels
-        f_s = (self.fusion_prelu(self.fusion_conv(heads_outer)) + heads_outer).permute(1, 0, 2, 3)
+        heads_outer = a_s.permute(0, 2, 1, 3, 4).reshape(b * HEADS, t_len, n, n)  # T as channels
+        fused = self.fusion_prelu(self.fusion_conv(heads_outer)) + heads_outer
+        f_s = fused.view(b, HEADS, t_len, n, n).permute(0, 2, 1, 3, 4)     # (B, T, 4, N, N)
         record("fused_spatial", f_s)
 
-        x_s, x_t = f_s, a_t
+        x_s = f_s.reshape(b * t_len, HEADS, n, n)
+        x_t = a_t.reshape(b * n, HEADS, t_len, t_len)
         for spatial_layer, temporal_layer in zip(self.spatial_mask_layers, self.temporal_mask_layers):
             x_s = spatial_layer(x_s)
             x_t = temporal_layer(x_t)
-        m_s = torch.sigmoid(x_s)
-        m_t = torch.sigmoid(x_t)
+        x_s = x_s.view(b, t_len, HEADS, n, n)
+        x_t = x_t.view(b, n, HEADS, t_len, t_len)
         record("mask_logits_spatial", x_s)
         record("mask_logits_temporal", x_t)
-        m_s = self._threshold(m_s) + torch.eye(n, dtype=v.dtype)
-        m_t = self._threshold(m_t) + torch.eye(t_len, dtype=v.dtype)
+        m_s = self._threshold(torch.sigmoid(x_s)) + torch.eye(n, dtype=v.dtype)
+        m_t = self._threshold(torch.sigmoid(x_t)) + torch.eye(t_len, dtype=v.dtype)
         record("mask_spatial", m_s)
         record("mask_temporal", m_t)
 
-        z_s = zero_softmax(a_s * m_s)
-        z_t = zero_softmax(a_t * m_t)
+        z_s = zero_softmax(a_s * m_s)                  # (B, T, 4, N, N)
+        z_t = zero_softmax(a_t * m_t)                  # (B, N, 4, T, T)
         record("adjacency_spatial", z_s)
         record("adjacency_temporal", z_t)
 
-        x = v[:, :, 1:]                                # (T, N, 2 + C)
-        h = self.gcn_st_spatial(x.unsqueeze(1), z_s)   # (T, 4, N, 16)
-        st = self.gcn_st_temporal(h.permute(2, 1, 0, 3), z_t)  # (N, 4, T, 16)
-        g = self.gcn_ts_temporal(x.permute(1, 0, 2).unsqueeze(1), z_t)  # (N, 4, T, 16)
-        ts = self.gcn_ts_spatial(g.permute(2, 1, 0, 3), z_s).permute(2, 1, 0, 3)  # (N, 4, T, 16)
+        x = v[..., 1:]                                 # (B, T, N, 2 + C)
+        h = self.gcn_st_spatial(x.unsqueeze(2), z_s)   # (B, T, 4, N, 16)
+        st = self.gcn_st_temporal(h.permute(0, 3, 2, 1, 4), z_t)  # (B, N, 4, T, 16)
+        g = self.gcn_ts_temporal(x.permute(0, 2, 1, 3).unsqueeze(2), z_t)  # (B, N, 4, T, 16)
+        ts = self.gcn_ts_spatial(g.permute(0, 3, 2, 1, 4), z_s).permute(0, 3, 2, 1, 4)  # (B, N, 4, T, 16)
         record("gcn_spatial_temporal", st)
         record("gcn_temporal_spatial", ts)
-        hidden = self.head_mix(st) + ts                # (N, 4, T, 16)
+        hidden = self.head_mix(st.reshape(b * n, HEADS, t_len, GCN_WIDTH)).view(b, n, HEADS, t_len, GCN_WIDTH) + ts
         record("gcn_fused", hidden)
 
-        features = self.tcn[0](hidden.permute(0, 2, 1, 3))  # (N, 12, 4, 16)
+        features = self.tcn[0](hidden.permute(0, 1, 3, 2, 4).reshape(b * n, t_len, HEADS, GCN_WIDTH))
         for block in self.tcn[1:]:
-            features = block(features) + features
+            features = block(features) + features      # (B*N, 12, 4, 16)
+        features = features.view(b, n, self.pred_len, HEADS, GCN_WIDTH)
         record("tcn_output", features)
-        raw = self.output(features)                    # (N, 12, 4, 5)
+        raw = self.output(features)                    # (B, N, 12, 4, 5)
         record("head_per_head", raw)
-        out = raw.mean(dim=-2).permute(1, 0, 2).contiguous()  # (12, N, 5)
+        out = raw.mean(dim=-2).permute(0, 2, 1, 3).contiguous()  # (B, 12, N, 5)
         record("output", out)
         return out
 
