@@ -1,0 +1,38 @@
+import json
+import math
+import os
+
+import pytest
+import torch
+
+from conftest import SYNTHETIC
+from trajmicro_train import train as ttrain
+
+
+def test_nll_matches_density_and_caps_like_the_released_loss():
+    head = torch.zeros(1, 12, 2, 5)
+    head[..., 2] = math.log(0.5)
+    head[..., 4] = 0.3
+    target = torch.full((1, 12, 2, 2), 0.2)
+    sx, sy, rho = 0.5, 1.0, math.tanh(0.3)
+    z = (0.2 / sx) ** 2 + 0.2 ** 2 - 2 * rho * 0.2 * 0.2 / (sx * sy)
+    density = math.exp(-z / (2 * (1 - rho ** 2))) / (2 * math.pi * sx * sy * math.sqrt(1 - rho ** 2))
+    assert ttrain.bivariate_nll(head, target).item() == pytest.approx(-math.log(density), rel=1e-5)
+    far = torch.full((1, 12, 2, 2), 1e3)
+    assert ttrain.bivariate_nll(head, far).item() == pytest.approx(ttrain.NLL_CAP)
+
+
+def test_two_epochs_then_resume(tmp_path):
+    # The synthetic set has train/ and test/; use test/ as val/ for this smoke run.
+    split = tmp_path / "split"
+    split.mkdir()
+    os.symlink(os.path.join(SYNTHETIC, "train"), split / "train")
+    os.symlink(os.path.join(SYNTHETIC, "test"), split / "val")
+    out = tmp_path / "run"
+    args = ["--model", "sgcn", "--data", str(split), "--out", str(out), "--batch-windows", "16"]
+    assert ttrain.main(args + ["--epochs", "1"]) == 0
+    assert ttrain.main(args + ["--epochs", "2"]) == 0  # resumes at epoch 1
+    history = json.loads((out / "history.json").read_text())
+    assert [h["epoch"] for h in history["history"]] == [0, 1]
+    assert all(math.isfinite(h["train_loss"]) and math.isfinite(h["val_loss"]) for h in history["history"])
+    assert (out / "best.pt").exists()

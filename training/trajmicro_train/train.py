@@ -1,0 +1,161 @@
+"""Training of SGCN / Multiclass-SGCN with the released recipe, resumable, on CPU.
+
+    cd training && /usr/bin/python3 -m trajmicro_train.train --model sgcn \
+        --data ../../shared/data/eth-ucy/eth --out runs/sgcn_eth --epochs 150
+
+Recipe (the released Multiclass-SGCN train.py): Adam, lr 1e-4, 256 windows per optimizer step (the
+mean of their per-window losses), gradient-norm clipping at 10, MultiStepLR at epochs 50 and 100
+(gamma 0.5), 150 epochs, the checkpoint with the lowest validation loss is kept. Loss: the
+bivariate normal negative log-likelihood of the true displacements, computed in log space and
+capped at -log(1e-20) exactly where the released code clamps the density at 1e-20 (so outliers
+beyond the cap carry no gradient, as there). Two deliberate differences, neither changing the
+gradient of a step: windows of equal agent count inside a step run as one batch (speed only),
+and every window of the step counts (the released loop drops the one at each step boundary).
+
+Progress: one line per epoch. Resume: rerun the same command; it continues from <out>/last.pt.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from collections import defaultdict
+from typing import Dict, List, Tuple
+
+import numpy as np
+import torch
+
+from . import data as tdata
+from .model import SGCN, features_from_window
+
+NLL_CAP = -math.log(1e-20)
+MODELS = {"sgcn": (False, "fixed"), "mcsgcn": (True, "adaptive")}
+
+
+def bivariate_nll(head: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """head (B, 12, N, 5), target (B, 12, N, 2) -> per-window mean NLL (B,)."""
+    dx = target[..., 0] - head[..., 0]
+    dy = target[..., 1] - head[..., 1]
+    log_sx, log_sy = head[..., 2], head[..., 3]
+    sx, sy = torch.exp(log_sx), torch.exp(log_sy)
+    rho = torch.tanh(head[..., 4])
+    one_minus = 1.0 - rho * rho
+    z = (dx / sx) ** 2 + (dy / sy) ** 2 - 2.0 * rho * dx * dy / (sx * sy)
+    nll = math.log(2.0 * math.pi) + log_sx + log_sy + 0.5 * torch.log(one_minus) + z / (2.0 * one_minus)
+    nll = torch.clamp(nll, max=NLL_CAP)
+    return nll.mean(dim=(1, 2))
+
+
+class WindowTensors:
+    """Model inputs and targets of a split, grouped by agent count for batching."""
+
+    def __init__(self, windows: List[tdata.Window], class_features: bool):
+        self.inputs: List[torch.Tensor] = []
+        self.targets: List[torch.Tensor] = []
+        self.sizes: List[int] = []
+        for w in windows:
+            rel = w.displacements()
+            rel_obs = torch.from_numpy(rel[:, :tdata.OBS_LEN]).float()
+            self.inputs.append(features_from_window(rel_obs, torch.from_numpy(w.class_ids.astype(np.int64)), class_features))
+            self.targets.append(torch.from_numpy(rel[:, tdata.OBS_LEN:]).float().permute(1, 0, 2).contiguous())
+            self.sizes.append(w.num_agents)
+
+    def __len__(self) -> int:
+        return len(self.inputs)
+
+    def loss_sum(self, model: SGCN, indices) -> torch.Tensor:
+        """Sum of per-window losses over `indices`, running equal-size windows as one batch."""
+        groups: Dict[int, List[int]] = defaultdict(list)
+        for i in indices:
+            groups[self.sizes[i]].append(i)
+        total = torch.zeros(())
+        for members in groups.values():
+            v = torch.stack([self.inputs[i] for i in members])
+            target = torch.stack([self.targets[i] for i in members])
+            total = total + bivariate_nll(model(v), target).sum()
+        return total
+
+
+def run(args) -> int:
+    torch.set_num_threads(args.threads)
+    class_features, mask = MODELS[args.model]
+    os.makedirs(args.out, exist_ok=True)
+    train_windows = tdata.load_split(os.path.join(args.data, "train"))
+    val_windows = tdata.load_split(os.path.join(args.data, "val"))
+    train = WindowTensors(train_windows, class_features)
+    val = WindowTensors(val_windows, class_features)
+
+    torch.manual_seed(args.seed)
+    model = SGCN(class_features, mask)
+    optimizer = torch.optim.Adam(model.parameters(), lr=args.lr)
+    scheduler = torch.optim.lr_scheduler.MultiStepLR(optimizer, milestones=args.milestones, gamma=0.5)
+    history: List[Dict[str, float]] = []
+    best = {"epoch": -1, "val_loss": float("inf")}
+    start_epoch = 0
+    last_path = os.path.join(args.out, "last.pt")
+    if os.path.exists(last_path):
+        state = torch.load(last_path, map_location="cpu")
+        model.load_state_dict(state["model"])
+        optimizer.load_state_dict(state["optimizer"])
+        scheduler.load_state_dict(state["scheduler"])
+        history, best, start_epoch = state["history"], state["best"], state["epoch"] + 1
+        print(f"resuming {args.out} at epoch {start_epoch}", flush=True)
+    with open(os.path.join(args.out, "config.json"), "w") as f:
+        json.dump({**vars(args), "train_windows": len(train), "val_windows": len(val)}, f, indent=2)
+
+    for epoch in range(start_epoch, args.epochs):
+        began = time.time()
+        model.train()
+        order = np.random.default_rng(args.seed * 100003 + epoch).permutation(len(train))
+        train_sum, steps = 0.0, 0
+        for first in range(0, len(order), args.batch_windows):
+            chunk = order[first:first + args.batch_windows]
+            optimizer.zero_grad()
+            loss = train.loss_sum(model, chunk) / len(chunk)
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(model.parameters(), args.clip_grad)
+            optimizer.step()
+            train_sum += loss.item() * len(chunk)
+            steps += 1
+        model.eval()
+        with torch.no_grad():
+            val_loss = float(val.loss_sum(model, range(len(val)))) / len(val)
+        scheduler.step()
+        record = {"epoch": epoch, "train_loss": train_sum / len(train), "val_loss": val_loss,
+                  "lr": optimizer.param_groups[0]["lr"], "steps": steps, "seconds": time.time() - began}
+        history.append(record)
+        improved = val_loss < best["val_loss"]
+        if improved:
+            best = {"epoch": epoch, "val_loss": val_loss}
+            torch.save(model.state_dict(), os.path.join(args.out, "best.pt"))
+        torch.save({"model": model.state_dict(), "optimizer": optimizer.state_dict(),
+                    "scheduler": scheduler.state_dict(), "history": history, "best": best, "epoch": epoch},
+                   last_path + ".tmp")
+        os.replace(last_path + ".tmp", last_path)
+        print(f"epoch {epoch:3d}/{args.epochs}  train {record['train_loss']:8.4f}  val {val_loss:8.4f}"
+              f"{' *' if improved else '  '}  lr {record['lr']:.2e}  {record['seconds']:6.1f} s", flush=True)
+    with open(os.path.join(args.out, "history.json"), "w") as f:
+        json.dump({"history": history, "best": best}, f, indent=2)
+    return 0
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description="train SGCN / Multiclass-SGCN")
+    parser.add_argument("--model", choices=sorted(MODELS), required=True)
+    parser.add_argument("--data", required=True, help="split folder with train/ and val/")
+    parser.add_argument("--out", required=True, help="run folder (checkpoints, history)")
+    parser.add_argument("--epochs", type=int, default=150)
+    parser.add_argument("--lr", type=float, default=1e-4)
+    parser.add_argument("--batch-windows", type=int, default=256)
+    parser.add_argument("--clip-grad", type=float, default=10.0)
+    parser.add_argument("--milestones", type=int, nargs="*", default=[50, 100])
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--threads", type=int, default=1)
+    return run(parser.parse_args(argv))
+
+
+if __name__ == "__main__":
+    sys.exit(main())
