@@ -1,3 +1,4 @@
+import hashlib
 import json
 import math
 import os
@@ -6,6 +7,8 @@ import pytest
 import torch
 
 from conftest import SYNTHETIC
+from trajmicro_train import export as texport
+from trajmicro_train import safetensors_io
 from trajmicro_train import train as ttrain
 
 
@@ -36,3 +39,20 @@ def test_two_epochs_then_resume(tmp_path):
     assert [h["epoch"] for h in history["history"]] == [0, 1]
     assert all(math.isfinite(h["train_loss"]) and math.isfinite(h["val_loss"]) for h in history["history"])
     assert (out / "best.pt").exists()
+
+    # Export the run: weights, spec and a manifest line that names the sha256 of the weights.
+    weights = tmp_path / "weights"
+    weights.mkdir()
+    (weights / "MANIFEST.md").write_text("| file | model |\n(none yet)\n")
+    split_test = tmp_path / "split_test"
+    split_test.mkdir()
+    os.symlink(os.path.join(SYNTHETIC, "test"), split_test / "test")
+    assert texport.main(["--run", str(out), "--data", str(split_test), "--name", "sgcn_synth", "--seeds", "2",
+                         "--weights-dir", str(weights)]) == 0
+    tensors, meta = safetensors_io.load(str(weights / "sgcn_synth.safetensors"))
+    spec = json.loads((weights / "sgcn_synth.json").read_text())
+    assert spec["model"] == "sgcn" and spec["config"]["mask"] == "fixed"
+    assert sorted(spec["tensors"]) == sorted(tensors)
+    digest = hashlib.sha256((weights / "sgcn_synth.safetensors").read_bytes()).hexdigest()
+    manifest = (weights / "MANIFEST.md").read_text()
+    assert digest == spec["sha256"] and digest in manifest and "(none yet)" not in manifest

@@ -1,0 +1,83 @@
+"""Per-scene PyTorch CPU inference time of Multiclass-SGCN (eager, torch.no_grad), so the C++
+benchmarks can quote ratios measured in the same session on the same machine.
+
+    cd training && /usr/bin/python3 -m trajmicro_train.timing [--json] [--repeats 200]
+
+For n = 2, 8, 16, 32, 64 agents (a deterministic synthetic scene), one thread and the default
+thread count; reports the median and the 10th/90th percentile of `repeats` forwards after warm-up.
+Weights: the official SDD checkpoint when present (timing does not depend on their values).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import sys
+import time
+
+import numpy as np
+import torch
+
+from .model import SGCN, features_from_window, load_official
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+OFFICIAL = os.path.join(HERE, "..", "..", "..", "shared", "checkpoints", "multiclass-sgcn-sdd", "val_best.pth")
+AGENT_COUNTS = (2, 8, 16, 32, 64)
+
+
+def scene(n: int) -> torch.Tensor:
+    t = torch.arange(8, dtype=torch.float32)
+    i = torch.arange(n, dtype=torch.float32).view(n, 1)
+    rel = torch.stack([0.1 * torch.cos(0.3 * i + 0.05 * t), 0.1 * torch.sin(0.3 * i - 0.05 * t)], dim=-1)
+    rel[:, 0] = 0
+    classes = torch.arange(n) % 6
+    return features_from_window(rel, classes, True)
+
+
+def time_forward(model: SGCN, v: torch.Tensor, repeats: int) -> dict:
+    with torch.no_grad():
+        for _ in range(max(5, repeats // 10)):
+            model(v)
+        samples = []
+        for _ in range(repeats):
+            began = time.perf_counter()
+            model(v)
+            samples.append(time.perf_counter() - began)
+    s = np.array(samples) * 1e3
+    return {"median_ms": float(np.median(s)), "p10_ms": float(np.percentile(s, 10)),
+            "p90_ms": float(np.percentile(s, 90))}
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description="PyTorch per-scene inference timing")
+    parser.add_argument("--repeats", type=int, default=200)
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args(argv)
+
+    model = SGCN(True, "adaptive").eval()
+    weights = "random init"
+    if os.path.isfile(OFFICIAL):
+        load_official(model, torch.load(OFFICIAL, map_location="cpu"))
+        weights = "official multiclass-sgcn-sdd"
+    default_threads = os.cpu_count() or 1
+    rows = []
+    for threads in (1, default_threads):
+        torch.set_num_threads(threads)
+        for n in AGENT_COUNTS:
+            rows.append({"threads": threads, "agents": n, **time_forward(model, scene(n), args.repeats)})
+    info = {"torch": torch.__version__, "machine": platform.processor() or platform.machine(),
+            "cpus": default_threads, "weights": weights, "repeats": args.repeats, "results": rows}
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return 0
+    print(f"torch {info['torch']}, {info['cpus']} CPUs, {weights}, {args.repeats} forwards each")
+    print(f"{'threads':>7} {'agents':>6} {'median ms':>10} {'p10 ms':>8} {'p90 ms':>8}")
+    for r in rows:
+        print(f"{r['threads']:7d} {r['agents']:6d} {r['median_ms']:10.3f} {r['p10_ms']:8.3f} {r['p90_ms']:8.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
