@@ -32,9 +32,9 @@ def test_safetensors_roundtrip_is_deterministic():
 def test_index_lists_every_file_with_its_hash():
     with open(os.path.join(GOLDEN, "index.json")) as f:
         index = json.load(f)
-    sizes = {s["num_agents"] for s in index["scenes"]}
+    sizes = {s["num_agents"] for s in index["sets"][0]["scenes"]}
     assert {2, 26, 64} <= sizes
-    for scene in index["scenes"]:
+    for scene in [s for gset in index["sets"] for s in gset["scenes"]]:
         with open(os.path.join(GOLDEN, scene["file"]), "rb") as f:
             assert hashlib.sha256(f.read()).hexdigest() == scene["sha256"], scene["name"]
 

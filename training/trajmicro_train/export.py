@@ -31,7 +31,7 @@ WEIGHTS = os.path.join(PROJECT, "weights")
 MODEL_NAMES = {"sgcn": "sgcn", "mcsgcn": "multiclass-sgcn"}
 
 
-def spec_for(model_key: str, model: SGCN, divisor: float, weights_file: str, sha: str) -> dict:
+def spec_for(model_key: str, model: SGCN, divisor: float, weights_file: str, sha: str, dataset: str) -> dict:
     return {
         "format": "trajmicro-model-spec",
         "version": 1,
@@ -40,6 +40,7 @@ def spec_for(model_key: str, model: SGCN, divisor: float, weights_file: str, sha
                    "pred_len": model.pred_len, "heads": HEADS, "width": MODEL_WIDTH, "gcn_width": GCN_WIDTH,
                    "mask_layers": NUM_MASK_LAYERS, "tcn_layers": len(model.tcn)},
         "coordinate_divisor": divisor,
+        "dataset": dataset,
         "weights": weights_file,
         "sha256": sha,
         "tensors": {name: list(p.shape) for name, p in model.state_dict().items()},
@@ -86,7 +87,8 @@ def main(argv=None) -> int:
     blob = safetensors_io.save(os.path.join(args.weights_dir, weights_file), tensors,
                                {"model": MODEL_NAMES[model_key], "source": "trajmicro training run"})
     sha = hashlib.sha256(blob).hexdigest()
-    spec = spec_for(model_key, model, divisor, weights_file, sha)
+    split = os.path.relpath(os.path.abspath(args.data), os.path.join(PROJECT, "..", "shared"))
+    spec = spec_for(model_key, model, divisor, weights_file, sha, split)
     with open(os.path.join(args.weights_dir, f"{args.name}.json"), "w") as f:
         json.dump(spec, f, indent=2)
         f.write("\n")
@@ -103,7 +105,6 @@ def main(argv=None) -> int:
                 f"{result['best_of_k.fde']:.3f}±{result['best_of_k.fde_std']:.3f} {unit}, avgADE/avgFDE "
                 f"{result['mean_of_k.ade']:.3f}/{result['mean_of_k.fde']:.3f}, K=20, {args.seeds} seeds "
                 f"(published protocol = deployable); {result['windows']} windows, {result['agents']} agents")
-    split = os.path.relpath(os.path.abspath(args.data), os.path.join(PROJECT, "..", "shared"))
     line = f"| {weights_file} | {MODEL_NAMES[model_key]} | {recipe} | {split} (train/val/test) | {sha} | {measured} |"
     update_manifest(args.weights_dir, args.name, line)
     print(line)

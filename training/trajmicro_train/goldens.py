@@ -3,16 +3,18 @@
     cd training && /usr/bin/python3 -m trajmicro_train.goldens            # writes ../tests/golden/
     cd training && /usr/bin/python3 -m trajmicro_train.goldens --check    # regenerates, compares bytes
 
-Scenes: real SDD test windows (the smallest, the largest and two in between) and synthetic edge
-cases built from formulas, not RNG (two agents, a stationary agent, two agents at identical
-positions, 64 agents). Each scene is one .safetensors file holding
+Sets: the official Multiclass-SGCN SDD checkpoint, then each model of ours in weights/ (its spec
+names its dataset). Scenes per set: real test windows (the smallest, the largest and two sizes in
+between) and synthetic edge cases built from formulas, not RNG (two agents, a stationary agent,
+two agents at identical positions; 64 agents in the first set of each model kind). Each scene is
+one .safetensors file holding
   input                (T, N, 9)  the model input V: (t + 1, dx, dy, class one-hot)
   positions            (N, 20, 2) float32 positions in model units (observed 8 + true future 12)
   class_ids            (N,) int32
 and every intermediate the model records (see SGCN.forward) but the mask logits, plus `output`
 (12, N, 5). index.json
-names the model, the weights file and its sha256, each scene's source, its sha256, and the
-tolerances the C++ side must meet. One thread, deterministic algorithms: on the same machine the
+names, per set, the model, the weights file and its sha256, each scene's source and sha256, and
+the tolerances the C++ side must meet. One thread, deterministic algorithms: on the same machine the
 bytes reproduce exactly.
 """
 from __future__ import annotations
@@ -38,6 +40,9 @@ SHARED = os.path.join(PROJECT, "..", "shared")
 OFFICIAL = os.path.join(SHARED, "checkpoints", "multiclass-sgcn-sdd", "val_best.pth")
 OUT = os.path.join(PROJECT, "tests", "golden")
 SET_NAME = "mcsgcn-sdd-official"
+# Models of ours that get goldens: one per model kind is enough to pin each C++ code path (fixed and
+# adaptive mask); the other trained weights are checked through their evaluation numbers.
+OUR_GOLDEN_MODELS = ("sgcn_eth", "mcsgcn_sdd")
 TOLERANCE = {"relative": 1e-5, "absolute_floor": 1e-6,
              "note": "|cpp - golden| <= relative * |golden| + absolute_floor, per element"}
 
@@ -86,9 +91,12 @@ def synthetic_window(name: str) -> tdata.Window:
 
 
 def pick_real_windows(windows: List[tdata.Window]) -> List[Tuple[str, int]]:
+    """The smallest and the largest window, and the first windows of the sizes a quarter and half way
+    up the list of distinct sizes (small, so the golden set stays a few MB)."""
     sizes = np.array([w.num_agents for w in windows])
     picks = [("smallest", int(np.argmin(sizes))), ("largest", int(np.argmax(sizes)))]
-    for n in (6, 12):
+    distinct = sorted(set(sizes.tolist()) - {int(sizes.min()), int(sizes.max())})
+    for n in sorted({distinct[len(distinct) // 4], distinct[len(distinct) // 2]} if distinct else set()):
         picks.append((f"n{n}", int(np.flatnonzero(sizes == n)[0])))
     return picks
 
@@ -111,68 +119,93 @@ def scene_tensors(model: SGCN, window: tdata.Window) -> Dict[str, np.ndarray]:
     return tensors
 
 
+def golden_sets() -> List[dict]:
+    """The official checkpoint, then the models of OUR_GOLDEN_MODELS present in weights/."""
+    sets = [{"name": SET_NAME, "model": "multiclass-sgcn", "class_features": True, "mask": "adaptive",
+             "checkpoint": OFFICIAL, "data": os.path.join(SHARED, "data", "sdd"), "divisor": 10.0, "crowd": True,
+             "weights": {"path": "../shared/checkpoints/multiclass-sgcn-sdd/val_best.pth",
+                         "sha256": sha256_file(OFFICIAL),
+                         "safetensors_path": "../shared/checkpoints/multiclass-sgcn-sdd/val_best.safetensors",
+                         "safetensors_sha256": sha256_file(OFFICIAL.replace(".pth", ".safetensors"))},
+             "units": "SDD model units: pixels / 10 (published protocol); errors x 10 give pixels"}]
+    weights_dir = os.path.join(PROJECT, "weights")
+    first_of_kind = set()
+    for name in OUR_GOLDEN_MODELS:
+        spec_path = os.path.join(weights_dir, f"{name}.json")
+        if not os.path.exists(spec_path):
+            continue
+        with open(spec_path) as f:
+            spec = json.load(f)
+        sdd = spec["coordinate_divisor"] != 1.0
+        sets.append({"name": f"{name}-ours", "model": spec["model"], "class_features": spec["config"]["class_features"],
+                     "mask": spec["config"]["mask"], "safetensors": os.path.join(weights_dir, spec["weights"]),
+                     "data": os.path.join(SHARED, spec["dataset"]), "divisor": spec["coordinate_divisor"],
+                     "crowd": spec["model"] not in first_of_kind,
+                     "weights": {"path": f"weights/{spec['weights']}", "sha256": spec["sha256"]},
+                     "units": "pixels / 10" if sdd else "meters"})
+        first_of_kind.add(spec["model"])
+    return sets
+
+
+def load_set_model(gset: dict):
+    model = SGCN(class_features=gset["class_features"], mask=gset["mask"]).eval()
+    if "checkpoint" in gset:
+        return model, load_official(model, torch.load(gset["checkpoint"], map_location="cpu"))
+    tensors, _ = safetensors_io.load(gset["safetensors"])
+    model.load_state_dict({k: torch.from_numpy(v.copy()) for k, v in tensors.items()})
+    return model, []
+
+
 def build(out_dir: str, check: bool) -> int:
     torch.set_num_threads(1)
     torch.use_deterministic_algorithms(True)
-    model = SGCN(class_features=True, mask="adaptive").eval()
-    unused = load_official(model, torch.load(OFFICIAL, map_location="cpu"))
-    sdd_test = os.path.join(SHARED, "data", "sdd", "test")
-    windows = tdata.load_split(sdd_test)
-
-    scenes = []
-    for label, index in pick_real_windows(windows):
-        w = windows[index]
-        scenes.append((f"sdd_test_{label}_n{w.num_agents}", w,
-                       {"dataset": "sdd", "split": "test", "window_index": index, "file": w.file,
-                        "start_index": w.start_index, "coordinate_divisor": 10}))
-    for name in ("two_agents", "stationary_agent", "coincident_agents", "crowd_64"):
-        scenes.append((f"synthetic_{name}", synthetic_window(name),
-                       {"synthetic": name, "generator": "trajmicro_train.goldens.synthetic_window"}))
-
-    set_dir = os.path.join(out_dir, SET_NAME)
-    os.makedirs(set_dir, exist_ok=True)
-    index = {
-        "generator": "training/trajmicro_train/goldens.py",
-        "torch": torch.__version__,
-        "numpy": np.__version__,
-        "model": "multiclass-sgcn",
-        "config": {"class_features": True, "mask": "adaptive"},
-        "weights": {"path": "../shared/checkpoints/multiclass-sgcn-sdd/val_best.pth", "sha256": sha256_file(OFFICIAL),
-                    "safetensors_path": "../shared/checkpoints/multiclass-sgcn-sdd/val_best.safetensors",
-                    "safetensors_sha256": sha256_file(OFFICIAL.replace(".pth", ".safetensors")),
-                    "unused_tensors": unused},
-        "units": "SDD model units: pixels / 10 (published protocol); errors x 10 give pixels",
-        "tolerance": TOLERANCE,
-        "scenes": [],
-    }
+    index = {"generator": "training/trajmicro_train/goldens.py", "torch": torch.__version__, "numpy": np.__version__,
+             "tolerance": TOLERANCE, "sets": []}
     mismatches = 0
-    for name, window, source in scenes:
-        tensors = scene_tensors(model, window)
-        blob = safetensors_io.dumps(tensors, {"scene": name, "model": "multiclass-sgcn"})
-        rel_path = f"{SET_NAME}/{name}.safetensors"
-        path = os.path.join(out_dir, rel_path)
-        if check:
-            with open(path, "rb") as f:
-                same = f.read() == blob
-            print(f"{'same' if same else 'DIFFERENT'}  {rel_path}")
-            mismatches += 0 if same else 1
-        else:
-            with open(path, "wb") as f:
-                f.write(blob)
-        index["scenes"].append({"name": name, "file": rel_path, "num_agents": window.num_agents, "source": source,
-                                "sha256": hashlib.sha256(blob).hexdigest(), "bytes": len(blob)})
-    text = json.dumps(index, indent=2, sort_keys=False) + "\n"
+    total = 0
+    for gset in golden_sets():
+        model, unused = load_set_model(gset)
+        windows = tdata.load_split(os.path.join(gset["data"], "test"), divisor=gset["divisor"])
+        dataset = os.path.relpath(gset["data"], SHARED)
+        scenes = []
+        for label, index_in_split in pick_real_windows(windows):
+            w = windows[index_in_split]
+            scenes.append((f"test_{label}_n{w.num_agents}", w,
+                           {"dataset": dataset, "split": "test", "window_index": index_in_split, "file": w.file,
+                            "start_index": w.start_index, "coordinate_divisor": gset["divisor"]}))
+        synthetic = ["two_agents", "stationary_agent", "coincident_agents"] + (["crowd_64"] if gset["crowd"] else [])
+        for name in synthetic:
+            scenes.append((f"synthetic_{name}", synthetic_window(name),
+                           {"synthetic": name, "generator": "trajmicro_train.goldens.synthetic_window"}))
+        os.makedirs(os.path.join(out_dir, gset["name"]), exist_ok=True)
+        entry = {"name": gset["name"], "model": gset["model"],
+                 "config": {"class_features": gset["class_features"], "mask": gset["mask"]},
+                 "weights": {**gset["weights"], "unused_tensors": unused}, "units": gset["units"], "scenes": []}
+        for name, window, source in scenes:
+            blob = safetensors_io.dumps(scene_tensors(model, window), {"scene": name, "model": gset["model"]})
+            rel_path = f"{gset['name']}/{name}.safetensors"
+            path = os.path.join(out_dir, rel_path)
+            if check:
+                same = os.path.exists(path) and open(path, "rb").read() == blob
+                print(f"{'same' if same else 'DIFFERENT'}  {rel_path}")
+                mismatches += 0 if same else 1
+            else:
+                with open(path, "wb") as f:
+                    f.write(blob)
+            entry["scenes"].append({"name": name, "file": rel_path, "num_agents": window.num_agents, "source": source,
+                                    "sha256": hashlib.sha256(blob).hexdigest(), "bytes": len(blob)})
+            total += len(blob)
+        index["sets"].append(entry)
+    text = json.dumps(index, indent=2) + "\n"
     index_path = os.path.join(out_dir, "index.json")
     if check:
-        with open(index_path) as f:
-            same = f.read() == text
+        same = os.path.exists(index_path) and open(index_path).read() == text
         print(f"{'same' if same else 'DIFFERENT'}  index.json")
-        mismatches += 0 if same else 1
-        return 1 if mismatches else 0
+        return 1 if mismatches or not same else 0
     with open(index_path, "w") as f:
         f.write(text)
-    total = sum(s["bytes"] for s in index["scenes"])
-    print(f"wrote {len(scenes)} scenes, {total / 1e6:.2f} MB, to {out_dir}")
+    print(f"wrote {len(index['sets'])} set(s), {sum(len(e['scenes']) for e in index['sets'])} scenes, "
+          f"{total / 1e6:.2f} MB, to {out_dir}")
     return 0
 
 
