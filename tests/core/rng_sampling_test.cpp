@@ -197,6 +197,10 @@ TEST(Sampling, RejectsBadArgumentsAndLeavesSamplesUntouched) {
   bad_head = std::make_unique<TestPrediction>(*p);
   bad_head->head[4][2].log_sy = std::numeric_limits<float>::infinity();
   EXPECT_EQ(sample_futures(scene, *bad_head, 5, SampleKey{}), Status::kNonFiniteInput);
+  bad_head->head[4][2].log_sy = 81.0f;  // finite, but exp() would overflow the spread
+  EXPECT_EQ(sample_futures(scene, *bad_head, 5, SampleKey{}), Status::kNonFiniteInput);
+  bad_head->head[4][2].log_sy = kMaxLogSigma;  // the bound itself is accepted
+  EXPECT_EQ(sample_futures(scene, *bad_head, 5, SampleKey{}), Status::kOk);
   EXPECT_EQ(p->samples[0][0][0].x, 123.0f);
   EXPECT_EQ(p->samples[0][0][0].y, 456.0f);
   EXPECT_EQ(p->num_samples, 0);

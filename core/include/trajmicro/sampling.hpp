@@ -37,19 +37,23 @@ inline void standard_normal_pair(const Philox4x32Block& block, float* z0, float*
   *z1 = radius * s;
 }
 
+// Largest accepted log sigma: exp(80) = 5.5e34 keeps sigma * z finite; above it the spread would
+// overflow to Inf and the samples to Inf or NaN.
+inline constexpr float kMaxLogSigma = 80.0f;
+
 namespace detail {
+inline bool log_sigma_valid(float v) { return v == -__builtin_inff() || (is_finite_bits(v) && v <= kMaxLogSigma); }
 inline bool head_entry_valid(const StepGaussian& g) {
-  // Means must be finite; a log sigma may be -Inf (zero spread) but not NaN or +Inf.
-  const float neg_inf = -__builtin_inff();
+  // Means must be finite; a log sigma may be -Inf (zero spread) but not NaN, +Inf or > kMaxLogSigma.
   return is_finite_bits(g.mean_dx) && is_finite_bits(g.mean_dy) && is_finite_bits(g.rho_raw) &&
-         (is_finite_bits(g.log_sx) || g.log_sx == neg_inf) && (is_finite_bits(g.log_sy) || g.log_sy == neg_inf);
+         log_sigma_valid(g.log_sx) && log_sigma_valid(g.log_sy);
 }
 }  // namespace detail
 
 // Fills prediction.samples[0..num_samples) for the scene's agents from prediction.head.
 // Errors (outputs untouched): invalid scene -> its validation Status; num_samples outside
-// [1, MaxSamples] or prediction.num_agents != scene.num_agents -> kInvalidArgument; a NaN / +Inf
-// head entry -> kNonFiniteInput.
+// [1, MaxSamples] or prediction.num_agents != scene.num_agents -> kInvalidArgument; a NaN / +-Inf
+// mean or rho, or a log sigma that is NaN, +Inf or above kMaxLogSigma -> kNonFiniteInput.
 template <int MaxAgents, int MaxSamples>
 Status sample_futures(const Scene<MaxAgents>& scene, Prediction<MaxAgents, MaxSamples>& prediction, int num_samples,
                       SampleKey key) {
