@@ -5,17 +5,5 @@
 # Debian's dist-packages.
 set -euo pipefail
 packages=(python3 python3-torch python3-numpy python3-pytest)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ "${#missing[@]}" -eq 0 ]; then
-  echo "install-training-deps: all ${#packages[@]} packages present"
-  exit 0
-fi
-echo "install-training-deps: installing ${missing[*]}"
-SUDO=""
-[ "$(id -u)" -eq 0 ] || SUDO="sudo"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+source "$(dirname "$0")/lib/apt-install.sh"
+apt_install install-training-deps "${packages[@]}"
