@@ -6,7 +6,8 @@
 Sets: the official Multiclass-SGCN SDD checkpoint, then each model of ours in weights/ (its spec
 names its dataset). Scenes per set: real test windows (the smallest, the largest and two sizes in
 between) and synthetic edge cases built from formulas, not RNG (two agents, a stationary agent,
-two agents at identical positions; 64 agents in the first set of each model kind). Each scene is
+two agents at identical positions; a crowd of 64 agents in the official set, of 32 in the first
+set of ours of each model kind). Each scene is
 one .safetensors file holding
   input                (T, N, 9)  the model input V: (t + 1, dx, dy, class one-hot)
   positions            (N, 20, 2) float32 positions in model units (observed 8 + true future 12)
@@ -72,8 +73,8 @@ def synthetic_window(name: str) -> tdata.Window:
         shared_track = np.stack([50 + 0.1 * t, 60 + 0.08 * t], -1)
         tracks = [shared_track, shared_track.copy(), np.stack([52 - 0.05 * t, 61 + 0 * t], -1)]
         classes = [ped, ped, biker]
-    elif name == "crowd_64":
-        for i in range(64):
+    elif name in ("crowd_64", "crowd_32"):
+        for i in range(int(name.split("_")[1])):
             row, col = divmod(i, 8)
             angle = 2 * math.pi * i / 64
             speed = 0.05 + 0.01 * (i % 7)
@@ -173,7 +174,9 @@ def build(out_dir: str, check: bool) -> int:
             scenes.append((f"test_{label}_n{w.num_agents}", w,
                            {"dataset": dataset, "split": "test", "window_index": index_in_split, "file": w.file,
                             "start_index": w.start_index, "coordinate_divisor": gset["divisor"]}))
-        synthetic = ["two_agents", "stationary_agent", "coincident_agents"] + (["crowd_64"] if gset["crowd"] else [])
+        # The 64-agent crowd only in the official set (it alone is 3.5 MB); sets of ours get 32 agents.
+        crowd = "crowd_64" if "checkpoint" in gset else "crowd_32"
+        synthetic = ["two_agents", "stationary_agent", "coincident_agents"] + ([crowd] if gset["crowd"] else [])
         for name in synthetic:
             scenes.append((f"synthetic_{name}", synthetic_window(name),
                            {"synthetic": name, "generator": "trajmicro_train.goldens.synthetic_window"}))
