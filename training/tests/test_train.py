@@ -47,6 +47,7 @@ def test_two_epochs_then_resume(tmp_path):
     split_test = tmp_path / "split_test"
     split_test.mkdir()
     os.symlink(os.path.join(SYNTHETIC, "test"), split_test / "test")
+    os.symlink(os.path.join(SYNTHETIC, "train"), split_test / "val")
     assert texport.main(["--run", str(out), "--data", str(split_test), "--name", "sgcn_synth", "--seeds", "2",
                          "--weights-dir", str(weights)]) == 0
     tensors, meta = safetensors_io.load(str(weights / "sgcn_synth.safetensors"))
@@ -56,3 +57,4 @@ def test_two_epochs_then_resume(tmp_path):
     digest = hashlib.sha256((weights / "sgcn_synth.safetensors").read_bytes()).hexdigest()
     manifest = (weights / "MANIFEST.md").read_text()
     assert digest == spec["sha256"] and digest in manifest and "(none yet)" not in manifest
+    assert "test minADE/minFDE" in manifest and "val minADE/minFDE" in manifest

@@ -5,7 +5,7 @@
 
 Writes weights/<name>.safetensors (this module's parameter names), weights/<name>.json (the spec
 the code generator reads) and replaces or appends the line for <name> in weights/MANIFEST.md with
-the recipe, the split, the sha256 and the test ADE/FDE (published protocol: best-of-20 and
+the recipe, the split, the sha256 and the test and validation ADE/FDE (published protocol: best-of-20 and
 mean-of-20 with i.i.d. per-step sampling, mean ± std over 5 seeds; no future used, so deployable too).
 """
 from __future__ import annotations
@@ -76,10 +76,12 @@ def main(argv=None) -> int:
     model.load_state_dict(torch.load(os.path.join(args.run, "best.pt"), map_location="cpu"))
 
     test = tdata.load_split(os.path.join(args.data, "test"))
+    val = tdata.load_split(os.path.join(args.data, "val"))
     sdd = test[0].class_ids[0] != tdata.NO_CLASS
     divisor = 10.0 if sdd else 1.0
     torch.set_num_threads(1)
     result = summarize([evaluate(model, test, seed=s, scale=divisor) for s in range(args.seeds)])
+    val_result = summarize([evaluate(model, val, seed=s, scale=divisor) for s in range(args.seeds)])
 
     os.makedirs(args.weights_dir, exist_ok=True)
     weights_file = f"{args.name}.safetensors"
@@ -101,10 +103,14 @@ def main(argv=None) -> int:
               f"epochs run, best val epoch {best['epoch']} (val NLL {best['val_loss']:.4f}), seed {config['seed']}, "
               f"{wall_min:.0f} min on 1 CPU thread")
     unit = "px" if sdd else "m"
-    measured = (f"test minADE/minFDE {result['best_of_k.ade']:.3f}±{result['best_of_k.ade_std']:.3f}/"
-                f"{result['best_of_k.fde']:.3f}±{result['best_of_k.fde_std']:.3f} {unit}, avgADE/avgFDE "
-                f"{result['mean_of_k.ade']:.3f}/{result['mean_of_k.fde']:.3f}, K=20, {args.seeds} seeds "
-                f"(published protocol = deployable); {result['windows']} windows, {result['agents']} agents")
+
+    def metrics(part: str, r: dict) -> str:
+        return (f"{part} minADE/minFDE {r['best_of_k.ade']:.3f}±{r['best_of_k.ade_std']:.3f}/"
+                f"{r['best_of_k.fde']:.3f}±{r['best_of_k.fde_std']:.3f} {unit}, avgADE/avgFDE "
+                f"{r['mean_of_k.ade']:.3f}/{r['mean_of_k.fde']:.3f} ({r['windows']} windows, {r['agents']} agents)")
+
+    measured = (f"{metrics('test', result)}; {metrics('val', val_result)}; K=20, {args.seeds} seeds "
+                f"(published protocol = deployable)")
     line = f"| {weights_file} | {MODEL_NAMES[model_key]} | {recipe} | {split} (train/val/test) | {sha} | {measured} |"
     update_manifest(args.weights_dir, args.name, line)
     print(line)
