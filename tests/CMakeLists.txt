@@ -32,6 +32,7 @@ set_tests_properties(cli.rejects_unknown_model PROPERTIES WILL_FAIL TRUE)
 # (Sanitizer builds add their own runtime references, so the check runs on plain builds only.)
 if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   add_test(NAME firmware.symbols
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_firmware_symbols.sh $<TARGET_FILE:trajmicro_core>
+           COMMAND ${CMAKE_COMMAND} -E env NM=${CMAKE_NM}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/check_firmware_symbols.sh $<TARGET_FILE:trajmicro_core>
                    $<TARGET_FILE:trajmicro_kernels>)
 endif()
