@@ -33,6 +33,20 @@ target_compile_definitions(trajmicro_eigen INTERFACE EIGEN_NO_MALLOC)
 add_subdirectory(kernels)
 add_subdirectory(core)
 
+if(TRAJMICRO_BOARD)
+  # Bare-metal board (toolchains/cortex-m*.cmake): images with the project's startup code.
+  if(TRAJMICRO_BUILD_HOST)
+    message(FATAL_ERROR "a bare-metal board build has no host parts: set TRAJMICRO_BUILD_HOST=OFF")
+  endif()
+  include(cmake/BareMetal.cmake)
+endif()
+
+# The bit-exactness checks every build runs, host, cross and bare metal alike (tests/target).
+if(TRAJMICRO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/target)
+endif()
+
 if(TRAJMICRO_BUILD_HOST)
   if(NOT CMAKE_CROSSCOMPILING)
     find_package(nlohmann_json 3.10 REQUIRED)
@@ -41,7 +55,6 @@ if(TRAJMICRO_BUILD_HOST)
   add_subdirectory(core/host)
   add_subdirectory(tools/trajmicro)
   if(TRAJMICRO_BUILD_TESTS)
-    enable_testing()
     if(CMAKE_CROSSCOMPILING)
       trajmicro_add_googletest_from_source()
     else()

@@ -1,20 +1,31 @@
 #!/usr/bin/env bash
 # Installs the dependencies, then builds and runs every test in each build flavour:
-#   release (g++ -O3), debug (g++ -O0), asan (ASan + UBSan), clang-release (clang++ -O3).
-# The bit-exactness regression tests run in all four, so the same bits are proved across
-# optimisation levels and compilers. Then the Python reference tests (training/, pytest), which
-# cross-check against the release build's CLI. Usage: scripts/run-tests.sh [preset ...]
+#   release (g++ -O3), debug (g++ -O0), asan (ASan + UBSan), clang-release (clang++ -O3), the full
+#   GoogleTest suite each;
+#   gcc-O2, clang-O2: the target checks only (core, kernels and the bit-exactness digests);
+#   aarch64, riscv64 (Linux cross g++ -O3, the suite under qemu-user), cortex-m4f, cortex-m7
+#   (bare metal, the target checks on QEMU's mps2 boards) - see toolchains/README.md.
+# Every flavour runs the target checks, so the committed digests prove the same bits across
+# optimisation levels, compilers and targets. Then the Python reference tests (training/,
+# pytest), which cross-check against the release build's CLI.
+# Usage: scripts/run-tests.sh [preset ...]   (a preset list skips pytest unless it names release)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 presets=("$@")
-[ "${#presets[@]}" -gt 0 ] || presets=(release debug asan clang-release)
+[ "${#presets[@]}" -gt 0 ] ||
+  presets=(release debug asan clang-release gcc-O2 clang-O2 aarch64 riscv64 cortex-m4f cortex-m7)
 for preset in "${presets[@]}"; do
+  case "${preset}" in
+    aarch64 | riscv64 | cortex-m4f | cortex-m7) scripts/install-cross-deps.sh ;;
+  esac
   echo "=== ${preset} ==="
   cmake --preset "${preset}" >/dev/null
   cmake --build --preset "${preset}"
   ctest --preset "${preset}"
 done
-echo "=== training (pytest) ==="
-scripts/install-training-deps.sh
-(cd training && /usr/bin/python3 -m pytest -q -p no:cacheprovider tests)
+if [[ " ${presets[*]} " == *" release "* ]]; then
+  echo "=== training (pytest) ==="
+  scripts/install-training-deps.sh
+  (cd training && /usr/bin/python3 -m pytest -q -p no:cacheprovider tests)
+fi

@@ -149,31 +149,8 @@ TEST(Sampling, IndependentOfEvaluationOrderAndSampleCount) {
   EXPECT_NE(p->samples[0][0][0].x, direct->samples[0][0][0].x);
 }
 
-// A fixed regression value: the same bits on every machine, compiler and build mode. If the
-// sampler's arithmetic changes on purpose, update it together with docs/results.md.
-constexpr std::uint32_t kSamplingRegressionHash = 0x86deeefbu;
-
-TEST(Sampling, ReproducibleBits) {
-  const TestScene scene = test::make_linear_scene<kCap>(2);
-  auto p = predict_with(scene, -1.0f, 0.3f);
-  ASSERT_EQ(sample_futures(scene, *p, kSamples, SampleKey{2026, 1}), Status::kOk);
-  std::uint32_t hash = 2166136261u;  // FNV-1a over the bits of every sample
-  for (int k = 0; k < kSamples; ++k) {
-    for (int i = 0; i < 2; ++i) {
-      for (int t = 0; t < kPredLen; ++t) {
-        for (const float v : {p->samples[k][i][t].x, p->samples[k][i][t].y}) {
-          std::uint32_t b;
-          std::memcpy(&b, &v, sizeof b);
-          for (int byte = 0; byte < 4; ++byte) {
-            hash ^= (b >> (8 * byte)) & 0xffu;
-            hash *= 16777619u;
-          }
-        }
-      }
-    }
-  }
-  EXPECT_EQ(hash, kSamplingRegressionHash) << std::hex << "hash 0x" << hash;
-}
+// The fixed regression digest of the sampler's bits is one of the target checks
+// (tests/target/target_checks.cpp), so every target, bare metal included, proves it.
 
 TEST(Sampling, RejectsBadArgumentsAndLeavesSamplesUntouched) {
   const TestScene scene = test::make_linear_scene<kCap>(3);

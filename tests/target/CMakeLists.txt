@@ -1,0 +1,30 @@
+# Bit-exactness checks shared by every target (see target_checks.hpp), built with the firmware
+# flags so they compile wherever the core does.
+add_library(trajmicro_target_checks STATIC target_checks.cpp)
+target_include_directories(trajmicro_target_checks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(trajmicro_target_checks PUBLIC trajmicro_core PRIVATE trajmicro_firmware_flags)
+set_target_properties(trajmicro_target_checks PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+
+# The runner prints every digest and exits with the number of mismatches. ctest runs it natively,
+# through qemu-user (Linux cross presets) or on the QEMU board (bare metal): the toolchain file's
+# emulator. The pass pattern proves the checks ran (the line is printed only when all agree).
+if(TRAJMICRO_BOARD)
+  trajmicro_add_firmware_executable(trajmicro_target_tests target_main.cpp)
+else()
+  add_executable(trajmicro_target_tests target_main.cpp)
+  target_link_libraries(trajmicro_target_tests PRIVATE trajmicro_firmware_flags)
+endif()
+target_link_libraries(trajmicro_target_tests PRIVATE trajmicro_target_checks)
+add_test(NAME target.checks COMMAND trajmicro_target_tests)
+set_tests_properties(target.checks PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "all [0-9]+ checks ok")
+
+if(TRAJMICRO_BOARD)
+  # The bare-metal harness itself: a nonzero exit and a fault must both fail (WILL_FAIL), quickly (a hang
+  # would time out, which fails even a WILL_FAIL test).
+  trajmicro_add_firmware_executable(trajmicro_must_fail_exit baremetal_must_fail.cpp)
+  trajmicro_add_firmware_executable(trajmicro_must_fail_fault baremetal_must_fail.cpp)
+  target_compile_definitions(trajmicro_must_fail_fault PRIVATE TRAJMICRO_FAULT)
+  add_test(NAME target.harness_nonzero_exit_fails COMMAND trajmicro_must_fail_exit)
+  add_test(NAME target.harness_fault_fails COMMAND trajmicro_must_fail_fault)
+  set_tests_properties(target.harness_nonzero_exit_fails target.harness_fault_fails PROPERTIES WILL_FAIL TRUE TIMEOUT 30)
+endif()

@@ -1,0 +1,157 @@
+#include "target_checks.hpp"
+
+#include <cstring>
+
+#include "trajmicro/constant_velocity.hpp"
+#include "trajmicro/kernels/det_math.hpp"
+#include "trajmicro/prediction.hpp"
+#include "trajmicro/sampling.hpp"
+#include "trajmicro/scene.hpp"
+#include "trajmicro/validate.hpp"
+
+namespace trajmicro::target {
+namespace {
+
+// Committed digests. If an arithmetic change is deliberate, update the value here together with
+// docs/results.md; every target must then agree on the new value.
+constexpr std::uint32_t kDetMathDigest = 0x4e854fbcu;
+constexpr std::uint32_t kSamplingDigest = 0x86deeefbu;
+constexpr std::uint32_t kValidationDigest = 0x43eeb066u;
+
+class Fnv1a {
+ public:
+  void add_u32(std::uint32_t v) {
+    for (int byte = 0; byte < 4; ++byte) {
+      hash_ ^= (v >> (8 * byte)) & 0xffu;
+      hash_ *= 16777619u;
+    }
+  }
+  // The float's bits; every NaN folds as the canonical quiet NaN 0x7fc00000.
+  void add_float(float f) {
+    std::uint32_t b;
+    std::memcpy(&b, &f, sizeof b);
+    if ((b & 0x7f800000u) == 0x7f800000u && (b & 0x007fffffu) != 0u) b = 0x7fc00000u;
+    add_u32(b);
+  }
+  std::uint32_t value() const { return hash_; }
+
+ private:
+  std::uint32_t hash_ = 2166136261u;
+};
+
+float from_bits(std::uint32_t b) {
+  float f;
+  std::memcpy(&f, &b, sizeof f);
+  return f;
+}
+
+void add_det_math(Fnv1a& h, float x) {
+  h.add_float(det::exp(x));
+  h.add_float(det::expm1(x));
+  h.add_float(det::log(x));
+  h.add_float(det::tanh(x));
+  float s, c;
+  det::sincos_turns(x, &s, &c);
+  h.add_float(s);
+  h.add_float(c);
+}
+
+constexpr int kCap = 16;
+constexpr int kSamples = 20;
+
+// n agents on straight lines (the same scene as tests/support/scene_builders.hpp, which is host-only).
+Scene<kCap> linear_scene(int n) {
+  Scene<kCap> s{};
+  s.num_agents = n;
+  for (int i = 0; i < n && i < kCap; ++i) {
+    for (int t = 0; t < kObsLen; ++t) {
+      s.positions[i][t] = Point{static_cast<float>(i) + 0.1f * static_cast<float>((i + 1) * t),
+                                -static_cast<float>(i) + 0.05f * static_cast<float>(t)};
+    }
+    s.observed_mask[i] = Scene<kCap>::kAllObserved;
+    s.agent_ids[i] = 100 + i;
+    s.class_ids[i] = kNoClass;
+  }
+  return s;
+}
+
+// Static: a Prediction<16, 20> is ~32 KiB, too much for a small firmware stack.
+Prediction<kCap, kSamples> g_prediction;
+
+}  // namespace
+
+std::uint32_t det_math_digest() {
+  Fnv1a h;
+  constexpr std::uint32_t kStride = 4093;  // prime: every significand residue class is visited
+  for (std::uint64_t bits = 0; bits <= 0xffffffffu; bits += kStride) add_det_math(h, from_bits(static_cast<std::uint32_t>(bits)));
+  const std::uint32_t specials[] = {0x00000000u, 0x80000000u, 0x00000001u, 0x80000001u, 0x007fffffu, 0x00800000u,
+                                    0x7f7fffffu, 0xff7fffffu, 0x7f800000u, 0xff800000u, 0x7fc00000u, 0x3f800000u,
+                                    0x42b17218u, 0x42b17217u, 0xc2cff1b5u, 0xc2ce8ed0u, 0x3e800000u, 0x3f000000u};
+  for (const std::uint32_t b : specials) add_det_math(h, from_bits(b));
+  return h.value();
+}
+
+std::uint32_t sampling_digest() {
+  const Scene<kCap> scene = linear_scene(2);
+  float log_sigma[kPredLen];
+  for (float& v : log_sigma) v = -1.0f;
+  Prediction<kCap, kSamples>& p = g_prediction;
+  p = Prediction<kCap, kSamples>{};
+  if (ConstantVelocity(log_sigma).predict(scene, p) != Status::kOk) return 0;
+  for (int t = 0; t < kPredLen; ++t) {
+    for (int i = 0; i < 2; ++i) p.head[t][i].rho_raw = 0.3f;
+  }
+  if (sample_futures(scene, p, kSamples, SampleKey{2026, 1}) != Status::kOk) return 0;
+  Fnv1a h;
+  for (int k = 0; k < kSamples; ++k) {
+    for (int i = 0; i < 2; ++i) {
+      for (int t = 0; t < kPredLen; ++t) {
+        h.add_float(p.samples[k][i][t].x);
+        h.add_float(p.samples[k][i][t].y);
+      }
+    }
+  }
+  return h.value();
+}
+
+std::uint32_t validation_digest() {
+  Fnv1a h;
+  auto add = [&h](const Scene<kCap>& s) { h.add_u32(static_cast<std::uint32_t>(validate_scene(s))); };
+  Scene<kCap> s = linear_scene(3);
+  add(s);  // kOk
+  s.num_agents = 0;
+  add(s);
+  s.num_agents = kCap + 1;
+  add(s);
+  s = linear_scene(3);
+  s.positions[1][4].x = from_bits(0x7fc00000u);
+  add(s);
+  s = linear_scene(3);
+  s.positions[2][0].y = from_bits(0xff800000u);
+  add(s);
+  s = linear_scene(3);
+  s.positions[0][7].x = 1e9f;
+  add(s);
+  s = linear_scene(3);
+  s.observed_mask[1] = static_cast<std::uint8_t>(s.observed_mask[1] & ~(1u << 3));
+  add(s);
+  s = linear_scene(3);
+  s.agent_ids[2] = s.agent_ids[0];
+  add(s);
+  s = linear_scene(3);
+  s.class_ids[1] = 77;
+  add(s);
+  return h.value();
+}
+
+const Check* all_checks(int* count) {
+  static const Check kChecks[] = {
+      {"det_math", det_math_digest, kDetMathDigest},
+      {"sampling", sampling_digest, kSamplingDigest},
+      {"validation", validation_digest, kValidationDigest},
+  };
+  *count = static_cast<int>(sizeof kChecks / sizeof kChecks[0]);
+  return kChecks;
+}
+
+}  // namespace trajmicro::target

@@ -1,0 +1,20 @@
+// Runner of the target checks on any target: prints each digest (stdout; semihosting on bare metal)
+// and exits with the number of mismatches (QEMU passes the exit code on, so ctest sees it).
+#include <cstdio>
+
+#include "target_checks.hpp"
+
+int main() {
+  int count = 0;
+  const trajmicro::target::Check* checks = trajmicro::target::all_checks(&count);
+  int failures = 0;
+  for (int i = 0; i < count; ++i) {
+    const unsigned got = checks[i].digest();
+    const bool ok = got == checks[i].expected;
+    failures += ok ? 0 : 1;
+    std::printf("%s %-12s 0x%08x (expected 0x%08x)\n", ok ? "ok  " : "FAIL", checks[i].name, got,
+                static_cast<unsigned>(checks[i].expected));
+  }
+  if (failures == 0) std::printf("all %d checks ok\n", count);
+  return failures;
+}
