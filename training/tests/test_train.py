@@ -7,6 +7,7 @@ import pytest
 import torch
 
 from conftest import SYNTHETIC
+from trajmicro_train import evaluate as tevaluate
 from trajmicro_train import export as texport
 from trajmicro_train import safetensors_io
 from trajmicro_train import train as ttrain
@@ -58,3 +59,6 @@ def test_two_epochs_then_resume(tmp_path):
     manifest = (weights / "MANIFEST.md").read_text()
     assert digest == spec["sha256"] and digest in manifest and "(none yet)" not in manifest
     assert "test minADE/minFDE" in manifest and "val minADE/minFDE" in manifest
+
+    # The evaluation command reads the same run (its best.pt) directly.
+    assert tevaluate.main(["--run", str(out), "--data", str(split_test), "--seeds", "1", "--json"]) == 0

@@ -9,12 +9,15 @@ Nothing here looks at the future before predicting, so this is also the deployab
 
     /usr/bin/python3 -m trajmicro_train.evaluate --official ../shared/checkpoints/multiclass-sgcn-sdd/val_best.pth \
         --data ../shared/data/sdd --seeds 5
+    /usr/bin/python3 -m trajmicro_train.evaluate --run checkpoints/sgcn_eth --data ../../shared/data/eth-ucy/eth \
+        [--part val]                          # one of our runs (its best.pt), finished or not
 """
 from __future__ import annotations
 
 import argparse
 import json
 import math
+import os
 import sys
 import time
 from typing import Dict, List
@@ -23,7 +26,7 @@ import numpy as np
 import torch
 
 from . import data as tdata
-from .model import SGCN, features_from_window, load_official
+from .model import MODELS, SGCN, features_from_window, load_official
 
 
 def window_tensors(window: tdata.Window):
@@ -96,10 +99,23 @@ def summarize(runs: List[Dict[str, float]]) -> Dict[str, float]:
     return out
 
 
+def load_run(run_dir: str) -> SGCN:
+    """The best-validation weights of one of our training runs (train.py's config.json + best.pt)."""
+    with open(os.path.join(run_dir, "config.json")) as f:
+        config = json.load(f)
+    class_features, mask = MODELS[config["model"]]
+    model = SGCN(class_features, mask)
+    model.load_state_dict(torch.load(os.path.join(run_dir, "best.pt"), map_location="cpu"))
+    return model
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--official", required=True, help="released Multiclass-SGCN state dict (.pth)")
+    source = parser.add_mutually_exclusive_group(required=True)
+    source.add_argument("--official", help="released Multiclass-SGCN state dict (.pth)")
+    source.add_argument("--run", help="one of our training runs (config.json + best.pt, finished or not)")
     parser.add_argument("--data", required=True, help="dataset folder holding test/ (e.g. ../shared/data/sdd)")
+    parser.add_argument("--part", default="test", choices=("test", "val"), help="which part of the split")
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--seed", type=int, default=0, help="first seed")
     parser.add_argument("--samples", type=int, default=20)
@@ -109,9 +125,14 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
 
     torch.set_num_threads(args.threads)
-    model = SGCN(class_features=True, mask="adaptive")
-    unused = load_official(model, torch.load(args.official, map_location="cpu"))
-    windows = tdata.load_split(f"{args.data}/test")
+    if args.official:
+        model = SGCN(class_features=True, mask="adaptive")
+        unused = load_official(model, torch.load(args.official, map_location="cpu"))
+    else:
+        model = load_run(args.run)
+        unused = []
+    model.eval()
+    windows = tdata.load_split(f"{args.data}/{args.part}")
     if args.limit:
         windows = windows[:args.limit]
     sdd = windows[0].class_ids[0] != tdata.NO_CLASS
@@ -124,7 +145,8 @@ def main(argv=None) -> int:
     if args.json:
         print(json.dumps(summary, indent=2))
         return 0
-    print(f"unused stored tensors: {', '.join(unused)}")
+    if args.official:
+        print(f"unused stored tensors: {', '.join(unused)}")
     print(f"{summary['windows']} windows, {summary['agents']} agents, K = {args.samples}, "
           f"seeds {args.seed}..{args.seed + args.seeds - 1}, i.i.d. per-step sampling, torch {torch.__version__}")
     for key in ("best_of_k.ade", "best_of_k.fde", "mean_of_k.ade", "mean_of_k.fde", "mean_traj.ade", "mean_traj.fde"):

@@ -20,6 +20,8 @@ MODEL_WIDTH = 64
 GCN_WIDTH = MODEL_WIDTH // HEADS  # 16
 NUM_MASK_LAYERS = 7
 NUM_CLASSES = 6
+# Model kinds of the training and export commands: (class_features, mask).
+MODELS = {"sgcn": (False, "fixed"), "mcsgcn": (True, "adaptive")}
 
 
 class AttentionScores(nn.Module):

@@ -29,10 +29,9 @@ import numpy as np
 import torch
 
 from . import data as tdata
-from .model import SGCN, features_from_window
+from .model import MODELS, SGCN, features_from_window
 
 NLL_CAP = -math.log(1e-20)
-MODELS = {"sgcn": (False, "fixed"), "mcsgcn": (True, "adaptive")}
 
 
 def bivariate_nll(head: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
