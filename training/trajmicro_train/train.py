@@ -6,11 +6,14 @@
 Recipe (the released Multiclass-SGCN train.py): Adam, lr 1e-4, 256 windows per optimizer step (the
 mean of their per-window losses), gradient-norm clipping at 10, MultiStepLR at epochs 50 and 100
 (gamma 0.5), 150 epochs, the checkpoint with the lowest validation loss is kept. Loss: the
-bivariate normal negative log-likelihood of the true displacements, computed in log space and
-capped at -log(1e-20) exactly where the released code clamps the density at 1e-20 (so outliers
-beyond the cap carry no gradient, as there). Two deliberate differences, neither changing the
-gradient of a step: windows of equal agent count inside a step run as one batch (speed only),
-and every window of the step counts (the released loop drops the one at each step boundary).
+bivariate normal negative log-likelihood of the true displacements, computed in log space (float64,
+in a form that cannot overflow: see bivariate_nll) and capped at -log(1e-20) exactly where the
+released code clamps the density at 1e-20 (so outliers beyond the cap carry no gradient, as
+there). Deliberate differences, none changing the gradient of a finite step: windows of equal
+agent count inside a step run as one batch (speed only); every window of the step counts (the
+released loop drops the one at each step boundary); a step whose loss or gradient norm is not
+finite is skipped and counted instead of writing NaN into every parameter.
+ETH/UCY runs use lr 1e-3 (scripts/train-all.sh says why); the default here is the released 1e-4.
 
 Progress: one line per epoch. Resume: rerun the same command; it continues from <out>/last.pt.
 """
@@ -32,20 +35,34 @@ from . import data as tdata
 from .model import MODELS, SGCN, features_from_window
 
 NLL_CAP = -math.log(1e-20)
+RHO_RAW_LIMIT = 20.0
 
 
 def bivariate_nll(head: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
-    """head (B, 12, N, 5), target (B, 12, N, 2) -> per-window mean NLL (B,)."""
-    dx = target[..., 0] - head[..., 0]
-    dy = target[..., 1] - head[..., 1]
-    log_sx, log_sy = head[..., 2], head[..., 3]
-    sx, sy = torch.exp(log_sx), torch.exp(log_sy)
-    rho = torch.tanh(head[..., 4])
-    one_minus = 1.0 - rho * rho
-    z = (dx / sx) ** 2 + (dy / sy) ** 2 - 2.0 * rho * dx * dy / (sx * sy)
-    nll = math.log(2.0 * math.pi) + log_sx + log_sy + 0.5 * torch.log(one_minus) + z / (2.0 * one_minus)
+    """head (B, 12, N, 5), target (B, 12, N, 2) -> per-window mean NLL (B,), capped at NLL_CAP.
+
+    The released density in log space, evaluated in float64 and in a form that cannot overflow
+    for any finite head: the errors are standardised by multiplying with exp(-log_sigma) (a large
+    log sigma underflows harmlessly instead of sigma overflowing to Inf), and
+    log(1 - rho^2) = log(sech^2 r) = 2 (log 2 - |r| - log(1 + exp(-2|r|))) stays finite where
+    tanh(r) rounds to +-1. r is limited to +-20 (tanh(20) is 1 in float64 too; beyond it the term
+    z cosh^2(r) would overflow): a head that far out gets no gradient through r, as beyond the cap.
+    The float32 form (sigma = exp(log_sigma), log(1 - tanh^2)) turned the
+    SDD run's parameters to NaN in its fourth epoch: 0 * Inf in the backward of a capped entry.
+    """
+    h = head.double()
+    t = target.double()
+    log_sx, log_sy = h[..., 2], h[..., 3]
+    r = torch.clamp(h[..., 4], -RHO_RAW_LIMIT, RHO_RAW_LIMIT)
+    ux = (t[..., 0] - h[..., 0]) * torch.exp(-log_sx)
+    uy = (t[..., 1] - h[..., 1]) * torch.exp(-log_sy)
+    rho = torch.tanh(r)
+    abs_r = torch.abs(r)
+    log_one_minus = 2.0 * (math.log(2.0) - abs_r - torch.log1p(torch.exp(-2.0 * abs_r)))
+    z = ux * ux + uy * uy - 2.0 * rho * ux * uy
+    nll = math.log(2.0 * math.pi) + log_sx + log_sy + 0.5 * log_one_minus + 0.5 * z * torch.exp(-log_one_minus)
     nll = torch.clamp(nll, max=NLL_CAP)
-    return nll.mean(dim=(1, 2))
+    return nll.mean(dim=(1, 2)).float()
 
 
 class WindowTensors:
@@ -109,22 +126,28 @@ def run(args) -> int:
         began = time.time()
         model.train()
         order = np.random.default_rng(args.seed * 100003 + epoch).permutation(len(train))
-        train_sum, steps = 0.0, 0
+        train_sum, steps, skipped, trained_windows = 0.0, 0, 0, 0
         for first in range(0, len(order), args.batch_windows):
             chunk = order[first:first + args.batch_windows]
             optimizer.zero_grad()
             loss = train.loss_sum(model, chunk) / len(chunk)
             loss.backward()
-            torch.nn.utils.clip_grad_norm_(model.parameters(), args.clip_grad)
+            grad_norm = torch.nn.utils.clip_grad_norm_(model.parameters(), args.clip_grad)
+            if not (torch.isfinite(loss) and torch.isfinite(grad_norm)):
+                # A non-finite step would turn every parameter to NaN: drop it and count it.
+                skipped += 1
+                continue
             optimizer.step()
             train_sum += loss.item() * len(chunk)
+            trained_windows += len(chunk)
             steps += 1
         model.eval()
         with torch.no_grad():
             val_loss = float(val.loss_sum(model, range(len(val)))) / len(val)
         scheduler.step()
-        record = {"epoch": epoch, "train_loss": train_sum / len(train), "val_loss": val_loss,
-                  "lr": optimizer.param_groups[0]["lr"], "steps": steps, "seconds": time.time() - began}
+        record = {"epoch": epoch, "train_loss": train_sum / max(trained_windows, 1), "val_loss": val_loss,
+                  "lr": optimizer.param_groups[0]["lr"], "steps": steps, "skipped_steps": skipped,
+                  "seconds": time.time() - began}
         history.append(record)
         improved = val_loss < best["val_loss"]
         if improved:
@@ -135,7 +158,8 @@ def run(args) -> int:
                    last_path + ".tmp")
         os.replace(last_path + ".tmp", last_path)
         print(f"epoch {epoch:3d}/{args.epochs}  train {record['train_loss']:8.4f}  val {val_loss:8.4f}"
-              f"{' *' if improved else '  '}  lr {record['lr']:.2e}  {record['seconds']:6.1f} s", flush=True)
+              f"{' *' if improved else '  '}  lr {record['lr']:.2e}  {record['seconds']:6.1f} s"
+              f"{f'  ({skipped} non-finite steps skipped)' if skipped else ''}", flush=True)
     with open(os.path.join(args.out, "history.json"), "w") as f:
         json.dump({"history": history, "best": best}, f, indent=2)
     return 0

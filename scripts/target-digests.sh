@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Prints the target-check digests of every preset that has been built (scripts/run-tests.sh builds
+# them all), one line per preset and check, via ctest so each runs on its own target or emulator.
+# Usage: scripts/target-digests.sh [preset ...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+presets=("$@")
+[ "${#presets[@]}" -gt 0 ] ||
+  presets=(release debug asan clang-release gcc-O2 clang-O2 aarch64 riscv64 cortex-m4f cortex-m7)
+printf '%-14s %-12s %-10s %-10s %s\n' preset check digest committed verdict
+for preset in "${presets[@]}"; do
+  if [ ! -d "build/${preset}" ]; then
+    printf '%-14s (not built)\n' "${preset}"
+    continue
+  fi
+  # ctest -V prefixes the test's output lines with "<test number>: ".
+  ctest --preset "${preset}" -R '^target\.checks$' -V 2>/dev/null |
+    sed -nE 's/^[0-9]+: (ok  |FAIL) ([a-z_]+) +(0x[0-9a-f]+) \(expected (0x[0-9a-f]+)\)$/\1 \2 \3 \4/p' |
+    while read -r verdict check digest expected; do
+      printf '%-14s %-12s %-10s %s %s\n' "${preset}" "${check}" "${digest}" "${expected}" "${verdict}"
+    done
+done
