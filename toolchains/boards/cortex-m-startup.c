@@ -12,6 +12,8 @@ extern void initialise_monitor_handles(void);
 
 void Reset_Handler(void);
 void Fault_Handler(void);
+/* Weak: an image that uses SysTick (the instruction counter) defines its own. */
+void SysTick_Handler(void) __attribute__((weak, alias("Fault_Handler")));
 
 /* newlib's __libc_init_array calls _init and exit calls _fini; with -nostartfiles nothing else
    provides them. */
@@ -28,7 +30,7 @@ __attribute__((section(".vectors"), used)) const struct VectorTable vector_table
     __stack_top,
     {Reset_Handler, Fault_Handler /* NMI */, Fault_Handler /* HardFault */, Fault_Handler /* MemManage */,
      Fault_Handler /* BusFault */, Fault_Handler /* UsageFault */, 0, 0, 0, 0, Fault_Handler /* SVCall */,
-     Fault_Handler /* DebugMonitor */, 0, Fault_Handler /* PendSV */, Fault_Handler /* SysTick */}};
+     Fault_Handler /* DebugMonitor */, 0, Fault_Handler /* PendSV */, SysTick_Handler}};
 
 void Reset_Handler(void) {
   for (uint32_t *src = __data_load, *dst = __data_start; dst < __data_end;) *dst++ = *src++;

@@ -1,0 +1,100 @@
+// Instructions per call on a bare-metal target (run under `qemu-system-arm -icount shift=0`, see
+// instruction_counter.hpp): the deterministic math, validation and the sampler. First a
+// calibration loop of known length checks the counter itself; the exit status is nonzero if it
+// is off by more than 1%.
+#include <cstdint>
+#include <cstdio>
+
+#include "instruction_counter.hpp"
+#include "trajmicro/constant_velocity.hpp"
+#include "trajmicro/kernels/det_math.hpp"
+#include "trajmicro/sampling.hpp"
+#include "trajmicro/validate.hpp"
+
+namespace {
+
+using namespace trajmicro;
+
+volatile float g_sink;  // keeps results alive without letting the compiler drop the calls
+
+// Instructions per repetition of `body`, minus the loop's own cost measured with an empty body.
+template <typename Body>
+double instructions_per_call(int reps, Body body) {
+  target::counter_start();
+  const std::uint64_t begin = target::counter_ticks();
+  for (int i = 0; i < reps; ++i) body(i);
+  const std::uint64_t ticks = target::counter_ticks() - begin;
+  return static_cast<double>(ticks) * target::kInstructionsPerTick / reps;
+}
+
+bool calibrate() {
+  constexpr std::uint32_t kIterations = 1000000;  // 2 instructions each: subs + bne
+  target::counter_start();
+  const std::uint64_t begin = target::counter_ticks();
+  std::uint32_t n = kIterations;
+  __asm volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+  const double counted = static_cast<double>(target::counter_ticks() - begin) * target::kInstructionsPerTick;
+  const double expected = 2.0 * kIterations;
+  const double error = (counted - expected) / expected;
+  const bool ok = error < 0.01 && error > -0.01;
+  std::printf("calibration %s: %.0f instructions counted for %.0f executed\n", ok ? "ok" : "FAIL", counted, expected);
+  return ok;
+}
+
+constexpr int kCap = 32;
+constexpr int kSamples = 20;
+Scene<kCap> g_scene;
+Prediction<kCap, kSamples> g_prediction;
+
+void make_scene(int n) {
+  g_scene = Scene<kCap>{};
+  g_scene.num_agents = n;
+  for (int i = 0; i < n; ++i) {
+    for (int t = 0; t < kObsLen; ++t) {
+      g_scene.positions[i][t] = Point{0.3f * static_cast<float>(i) + 0.4f * static_cast<float>(t),
+                                      1.0f - 0.1f * static_cast<float>(i * t)};
+    }
+    g_scene.observed_mask[i] = Scene<kCap>::kAllObserved;
+    g_scene.agent_ids[i] = i;
+    g_scene.class_ids[i] = kNoClass;
+  }
+}
+
+float input(int i) { return -4.0f + 0.0078125f * static_cast<float>(i % 1024); }  // [-4, 4)
+
+}  // namespace
+
+int main() {
+  if (!calibrate()) return 1;
+  constexpr int kReps = 4096;
+  const double loop = instructions_per_call(kReps, [](int i) { g_sink = input(i); });
+  std::printf("%-28s %10s\n", "operation", "instr/call");
+  auto report = [loop](const char* name, double per_call) { std::printf("%-28s %10.1f\n", name, per_call - loop); };
+  report("det::exp", instructions_per_call(kReps, [](int i) { g_sink = det::exp(input(i)); }));
+  report("det::expm1", instructions_per_call(kReps, [](int i) { g_sink = det::expm1(input(i)); }));
+  report("det::log", instructions_per_call(kReps, [](int i) { g_sink = det::log(input(i) + 4.5f); }));
+  report("det::tanh", instructions_per_call(kReps, [](int i) { g_sink = det::tanh(input(i)); }));
+  report("det::sincos_turns", instructions_per_call(kReps, [](int i) {
+           float s, c;
+           det::sincos_turns(input(i), &s, &c);
+           g_sink = s + c;
+         }));
+  float log_sigma[kPredLen];
+  for (float& v : log_sigma) v = -1.0f;
+  const ConstantVelocity model(log_sigma);
+  constexpr int kAgentCounts[] = {2, 8, 16, 32};
+  for (const int n : kAgentCounts) {
+    make_scene(n);
+    char name[40];
+    std::snprintf(name, sizeof name, "validate_scene n=%d", n);
+    report(name, instructions_per_call(64, [](int) { g_sink = static_cast<float>(validate_scene(g_scene)); }));
+    if (model.predict(g_scene, g_prediction) != Status::kOk) return 2;
+    std::snprintf(name, sizeof name, "sample_futures n=%d K=%d", n, kSamples);
+    report(name, instructions_per_call(8, [](int i) {
+             g_sink = static_cast<float>(
+                 sample_futures(g_scene, g_prediction, kSamples, SampleKey{7, static_cast<std::uint32_t>(i)}));
+           }));
+  }
+  std::printf("done\n");
+  return 0;
+}
