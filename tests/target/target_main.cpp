@@ -4,6 +4,10 @@
 
 #include "target_checks.hpp"
 
+#ifdef TRAJMICRO_BARE_METAL
+#include "cortex-m-board.h"
+#endif
+
 int main() {
   int count = 0;
   const trajmicro::target::Check* checks = trajmicro::target::all_checks(&count);
@@ -15,6 +19,10 @@ int main() {
     std::printf("%s %-12s 0x%08x (expected 0x%08x)\n", ok ? "ok  " : "FAIL", checks[i].name, got,
                 static_cast<unsigned>(checks[i].expected));
   }
+#ifdef TRAJMICRO_BARE_METAL
+  std::printf("stack high-water %u of %u bytes\n", static_cast<unsigned>(trajmicro_stack_high_water_bytes()),
+              static_cast<unsigned>(trajmicro_stack_reserved_bytes()));
+#endif
   if (failures == 0) std::printf("all %d checks ok\n", count);
   return failures;
 }

@@ -1,6 +1,7 @@
 /* Section layout shared by the Cortex-M boards; the board script defines ROM and RAM first.
    Symbols used by cortex-m-startup.c: __data_load/__data_start/__data_end (copied at reset),
-   __bss_start/__bss_end (zeroed), __stack_top (initial SP); newlib's sbrk grows from `end`. */
+   __bss_start/__bss_end (zeroed), __stack_top (initial SP), __stack_limit (bottom of the reserved
+   stack, painted at reset for the high-water mark); newlib's sbrk grows from `end`. */
 ENTRY(Reset_Handler)
 __stack_size = 64K;
 
@@ -70,6 +71,7 @@ SECTIONS
   PROVIDE(_end = .);
 
   __stack_top = ORIGIN(RAM) + LENGTH(RAM);
+  __stack_limit = __stack_top - __stack_size;
   /* The heap (newlib's sbrk, from `end`) and the stack share what is left; keep room for both. */
-  ASSERT(end + __stack_size <= __stack_top, "RAM overflow: static data leaves no room for the stack")
+  ASSERT(end <= __stack_limit, "RAM overflow: static data leaves no room for the stack")
 }

@@ -5,7 +5,10 @@
 #include <stdint.h>
 #include <stdlib.h>
 
-extern uint32_t __data_load[], __data_start[], __data_end[], __bss_start[], __bss_end[], __stack_top[];
+#include "cortex-m-board.h"
+
+extern uint32_t __data_load[], __data_start[], __data_end[], __bss_start[], __bss_end[], __stack_top[],
+    __stack_limit[];
 extern int main(void);
 extern void __libc_init_array(void);
 extern void initialise_monitor_handles(void);
@@ -32,7 +35,22 @@ __attribute__((section(".vectors"), used)) const struct VectorTable vector_table
      Fault_Handler /* BusFault */, Fault_Handler /* UsageFault */, 0, 0, 0, 0, Fault_Handler /* SVCall */,
      Fault_Handler /* DebugMonitor */, 0, Fault_Handler /* PendSV */, SysTick_Handler}};
 
+/* The stack is painted with this word at reset; the lowest overwritten word is the high-water mark. */
+#define STACK_PAINT 0xA5A5A5A5u
+
+uint32_t trajmicro_stack_high_water_bytes(void) {
+  const uint32_t* p = __stack_limit;
+  while (p < __stack_top && *p == STACK_PAINT) ++p;
+  return (uint32_t)((uintptr_t)__stack_top - (uintptr_t)p);
+}
+
+uint32_t trajmicro_stack_reserved_bytes(void) { return (uint32_t)((uintptr_t)__stack_top - (uintptr_t)__stack_limit); }
+
 void Reset_Handler(void) {
+  /* Paint the stack below this function's own frame (a 64-byte margin keeps it clear). */
+  uint32_t* sp;
+  __asm volatile("mov %0, sp" : "=r"(sp));
+  for (uint32_t* p = __stack_limit; p < sp - 16; ++p) *p = STACK_PAINT;
   for (uint32_t *src = __data_load, *dst = __data_start; dst < __data_end;) *dst++ = *src++;
   for (uint32_t* dst = __bss_start; dst < __bss_end;) *dst++ = 0u;
   /* CPACR: full access to coprocessors 10 and 11 (the FPU) before the first float instruction. */

@@ -1,0 +1,20 @@
+/* Services of the Cortex-M startup code (cortex-m-startup.c) to bare-metal images. */
+#ifndef TRAJMICRO_CORTEX_M_BOARD_H
+#define TRAJMICRO_CORTEX_M_BOARD_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Deepest stack use since reset, in bytes (the stack is painted at reset; measured, not estimated). */
+uint32_t trajmicro_stack_high_water_bytes(void);
+/* Size of the stack region the linker script reserves. */
+uint32_t trajmicro_stack_reserved_bytes(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
