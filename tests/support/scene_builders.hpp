@@ -1,4 +1,4 @@
-// Small scene factories shared by the tests.
+// Small scene factories shared by the tests (firmware-safe: the bare-metal target checks use them too).
 #pragma once
 
 #include <cstdint>

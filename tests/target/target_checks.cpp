@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "../support/scene_builders.hpp"
 #include "trajmicro/constant_velocity.hpp"
 #include "trajmicro/kernels/det_math.hpp"
 #include "trajmicro/prediction.hpp"
@@ -59,21 +60,7 @@ void add_det_math(Fnv1a& h, float x) {
 constexpr int kCap = 16;
 constexpr int kSamples = 20;
 
-// n agents on straight lines (the same scene as tests/support/scene_builders.hpp, which is host-only).
-Scene<kCap> linear_scene(int n) {
-  Scene<kCap> s{};
-  s.num_agents = n;
-  for (int i = 0; i < n && i < kCap; ++i) {
-    for (int t = 0; t < kObsLen; ++t) {
-      s.positions[i][t] = Point{static_cast<float>(i) + 0.1f * static_cast<float>((i + 1) * t),
-                                -static_cast<float>(i) + 0.05f * static_cast<float>(t)};
-    }
-    s.observed_mask[i] = Scene<kCap>::kAllObserved;
-    s.agent_ids[i] = 100 + i;
-    s.class_ids[i] = kNoClass;
-  }
-  return s;
-}
+Scene<kCap> linear_scene(int n) { return test::make_linear_scene<kCap>(n); }
 
 // Static: a Prediction<16, 20> is ~32 KiB, too much for a small firmware stack.
 Prediction<kCap, kSamples> g_prediction;
