@@ -100,7 +100,8 @@ def main(argv=None) -> int:
     best = history["best"]
     recipe = (f"trajmicro_train.train: Adam lr {config['lr']:g}, {config['batch_windows']} windows/step, clip "
               f"{config['clip_grad']:g}, MultiStepLR {config['milestones']} x0.5, {epochs_run}/{config['epochs']} "
-              f"epochs run, best val epoch {best['epoch']} (val NLL {best['val_loss']:.4f}), seed {config['seed']}, "
+              f"epochs run, best val epoch {best['epoch']} (val NLL {best['val_loss']:.4f}), NLL "
+              f"{config.get('nll', 'float32')}, seed {config['seed']}, "
               f"{wall_min:.0f} min on 1 CPU thread")
     unit = "px" if sdd else "m"
 

@@ -36,6 +36,9 @@ from .model import MODELS, SGCN, features_from_window
 
 NLL_CAP = -math.log(1e-20)
 RHO_RAW_LIMIT = 20.0
+# Recorded in each run's config.json (and so in the manifest): runs started before the
+# overflow-free form have no such key and used the float32 form.
+NLL_FORM = "float64 overflow-free"
 
 
 def bivariate_nll(head: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
@@ -120,7 +123,7 @@ def run(args) -> int:
         history, best, start_epoch = state["history"], state["best"], state["epoch"] + 1
         print(f"resuming {args.out} at epoch {start_epoch}", flush=True)
     with open(os.path.join(args.out, "config.json"), "w") as f:
-        json.dump({**vars(args), "train_windows": len(train), "val_windows": len(val)}, f, indent=2)
+        json.dump({**vars(args), "train_windows": len(train), "val_windows": len(val), "nll": NLL_FORM}, f, indent=2)
 
     for epoch in range(start_epoch, args.epochs):
         began = time.time()
