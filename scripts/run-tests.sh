@@ -4,7 +4,8 @@
 #   GoogleTest suite each;
 #   gcc-O2, clang-O2: the target checks only (core, kernels and the bit-exactness digests);
 #   aarch64, riscv64 (Linux cross g++ -O3, the suite under qemu-user), cortex-m4f, cortex-m7
-#   (bare metal, the target checks on QEMU's mps2 boards) - see toolchains/README.md.
+#   (bare metal, the target checks on QEMU's mps2 boards), aarch64-virt (bare metal on QEMU's virt
+#   board) - see toolchains/README.md.
 # Every flavour runs the target checks, so the committed digests prove the same bits across
 # optimisation levels, compilers and targets. Then the Python reference tests (training/,
 # pytest), which cross-check against the release build's CLI.
@@ -14,10 +15,10 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 presets=("$@")
 [ "${#presets[@]}" -gt 0 ] ||
-  presets=(release debug asan clang-release gcc-O2 clang-O2 aarch64 riscv64 cortex-m4f cortex-m7)
+  presets=(release debug asan clang-release gcc-O2 clang-O2 aarch64 riscv64 cortex-m4f cortex-m7 aarch64-virt)
 for preset in "${presets[@]}"; do
   case "${preset}" in
-    aarch64 | riscv64 | cortex-m4f | cortex-m7) scripts/install-cross-deps.sh ;;
+    aarch64 | riscv64 | cortex-m4f | cortex-m7 | aarch64-virt) scripts/install-cross-deps.sh ;;
   esac
   echo "=== ${preset} ==="
   cmake --preset "${preset}" >/dev/null

@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 presets=("$@")
 [ "${#presets[@]}" -gt 0 ] ||
-  presets=(release debug asan clang-release gcc-O2 clang-O2 aarch64 riscv64 cortex-m4f cortex-m7)
+  presets=(release debug asan clang-release gcc-O2 clang-O2 aarch64 riscv64 cortex-m4f cortex-m7 aarch64-virt)
 printf '%-14s %-12s %-10s %-10s %s\n' preset check digest committed verdict
 for preset in "${presets[@]}"; do
   if [ ! -d "build/${preset}" ]; then

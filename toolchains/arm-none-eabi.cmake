@@ -21,4 +21,5 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
 # Board (startup code and linker script in toolchains/boards/) and how ctest runs an image on it:
 # QEMU's mps2 board with semihosting for output and the exit code.
 set(TRAJMICRO_BOARD ${TRAJMICRO_BOARD} CACHE STRING "bare-metal board (toolchains/boards/<board>.ld)")
-set(CMAKE_CROSSCOMPILING_EMULATOR qemu-system-arm;-M;${TRAJMICRO_BOARD};-nographic;-semihosting;-kernel)
+set(TRAJMICRO_BOARD_EMULATOR qemu-system-arm;-M;${TRAJMICRO_BOARD};-nographic;-semihosting)
+set(CMAKE_CROSSCOMPILING_EMULATOR ${TRAJMICRO_BOARD_EMULATOR};-kernel)

@@ -1,4 +1,4 @@
-// Instructions per call on a bare-metal target (run under `qemu-system-arm -icount shift=0`, see
+// Instructions per call on a bare-metal target (run under QEMU with `-icount shift=0`, see
 // instruction_counter.hpp): the deterministic math, validation and the sampler. First a
 // calibration loop of known length checks the counter itself; the exit status is nonzero if it
 // is off by more than 1%.
@@ -28,11 +28,15 @@ double instructions_per_call(int reps, Body body) {
 }
 
 bool calibrate() {
-  constexpr std::uint32_t kIterations = 1000000;  // 2 instructions each: subs + bne
+  constexpr std::uint32_t kIterations = 1000000;  // 2 instructions each: subs + branch
   target::counter_start();
   const std::uint64_t begin = target::counter_ticks();
   std::uint32_t n = kIterations;
+#if defined(__aarch64__)
+  __asm volatile("1: subs %w0, %w0, #1\n\tb.ne 1b" : "+r"(n) : : "cc");
+#else
   __asm volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+#endif
   const double counted = static_cast<double>(target::counter_ticks() - begin) * target::kInstructionsPerTick;
   const double expected = 2.0 * kIterations;
   const double error = (counted - expected) / expected;

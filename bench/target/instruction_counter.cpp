@@ -1,6 +1,29 @@
 #include "instruction_counter.hpp"
 
 namespace trajmicro::target {
+
+#if defined(__aarch64__)
+
+namespace {
+std::uint64_t g_start = 0;
+std::uint64_t virtual_count() {
+  std::uint64_t v;
+  __asm__ volatile("isb\n\tmrs %0, cntvct_el0" : "=r"(v) : : "memory");  // isb: no early read
+  return v;
+}
+}  // namespace
+
+void counter_start() {
+  // Start on a tick edge, as the SysTick version does, so the phase of the first tick is fixed.
+  const std::uint64_t now = virtual_count();
+  do {
+    g_start = virtual_count();
+  } while (g_start == now);
+}
+std::uint64_t counter_ticks() { return virtual_count() - g_start; }
+
+#else
+
 namespace {
 
 // SysTick registers (Armv7-M architecture reference manual, B3.3).
@@ -33,6 +56,11 @@ std::uint64_t counter_ticks() {
   return static_cast<std::uint64_t>(wraps) * (kReload + 1u) + (kReload - current);
 }
 
+#endif
+
 }  // namespace trajmicro::target
 
+#if !defined(__aarch64__)
+// The 24-bit SysTick wraps every 2^24 ticks; its interrupt extends the count.
 extern "C" void SysTick_Handler() { trajmicro::target::g_wraps = trajmicro::target::g_wraps + 1u; }
+#endif

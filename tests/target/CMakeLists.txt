@@ -28,8 +28,10 @@ if(TRAJMICRO_BOARD)
   add_test(NAME target.harness_fault_fails COMMAND trajmicro_must_fail_fault)
   set_tests_properties(target.harness_nonzero_exit_fails target.harness_fault_fails PROPERTIES WILL_FAIL TRUE TIMEOUT 30)
 
-  # The measured stack high-water mark (painted stack) sees a known 16 KiB frame.
-  trajmicro_add_firmware_executable(trajmicro_stack_probe baremetal_stack_probe.cpp)
-  add_test(NAME target.stack_high_water COMMAND trajmicro_stack_probe)
-  set_tests_properties(target.stack_high_water PROPERTIES TIMEOUT 30)
+  # The measured stack high-water mark (Cortex-M startup code) sees a known 16 KiB frame.
+  if(TRAJMICRO_BOARD MATCHES "^mps2-")
+    trajmicro_add_firmware_executable(trajmicro_stack_probe baremetal_stack_probe.cpp)
+    add_test(NAME target.stack_high_water COMMAND trajmicro_stack_probe)
+    set_tests_properties(target.stack_high_water PROPERTIES TIMEOUT 30)
+  endif()
 endif()

@@ -1,6 +1,6 @@
 // Proves that a failing bare-metal run reaches ctest as a failure and never hangs the emulator:
 // built twice, once returning a nonzero status from main and once executing an undefined
-// instruction (a UsageFault, which the startup code's fault handler turns into exit status 101).
+// instruction (a fault, which the board's exception handler turns into exit status 101).
 #include <cstdio>
 
 int main() {

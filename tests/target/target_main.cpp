@@ -4,7 +4,7 @@
 
 #include "target_checks.hpp"
 
-#ifdef TRAJMICRO_BARE_METAL
+#ifdef TRAJMICRO_CORTEX_M
 #include "cortex-m-board.h"
 #endif
 
@@ -19,7 +19,7 @@ int main() {
     std::printf("%s %-12s 0x%08x (expected 0x%08x)\n", ok ? "ok  " : "FAIL", checks[i].name, got,
                 static_cast<unsigned>(checks[i].expected));
   }
-#ifdef TRAJMICRO_BARE_METAL
+#ifdef TRAJMICRO_CORTEX_M
   std::printf("stack high-water %u of %u bytes\n", static_cast<unsigned>(trajmicro_stack_high_water_bytes()),
               static_cast<unsigned>(trajmicro_stack_reserved_bytes()));
 #endif
