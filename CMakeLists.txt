@@ -34,7 +34,7 @@ add_subdirectory(kernels)
 add_subdirectory(core)
 
 if(TRAJMICRO_BOARD)
-  # Bare-metal board (toolchains/cortex-m*.cmake): images with the project's startup code.
+  # Bare-metal board (toolchains/cortex-m*.cmake, aarch64-virt.cmake): see cmake/BareMetal.cmake.
   if(TRAJMICRO_BUILD_HOST)
     message(FATAL_ERROR "a bare-metal board build has no host parts: set TRAJMICRO_BUILD_HOST=OFF")
   endif()
