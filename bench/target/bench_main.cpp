@@ -17,7 +17,7 @@ using namespace trajmicro;
 
 volatile float g_sink;  // keeps results alive without letting the compiler drop the calls
 
-// Instructions per repetition of `body`, minus the loop's own cost measured with an empty body.
+// Instructions per repetition of `body`, loop included (main subtracts an empty body's cost).
 template <typename Body>
 double instructions_per_call(int reps, Body body) {
   target::counter_start();
