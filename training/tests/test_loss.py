@@ -2,7 +2,7 @@ import math
 
 import torch
 
-from trajmicro_train.train import NLL_CAP, bivariate_nll
+from trajmicro_train.train import NLL_CAP, NLL_FORM, OLD_NLL_FORM, bivariate_nll, nll_history
 
 
 def naive_nll(head, target):
@@ -37,3 +37,11 @@ def test_finite_loss_and_gradient_at_extreme_heads():
         loss.backward()
         finite = bool(torch.isfinite(loss)) and bool(torch.isfinite(h.grad).all())
         assert finite == expect_finite, loss_fn.__name__
+
+
+def test_nll_form_of_resumed_runs():
+    assert nll_history(NLL_FORM, 10, 150) == NLL_FORM
+    assert nll_history(OLD_NLL_FORM, 150, 150) == OLD_NLL_FORM  # finished before the change
+    mixed = nll_history(OLD_NLL_FORM, 40, 150)
+    assert mixed == f"{OLD_NLL_FORM} to epoch 39, then {NLL_FORM}"
+    assert nll_history(mixed, 90, 150) == mixed  # resuming again adds nothing

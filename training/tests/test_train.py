@@ -40,6 +40,7 @@ def test_two_epochs_then_resume(tmp_path):
     assert [h["epoch"] for h in history["history"]] == [0, 1]
     assert all(math.isfinite(h["train_loss"]) and math.isfinite(h["val_loss"]) for h in history["history"])
     assert (out / "best.pt").exists()
+    assert json.loads((out / "config.json").read_text())["nll"] == ttrain.NLL_FORM
 
     # Export the run: weights, spec and a manifest line that names the sha256 of the weights.
     weights = tmp_path / "weights"

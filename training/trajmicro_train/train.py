@@ -36,9 +36,17 @@ from .model import MODELS, SGCN, features_from_window
 
 NLL_CAP = -math.log(1e-20)
 RHO_RAW_LIMIT = 20.0
-# Recorded in each run's config.json (and so in the manifest): runs started before the
-# overflow-free form have no such key and used the float32 form.
+# Recorded in each run's checkpoint and config.json (and so in the manifest). Runs started before
+# the overflow-free form recorded nothing and used the float32 form.
 NLL_FORM = "float64 overflow-free"
+OLD_NLL_FORM = "float32"
+
+
+def nll_history(recorded: str, start_epoch: int, epochs: int) -> str:
+    """The NLL form(s) a resumed run has been trained with, once it reaches `epochs`."""
+    if recorded.endswith(NLL_FORM) or start_epoch >= epochs:
+        return recorded
+    return f"{recorded} to epoch {start_epoch - 1}, then {NLL_FORM}"
 
 
 def bivariate_nll(head: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
@@ -115,15 +123,23 @@ def run(args) -> int:
     best = {"epoch": -1, "val_loss": float("inf")}
     start_epoch = 0
     last_path = os.path.join(args.out, "last.pt")
+    config_path = os.path.join(args.out, "config.json")
+    nll_form = NLL_FORM
     if os.path.exists(last_path):
         state = torch.load(last_path, map_location="cpu")
+        recorded = OLD_NLL_FORM
+        if os.path.exists(config_path):
+            with open(config_path) as f:
+                recorded = json.load(f).get("nll", recorded)
+        recorded = state.get("nll", recorded)
         model.load_state_dict(state["model"])
         optimizer.load_state_dict(state["optimizer"])
         scheduler.load_state_dict(state["scheduler"])
         history, best, start_epoch = state["history"], state["best"], state["epoch"] + 1
         print(f"resuming {args.out} at epoch {start_epoch}", flush=True)
-    with open(os.path.join(args.out, "config.json"), "w") as f:
-        json.dump({**vars(args), "train_windows": len(train), "val_windows": len(val), "nll": NLL_FORM}, f, indent=2)
+        nll_form = nll_history(recorded, start_epoch, args.epochs)
+    with open(config_path, "w") as f:
+        json.dump({**vars(args), "train_windows": len(train), "val_windows": len(val), "nll": nll_form}, f, indent=2)
 
     for epoch in range(start_epoch, args.epochs):
         began = time.time()
@@ -156,7 +172,7 @@ def run(args) -> int:
         if improved:
             best = {"epoch": epoch, "val_loss": val_loss}
             torch.save(model.state_dict(), os.path.join(args.out, "best.pt"))
-        torch.save({"model": model.state_dict(), "optimizer": optimizer.state_dict(),
+        torch.save({"model": model.state_dict(), "optimizer": optimizer.state_dict(), "nll": nll_form,
                     "scheduler": scheduler.state_dict(), "history": history, "best": best, "epoch": epoch},
                    last_path + ".tmp")
         os.replace(last_path + ".tmp", last_path)
