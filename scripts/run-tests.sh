@@ -13,13 +13,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
+source scripts/lib/presets.sh
 presets=("$@")
-[ "${#presets[@]}" -gt 0 ] ||
-  presets=(release debug asan clang-release gcc-O2 clang-O2 aarch64 riscv64 cortex-m4f cortex-m7 aarch64-virt)
+[ "${#presets[@]}" -gt 0 ] || presets=("${all_presets[@]}")
 for preset in "${presets[@]}"; do
-  case "${preset}" in
-    aarch64 | riscv64 | cortex-m4f | cortex-m7 | aarch64-virt) scripts/install-cross-deps.sh ;;
-  esac
+  [[ "${cross_presets}" != *" ${preset} "* ]] || scripts/install-cross-deps.sh
   echo "=== ${preset} ==="
   cmake --preset "${preset}" >/dev/null
   cmake --build --preset "${preset}"

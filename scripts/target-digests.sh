@@ -4,9 +4,9 @@
 # Usage: scripts/target-digests.sh [preset ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/lib/presets.sh
 presets=("$@")
-[ "${#presets[@]}" -gt 0 ] ||
-  presets=(release debug asan clang-release gcc-O2 clang-O2 aarch64 riscv64 cortex-m4f cortex-m7 aarch64-virt)
+[ "${#presets[@]}" -gt 0 ] || presets=("${all_presets[@]}")
 printf '%-14s %-12s %-10s %-10s %s\n' preset check digest committed verdict
 for preset in "${presets[@]}"; do
   if [ ! -d "build/${preset}" ]; then

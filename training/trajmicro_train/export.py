@@ -21,9 +21,9 @@ import torch
 
 from . import data as tdata
 from . import safetensors_io
-from .evaluate import evaluate, summarize
+from .evaluate import evaluate, load_run, summarize
 from .model import GCN_WIDTH, HEADS, MODEL_WIDTH, NUM_MASK_LAYERS, SGCN
-from .train import MODELS
+from .train import OLD_NLL_FORM
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PROJECT = os.path.dirname(os.path.dirname(HERE))
@@ -71,9 +71,7 @@ def main(argv=None) -> int:
     with open(os.path.join(args.run, "history.json")) as f:
         history = json.load(f)
     model_key = config["model"]
-    class_features, mask = MODELS[model_key]
-    model = SGCN(class_features, mask).eval()
-    model.load_state_dict(torch.load(os.path.join(args.run, "best.pt"), map_location="cpu"))
+    model = load_run(args.run).eval()
 
     test = tdata.load_split(os.path.join(args.data, "test"))
     val = tdata.load_split(os.path.join(args.data, "val"))
@@ -101,7 +99,7 @@ def main(argv=None) -> int:
     recipe = (f"trajmicro_train.train: Adam lr {config['lr']:g}, {config['batch_windows']} windows/step, clip "
               f"{config['clip_grad']:g}, MultiStepLR {config['milestones']} x0.5, {epochs_run}/{config['epochs']} "
               f"epochs run, best val epoch {best['epoch']} (val NLL {best['val_loss']:.4f}), NLL "
-              f"{config.get('nll', 'float32')}, seed {config['seed']}, "
+              f"{config.get('nll', OLD_NLL_FORM)}, seed {config['seed']}, "
               f"{wall_min:.0f} min on 1 CPU thread")
     unit = "px" if sdd else "m"
 

@@ -58,8 +58,8 @@ def bivariate_nll(head: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
     log(1 - rho^2) = log(sech^2 r) = 2 (log 2 - |r| - log(1 + exp(-2|r|))) stays finite where
     tanh(r) rounds to +-1. r is limited to +-20 (tanh(20) is 1 in float64 too; beyond it the term
     z cosh^2(r) would overflow): a head that far out gets no gradient through r, as beyond the cap.
-    The float32 form (sigma = exp(log_sigma), log(1 - tanh^2)) turned the
-    SDD run's parameters to NaN in its fourth epoch: 0 * Inf in the backward of a capped entry.
+    The float32 form (sigma = exp(log_sigma), log(1 - tanh^2)) turned the SDD run's parameters
+    to NaN in its fourth epoch: 0 * Inf in the backward of a capped entry.
     """
     h = head.double()
     t = target.double()
