@@ -13,10 +13,16 @@ add_executable(trajmicro_tests
   host/dataset_test.cpp
   host/benchmark_data_test.cpp
   host/evaluate_test.cpp
+  host/sgcn_reference_test.cpp
+  host/safetensors_spec_test.cpp
   $<TARGET_OBJECTS:trajmicro_alloc_guard>)
 target_link_libraries(trajmicro_tests PRIVATE trajmicro_host GTest::gtest GTest::gtest_main)
 target_compile_features(trajmicro_tests PRIVATE cxx_std_20)
 target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET trajmicro_host_digest)
+  target_link_libraries(trajmicro_tests PRIVATE trajmicro_host_digest)
+  target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_HAVE_SHA256=1)
+endif()
 gtest_discover_tests(trajmicro_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The CLI end to end on the shipped synthetic scenes: it must run, and its JSON must carry the keys.

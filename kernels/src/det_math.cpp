@@ -144,6 +144,11 @@ float log(float x) {
   return ef * kLn2Hi + (ef * kLn2Lo + log_m);
 }
 
+float sigmoid(float x) {
+  // e^-x overflows to +Inf for x < -88.7, and 1 / (1 + Inf) = +0: the right limit, no special case.
+  return 1.0f / (1.0f + exp(-x));
+}
+
 float tanh(float x) {
   if (is_nan(x)) return x;
   const float ax = float_of(bits_of(x) & 0x7fffffffu);

@@ -93,6 +93,12 @@ TEST(DetMath, TanhAccuracy) {
       "tanh", 12.0f, -12.0f, 3.0, [](float x) { return det::tanh(x); }, [](long double x) { return std::tanh(x); });
 }
 
+TEST(DetMath, SigmoidAccuracy) {
+  check_both_signs(
+      "sigmoid", 20.0f, -88.0f, 3.0, [](float x) { return det::sigmoid(x); },
+      [](long double x) { return 1.0L / (1.0L + std::exp(-x)); });
+}
+
 TEST(DetMath, LogAccuracy) {
   auto f = [](float x) { return det::log(x); };
   auto o = [](long double x) { return std::log(x); };
@@ -168,6 +174,12 @@ TEST(DetMath, SpecialValues) {
   EXPECT_EQ(det::tanh(-inf), -1.0f);
   EXPECT_EQ(det::tanh(denorm), denorm);
   EXPECT_TRUE(std::isnan(det::tanh(nan)));
+  // sigmoid
+  EXPECT_EQ(det::sigmoid(0.0f), 0.5f);
+  EXPECT_EQ(det::sigmoid(inf), 1.0f);
+  EXPECT_EQ(det::sigmoid(-inf), 0.0f);
+  EXPECT_EQ(det::sigmoid(-120.0f), 0.0f);  // true value 8e-53: below the smallest subnormal
+  EXPECT_TRUE(std::isnan(det::sigmoid(nan)));
   // sincos_turns
   float s, c;
   det::sincos_turns(0.0f, &s, &c);

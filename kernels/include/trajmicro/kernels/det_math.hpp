@@ -16,6 +16,9 @@ float exp(float x);
 float expm1(float x);
 // Natural logarithm. x < 0 or NaN -> NaN, +-0 -> -Inf, +Inf -> +Inf; subnormal x handled.
 float log(float x);
+// Logistic sigmoid 1 / (1 + e^-x). NaN -> NaN, +Inf -> 1, -Inf -> +0; x < -88.72 -> +0 (e^-x
+// overflows; the true value is below 2^-128, deep in the subnormals).
+float sigmoid(float x);
 // Hyperbolic tangent; odd, |result| <= 1. NaN -> NaN, +-Inf -> +-1.
 float tanh(float x);
 // sin(2 pi t) and cos(2 pi t) for t in turns (any finite t; t - round(t) is exact in float, so

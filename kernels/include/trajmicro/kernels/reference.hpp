@@ -1,0 +1,87 @@
+// Scalar reference kernels: the numeric contract of every building block of the SGCN family.
+//
+// Each kernel states its reduction order. A hand-tuned kernel (tuned.hpp) must give the same bits
+// as its reference: it may reorder independent outputs, vectorise across them, hoist loads and
+// skip terms that are exact zeros (see `aggregate`), but it never reassociates a sum. Sums start
+// from +0.0f and add terms in the stated order; a bias is added after the sum.
+//
+// Buffers are row-major float32 with the shapes given per kernel; "stride" arguments are in
+// floats. Outputs never alias inputs unless a kernel says so. C++17, no heap, no libm: the
+// transcendentals come from det_math.hpp.
+#pragma once
+
+namespace trajmicro::kernels::ref {
+
+// PyTorch's PReLU with one shared slope: v > 0 ? v : slope * v.
+inline float prelu(float v, float slope) { return v > 0.0f ? v : slope * v; }
+
+// y[r][o] = (sum over k = 0..in-1 ascending of x[r][k] * w[o][k]) + b[o], for r < rows.
+// x: rows x in (row stride in), w: out x in (PyTorch Linear layout), b: out or nullptr (no bias),
+// y: rows x out.
+void linear(const float* x, int rows, int in, const float* w, const float* b, int out, float* y);
+
+// Same sum, then PReLU: the graph-convolution feature transform (no bias in SGCN).
+void linear_prelu(const float* x, int rows, int in, const float* w, const float* b, int out, float slope,
+                  float* y);
+
+// Multi-head attention scores over a set of `len` items:
+// scores[h][i][j] = softmax over j of (dot_h(i, j) / scale), with
+// dot_h(i, j) = sum over c = 0..head_dim-1 ascending of q[i][h*head_dim + c] * k[j][h*head_dim + c].
+// q, k: len x (heads * head_dim); scores: heads x len x len. Softmax as in `softmax_row`.
+void attention_scores(const float* q, const float* k, int len, int heads, int head_dim, float scale, float* scores);
+
+// In-place softmax of one row of `len` values: m = max (ascending scan), e_j = exp(x_j - m),
+// s = sum of e_j ascending, x_j = e_j / s. NaN propagates.
+void softmax_row(float* x, int len);
+
+// 1x1 convolution across channels of `plane`-sized images:
+// y[co][p] = (sum over ci ascending of w[co][ci] * x[ci][p]) + b[co] (b may be nullptr).
+// x[ci][p] lives at x[ci * x_channel_stride + p], y[co][p] at y[co * y_channel_stride + p].
+void conv1x1(const float* x, int in_channels, int x_channel_stride, int plane, const float* w, const float* b,
+             int out_channels, int y_channel_stride, float* y);
+
+// Spatial-temporal fusion on one head's T maps (T channels of `plane` values, strided as in
+// conv1x1): y = PReLU(conv1x1(x) + b) + x.
+void fusion(const float* x, int channels, int x_channel_stride, int plane, const float* w, const float* b,
+            float slope, int y_channel_stride, float* y);
+
+// One asymmetric-convolution layer of the interaction mask on a (channels, height, width) image:
+// y = PReLU(c13 + c31) + x with
+//   c13[co][r][c] = (sum over ci, then kc = 0..2 ascending, of w13[co][ci][kc] * x[ci][r][c+kc-1]) + b13[co],
+//   c31[co][r][c] =  sum over ci, then kr = 0..2 ascending, of w31[co][ci][kr] * x[ci][r+kr-1][c],
+// out-of-range taps skipped (zero padding). w13: (co, ci, 1, 3), w31: (co, ci, 3, 1) as stored.
+void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
+                     const float* b13, float slope, float* y);
+
+// In place: v = det::sigmoid(v).
+void sigmoid(float* v, int count);
+
+// Interaction mask on `heads` maps of rows x cols sigmoid values (heads outer, map stride
+// rows * cols), in place, then the identity: keep m where m > threshold, else 0, and add 1 on the
+// diagonal (i == j) of every head. Fixed: threshold 0.5. Adaptive: threshold at (i, j) is the
+// head mean ((m_0 + m_1) + m_2 + ...) / heads, taken before any entry is changed.
+void mask_fixed(float* m, int heads, int rows, int cols);
+void mask_adaptive(float* m, int heads, int rows, int cols);
+
+// Z = ZeroSoftmax(a * m) per row of `len`: t_j = exp(a_j * m_j) - 1, y_j = t_j * t_j,
+// s = sum of y_j ascending, z_j = y_j / (s + 1e-5). Entries with a_j * m_j == 0 give exact 0.
+// a, m, z: rows x len. z may alias m.
+void zero_softmax(const float* a, const float* m, int rows, int len, float* z);
+
+// Graph aggregation y = Z X: y[i][f] = sum over j = 0..len-1 ascending of z[i][j] * x[j][f], with
+// z: rows x len, x[j][f] at x[j * x_row_stride + f], y: rows x features. A term with z[i][j] == 0
+// adds an exact zero (for finite x), so an implementation may skip it: the sum starts at +0 and
+// never becomes -0, hence acc + (+-0) == acc bit for bit.
+void aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y);
+
+// 3x3 convolution, padding 1, on (in_channels, height, width) -> (out_channels, height, width):
+// y[co][r][c] = (sum over ci, kr, kc ascending (ci outermost) of w[co][ci][kr][kc] * x[ci][r+kr-1][c+kc-1]) + b[co],
+// out-of-range taps skipped; then PReLU; then, if residual, + x[co][r][c] (needs in == out).
+void conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
+                   int out_channels, float slope, bool residual, float* y);
+
+// Mean over `count` vectors of `len` values: y[l] = (((v_0 + v_1) + v_2) + ...) / count, with
+// v_k[l] at v[k * stride + l].
+void mean_of(const float* v, int count, int stride, int len, float* y);
+
+}  // namespace trajmicro::kernels::ref

@@ -1,0 +1,110 @@
+// The C++ float reference against the PyTorch goldens, every named stage of every golden scene,
+// from the golden input (the rule of tests/golden/index.json: |cpp - torch| <= 1e-5 |torch| + 1e-6).
+#include "trajmicro/host/sgcn_reference.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "../support/golden.hpp"
+#ifdef TRAJMICRO_HAVE_SHA256
+#include "trajmicro/host/sha256.hpp"
+#endif
+
+namespace trajmicro {
+namespace {
+
+using host::SafetensorsFile;
+using host::SgcnReference;
+using host::SgcnSpec;
+
+// Stage outputs in forward order, and the golden inputs each stage is fed when run alone.
+struct Stage {
+  const char* name;
+  std::vector<const char*> inputs;
+};
+const Stage kStages[] = {
+    {"attention_spatial", {}},
+    {"attention_temporal", {}},
+    {"fused_spatial", {"attention_spatial"}},
+    {"mask_spatial", {"fused_spatial", "attention_temporal"}},
+    {"mask_temporal", {"fused_spatial", "attention_temporal"}},
+    {"adjacency_spatial", {"attention_spatial", "attention_temporal", "mask_spatial", "mask_temporal"}},
+    {"adjacency_temporal", {"attention_spatial", "attention_temporal", "mask_spatial", "mask_temporal"}},
+    {"gcn_spatial_temporal", {"adjacency_spatial", "adjacency_temporal"}},
+    {"gcn_temporal_spatial", {"adjacency_spatial", "adjacency_temporal"}},
+    {"gcn_fused", {"adjacency_spatial", "adjacency_temporal"}},
+    {"tcn_output", {"gcn_fused"}},
+    {"head_per_head", {"tcn_output"}},
+    {"output", {"tcn_output"}},
+};
+
+// Runs the one stage that produces `name`, on the golden values of its inputs.
+host::SgcnTrace run_stage_alone(const SgcnReference& model, const Stage& stage, const std::vector<float>& input,
+                                const SafetensorsFile& golden, int n) {
+  host::SgcnTrace in, out;
+  for (const char* name : stage.inputs) in[name] = golden.f32(name);
+  const std::string s = stage.name;
+  if (s.rfind("attention_", 0) == 0) model.attention_stage(input, n, out);
+  else if (s == "fused_spatial") model.fusion_stage(in, n, out);
+  else if (s.rfind("mask_", 0) == 0) model.mask_stage(in, n, out);
+  else if (s.rfind("adjacency_", 0) == 0) model.adjacency_stage(in, n, out);
+  else if (s.rfind("gcn_", 0) == 0) model.gcn_stage(input, in, n, out);
+  else if (s == "tcn_output") model.tcn_stage(in, n, out);
+  else model.head_stage(in, n, out);
+  return out;
+}
+
+// Every stage alone must meet the index's rule, and so must the output of the whole chain. Inside
+// the chain, intermediate stages inherit the rounding differences of everything before them;
+// their end-to-end agreement is printed (docs/results.md) but only the final output is held to
+// the rule, since a stage that cancels (e.g. a head output near zero made of larger terms)
+// amplifies upstream differences no stage can remove.
+void check_set(const std::string& set_name) {
+  const test::GoldenIndex index = test::load_golden_index();
+  const test::GoldenSet* set = nullptr;
+  for (const auto& s : index.sets) {
+    if (s.name == set_name) set = &s;
+  }
+  ASSERT_NE(set, nullptr) << set_name << " missing from tests/golden/index.json";
+  const SgcnSpec spec = SgcnSpec::load(set->spec);
+  if (!std::filesystem::exists(spec.weights)) GTEST_SKIP() << "weights not present: " << spec.weights;
+  ASSERT_EQ(spec.sha256, set->weights_sha256) << "the goldens were made from other weights than " << set->spec;
+#ifdef TRAJMICRO_HAVE_SHA256  // native builds; cross builds rely on the same check made natively
+  ASSERT_EQ(host::sha256_of_file(spec.weights), spec.sha256) << spec.weights;
+#endif
+  const SgcnReference model(host::load_sgcn_weights(spec, SafetensorsFile::load(spec.weights)));
+
+  for (const auto& scene : set->scenes) {
+    const SafetensorsFile golden = SafetensorsFile::load(scene.file);
+    const int n = scene.num_agents;
+    const auto input = golden.f32("input");
+    ASSERT_EQ(input.size(), static_cast<std::size_t>(8 * n * model.input_features()));
+    host::SgcnTrace chain;
+    model.forward(input, n, &chain);
+    for (const Stage& stage : kStages) {
+      const auto want = golden.f32(stage.name);
+      const auto alone = run_stage_alone(model, stage, input, golden, n).at(stage.name);
+      const auto& chained = chain.at(stage.name);
+      ASSERT_EQ(alone.size(), want.size()) << scene.name << " " << stage.name;
+      ASSERT_EQ(chained.size(), want.size()) << scene.name << " " << stage.name;
+      const test::Agreement a = test::compare(alone, want, index.relative, index.absolute_floor);
+      const test::Agreement c = test::compare(chained, want, index.relative, index.absolute_floor);
+      std::printf("[golden] %-19s %-27s %-20s alone %.3f  chained %.3f (of the tolerance)\n", set_name.c_str(),
+                  scene.name.c_str(), stage.name, a.worst_ratio, c.worst_ratio);
+      EXPECT_LE(a.worst_ratio, 1.0) << set_name << " " << scene.name << " " << stage.name << " alone, element "
+                                    << a.worst_index << ": C++ " << a.got << " vs PyTorch " << a.want;
+      if (std::string(stage.name) == "output") {
+        EXPECT_LE(c.worst_ratio, 1.0) << set_name << " " << scene.name << " output end to end, element "
+                                      << c.worst_index << ": C++ " << c.got << " vs PyTorch " << c.want;
+      }
+    }
+  }
+}
+
+TEST(SgcnReference, MatchesOfficialMulticlassSgcnGoldens) { check_set("mcsgcn-sdd-official"); }
+TEST(SgcnReference, MatchesOurSgcnEthGoldens) { check_set("sgcn_eth-ours"); }
+
+}  // namespace
+}  // namespace trajmicro

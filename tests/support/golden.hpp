@@ -1,0 +1,84 @@
+// The PyTorch golden vectors (tests/golden, written by training/trajmicro_train/goldens.py): the
+// index, the spec each set's weights belong to, and the tolerance rule of the index.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstddef>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "trajmicro/host/safetensors.hpp"
+#include "trajmicro/host/sgcn_spec.hpp"
+
+namespace trajmicro::test {
+
+inline std::filesystem::path source_dir() { return TRAJMICRO_SOURCE_DIR; }
+
+struct GoldenScene {
+  std::string name;
+  int num_agents = 0;
+  std::filesystem::path file;
+};
+
+struct GoldenSet {
+  std::string name;
+  std::filesystem::path spec;     // the model spec whose weights the set was generated with
+  std::string weights_sha256;     // of the safetensors file the goldens were computed from
+  std::vector<GoldenScene> scenes;
+};
+
+struct GoldenIndex {
+  double relative = 0, absolute_floor = 0;
+  std::vector<GoldenSet> sets;
+};
+
+// Our trained sets use weights/<stem>.json next to their weights; the official checkpoint's spec
+// (with its name map) is codegen/specs/mcsgcn_sdd_official.json.
+inline GoldenIndex load_golden_index() {
+  const auto dir = source_dir() / "tests" / "golden";
+  std::ifstream in(dir / "index.json");
+  const auto j = nlohmann::json::parse(in);
+  GoldenIndex index;
+  index.relative = j["tolerance"]["relative"].get<double>();
+  index.absolute_floor = j["tolerance"]["absolute_floor"].get<double>();
+  for (const auto& s : j["sets"]) {
+    GoldenSet set;
+    set.name = s["name"].get<std::string>();
+    const auto& w = s["weights"];
+    if (w.contains("safetensors_path")) {
+      set.spec = source_dir() / "codegen" / "specs" / "mcsgcn_sdd_official.json";
+      set.weights_sha256 = w["safetensors_sha256"].get<std::string>();
+    } else {
+      set.spec = (source_dir() / w["path"].get<std::string>()).replace_extension(".json");
+      set.weights_sha256 = w["sha256"].get<std::string>();
+    }
+    for (const auto& c : s["scenes"]) {
+      set.scenes.push_back({c["name"].get<std::string>(), c["num_agents"].get<int>(), dir / c["file"].get<std::string>()});
+    }
+    index.sets.push_back(std::move(set));
+  }
+  return index;
+}
+
+// Worst element of |got - want| / (relative |want| + floor): <= 1 passes the index's rule.
+struct Agreement {
+  double worst_ratio = 0;
+  std::size_t worst_index = 0;
+  float got = 0, want = 0;
+};
+
+inline Agreement compare(const std::vector<float>& got, const std::vector<float>& want, double relative, double floor) {
+  Agreement a;
+  for (std::size_t i = 0; i < got.size() && i < want.size(); ++i) {
+    const double g = got[i], w = want[i];
+    const double ratio = std::isfinite(g) ? std::fabs(g - w) / (relative * std::fabs(w) + floor) : 1e30;
+    if (ratio > a.worst_ratio) a = {ratio, i, got[i], want[i]};
+  }
+  return a;
+}
+
+}  // namespace trajmicro::test
