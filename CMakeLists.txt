@@ -18,6 +18,8 @@ add_compile_options(-ffp-contract=off -fno-math-errno -Wall -Wextra -Wpedantic -
 add_library(trajmicro_firmware_flags INTERFACE)
 target_compile_options(trajmicro_firmware_flags INTERFACE -fno-exceptions -fno-rtti)
 target_compile_features(trajmicro_firmware_flags INTERFACE cxx_std_17)
+add_library(trajmicro::firmware_flags ALIAS trajmicro_firmware_flags)
+include(cmake/TrajmicroModel.cmake)
 
 # Eigen is header-only: kernels may use it with fixed sizes or Map over caller buffers, never with
 # heap storage (EIGEN_NO_MALLOC makes any hidden allocation an assertion failure).
@@ -57,6 +59,9 @@ if(TRAJMICRO_BUILD_HOST)
     find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
   endif()
   add_subdirectory(core/host)
+  if(NOT CMAKE_CROSSCOMPILING)
+    add_subdirectory(codegen)
+  endif()
   add_subdirectory(tools/trajmicro)
   if(TRAJMICRO_BUILD_TESTS)
     if(CMAKE_CROSSCOMPILING)

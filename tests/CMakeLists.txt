@@ -4,6 +4,21 @@ include(GoogleTest)
 add_library(trajmicro_alloc_guard OBJECT support/alloc_guard.cpp)
 target_compile_features(trajmicro_alloc_guard PRIVATE cxx_std_20)
 
+# Generated models for the bit-exactness tests (tests/host/generated_model_test.cpp): our SGCN ETH
+# weights always; the authors' Multiclass-SGCN SDD checkpoint when ../shared/checkpoints has it
+# (it is read from there, never copied).
+trajmicro_add_model(sgcn_eth_16 SPEC ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json MAX_AGENTS 16 KERNELS ref)
+trajmicro_add_model(sgcn_eth_64 SPEC ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json MAX_AGENTS 64 KERNELS ref)
+set(generated_models sgcn_eth_16 sgcn_eth_64)
+set(official_weights ${PROJECT_SOURCE_DIR}/../shared/checkpoints/multiclass-sgcn-sdd/val_best.safetensors)
+if(EXISTS ${official_weights})
+  foreach(m 16 64)
+    trajmicro_add_model(mcsgcn_official_${m} SPEC ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json
+                        MAX_AGENTS ${m} KERNELS ref)
+    list(APPEND generated_models mcsgcn_official_${m})
+  endforeach()
+endif()
+
 add_executable(trajmicro_tests
   core/validate_test.cpp
   core/rng_sampling_test.cpp
@@ -15,10 +30,20 @@ add_executable(trajmicro_tests
   host/evaluate_test.cpp
   host/sgcn_reference_test.cpp
   host/safetensors_spec_test.cpp
+  host/generated_model_test.cpp
   $<TARGET_OBJECTS:trajmicro_alloc_guard>)
 target_link_libraries(trajmicro_tests PRIVATE trajmicro_host GTest::gtest GTest::gtest_main)
 target_compile_features(trajmicro_tests PRIVATE cxx_std_20)
 target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(trajmicro_tests PRIVATE ${generated_models})
+if(EXISTS ${official_weights})
+  target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_HAVE_OFFICIAL_MODEL=1)
+endif()
+# 1000 random scenes per generated model in optimised builds; the -O0 and sanitizer builds check
+# 100 (the float reference is slow there) and prove their bits equal through the committed digest.
+if(CMAKE_BUILD_TYPE STREQUAL "Debug" OR CMAKE_CXX_FLAGS MATCHES "sanitize")
+  target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_RANDOM_SCENES=100)
+endif()
 if(TARGET trajmicro_host_digest)
   target_link_libraries(trajmicro_tests PRIVATE trajmicro_host_digest)
   target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_HAVE_SHA256=1)

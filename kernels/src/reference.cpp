@@ -5,11 +5,11 @@
 
 namespace trajmicro::kernels::ref {
 
-void linear(const float* x, int rows, int in, const float* w, const float* b, int out, float* y) {
+void linear(const float* x, int rows, int in, int x_row_stride, const float* w, const float* b, int out, float* y) {
   for (int r = 0; r < rows; ++r) {
     for (int o = 0; o < out; ++o) {
       float acc = 0.0f;
-      for (int k = 0; k < in; ++k) acc += x[r * in + k] * w[o * in + k];
+      for (int k = 0; k < in; ++k) acc += x[r * x_row_stride + k] * w[o * in + k];
       y[r * out + o] = b != nullptr ? acc + b[o] : acc;
     }
   }
@@ -17,7 +17,7 @@ void linear(const float* x, int rows, int in, const float* w, const float* b, in
 
 void linear_prelu(const float* x, int rows, int in, const float* w, const float* b, int out, float slope,
                   float* y) {
-  linear(x, rows, in, w, b, out, y);
+  linear(x, rows, in, in, w, b, out, y);
   for (int i = 0; i < rows * out; ++i) y[i] = prelu(y[i], slope);
 }
 
@@ -58,15 +58,15 @@ void conv1x1(const float* x, int in_channels, int x_channel_stride, int plane, c
   }
 }
 
+void fusion_channel(const float* x, int channels, int x_channel_stride, int plane, const float* w, const float* b,
+                    float slope, int c, float* y) {
+  conv1x1(x, channels, x_channel_stride, plane, w + c * channels, b + c, 1, plane, y);
+  for (int p = 0; p < plane; ++p) y[p] = prelu(y[p], slope) + x[c * x_channel_stride + p];
+}
+
 void fusion(const float* x, int channels, int x_channel_stride, int plane, const float* w, const float* b,
             float slope, int y_channel_stride, float* y) {
-  conv1x1(x, channels, x_channel_stride, plane, w, b, channels, y_channel_stride, y);
-  for (int c = 0; c < channels; ++c) {
-    for (int p = 0; p < plane; ++p) {
-      float& v = y[c * y_channel_stride + p];
-      v = prelu(v, slope) + x[c * x_channel_stride + p];
-    }
-  }
+  for (int c = 0; c < channels; ++c) fusion_channel(x, channels, x_channel_stride, plane, w, b, slope, c, y + c * y_channel_stride);
 }
 
 void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
@@ -95,6 +95,16 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
       }
     }
   }
+}
+
+void copy_rows(const float* x, int rows, int cols, int x_row_stride, float* y, int y_row_stride) {
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) y[r * y_row_stride + c] = x[r * x_row_stride + c];
+  }
+}
+
+void add(float* y, const float* x, int count) {
+  for (int i = 0; i < count; ++i) y[i] = y[i] + x[i];
 }
 
 void sigmoid(float* v, int count) {

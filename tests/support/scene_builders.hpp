@@ -24,4 +24,42 @@ Scene<MaxAgents> make_linear_scene(int n) {
   return s;
 }
 
+// Deterministic pseudo-random scenes that every target builds bit for bit alike (integer
+// xorshift, exact float conversions; no <random>, whose distributions differ between standard
+// libraries). n agents on noisy walks in a 30 x 30 box, every fifth agent standing still, classes
+// cycling through 0..5; `state` advances with each call.
+inline std::uint32_t xorshift32(std::uint32_t* state) {
+  std::uint32_t x = *state;
+  x ^= x << 13;
+  x ^= x >> 17;
+  x ^= x << 5;
+  *state = x;
+  return x;
+}
+// A multiple of 1/128 in [-range/2, range/2] (range in 1/128 units, so the value is exact).
+inline float xorshift_value(std::uint32_t* state, std::uint32_t range) {
+  return static_cast<float>(static_cast<int>(xorshift32(state) % (range + 1u)) - static_cast<int>(range / 2u)) / 128.0f;
+}
+
+template <int MaxAgents>
+Scene<MaxAgents> make_pseudo_random_scene(int n, std::uint32_t* state) {
+  Scene<MaxAgents> s{};
+  s.num_agents = n;
+  for (int i = 0; i < n && i < MaxAgents; ++i) {
+    float x = xorshift_value(state, 3840u), y = xorshift_value(state, 3840u);  // +-15
+    const float vx = xorshift_value(state, 204u), vy = xorshift_value(state, 204u);  // +-0.8 per step
+    for (int t = 0; t < kObsLen; ++t) {
+      s.positions[i][t] = Point{x, y};
+      if (i % 5 != 4) {
+        x += vx + xorshift_value(state, 12u);
+        y += vy + xorshift_value(state, 12u);
+      }
+    }
+    s.observed_mask[i] = Scene<MaxAgents>::kAllObserved;
+    s.agent_ids[i] = 1000 + i;
+    s.class_ids[i] = static_cast<std::int8_t>(i % kNumAgentClasses);
+  }
+  return s;
+}
+
 }  // namespace trajmicro::test

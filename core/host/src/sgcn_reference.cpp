@@ -23,20 +23,18 @@ Buffer zeros(int count) { return Buffer(static_cast<std::size_t>(count), 0.0f); 
 // e = motion_embed(x[0..motion)) [+ class_embed(x[motion..motion+6))], Q = query(e), K = key(e),
 // scores (4, len, len) = softmax(Q_h K_h^T / 8).
 Buffer attention(const SgcnWeights& w, const std::string& branch, const float* x, int len, int stride, int motion) {
-  Buffer motion_in = zeros(len * motion), e = zeros(len * kW);
-  for (int i = 0; i < len; ++i) std::copy_n(x + i * stride, motion, motion_in.begin() + i * motion);
-  ref::linear(motion_in.data(), len, motion, w.data(branch + ".motion_embed.weight"),
-              w.data(branch + ".motion_embed.bias"), kW, e.data());
+  Buffer e = zeros(len * kW);
+  ref::linear(x, len, motion, stride, w.data(branch + ".motion_embed.weight"), w.data(branch + ".motion_embed.bias"),
+              kW, e.data());
   if (w.class_features) {
-    Buffer class_in = zeros(len * 6), class_e = zeros(len * kW);
-    for (int i = 0; i < len; ++i) std::copy_n(x + i * stride + motion, 6, class_in.begin() + i * 6);
-    ref::linear(class_in.data(), len, 6, w.data(branch + ".class_embed.weight"), w.data(branch + ".class_embed.bias"),
-                kW, class_e.data());
-    for (int k = 0; k < len * kW; ++k) e[k] = e[k] + class_e[k];
+    Buffer class_e = zeros(len * kW);
+    ref::linear(x + motion, len, kNumAgentClasses, stride, w.data(branch + ".class_embed.weight"),
+                w.data(branch + ".class_embed.bias"), kW, class_e.data());
+    ref::add(e.data(), class_e.data(), len * kW);
   }
   Buffer q = zeros(len * kW), k = zeros(len * kW), scores = zeros(kH * len * len);
-  ref::linear(e.data(), len, kW, w.data(branch + ".query.weight"), w.data(branch + ".query.bias"), kW, q.data());
-  ref::linear(e.data(), len, kW, w.data(branch + ".key.weight"), w.data(branch + ".key.bias"), kW, k.data());
+  ref::linear(e.data(), len, kW, kW, w.data(branch + ".query.weight"), w.data(branch + ".query.bias"), kW, q.data());
+  ref::linear(e.data(), len, kW, kW, w.data(branch + ".key.weight"), w.data(branch + ".key.bias"), kW, k.data());
   ref::attention_scores(q.data(), k.data(), len, kH, kG, 8.0f, scores.data());  // sqrt(model width)
   return scores;
 }
@@ -177,7 +175,7 @@ void SgcnReference::gcn_stage(const std::vector<float>& v, const SgcnTrace& in, 
     const int at = i * kH * kT * kG;
     ref::conv1x1(st.data() + at, kH, kT * kG, kT * kG, w.data("head_mix.weight"), nullptr, kH, kT * kG,
                  hidden.data() + at);
-    for (int k = 0; k < kH * kT * kG; ++k) hidden[at + k] = hidden[at + k] + ts[at + k];
+    ref::add(hidden.data() + at, ts.data() + at, kH * kT * kG);
   }
   out["gcn_spatial_temporal"] = std::move(st);
   out["gcn_temporal_spatial"] = std::move(ts);
@@ -213,7 +211,7 @@ void SgcnReference::tcn_stage(const SgcnTrace& in, int n, SgcnTrace& out) const 
 void SgcnReference::head_stage(const SgcnTrace& in, int n, SgcnTrace& out) const {
   const Buffer& tcn = in.at("tcn_output");
   Buffer per_head = zeros(n * kP * kH * 5);
-  ref::linear(tcn.data(), n * kP * kH, kG, w_.data("output.weight"), w_.data("output.bias"), 5, per_head.data());
+  ref::linear(tcn.data(), n * kP * kH, kG, kG, w_.data("output.weight"), w_.data("output.bias"), 5, per_head.data());
   Buffer result = zeros(kP * n * 5);
   for (int i = 0; i < n; ++i) {
     for (int p = 0; p < kP; ++p) {

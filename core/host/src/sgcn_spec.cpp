@@ -152,7 +152,8 @@ SgcnSpec SgcnSpec::load(const std::filesystem::path& path) {
     if (it->second != shape) fail(path, "tensors." + name + " is " + shape_text(it->second) + ", expected " + shape_text(shape));
   }
   if (declared.size() != expected.size()) {
-    for (const auto& [name, shape] : declared) {
+    for (const auto& entry : declared) {
+      const std::string& name = entry.first;
       if (std::none_of(expected.begin(), expected.end(), [&](const auto& e) { return e.first == name; })) {
         fail(path, "tensors has '" + name + "', which the architecture does not use");
       }

@@ -16,11 +16,12 @@ namespace trajmicro::kernels::ref {
 inline float prelu(float v, float slope) { return v > 0.0f ? v : slope * v; }
 
 // y[r][o] = (sum over k = 0..in-1 ascending of x[r][k] * w[o][k]) + b[o], for r < rows.
-// x: rows x in (row stride in), w: out x in (PyTorch Linear layout), b: out or nullptr (no bias),
-// y: rows x out.
-void linear(const float* x, int rows, int in, const float* w, const float* b, int out, float* y);
+// x[r][k] at x[r * x_row_stride + k], w: out x in (PyTorch Linear layout), b: out or nullptr (no
+// bias), y: rows x out.
+void linear(const float* x, int rows, int in, int x_row_stride, const float* w, const float* b, int out, float* y);
 
-// Same sum, then PReLU: the graph-convolution feature transform (no bias in SGCN).
+// The same sum on contiguous rows (x_row_stride == in), then PReLU: the graph-convolution
+// feature transform (no bias in SGCN).
 void linear_prelu(const float* x, int rows, int in, const float* w, const float* b, int out, float slope,
                   float* y);
 
@@ -41,9 +42,13 @@ void conv1x1(const float* x, int in_channels, int x_channel_stride, int plane, c
              int out_channels, int y_channel_stride, float* y);
 
 // Spatial-temporal fusion on one head's T maps (T channels of `plane` values, strided as in
-// conv1x1): y = PReLU(conv1x1(x) + b) + x.
+// conv1x1): y = PReLU(conv1x1(x) + b) + x, computed channel by channel with fusion_channel.
 void fusion(const float* x, int channels, int x_channel_stride, int plane, const float* w, const float* b,
             float slope, int y_channel_stride, float* y);
+// One output channel c of the fusion: y[p] = PReLU(conv1x1 channel c + b[c]) + x[c][p], so a
+// caller can produce one step's fused maps at a time.
+void fusion_channel(const float* x, int channels, int x_channel_stride, int plane, const float* w, const float* b,
+                    float slope, int c, float* y);
 
 // One asymmetric-convolution layer of the interaction mask on a (channels, height, width) image:
 // y = PReLU(c13 + c31) + x with
@@ -52,6 +57,12 @@ void fusion(const float* x, int channels, int x_channel_stride, int plane, const
 // out-of-range taps skipped (zero padding). w13: (co, ci, 1, 3), w31: (co, ci, 3, 1) as stored.
 void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
                      const float* b13, float slope, float* y);
+
+// Copies a rows x cols block: y[r * y_row_stride + c] = x[r * x_row_stride + c] (layout changes).
+void copy_rows(const float* x, int rows, int cols, int x_row_stride, float* y, int y_row_stride);
+
+// In place: y[i] = y[i] + x[i].
+void add(float* y, const float* x, int count);
 
 // In place: v = det::sigmoid(v).
 void sigmoid(float* v, int count);
@@ -65,7 +76,7 @@ void mask_adaptive(float* m, int heads, int rows, int cols);
 
 // Z = ZeroSoftmax(a * m) per row of `len`: t_j = exp(a_j * m_j) - 1, y_j = t_j * t_j,
 // s = sum of y_j ascending, z_j = y_j / (s + 1e-5). Entries with a_j * m_j == 0 give exact 0.
-// a, m, z: rows x len. z may alias m.
+// a, m, z: rows x len. z may alias a or m (each element is read before it is written).
 void zero_softmax(const float* a, const float* m, int rows, int len, float* z);
 
 // Graph aggregation y = Z X: y[i][f] = sum over j = 0..len-1 ascending of z[i][j] * x[j][f], with

@@ -14,6 +14,7 @@
 
 #include "trajmicro/host/sgcn_spec.hpp"
 #include "trajmicro/scene.hpp"
+#include "trajmicro/sgcn_features.hpp"
 
 namespace trajmicro::host {
 
@@ -46,26 +47,11 @@ class SgcnReference {
   SgcnWeights w_;
 };
 
-// The model input V (8, n, F) of a scene in model units: (t + 1, dx, dy[, class one-hot]) with
-// dx, dy = p_t - p_{t-1} (zero at t = 0). An agent without a class (kNoClass) gets all-zero class
-// features.
+// The model input V (8, n, F) of a scene (core's build_sgcn_input) as a vector.
 template <int MaxAgents>
 std::vector<float> sgcn_input(const Scene<MaxAgents>& scene, bool class_features) {
-  const int n = scene.live_agents();
-  const int f = class_features ? 9 : 3;
-  std::vector<float> v(static_cast<std::size_t>(kObsLen * n * f), 0.0f);
-  for (int t = 0; t < kObsLen; ++t) {
-    for (int i = 0; i < n; ++i) {
-      float* row = v.data() + (t * n + i) * f;
-      row[0] = static_cast<float>(t + 1);
-      if (t > 0) {
-        row[1] = scene.positions[i][t].x - scene.positions[i][t - 1].x;
-        row[2] = scene.positions[i][t].y - scene.positions[i][t - 1].y;
-      }
-      const int c = scene.class_ids[i];
-      if (class_features && c >= 0 && c < kNumAgentClasses) row[3 + c] = 1.0f;
-    }
-  }
+  std::vector<float> v(static_cast<std::size_t>(kObsLen * scene.live_agents() * sgcn_input_features(class_features)));
+  build_sgcn_input(scene, class_features, v.data());
   return v;
 }
 

@@ -1,0 +1,50 @@
+# trajmicro_add_model(<target> SPEC <spec.json> MAX_AGENTS <n> [WEIGHTS <file.safetensors>]
+#                     [NAME <c++ name>] [KERNELS ref|fast])
+#
+# Runs trajmicro-codegen at build time into <binary dir>/generated/<name>/ and wraps the result in
+# a static library <target> (C++17, no exceptions, no RTTI) that links trajmicro::core. Include
+# "<name>.hpp"; the model lives in namespace trajmicro::models::<name>. NAME defaults to the target
+# name, WEIGHTS to the spec's own "weights" entry, KERNELS to fast. The generated files depend on
+# the spec, the weights and the generator, so they are never stale.
+function(trajmicro_add_model target)
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "SPEC;WEIGHTS;MAX_AGENTS;NAME;KERNELS" "")
+  if(NOT ARG_SPEC OR NOT ARG_MAX_AGENTS)
+    message(FATAL_ERROR "trajmicro_add_model(${target}): SPEC and MAX_AGENTS are required")
+  endif()
+  if(ARG_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "trajmicro_add_model(${target}): unknown arguments ${ARG_UNPARSED_ARGUMENTS}")
+  endif()
+  if(NOT ARG_NAME)
+    set(ARG_NAME ${target})
+  endif()
+  if(NOT ARG_KERNELS)
+    set(ARG_KERNELS fast)
+  endif()
+  if(TARGET trajmicro-codegen)
+    set(generator trajmicro-codegen)
+  elseif(TARGET trajmicro::codegen)
+    set(generator trajmicro::codegen)
+  else()
+    message(FATAL_ERROR "trajmicro_add_model: no trajmicro-codegen (build it in-tree or find_package(trajmicro))")
+  endif()
+  get_filename_component(spec "${ARG_SPEC}" ABSOLUTE)
+  set(weights_args)
+  set(weights_dep)
+  if(ARG_WEIGHTS)
+    get_filename_component(weights "${ARG_WEIGHTS}" ABSOLUTE)
+    set(weights_args --weights ${weights})
+    set(weights_dep ${weights})
+  endif()
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/generated/${ARG_NAME})
+  add_custom_command(
+    OUTPUT ${out}/${ARG_NAME}.hpp ${out}/${ARG_NAME}.cpp
+    COMMAND $<TARGET_FILE:${generator}> --spec ${spec} ${weights_args} --max-agents ${ARG_MAX_AGENTS}
+            --name ${ARG_NAME} --out-dir ${out} --kernels ${ARG_KERNELS}
+    DEPENDS ${spec} ${weights_dep} ${generator}
+    COMMENT "trajmicro-codegen: ${ARG_NAME} (MaxAgents ${ARG_MAX_AGENTS})"
+    VERBATIM)
+  add_library(${target} STATIC ${out}/${ARG_NAME}.cpp ${out}/${ARG_NAME}.hpp)
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${out}>)
+  target_link_libraries(${target} PUBLIC trajmicro::core PRIVATE trajmicro::firmware_flags)
+  set_target_properties(${target} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+endfunction()

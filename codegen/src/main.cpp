@@ -1,0 +1,78 @@
+// trajmicro-codegen: model spec + safetensors weights -> static-allocation C++17 forward pass.
+//   trajmicro-codegen --spec S.json [--weights W.safetensors] --max-agents M --name N --out-dir D
+//                     [--kernels ref|fast] [--report]
+// Writes D/N.hpp and D/N.cpp (only when their contents change, so a rebuild stays incremental).
+// Refuses, with a message naming the problem, a malformed spec or weights file, weights whose
+// sha256 differs from the spec's, a MaxAgents outside the supported range and non-finite weights.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "trajmicro/codegen/sgcn.hpp"
+#include "trajmicro/host/safetensors.hpp"
+#include "trajmicro/host/sgcn_spec.hpp"
+#include "trajmicro/host/sha256.hpp"
+
+namespace fs = std::filesystem;
+using namespace trajmicro;
+
+namespace {
+
+void write_if_changed(const fs::path& path, const std::string& text) {
+  std::ifstream in(path, std::ios::binary);
+  if (in) {
+    std::ostringstream old;
+    old << in.rdbuf();
+    if (old.str() == text) return;
+  }
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  if (!out) throw codegen::CodegenError("cannot write " + path.string());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"trajmicro-codegen: generates a static-allocation C++ forward pass from a model spec and its weights"};
+  std::string spec_path, weights_path, name, out_dir, kernels = "ref";
+  int max_agents = 0;
+  bool report = false;
+  app.add_option("--spec", spec_path, "model spec JSON")->required();
+  app.add_option("--weights", weights_path, "safetensors weights (default: the spec's \"weights\")");
+  app.add_option("--max-agents", max_agents, "compile-time agent capacity")->required();
+  app.add_option("--name", name, "C++ namespace and file stem of the generated model")->required();
+  app.add_option("--out-dir", out_dir, "folder for <name>.hpp and <name>.cpp")->required();
+  app.add_option("--kernels", kernels, "kernel set the code calls: ref (scalar reference) or fast (hand-tuned)")
+      ->check(CLI::IsMember({"ref", "fast"}));
+  app.add_flag("--report", report, "print the footprint and FLOP summary");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const host::SgcnSpec spec = host::SgcnSpec::load(spec_path);
+    const fs::path weights_file = weights_path.empty() ? spec.weights : fs::path(weights_path);
+    const std::string digest = host::sha256_of_file(weights_file);
+    if (digest != spec.sha256) {
+      throw codegen::CodegenError(weights_file.string() + " has sha256 " + digest + ", but " + spec_path + " expects " +
+                                  spec.sha256 + ": these are not the weights the spec describes");
+    }
+    const host::SgcnWeights weights = host::load_sgcn_weights(spec, host::SafetensorsFile::load(weights_file));
+    codegen::EmitOptions options;
+    options.name = name;
+    options.max_agents = max_agents;
+    options.kernels = kernels;
+    options.spec_label = fs::path(spec_path).filename().string();
+    options.weights_label = weights_file.filename().string();
+    const codegen::GeneratedFiles files = codegen::emit_sgcn(spec, weights, options);
+    fs::create_directories(out_dir);
+    write_if_changed(fs::path(out_dir) / (name + ".hpp"), files.header);
+    write_if_changed(fs::path(out_dir) / (name + ".cpp"), files.source);
+    if (report) std::fputs(files.report.c_str(), stdout);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "trajmicro-codegen: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

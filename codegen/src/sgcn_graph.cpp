@@ -1,0 +1,276 @@
+// The SGCN-family op graph. Every block calls kernels through the namespace alias `k` with the same
+// arguments, element for element, as the float reference (core/host/src/sgcn_reference.cpp) uses,
+// so the generated forward reproduces its bits; only the grouping into steps and tiles differs.
+#include <algorithm>
+#include <map>
+
+#include "trajmicro/codegen/sgcn.hpp"
+
+namespace trajmicro::codegen {
+namespace {
+
+// Replaces ${key} in a template; `complete` demands that no field is left.
+std::string fill(std::string text, const std::map<std::string, std::string>& values, bool complete = true) {
+  for (const auto& [key, value] : values) {
+    const std::string mark = "${" + key + "}";
+    for (std::size_t at = text.find(mark); at != std::string::npos; at = text.find(mark, at + value.size())) {
+      text.replace(at, mark.size(), value);
+    }
+  }
+  if (complete && text.find("${") != std::string::npos) throw CodegenError("unfilled template field in: " + text);
+  return text;
+}
+
+std::string weight(const std::string& name) {
+  std::string id = "w_" + name;
+  std::replace(id.begin(), id.end(), '.', '_');
+  return id;
+}
+
+// The seven asymmetric-convolution layers, ping-ponging from `first_in` through tiles a and b;
+// returns the calls and leaves the result in `*result`.
+std::string mask_layers(const std::string& stack, const std::string& first_in, const std::string& tile_a,
+                        const std::string& tile_b, const std::string& side, std::string* result) {
+  std::string code;
+  std::string in = first_in;
+  for (int l = 0; l < host::kSgcnMaskLayers; ++l) {
+    const std::string out = (in == tile_a) ? tile_b : tile_a;
+    const std::string p = stack + "." + std::to_string(l);
+    code += fill("    k::asymmetric_conv(${in}, 4, ${side}, ${side}, ${w31}, ${w13}, ${b13}, ${slope}[0], ${out});\n",
+                 {{"in", in}, {"out", out}, {"side", side}, {"w31", weight(p + ".conv3x1.weight")},
+                  {"w13", weight(p + ".conv1x3.weight")}, {"b13", weight(p + ".conv1x3.bias")},
+                  {"slope", weight(p + ".prelu.weight")}});
+    in = out;
+  }
+  *result = in;
+  return code;
+}
+
+}  // namespace
+
+Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents) {
+  if (max_agents < kMinMaxAgents || max_agents > kMaxMaxAgents) {
+    throw CodegenError("MaxAgents " + std::to_string(max_agents) + " outside [" + std::to_string(kMinMaxAgents) + ", " +
+                       std::to_string(kMaxMaxAgents) + "]");
+  }
+  const std::size_t m = static_cast<std::size_t>(max_agents);
+  const std::size_t rows = std::max<std::size_t>(m, 8);  // longest row set: agents or steps
+  const bool classes = spec.class_features;
+  const int f = spec.input_features();
+  const int xf = f - 1;
+  const std::map<std::string, std::string> common = {
+      {"F", std::to_string(f)}, {"XF", std::to_string(xf)}, {"classes", classes ? "true" : "false"}};
+  // Fills the op's own fields first: their values may use the common ones (${F}, ...).
+  auto code = [&](const std::string& text, const std::map<std::string, std::string>& extra = {}) {
+    return fill(fill(text, extra, false), common);
+  };
+  const std::string mask_kernel = spec.mask == host::MaskKind::kFixed ? "mask_fixed" : "mask_adaptive";
+
+  Graph g;
+  g.tensors = {
+      {"input", 8 * m * static_cast<std::size_t>(f), "(8, n, " + std::to_string(f) + ")"},
+      {"attn_e", rows * 64, "(rows, 64)"},
+      {"attn_q", rows * 64, "(rows, 64)"},
+      {"attn_k", rows * 64, "(rows, 64)"},
+      {"spatial_maps", 8 * 4 * m * m, "(8, 4, n, n)"},
+      {"mask_tile_a", 4 * m * m, "(4, n, n)"},
+      {"mask_tile_b", 4 * m * m, "(4, n, n)"},
+      {"spatial_adjacency", 8 * 4 * m * m, "(8, 4, n, n)"},
+      {"temporal_maps", m * 4 * 64, "(n, 4, 8, 8)"},
+      {"tmask_tile_a", 4 * 64, "(4, 8, 8)"},
+      {"tmask_tile_b", 4 * 64, "(4, 8, 8)"},
+      {"st_maps", 8 * 4 * m * 16, "(8, 4, n, 16)"},
+      {"ts_maps", m * 4 * 8 * 16, "(n, 4, 8, 16)"},
+      {"gcn_agg", rows * 16, "(rows, <= 16)"},
+      {"gcn_rows", rows * 16, "(rows, 16)"},
+      {"mix_tile", 4 * 16, "(4, 16)"},
+      {"tcn_image", 8 * 4 * 16, "(8, 4, 16)"},
+      {"tcn_a", 12 * 4 * 16, "(12, 4, 16)"},
+      {"tcn_b", 12 * 4 * 16, "(12, 4, 16)"},
+      {"head_tile", 12 * 4 * 5, "(12, 4, 5)"},
+      {"head_mean", 5, "(5)"},
+  };
+  if (classes) g.tensors.push_back({"attn_class", rows * 64, "(rows, 64)"});
+  std::vector<std::string> attn_scratch = {"attn_e", "attn_q", "attn_k"};
+  if (classes) attn_scratch.push_back("attn_class");
+
+  auto attention_block = [&](const std::string& branch, const std::string& x, const std::string& len,
+                             const std::string& stride, const std::string& motion, const std::string& out) {
+    std::string s = code("    k::linear(${x}, ${len}, ${motion}, ${stride}, ${we}, ${be}, 64, attn_e);\n",
+                         {{"x", x}, {"len", len}, {"motion", motion}, {"stride", stride},
+                          {"we", weight(branch + ".motion_embed.weight")}, {"be", weight(branch + ".motion_embed.bias")}});
+    if (classes) {
+      s += code("    k::linear(${x} + ${motion}, ${len}, 6, ${stride}, ${wc}, ${bc}, 64, attn_class);\n"
+                "    k::add(attn_e, attn_class, ${len} * 64);\n",
+                {{"x", x}, {"len", len}, {"motion", motion}, {"stride", stride},
+                 {"wc", weight(branch + ".class_embed.weight")}, {"bc", weight(branch + ".class_embed.bias")}});
+    }
+    s += code("    k::linear(attn_e, ${len}, 64, 64, ${wq}, ${bq}, 64, attn_q);\n"
+              "    k::linear(attn_e, ${len}, 64, 64, ${wk}, ${bk}, 64, attn_k);\n"
+              "    k::attention_scores(attn_q, attn_k, ${len}, 4, 16, 8.0f, ${out});\n",
+              {{"len", len}, {"out", out}, {"wq", weight(branch + ".query.weight")}, {"bq", weight(branch + ".query.bias")},
+               {"wk", weight(branch + ".key.weight")}, {"bk", weight(branch + ".key.bias")}});
+    return s;
+  };
+  // FLOPs per attention item besides its motion embedding: class embedding + add, Q and K.
+  const double embed = (classes ? 2 * 6 * 64 + 64 : 0) + 2 * 2 * 64 * 64;
+
+  g.ops.push_back({"model input V = (t + 1, dx, dy[, class one-hot]) per step and agent",
+                   {},
+                   {"input"},
+                   code("  build_sgcn_input(scene, ${classes}, input);\n"),
+                   {0, 8 * 2, 0}});
+
+  std::string spatial_attention = "  for (int t = 0; t < 8; ++t) {\n" +
+                                  attention_block("spatial_attn", "input + t * n * ${F} + 1", "n", "${F}", "2",
+                                                  "spatial_maps + t * 4 * n * n") +
+                                  "  }\n";
+  g.ops.push_back({"1. spatial attention per step over agents -> spatial_maps (8, 4, n, n)",
+                   {"input"},
+                   {"spatial_maps", "attn_e", "attn_q", "attn_k"},
+                   code(spatial_attention),
+                   {0, 8 * (2 * 2 * 64 + embed), 8 * (4 * 16 * 2 + 4 * 4)}});
+  if (classes) g.ops.back().writes.push_back("attn_class");
+
+  std::string result;
+  std::string spatial_mask = "  for (int t = 0; t < 8; ++t) {\n"
+                             "    for (int h = 0; h < 4; ++h) {\n"
+                             "      k::fusion_channel(spatial_maps + h * n * n, 8, 4 * n * n, n * n, ${wf}, ${bf}, ${sf}[0], t,\n"
+                             "                        mask_tile_a + h * n * n);\n"
+                             "    }\n";
+  spatial_mask = fill(spatial_mask, {{"wf", weight("fusion_conv.weight")}, {"bf", weight("fusion_conv.bias")},
+                                     {"sf", weight("fusion_prelu.weight")}});
+  spatial_mask += mask_layers("spatial_mask_layers", "mask_tile_a", "mask_tile_a", "mask_tile_b", "n", &result);
+  spatial_mask += fill("    k::sigmoid(${r}, 4 * n * n);\n"
+                       "    k::${mask}(${r}, 4, n, n);\n"
+                       "    k::zero_softmax(spatial_maps + t * 4 * n * n, ${r}, 4 * n, n, spatial_adjacency + t * 4 * n * n);\n"
+                       "  }\n",
+                       {{"r", result}, {"mask", mask_kernel}});
+  g.ops.push_back({"3-6. spatial fusion, interaction mask and ZeroSoftmax adjacency, one step at a time in two tiles",
+                   {"spatial_maps"},
+                   {"spatial_adjacency", "mask_tile_a", "mask_tile_b"},
+                   spatial_mask,
+                   {0, 0, 8 * 4 * (2 * 8 + 2 + 7 * (2 * 4 * 6 + 4) + 8 + 6)}});
+
+  std::string temporal_attention = "  for (int i = 0; i < n; ++i) {\n" +
+                                   attention_block("temporal_attn", "input + i * ${F}", "8", "n * ${F}", "3",
+                                                   "temporal_maps + i * 4 * 64") +
+                                   "  }\n";
+  g.ops.push_back({"2. temporal attention per agent over steps -> temporal_maps (n, 4, 8, 8)",
+                   {"input"},
+                   attn_scratch,
+                   code(temporal_attention),
+                   {0, 8 * (2 * 3 * 64 + embed) + 4 * 64 * (16 * 2 + 4), 0}});
+  g.ops.back().writes.insert(g.ops.back().writes.begin(), "temporal_maps");
+
+  std::string temporal_mask = "  for (int i = 0; i < n; ++i) {\n";
+  temporal_mask += mask_layers("temporal_mask_layers", "temporal_maps + i * 4 * 64", "tmask_tile_a", "tmask_tile_b", "8",
+                               &result);
+  temporal_mask += fill("    k::sigmoid(${r}, 4 * 64);\n"
+                        "    k::${mask}(${r}, 4, 8, 8);\n"
+                        "    k::zero_softmax(temporal_maps + i * 4 * 64, ${r}, 4 * 8, 8, temporal_maps + i * 4 * 64);\n"
+                        "  }\n",
+                        {{"r", result}, {"mask", mask_kernel}});
+  g.ops.push_back({"4-6. temporal interaction mask and adjacency per agent; the adjacency replaces the maps in place",
+                   {"temporal_maps"},
+                   {"temporal_maps", "tmask_tile_a", "tmask_tile_b"},
+                   temporal_mask,
+                   {0, 4 * 64 * (7 * (2 * 4 * 6 + 4) + 8 + 6), 0}});
+
+  g.ops.push_back(
+      {"7. ST branch, spatial: st_maps[t][h] = PReLU(W (Z_s[t][h] X[t])) (8, 4, n, 16)",
+       {"spatial_adjacency", "input"},
+       {"st_maps", "gcn_agg"},
+       code("  for (int t = 0; t < 8; ++t) {\n"
+            "    for (int h = 0; h < 4; ++h) {\n"
+            "      k::aggregate(spatial_adjacency + (t * 4 + h) * n * n, n, n, input + t * n * ${F} + 1, ${F}, ${XF}, gcn_agg);\n"
+            "      k::linear_prelu(gcn_agg, n, ${XF}, ${w}, nullptr, 16, ${s}[0], st_maps + (t * 4 + h) * n * 16);\n"
+            "    }\n"
+            "  }\n",
+            {{"w", weight("gcn_st_spatial.linear.weight")}, {"s", weight("gcn_st_spatial.prelu.weight")}}),
+       {0, 32.0 * (2 * xf * 16 + 1), 32.0 * 2 * xf}});
+
+  g.ops.push_back(
+      {"7. ST branch, temporal, in place per (agent, head): st_maps[.][h][i] = PReLU(W (Z_t[i][h] st_maps[.][h][i]))",
+       {"temporal_maps", "st_maps"},
+       {"st_maps", "gcn_agg", "gcn_rows"},
+       code("  for (int i = 0; i < n; ++i) {\n"
+            "    for (int h = 0; h < 4; ++h) {\n"
+            "      k::aggregate(temporal_maps + (i * 4 + h) * 64, 8, 8, st_maps + (h * n + i) * 16, 4 * n * 16, 16, gcn_agg);\n"
+            "      k::linear_prelu(gcn_agg, 8, 16, ${w}, nullptr, 16, ${s}[0], gcn_rows);\n"
+            "      k::copy_rows(gcn_rows, 8, 16, 16, st_maps + (h * n + i) * 16, 4 * n * 16);\n"
+            "    }\n"
+            "  }\n",
+            {{"w", weight("gcn_st_temporal.linear.weight")}, {"s", weight("gcn_st_temporal.prelu.weight")}}),
+       {0, 4.0 * (2 * 64 * 16 + 2 * 8 * 16 * 16 + 8 * 16), 0}});
+
+  g.ops.push_back(
+      {"7. TS branch, temporal: ts_maps[i][h] = PReLU(W (Z_t[i][h] X_i)) (n, 4, 8, 16)",
+       {"temporal_maps", "input"},
+       {"ts_maps", "gcn_agg"},
+       code("  for (int i = 0; i < n; ++i) {\n"
+            "    for (int h = 0; h < 4; ++h) {\n"
+            "      k::aggregate(temporal_maps + (i * 4 + h) * 64, 8, 8, input + i * ${F} + 1, n * ${F}, ${XF}, gcn_agg);\n"
+            "      k::linear_prelu(gcn_agg, 8, ${XF}, ${w}, nullptr, 16, ${s}[0], ts_maps + (i * 4 + h) * 8 * 16);\n"
+            "    }\n"
+            "  }\n",
+            {{"w", weight("gcn_ts_temporal.linear.weight")}, {"s", weight("gcn_ts_temporal.prelu.weight")}}),
+       {0, 4.0 * (2 * 64 * xf + 2 * 8 * xf * 16 + 8 * 16), 0}});
+
+  g.ops.push_back(
+      {"7. TS branch, spatial, in place per (step, head): ts_maps[.][h][t] = PReLU(W (Z_s[t][h] ts_maps[.][h][t]))",
+       {"spatial_adjacency", "ts_maps"},
+       {"ts_maps", "gcn_agg", "gcn_rows"},
+       code("  for (int t = 0; t < 8; ++t) {\n"
+            "    for (int h = 0; h < 4; ++h) {\n"
+            "      k::aggregate(spatial_adjacency + (t * 4 + h) * n * n, n, n, ts_maps + (h * 8 + t) * 16, 4 * 8 * 16, 16,\n"
+            "                   gcn_agg);\n"
+            "      k::linear_prelu(gcn_agg, n, 16, ${w}, nullptr, 16, ${s}[0], gcn_rows);\n"
+            "      k::copy_rows(gcn_rows, n, 16, 16, ts_maps + (h * 8 + t) * 16, 4 * 8 * 16);\n"
+            "    }\n"
+            "  }\n",
+            {{"w", weight("gcn_ts_spatial.linear.weight")}, {"s", weight("gcn_ts_spatial.prelu.weight")}}),
+       {0, 32.0 * (2 * 16 * 16 + 16), 32.0 * 2 * 16}});
+
+  g.ops.push_back(
+      {"7. H = head_mix(ST) + TS, per agent and step over the 4 heads, into ts_maps",
+       {"st_maps", "ts_maps"},
+       {"ts_maps", "mix_tile"},
+       code("  for (int i = 0; i < n; ++i) {\n"
+            "    for (int t = 0; t < 8; ++t) {\n"
+            "      k::conv1x1(st_maps + (t * 4 * n + i) * 16, 4, n * 16, 16, ${w}, nullptr, 4, 16, mix_tile);\n"
+            "      for (int h = 0; h < 4; ++h) k::add(ts_maps + ((i * 4 + h) * 8 + t) * 16, mix_tile + h * 16, 16);\n"
+            "    }\n"
+            "  }\n",
+            {{"w", weight("head_mix.weight")}}),
+       {0, 8.0 * 4 * 16 * (2 * 4 + 1), 0}});
+
+  std::string tcn = "  for (int i = 0; i < n; ++i) {\n"
+                    "    for (int h = 0; h < 4; ++h) k::copy_rows(ts_maps + (i * 4 + h) * 8 * 16, 8, 16, 16, tcn_image + h * 16, 4 * 16);\n";
+  tcn += fill("    k::conv3x3_prelu(tcn_image, 8, 4, 16, ${w}, ${b}, 12, ${s}[0], false, tcn_a);\n",
+              {{"w", weight("tcn.0.conv.weight")}, {"b", weight("tcn.0.conv.bias")}, {"s", weight("tcn.0.prelu.weight")}});
+  std::string in = "tcn_a";
+  for (int l = 1; l < host::kSgcnTcnLayers; ++l) {
+    const std::string out = in == "tcn_a" ? "tcn_b" : "tcn_a";
+    const std::string p = "tcn." + std::to_string(l);
+    tcn += fill("    k::conv3x3_prelu(${in}, 12, 4, 16, ${w}, ${b}, 12, ${s}[0], true, ${out});\n",
+                {{"in", in}, {"out", out}, {"w", weight(p + ".conv.weight")}, {"b", weight(p + ".conv.bias")},
+                 {"s", weight(p + ".prelu.weight")}});
+    in = out;
+  }
+  tcn += fill("    k::linear(${in}, 12 * 4, 16, 16, ${w}, ${b}, 5, head_tile);\n"
+              "    for (int p = 0; p < 12; ++p) {\n"
+              "      k::mean_of(head_tile + p * 4 * 5, 4, 5, 5, head_mean);\n"
+              "      head[p][i] = StepGaussian{head_mean[0], head_mean[1], head_mean[2], head_mean[3], head_mean[4]};\n"
+              "    }\n"
+              "  }\n",
+              {{"in", in}, {"w", weight("output.weight")}, {"b", weight("output.bias")}});
+  g.ops.push_back({"8-9. TCN on (8 channels, 4 x 16) per agent, output head, mean over heads -> head",
+                   {"ts_maps"},
+                   {"tcn_image", "tcn_a", "tcn_b", "head_tile", "head_mean"},
+                   tcn,
+                   {0, 64.0 * 12 * (2 * 9 * 8 + 2) + 4 * 64.0 * 12 * (2 * 9 * 12 + 3) + 48.0 * (2 * 16 * 5) + 12 * 5 * 4, 0}});
+  return g;
+}
+
+}  // namespace trajmicro::codegen

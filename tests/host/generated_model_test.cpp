@@ -1,0 +1,270 @@
+// Generated models (trajmicro-codegen, built by tests/CMakeLists.txt) against the float reference:
+// bit for bit on every golden scene that fits and on random valid scenes of random size; zero heap
+// use in forward + sampling; documented Status and untouched outputs on bad input; and a digest of
+// the outputs that every build flavour (-O0, -O3, sanitizers, clang, cross) must reproduce.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "../support/alloc_guard.hpp"
+#include "../support/golden.hpp"
+#include "../support/scene_builders.hpp"
+#include "sgcn_eth_16.hpp"
+#include "sgcn_eth_64.hpp"
+#include "trajmicro/host/sgcn_reference.hpp"
+#include "trajmicro/sampling.hpp"
+#ifdef TRAJMICRO_HAVE_OFFICIAL_MODEL
+#include "mcsgcn_official_16.hpp"
+#include "mcsgcn_official_64.hpp"
+#endif
+
+namespace trajmicro {
+namespace {
+
+using host::SgcnReference;
+
+#ifndef TRAJMICRO_RANDOM_SCENES
+#define TRAJMICRO_RANDOM_SCENES 1000
+#endif
+
+// A generated model's entry points, so one test body serves every model.
+#define TRAJMICRO_MODEL_API(api, ns, spec_file)                                                                \
+  struct api {                                                                                                  \
+    static constexpr int kMaxAgents = models::ns::kMaxAgents;                                                   \
+    using Workspace = models::ns::Workspace;                                                                    \
+    using Output = models::ns::Output;                                                                          \
+    static constexpr const char* kSpec = spec_file;                                                             \
+    static Status forward(const Scene<kMaxAgents>& s, Output& o, Workspace& w) { return models::ns::forward(s, o, w); } \
+    template <int S>                                                                                            \
+    static Status predict(const Scene<kMaxAgents>& s, Prediction<kMaxAgents, S>& p, Workspace& w) {             \
+      return models::ns::predict(s, p, w);                                                                      \
+    }                                                                                                           \
+  }
+
+TRAJMICRO_MODEL_API(SgcnEth16, sgcn_eth_16, "weights/sgcn_eth.json");
+TRAJMICRO_MODEL_API(SgcnEth64, sgcn_eth_64, "weights/sgcn_eth.json");
+#ifdef TRAJMICRO_HAVE_OFFICIAL_MODEL
+TRAJMICRO_MODEL_API(McsgcnOfficial16, mcsgcn_official_16, "codegen/specs/mcsgcn_sdd_official.json");
+TRAJMICRO_MODEL_API(McsgcnOfficial64, mcsgcn_official_64, "codegen/specs/mcsgcn_sdd_official.json");
+#endif
+
+const SgcnReference& reference_for(const char* spec_file) {
+  static std::map<std::string, std::unique_ptr<SgcnReference>> cache;
+  auto& slot = cache[spec_file];
+  if (!slot) {
+    const auto spec = host::SgcnSpec::load(test::source_dir() / spec_file);
+    slot = std::make_unique<SgcnReference>(host::load_sgcn_weights(spec, host::SafetensorsFile::load(spec.weights)));
+  }
+  return *slot;
+}
+
+std::uint32_t bits(float v) {
+  std::uint32_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
+// A random valid scene: n agents on noisy walks around the origin, random classes.
+template <int MaxAgents>
+Scene<MaxAgents> random_scene(std::mt19937& rng, int n) {
+  std::uniform_real_distribution<float> start(-15.0f, 15.0f), speed(-0.8f, 0.8f), jitter(-0.05f, 0.05f);
+  std::uniform_int_distribution<int> cls(0, kNumAgentClasses - 1);
+  Scene<MaxAgents> s{};
+  s.num_agents = n;
+  for (int i = 0; i < n; ++i) {
+    float x = start(rng), y = start(rng);
+    const float vx = speed(rng), vy = speed(rng);
+    // Every fifth agent stands still: zero displacements are a real edge case.
+    const bool still = i % 5 == 4;
+    for (int t = 0; t < kObsLen; ++t) {
+      s.positions[i][t] = Point{x, y};
+      if (!still) {
+        x += vx + jitter(rng);
+        y += vy + jitter(rng);
+      }
+    }
+    s.observed_mask[i] = Scene<MaxAgents>::kAllObserved;
+    s.agent_ids[i] = 1000 + i;
+    s.class_ids[i] = static_cast<std::int8_t>(cls(rng));
+  }
+  return s;
+}
+
+// Runs the generated model on a dirty workspace and the float reference on the same scene; returns
+// the number of output floats whose bits differ.
+template <typename Api>
+int bit_differences(const Scene<Api::kMaxAgents>& scene, typename Api::Workspace& ws, typename Api::Output& out) {
+  std::memset(ws.arena, 0xA5, sizeof ws.arena);  // the contents on entry must not matter
+  EXPECT_EQ(Api::forward(scene, out, ws), Status::kOk);
+  const SgcnReference& ref = reference_for(Api::kSpec);
+  const int n = scene.num_agents;
+  const auto want = ref.forward(host::sgcn_input(scene, ref.weights().class_features), n);
+  int differ = 0;
+  for (int p = 0; p < kPredLen; ++p) {
+    for (int i = 0; i < n; ++i) {
+      const StepGaussian& g = out.head[p][i];
+      const float got[5] = {g.mean_dx, g.mean_dy, g.log_sx, g.log_sy, g.rho_raw};
+      for (int c = 0; c < 5; ++c) differ += bits(got[c]) != bits(want[static_cast<std::size_t>((p * n + i) * 5 + c)]);
+    }
+  }
+  return differ;
+}
+
+template <typename Api>
+void check_goldens_and_random_scenes(const char* set_name) {
+  auto ws = std::make_unique<typename Api::Workspace>();
+  auto out = std::make_unique<typename Api::Output>();
+  // Golden scenes (real windows and synthetic edge cases), rebuilt as Scenes from their positions.
+  const test::GoldenIndex index = test::load_golden_index();
+  int golden_scenes = 0;
+  for (const auto& set : index.sets) {
+    if (set.name != set_name) continue;
+    for (const auto& g : set.scenes) {
+      if (g.num_agents > Api::kMaxAgents) continue;
+      const auto file = host::SafetensorsFile::load(g.file);
+      const auto positions = file.f32("positions");  // (n, 20, 2)
+      const auto classes = file.contains("class_ids") ? file.i32("class_ids") : std::vector<std::int32_t>();
+      Scene<Api::kMaxAgents> s{};
+      s.num_agents = g.num_agents;
+      for (int i = 0; i < g.num_agents; ++i) {
+        for (int t = 0; t < kObsLen; ++t) {
+          s.positions[i][t] = Point{positions[static_cast<std::size_t>((i * 20 + t) * 2)],
+                                    positions[static_cast<std::size_t>((i * 20 + t) * 2 + 1)]};
+        }
+        s.observed_mask[i] = Scene<Api::kMaxAgents>::kAllObserved;
+        s.agent_ids[i] = i;
+        s.class_ids[i] = classes.empty() ? kNoClass : static_cast<std::int8_t>(classes[static_cast<std::size_t>(i)]);
+      }
+      EXPECT_EQ(bit_differences<Api>(s, *ws, *out), 0) << set_name << " " << g.name;
+      ++golden_scenes;
+    }
+  }
+  EXPECT_GE(golden_scenes, 4) << "too few golden scenes fit MaxAgents " << Api::kMaxAgents;
+  std::mt19937 rng(20261214u + Api::kMaxAgents);
+  std::uniform_int_distribution<int> size(1, Api::kMaxAgents);
+  int differing_scenes = 0;
+  for (int k = 0; k < TRAJMICRO_RANDOM_SCENES; ++k) {
+    const int n = size(rng);
+    differing_scenes += bit_differences<Api>(random_scene<Api::kMaxAgents>(rng, n), *ws, *out) != 0;
+  }
+  EXPECT_EQ(differing_scenes, 0) << "of " << TRAJMICRO_RANDOM_SCENES << " random scenes";
+}
+
+TEST(GeneratedModel, SgcnEth16BitExactWithFloatReference) { check_goldens_and_random_scenes<SgcnEth16>("sgcn_eth-ours"); }
+TEST(GeneratedModel, SgcnEth64BitExactWithFloatReference) { check_goldens_and_random_scenes<SgcnEth64>("sgcn_eth-ours"); }
+#ifdef TRAJMICRO_HAVE_OFFICIAL_MODEL
+TEST(GeneratedModel, McsgcnOfficial16BitExactWithFloatReference) {
+  check_goldens_and_random_scenes<McsgcnOfficial16>("mcsgcn-sdd-official");
+}
+TEST(GeneratedModel, McsgcnOfficial64BitExactWithFloatReference) {
+  check_goldens_and_random_scenes<McsgcnOfficial64>("mcsgcn-sdd-official");
+}
+#endif
+
+// Bad input: the documented Status, and the output left exactly as it was.
+template <typename Api>
+void check_bad_input() {
+  auto ws = std::make_unique<typename Api::Workspace>();
+  auto out = std::make_unique<typename Api::Output>();
+  std::mt19937 rng(7);
+  std::memset(static_cast<void*>(out.get()), 0x5A, sizeof *out);
+  const auto before = std::make_unique<typename Api::Output>(*out);
+  auto expect = [&](Scene<Api::kMaxAgents> s, Status want) {
+    EXPECT_EQ(Api::forward(s, *out, *ws), want);
+    EXPECT_EQ(std::memcmp(out.get(), before.get(), sizeof *out), 0) << "output touched on error";
+  };
+  auto s = random_scene<Api::kMaxAgents>(rng, 3);
+  s.num_agents = 0;
+  expect(s, Status::kNoAgents);
+  s.num_agents = Api::kMaxAgents + 1;
+  expect(s, Status::kTooManyAgents);
+  s.num_agents = -1;
+  expect(s, Status::kInvalidArgument);
+  s = random_scene<Api::kMaxAgents>(rng, 3);
+  s.positions[1][4].x = __builtin_nanf("");
+  expect(s, Status::kNonFiniteInput);
+  s = random_scene<Api::kMaxAgents>(rng, 3);
+  s.positions[2][7].y = __builtin_inff();
+  expect(s, Status::kNonFiniteInput);
+  s = random_scene<Api::kMaxAgents>(rng, 3);
+  s.positions[0][0].x = 2.0e6f;
+  expect(s, Status::kCoordinateOutOfRange);
+  s = random_scene<Api::kMaxAgents>(rng, 3);
+  s.observed_mask[1] = 0x7f;
+  expect(s, Status::kTrackGap);
+  s = random_scene<Api::kMaxAgents>(rng, 3);
+  s.agent_ids[2] = s.agent_ids[0];
+  expect(s, Status::kDuplicateAgentId);
+  s = random_scene<Api::kMaxAgents>(rng, 3);
+  s.class_ids[1] = 6;
+  expect(s, Status::kInvalidClassId);
+  // A single agent and coincident agents are valid scenes with finite output.
+  s = random_scene<Api::kMaxAgents>(rng, 2);
+  for (int t = 0; t < kObsLen; ++t) s.positions[1][t] = s.positions[0][t];
+  EXPECT_EQ(Api::forward(s, *out, *ws), Status::kOk);
+  s = random_scene<Api::kMaxAgents>(rng, 1);
+  EXPECT_EQ(Api::forward(s, *out, *ws), Status::kOk);
+  for (int p = 0; p < kPredLen; ++p) EXPECT_TRUE(std::isfinite(out->head[p][0].log_sx));
+}
+
+TEST(GeneratedModel, BadInputLeavesOutputUntouched) {
+  check_bad_input<SgcnEth16>();
+#ifdef TRAJMICRO_HAVE_OFFICIAL_MODEL
+  check_bad_input<McsgcnOfficial16>();
+#endif
+}
+
+// FNV-1a over the output bits of sgcn_eth_16 on 64 pseudo-random scenes (n = 1..16, four times):
+// the committed value is what release (g++ -O3), debug (-O0), ASan+UBSan and clang++ -O3 builds all
+// print. If an arithmetic change is deliberate, update it with docs/results.md.
+constexpr std::uint32_t kSgcnEth16OutputDigest = 0xb1984fafu;
+
+TEST(GeneratedModel, SgcnEth16OutputDigestIsTheCommittedOne) {
+  auto ws = std::make_unique<SgcnEth16::Workspace>();
+  auto out = std::make_unique<SgcnEth16::Output>();
+  std::uint32_t state = 0x9e3779b9u, hash = 2166136261u;
+  for (int k = 0; k < 64; ++k) {
+    const int n = 1 + k % SgcnEth16::kMaxAgents;
+    const auto scene = test::make_pseudo_random_scene<SgcnEth16::kMaxAgents>(n, &state);
+    ASSERT_EQ(SgcnEth16::forward(scene, *out, *ws), Status::kOk);
+    for (int p = 0; p < kPredLen; ++p) {
+      for (int i = 0; i < n; ++i) {
+        const StepGaussian& g = out->head[p][i];
+        for (const float v : {g.mean_dx, g.mean_dy, g.log_sx, g.log_sy, g.rho_raw}) {
+          for (int byte = 0; byte < 4; ++byte) {
+            hash ^= (bits(v) >> (8 * byte)) & 0xffu;
+            hash *= 16777619u;
+          }
+        }
+      }
+    }
+  }
+  std::printf("[digest] sgcn_eth_16 outputs 0x%08x\n", hash);
+  EXPECT_EQ(hash, kSgcnEth16OutputDigest);
+}
+
+// Forward + sampling of a generated model under the allocation trap.
+TEST(GeneratedModel, ForwardAndSamplingDoNotAllocate) {
+  constexpr int kSamples = 20;
+  auto ws = std::make_unique<SgcnEth64::Workspace>();
+  auto prediction = std::make_unique<Prediction<64, kSamples>>();
+  std::mt19937 rng(11);
+  const auto scene = std::make_unique<Scene<64>>(random_scene<64>(rng, 40));
+  test::NoAllocationScope guard;
+  const Status forward_status = SgcnEth64::predict(*scene, *prediction, *ws);
+  const Status sample_status = sample_futures(*scene, *prediction, kSamples, SampleKey{1, 2});
+  const std::size_t allocations = guard.allocations();
+  EXPECT_EQ(forward_status, Status::kOk);
+  EXPECT_EQ(sample_status, Status::kOk);
+  EXPECT_EQ(allocations, 0u);
+}
+
+}  // namespace
+}  // namespace trajmicro
