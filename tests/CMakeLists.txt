@@ -4,21 +4,6 @@ include(GoogleTest)
 add_library(trajmicro_alloc_guard OBJECT support/alloc_guard.cpp)
 target_compile_features(trajmicro_alloc_guard PRIVATE cxx_std_20)
 
-# Generated models for the bit-exactness tests (tests/host/generated_model_test.cpp): our SGCN ETH
-# weights always; the authors' Multiclass-SGCN SDD checkpoint when ../shared/checkpoints has it
-# (it is read from there, never copied).
-trajmicro_add_model(sgcn_eth_16 SPEC ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json MAX_AGENTS 16 KERNELS ref)
-trajmicro_add_model(sgcn_eth_64 SPEC ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json MAX_AGENTS 64 KERNELS ref)
-set(generated_models sgcn_eth_16 sgcn_eth_64)
-set(official_weights ${PROJECT_SOURCE_DIR}/../shared/checkpoints/multiclass-sgcn-sdd/val_best.safetensors)
-if(EXISTS ${official_weights})
-  foreach(m 16 64)
-    trajmicro_add_model(mcsgcn_official_${m} SPEC ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json
-                        MAX_AGENTS ${m} KERNELS ref)
-    list(APPEND generated_models mcsgcn_official_${m})
-  endforeach()
-endif()
-
 add_executable(trajmicro_tests
   core/validate_test.cpp
   core/rng_sampling_test.cpp
@@ -30,19 +15,57 @@ add_executable(trajmicro_tests
   host/evaluate_test.cpp
   host/sgcn_reference_test.cpp
   host/safetensors_spec_test.cpp
-  host/generated_model_test.cpp
   $<TARGET_OBJECTS:trajmicro_alloc_guard>)
 target_link_libraries(trajmicro_tests PRIVATE trajmicro_host GTest::gtest GTest::gtest_main)
 target_compile_features(trajmicro_tests PRIVATE cxx_std_20)
 target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(trajmicro_tests PRIVATE ${generated_models})
-if(EXISTS ${official_weights})
-  target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_HAVE_OFFICIAL_MODEL=1)
-endif()
-# 1000 random scenes per generated model in optimised builds; the -O0 and sanitizer builds check
-# 100 (the float reference is slow there) and prove their bits equal through the committed digest.
-if(CMAKE_BUILD_TYPE STREQUAL "Debug" OR CMAKE_CXX_FLAGS MATCHES "sanitize")
-  target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_RANDOM_SCENES=100)
+if(TARGET trajmicro-codegen)
+  # Generated models for the bit-exactness tests (tests/host/generated_model_test.cpp), native
+  # builds only (the generator is a build-machine tool): our SGCN ETH weights always; the authors'
+  # Multiclass-SGCN SDD checkpoint when ../shared/checkpoints has it (read there, never copied).
+  trajmicro_add_model(sgcn_eth_16 SPEC ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json MAX_AGENTS 16 KERNELS ref)
+  trajmicro_add_model(sgcn_eth_64 SPEC ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json MAX_AGENTS 64 KERNELS ref)
+  set(generated_models sgcn_eth_16 sgcn_eth_64)
+  set(official_weights ${PROJECT_SOURCE_DIR}/../shared/checkpoints/multiclass-sgcn-sdd/val_best.safetensors)
+  if(EXISTS ${official_weights})
+    foreach(m 16 64)
+      trajmicro_add_model(mcsgcn_official_${m} SPEC ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json
+                          MAX_AGENTS ${m} KERNELS ref)
+      list(APPEND generated_models mcsgcn_official_${m})
+    endforeach()
+  endif()
+  target_sources(trajmicro_tests PRIVATE host/codegen_test.cpp host/generated_model_test.cpp)
+  target_link_libraries(trajmicro_tests PRIVATE trajmicro_codegen_lib ${generated_models})
+  if(EXISTS ${official_weights})
+    target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_HAVE_OFFICIAL_MODEL=1)
+  endif()
+  # 1000 random scenes per generated model in optimised builds; the -O0 and sanitizer builds check
+  # 100 (the float reference is slow there) and prove their bits equal through the committed digest.
+  if(CMAKE_BUILD_TYPE STREQUAL "Debug" OR CMAKE_CXX_FLAGS MATCHES "sanitize")
+    target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_RANDOM_SCENES=100)
+  endif()
+
+  # The generator's command line: byte-identical output for the same inputs, and clear refusals.
+  set(codegen_args --spec ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json --max-agents 8 --name det_check)
+  add_test(NAME codegen.deterministic
+           COMMAND ${CMAKE_COMMAND} -DCODEGEN=$<TARGET_FILE:trajmicro-codegen> "-DARGS=${codegen_args}"
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/codegen_determinism -P ${CMAKE_CURRENT_SOURCE_DIR}/codegen_determinism.cmake)
+  add_test(NAME codegen.refuses_wrong_weights
+           COMMAND trajmicro-codegen --spec ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json
+                   --weights ${PROJECT_SOURCE_DIR}/weights/sgcn_hotel.safetensors --max-agents 8 --name x
+                   --out-dir ${CMAKE_CURRENT_BINARY_DIR}/codegen_refused)
+  add_test(NAME codegen.refuses_zero_capacity
+           COMMAND trajmicro-codegen --spec ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json --max-agents 0 --name x
+                   --out-dir ${CMAKE_CURRENT_BINARY_DIR}/codegen_refused)
+  add_test(NAME codegen.refuses_non_spec
+           COMMAND trajmicro-codegen --spec ${PROJECT_SOURCE_DIR}/tests/golden/index.json --max-agents 8 --name x
+                   --out-dir ${CMAKE_CURRENT_BINARY_DIR}/codegen_refused)
+  set_tests_properties(codegen.refuses_wrong_weights PROPERTIES PASS_REGULAR_EXPRESSION "not the weights the spec describes")
+  set_tests_properties(codegen.refuses_zero_capacity PROPERTIES PASS_REGULAR_EXPRESSION "MaxAgents 0 outside")
+  set_tests_properties(codegen.refuses_non_spec PROPERTIES PASS_REGULAR_EXPRESSION "needs a string 'format'")
+  foreach(m ${generated_models})
+    list(APPEND firmware_libraries $<TARGET_FILE:${m}>)
+  endforeach()
 endif()
 if(TARGET trajmicro_host_digest)
   target_link_libraries(trajmicro_tests PRIVATE trajmicro_host_digest)
@@ -59,11 +82,11 @@ add_test(NAME cli.rejects_unknown_model
          COMMAND trajmicro eval --model nope --data ${PROJECT_SOURCE_DIR}/tests/data/synthetic)
 set_tests_properties(cli.rejects_unknown_model PROPERTIES WILL_FAIL TRUE)
 
-# Firmware libraries must not reference heap, libm transcendentals, iostream, exceptions or RTTI.
+# Firmware libraries (and the generated models) must not reference heap, libm transcendentals, iostream, exceptions or RTTI.
 # (Sanitizer builds add their own runtime references, so the check runs on plain builds only.)
 if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   add_test(NAME firmware.symbols
            COMMAND ${CMAKE_COMMAND} -E env NM=${CMAKE_NM}
                    ${CMAKE_CURRENT_SOURCE_DIR}/check_firmware_symbols.sh $<TARGET_FILE:trajmicro_core>
-                   $<TARGET_FILE:trajmicro_kernels>)
+                   $<TARGET_FILE:trajmicro_kernels> ${firmware_libraries})
 endif()
