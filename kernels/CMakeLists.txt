@@ -1,5 +1,5 @@
 # Numeric building blocks: scalar references and (later) their hand-tuned twins.
-add_library(trajmicro_kernels STATIC src/det_math.cpp src/reference.cpp)
+add_library(trajmicro_kernels STATIC src/det_math.cpp src/reference.cpp src/fast.cpp)
 add_library(trajmicro::kernels ALIAS trajmicro_kernels)
 target_include_directories(trajmicro_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(trajmicro_kernels PRIVATE trajmicro_firmware_flags)

@@ -10,6 +10,7 @@ add_executable(trajmicro_tests
   core/metrics_cv_test.cpp
   core/no_allocation_test.cpp
   kernels/det_math_test.cpp
+  kernels/fast_kernels_test.cpp
   host/dataset_test.cpp
   host/benchmark_data_test.cpp
   host/evaluate_test.cpp
@@ -23,14 +24,17 @@ if(TARGET trajmicro-codegen)
   # Generated models for the bit-exactness tests (tests/host/generated_model_test.cpp), native
   # builds only (the generator is a build-machine tool): our SGCN ETH weights always; the authors'
   # Multiclass-SGCN SDD checkpoint when ../shared/checkpoints has it (read there, never copied).
-  trajmicro_add_model(sgcn_eth_16 SPEC ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json MAX_AGENTS 16 KERNELS ref)
-  trajmicro_add_model(sgcn_eth_64 SPEC ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json MAX_AGENTS 64 KERNELS ref)
-  set(generated_models sgcn_eth_16 sgcn_eth_64)
+  # The fast (hand-tuned) kernels are what ships; sgcn_eth_16_ref calls the reference kernels
+  # and must give the same bits (the committed digest).
+  trajmicro_add_model(sgcn_eth_16 SPEC ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json MAX_AGENTS 16)
+  trajmicro_add_model(sgcn_eth_64 SPEC ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json MAX_AGENTS 64)
+  trajmicro_add_model(sgcn_eth_16_ref SPEC ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json MAX_AGENTS 16 KERNELS ref)
+  set(generated_models sgcn_eth_16 sgcn_eth_64 sgcn_eth_16_ref)
   set(official_weights ${PROJECT_SOURCE_DIR}/../shared/checkpoints/multiclass-sgcn-sdd/val_best.safetensors)
   if(EXISTS ${official_weights})
     foreach(m 16 64)
       trajmicro_add_model(mcsgcn_official_${m} SPEC ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json
-                          MAX_AGENTS ${m} KERNELS ref)
+                          MAX_AGENTS ${m})
       list(APPEND generated_models mcsgcn_official_${m})
     endforeach()
   endif()

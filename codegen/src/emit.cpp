@@ -22,14 +22,6 @@ std::string hex_float(float v) {
   return (negative ? "-0x" : "0x") + digits + "f";
 }
 
-std::string weight_id(const std::string& name) {
-  std::string id = "w_" + name;
-  for (char& c : id) {
-    if (c == '.') c = '_';
-  }
-  return id;
-}
-
 bool is_identifier(const std::string& s) {
   if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
   for (char c : s) {
@@ -55,7 +47,8 @@ std::string shape_text(const std::vector<std::int64_t>& shape) {
 GeneratedFiles emit_sgcn(const host::SgcnSpec& spec, const host::SgcnWeights& weights, const EmitOptions& options) {
   if (!is_identifier(options.name)) throw CodegenError("model name '" + options.name + "' is not a C++ identifier");
   if (options.kernels != "ref" && options.kernels != "fast") throw CodegenError("kernels must be ref or fast");
-  const Graph graph = build_sgcn_graph(spec, options.max_agents);
+  const bool packed = options.kernels == "fast";
+  const Graph graph = build_sgcn_graph(spec, options.max_agents, packed);
   const MemoryPlan plan = plan_arena(graph, kArenaAlignFloats);
   const Flops flops = graph.total_flops();
 
@@ -139,9 +132,17 @@ GeneratedFiles emit_sgcn(const host::SgcnSpec& spec, const host::SgcnWeights& we
     << "namespace {\n\n"
     << "namespace k = ::trajmicro::kernels::" << options.kernels << ";\n\n";
   for (const auto& [name, shape] : spec.tensors) {
-    const auto& values = weights[name];
-    c << "// " << name << " " << shape_text(shape) << "\n"
-      << "alignas(16) const float " << weight_id(name) << "[" << values.size() << "] = {";
+    // The 2-D tensors are the Linear weights; the fast kernels take them packed as (in, out).
+    const bool pack = packed && shape.size() == 2;
+    std::vector<float> values = weights[name];
+    if (pack) {
+      const std::size_t out = static_cast<std::size_t>(shape[0]), in = static_cast<std::size_t>(shape[1]);
+      for (std::size_t o = 0; o < out; ++o) {
+        for (std::size_t k = 0; k < in; ++k) values[k * out + o] = weights[name][o * in + k];
+      }
+    }
+    c << "// " << name << " " << shape_text(shape) << (pack ? ", packed as (in, out)" : "") << "\n"
+      << "alignas(16) const float " << (pack ? packed_weight_id(name) : weight_id(name)) << "[" << values.size() << "] = {";
     for (std::size_t i = 0; i < values.size(); ++i) {
       c << (i % 6 == 0 ? "\n    " : " ") << hex_float(values[i]) << (i + 1 < values.size() ? "," : "");
     }

@@ -21,12 +21,6 @@ std::string fill(std::string text, const std::map<std::string, std::string>& val
   return text;
 }
 
-std::string weight(const std::string& name) {
-  std::string id = "w_" + name;
-  std::replace(id.begin(), id.end(), '.', '_');
-  return id;
-}
-
 // The seven asymmetric-convolution layers, ping-ponging from `first_in` through tiles a and b;
 // returns the calls and leaves the result in `*result`.
 std::string mask_layers(const std::string& stack, const std::string& first_in, const std::string& tile_a,
@@ -37,9 +31,9 @@ std::string mask_layers(const std::string& stack, const std::string& first_in, c
     const std::string out = (in == tile_a) ? tile_b : tile_a;
     const std::string p = stack + "." + std::to_string(l);
     code += fill("    k::asymmetric_conv(${in}, 4, ${side}, ${side}, ${w31}, ${w13}, ${b13}, ${slope}[0], ${out});\n",
-                 {{"in", in}, {"out", out}, {"side", side}, {"w31", weight(p + ".conv3x1.weight")},
-                  {"w13", weight(p + ".conv1x3.weight")}, {"b13", weight(p + ".conv1x3.bias")},
-                  {"slope", weight(p + ".prelu.weight")}});
+                 {{"in", in}, {"out", out}, {"side", side}, {"w31", weight_id(p + ".conv3x1.weight")},
+                  {"w13", weight_id(p + ".conv1x3.weight")}, {"b13", weight_id(p + ".conv1x3.bias")},
+                  {"slope", weight_id(p + ".prelu.weight")}});
     in = out;
   }
   *result = in;
@@ -48,7 +42,15 @@ std::string mask_layers(const std::string& stack, const std::string& first_in, c
 
 }  // namespace
 
-Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents) {
+std::string weight_id(const std::string& name) {
+  std::string id = "w_" + name;
+  std::replace(id.begin(), id.end(), '.', '_');
+  return id;
+}
+
+std::string packed_weight_id(const std::string& name) { return weight_id(name) + "_io"; }
+
+Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents, bool packed_linear_weights) {
   if (max_agents < kMinMaxAgents || max_agents > kMaxMaxAgents) {
     throw CodegenError("MaxAgents " + std::to_string(max_agents) + " outside [" + std::to_string(kMinMaxAgents) + ", " +
                        std::to_string(kMaxMaxAgents) + "]");
@@ -64,6 +66,8 @@ Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents) {
   auto code = [&](const std::string& text, const std::map<std::string, std::string>& extra = {}) {
     return fill(fill(text, extra, false), common);
   };
+  // Linear weights: PyTorch's (out, in) for the reference kernels, packed (in, out) for the fast ones.
+  auto linear_weight = [&](const std::string& name) { return packed_linear_weights ? packed_weight_id(name) : weight_id(name); };
   const std::string mask_kernel = spec.mask == host::MaskKind::kFixed ? "mask_fixed" : "mask_adaptive";
 
   Graph g;
@@ -98,18 +102,18 @@ Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents) {
                              const std::string& stride, const std::string& motion, const std::string& out) {
     std::string s = code("    k::linear(${x}, ${len}, ${motion}, ${stride}, ${we}, ${be}, 64, attn_e);\n",
                          {{"x", x}, {"len", len}, {"motion", motion}, {"stride", stride},
-                          {"we", weight(branch + ".motion_embed.weight")}, {"be", weight(branch + ".motion_embed.bias")}});
+                          {"we", linear_weight(branch + ".motion_embed.weight")}, {"be", weight_id(branch + ".motion_embed.bias")}});
     if (classes) {
       s += code("    k::linear(${x} + ${motion}, ${len}, 6, ${stride}, ${wc}, ${bc}, 64, attn_class);\n"
                 "    k::add(attn_e, attn_class, ${len} * 64);\n",
                 {{"x", x}, {"len", len}, {"motion", motion}, {"stride", stride},
-                 {"wc", weight(branch + ".class_embed.weight")}, {"bc", weight(branch + ".class_embed.bias")}});
+                 {"wc", linear_weight(branch + ".class_embed.weight")}, {"bc", weight_id(branch + ".class_embed.bias")}});
     }
     s += code("    k::linear(attn_e, ${len}, 64, 64, ${wq}, ${bq}, 64, attn_q);\n"
               "    k::linear(attn_e, ${len}, 64, 64, ${wk}, ${bk}, 64, attn_k);\n"
               "    k::attention_scores(attn_q, attn_k, ${len}, 4, 16, 8.0f, ${out});\n",
-              {{"len", len}, {"out", out}, {"wq", weight(branch + ".query.weight")}, {"bq", weight(branch + ".query.bias")},
-               {"wk", weight(branch + ".key.weight")}, {"bk", weight(branch + ".key.bias")}});
+              {{"len", len}, {"out", out}, {"wq", linear_weight(branch + ".query.weight")}, {"bq", weight_id(branch + ".query.bias")},
+               {"wk", linear_weight(branch + ".key.weight")}, {"bk", weight_id(branch + ".key.bias")}});
     return s;
   };
   // FLOPs per attention item besides its motion embedding: class embedding + add, Q and K.
@@ -138,8 +142,8 @@ Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents) {
                              "      k::fusion_channel(spatial_maps + h * n * n, 8, 4 * n * n, n * n, ${wf}, ${bf}, ${sf}[0], t,\n"
                              "                        mask_tile_a + h * n * n);\n"
                              "    }\n";
-  spatial_mask = fill(spatial_mask, {{"wf", weight("fusion_conv.weight")}, {"bf", weight("fusion_conv.bias")},
-                                     {"sf", weight("fusion_prelu.weight")}});
+  spatial_mask = fill(spatial_mask, {{"wf", weight_id("fusion_conv.weight")}, {"bf", weight_id("fusion_conv.bias")},
+                                     {"sf", weight_id("fusion_prelu.weight")}});
   spatial_mask += mask_layers("spatial_mask_layers", "mask_tile_a", "mask_tile_a", "mask_tile_b", "n", &result);
   spatial_mask += fill("    k::sigmoid(${r}, 4 * n * n);\n"
                        "    k::${mask}(${r}, 4, n, n);\n"
@@ -187,7 +191,7 @@ Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents) {
             "      k::linear_prelu(gcn_agg, n, ${XF}, ${w}, nullptr, 16, ${s}[0], st_maps + (t * 4 + h) * n * 16);\n"
             "    }\n"
             "  }\n",
-            {{"w", weight("gcn_st_spatial.linear.weight")}, {"s", weight("gcn_st_spatial.prelu.weight")}}),
+            {{"w", linear_weight("gcn_st_spatial.linear.weight")}, {"s", weight_id("gcn_st_spatial.prelu.weight")}}),
        {0, 32.0 * (2 * xf * 16 + 1), 32.0 * 2 * xf}});
 
   g.ops.push_back(
@@ -201,7 +205,7 @@ Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents) {
             "      k::copy_rows(gcn_rows, 8, 16, 16, st_maps + (h * n + i) * 16, 4 * n * 16);\n"
             "    }\n"
             "  }\n",
-            {{"w", weight("gcn_st_temporal.linear.weight")}, {"s", weight("gcn_st_temporal.prelu.weight")}}),
+            {{"w", linear_weight("gcn_st_temporal.linear.weight")}, {"s", weight_id("gcn_st_temporal.prelu.weight")}}),
        {0, 4.0 * (2 * 64 * 16 + 2 * 8 * 16 * 16 + 8 * 16), 0}});
 
   g.ops.push_back(
@@ -214,7 +218,7 @@ Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents) {
             "      k::linear_prelu(gcn_agg, 8, ${XF}, ${w}, nullptr, 16, ${s}[0], ts_maps + (i * 4 + h) * 8 * 16);\n"
             "    }\n"
             "  }\n",
-            {{"w", weight("gcn_ts_temporal.linear.weight")}, {"s", weight("gcn_ts_temporal.prelu.weight")}}),
+            {{"w", linear_weight("gcn_ts_temporal.linear.weight")}, {"s", weight_id("gcn_ts_temporal.prelu.weight")}}),
        {0, 4.0 * (2 * 64 * xf + 2 * 8 * xf * 16 + 8 * 16), 0}});
 
   g.ops.push_back(
@@ -229,7 +233,7 @@ Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents) {
             "      k::copy_rows(gcn_rows, n, 16, 16, ts_maps + (h * 8 + t) * 16, 4 * 8 * 16);\n"
             "    }\n"
             "  }\n",
-            {{"w", weight("gcn_ts_spatial.linear.weight")}, {"s", weight("gcn_ts_spatial.prelu.weight")}}),
+            {{"w", linear_weight("gcn_ts_spatial.linear.weight")}, {"s", weight_id("gcn_ts_spatial.prelu.weight")}}),
        {0, 32.0 * (2 * 16 * 16 + 16), 32.0 * 2 * 16}});
 
   g.ops.push_back(
@@ -242,20 +246,20 @@ Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents) {
             "      for (int h = 0; h < 4; ++h) k::add(ts_maps + ((i * 4 + h) * 8 + t) * 16, mix_tile + h * 16, 16);\n"
             "    }\n"
             "  }\n",
-            {{"w", weight("head_mix.weight")}}),
+            {{"w", weight_id("head_mix.weight")}}),
        {0, 8.0 * 4 * 16 * (2 * 4 + 1), 0}});
 
   std::string tcn = "  for (int i = 0; i < n; ++i) {\n"
                     "    for (int h = 0; h < 4; ++h) k::copy_rows(ts_maps + (i * 4 + h) * 8 * 16, 8, 16, 16, tcn_image + h * 16, 4 * 16);\n";
   tcn += fill("    k::conv3x3_prelu(tcn_image, 8, 4, 16, ${w}, ${b}, 12, ${s}[0], false, tcn_a);\n",
-              {{"w", weight("tcn.0.conv.weight")}, {"b", weight("tcn.0.conv.bias")}, {"s", weight("tcn.0.prelu.weight")}});
+              {{"w", weight_id("tcn.0.conv.weight")}, {"b", weight_id("tcn.0.conv.bias")}, {"s", weight_id("tcn.0.prelu.weight")}});
   std::string in = "tcn_a";
   for (int l = 1; l < host::kSgcnTcnLayers; ++l) {
     const std::string out = in == "tcn_a" ? "tcn_b" : "tcn_a";
     const std::string p = "tcn." + std::to_string(l);
     tcn += fill("    k::conv3x3_prelu(${in}, 12, 4, 16, ${w}, ${b}, 12, ${s}[0], true, ${out});\n",
-                {{"in", in}, {"out", out}, {"w", weight(p + ".conv.weight")}, {"b", weight(p + ".conv.bias")},
-                 {"s", weight(p + ".prelu.weight")}});
+                {{"in", in}, {"out", out}, {"w", weight_id(p + ".conv.weight")}, {"b", weight_id(p + ".conv.bias")},
+                 {"s", weight_id(p + ".prelu.weight")}});
     in = out;
   }
   tcn += fill("    k::linear(${in}, 12 * 4, 16, 16, ${w}, ${b}, 5, head_tile);\n"
@@ -264,7 +268,7 @@ Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents) {
               "      head[p][i] = StepGaussian{head_mean[0], head_mean[1], head_mean[2], head_mean[3], head_mean[4]};\n"
               "    }\n"
               "  }\n",
-              {{"in", in}, {"w", weight("output.weight")}, {"b", weight("output.bias")}});
+              {{"in", in}, {"w", linear_weight("output.weight")}, {"b", weight_id("output.bias")}});
   g.ops.push_back({"8-9. TCN on (8 channels, 4 x 16) per agent, output head, mean over heads -> head",
                    {"ts_maps"},
                    {"tcn_image", "tcn_a", "tcn_b", "head_tile", "head_mean"},

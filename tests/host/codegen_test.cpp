@@ -110,8 +110,8 @@ TEST_F(Emitter, SameInputsGiveByteIdenticalFiles) {
 }
 
 TEST_F(Emitter, ArenaGrowsWithCapacityAndFlopsWithAgents) {
-  const auto g16 = codegen::build_sgcn_graph(spec_, 16);
-  const auto g64 = codegen::build_sgcn_graph(spec_, 64);
+  const auto g16 = codegen::build_sgcn_graph(spec_, 16, true);
+  const auto g64 = codegen::build_sgcn_graph(spec_, 64, true);
   EXPECT_LT(codegen::plan_arena(g16, 4).arena_floats, codegen::plan_arena(g64, 4).arena_floats);
   const auto flops = g64.total_flops();
   // About 5 MFLOP at n = 4 and 53 at n = 32 (issue 4); n = 2 at most 1/8 of n = 32.

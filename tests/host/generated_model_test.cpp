@@ -17,6 +17,7 @@
 #include "../support/golden.hpp"
 #include "../support/scene_builders.hpp"
 #include "sgcn_eth_16.hpp"
+#include "sgcn_eth_16_ref.hpp"
 #include "sgcn_eth_64.hpp"
 #include "trajmicro/host/sgcn_reference.hpp"
 #include "trajmicro/sampling.hpp"
@@ -50,6 +51,7 @@ using host::SgcnReference;
 
 TRAJMICRO_MODEL_API(SgcnEth16, sgcn_eth_16, "weights/sgcn_eth.json");
 TRAJMICRO_MODEL_API(SgcnEth64, sgcn_eth_64, "weights/sgcn_eth.json");
+TRAJMICRO_MODEL_API(SgcnEth16Ref, sgcn_eth_16_ref, "weights/sgcn_eth.json");
 #ifdef TRAJMICRO_HAVE_OFFICIAL_MODEL
 TRAJMICRO_MODEL_API(McsgcnOfficial16, mcsgcn_official_16, "codegen/specs/mcsgcn_sdd_official.json");
 TRAJMICRO_MODEL_API(McsgcnOfficial64, mcsgcn_official_64, "codegen/specs/mcsgcn_sdd_official.json");
@@ -221,19 +223,21 @@ TEST(GeneratedModel, BadInputLeavesOutputUntouched) {
 #endif
 }
 
-// FNV-1a over the output bits of sgcn_eth_16 on 64 pseudo-random scenes (n = 1..16, four times):
-// the committed value is what release (g++ -O3), debug (-O0), ASan+UBSan and clang++ -O3 builds all
-// print. If an arithmetic change is deliberate, update it with docs/results.md.
+// FNV-1a over the output bits on 64 pseudo-random scenes (n = 1..16, four times). The committed
+// value is what release (g++ -O3), debug (-O0), ASan+UBSan and clang++ -O3 builds all print, for
+// the fast kernels and the reference kernels alike. If an arithmetic change is deliberate, update
+// it with docs/results.md.
 constexpr std::uint32_t kSgcnEth16OutputDigest = 0xb1984fafu;
 
-TEST(GeneratedModel, SgcnEth16OutputDigestIsTheCommittedOne) {
-  auto ws = std::make_unique<SgcnEth16::Workspace>();
-  auto out = std::make_unique<SgcnEth16::Output>();
+template <typename Api>
+std::uint32_t output_digest() {
+  auto ws = std::make_unique<typename Api::Workspace>();
+  auto out = std::make_unique<typename Api::Output>();
   std::uint32_t state = 0x9e3779b9u, hash = 2166136261u;
   for (int k = 0; k < 64; ++k) {
-    const int n = 1 + k % SgcnEth16::kMaxAgents;
-    const auto scene = test::make_pseudo_random_scene<SgcnEth16::kMaxAgents>(n, &state);
-    ASSERT_EQ(SgcnEth16::forward(scene, *out, *ws), Status::kOk);
+    const int n = 1 + k % Api::kMaxAgents;
+    const auto scene = test::make_pseudo_random_scene<Api::kMaxAgents>(n, &state);
+    EXPECT_EQ(Api::forward(scene, *out, *ws), Status::kOk);
     for (int p = 0; p < kPredLen; ++p) {
       for (int i = 0; i < n; ++i) {
         const StepGaussian& g = out->head[p][i];
@@ -246,8 +250,14 @@ TEST(GeneratedModel, SgcnEth16OutputDigestIsTheCommittedOne) {
       }
     }
   }
-  std::printf("[digest] sgcn_eth_16 outputs 0x%08x\n", hash);
-  EXPECT_EQ(hash, kSgcnEth16OutputDigest);
+  return hash;
+}
+
+TEST(GeneratedModel, OutputDigestIsTheCommittedOne) {
+  const std::uint32_t fast = output_digest<SgcnEth16>(), reference = output_digest<SgcnEth16Ref>();
+  std::printf("[digest] sgcn_eth_16 outputs 0x%08x (fast kernels), 0x%08x (reference kernels)\n", fast, reference);
+  EXPECT_EQ(fast, kSgcnEth16OutputDigest);
+  EXPECT_EQ(reference, kSgcnEth16OutputDigest);
 }
 
 // Forward + sampling of a generated model under the allocation trap.

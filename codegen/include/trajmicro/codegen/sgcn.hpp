@@ -17,8 +17,12 @@ inline constexpr std::size_t kArenaAlignFloats = 4;  // 16 bytes: SSE, NEON and 
 // spatial interaction-mask pipeline (fusion, 7 asymmetric convolutions, sigmoid, threshold,
 // ZeroSoftmax) runs step by step in two (4, N, N) tiles, so only the attention maps and the
 // adjacency of all 8 steps are ever whole; both graph-convolution branches update their (4 heads
-// x T x 16) maps in place.
-Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents);
+// x T x 16) maps in place. With packed_linear_weights the Linear layers name their weights
+// packed_weight_id(name): the (in, out) transposes the fast kernels take.
+Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents, bool packed_linear_weights);
+// The emitted array of a weight tensor: "w_" + name with '.' -> '_'; packed ones end in "_io".
+std::string weight_id(const std::string& name);
+std::string packed_weight_id(const std::string& name);
 
 struct EmitOptions {
   std::string name;              // C++ namespace and file stem, e.g. "mcsgcn_sdd_official_16"

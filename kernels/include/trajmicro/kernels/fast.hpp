@@ -1,0 +1,49 @@
+// Hand-tuned kernels: the same arithmetic as reference.hpp, element for element, arranged so the
+// compiler can run independent outputs side by side in SIMD lanes. Each output's sum keeps the
+// reference's term order (the loops are interchanged so the innermost loop runs over independent
+// outputs, never over a sum), so the results are bit-identical to the reference;
+// tests/kernels/fast_kernels_test.cpp checks that on random shapes and values.
+//
+// Differences in the calling convention, all for speed:
+//  - linear / linear_prelu take their weights pre-packed as (in, out) — the transpose of PyTorch's
+//    (out, in) — so a row of outputs is one contiguous vector per input; trajmicro-codegen emits
+//    the weights packed for these kernels.
+//  - aggregate skips exact-zero adjacency entries (the sparse masks make many): bit-exact because
+//    the sum starts at +0 and never becomes -0 (reference.hpp, aggregate).
+// Kernels without a tuned version are the reference ones (the using-declarations at the end): they
+// are dominated by det::exp, which is scalar.
+//
+// Stack use: at most a few KiB per call (fixed-size blocks), no heap. Row lengths up to
+// kMaxRowLength.
+#pragma once
+
+#include "trajmicro/kernels/reference.hpp"
+
+namespace trajmicro::kernels::fast {
+
+inline constexpr int kMaxRowLength = 256;  // widest image row / agent set (MaxAgents <= 256)
+
+// y[r][o] = (sum over k ascending of x[r][k] * w_io[k][o]) + b[o]; w_io is (in, out).
+void linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y);
+void linear_prelu(const float* x, int rows, int in, const float* w_io, const float* b, int out, float slope, float* y);
+
+void attention_scores(const float* q, const float* k, int len, int heads, int head_dim, float scale, float* scores);
+void conv1x1(const float* x, int in_channels, int x_channel_stride, int plane, const float* w, const float* b,
+             int out_channels, int y_channel_stride, float* y);
+void fusion_channel(const float* x, int channels, int x_channel_stride, int plane, const float* w, const float* b,
+                    float slope, int c, float* y);
+void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
+                     const float* b13, float slope, float* y);
+void aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y);
+void conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
+                   int out_channels, float slope, bool residual, float* y);
+
+using ref::add;
+using ref::copy_rows;
+using ref::mask_adaptive;
+using ref::mask_fixed;
+using ref::mean_of;
+using ref::sigmoid;
+using ref::zero_softmax;
+
+}  // namespace trajmicro::kernels::fast
