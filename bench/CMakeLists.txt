@@ -1,3 +1,18 @@
 add_executable(trajmicro_bench bench_core.cpp)
 target_link_libraries(trajmicro_bench PRIVATE trajmicro_core benchmark::benchmark)
 target_compile_features(trajmicro_bench PRIVATE cxx_std_20)
+
+# Generated Multiclass-SGCN from the authors' SDD checkpoint (read from ../shared/checkpoints at
+# build time): fast kernels at MaxAgents 16, 32 and 64, reference kernels at 64.
+set(official_spec ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json)
+if(TARGET trajmicro-codegen AND EXISTS ${PROJECT_SOURCE_DIR}/../shared/checkpoints/multiclass-sgcn-sdd/val_best.safetensors)
+  foreach(m 16 32 64)
+    trajmicro_add_model(bench_mcsgcn_${m} SPEC ${official_spec} MAX_AGENTS ${m})
+  endforeach()
+  trajmicro_add_model(bench_mcsgcn_64_ref SPEC ${official_spec} MAX_AGENTS 64 KERNELS ref)
+  add_executable(trajmicro_bench_models bench_models.cpp)
+  target_link_libraries(trajmicro_bench_models PRIVATE trajmicro_host bench_mcsgcn_16 bench_mcsgcn_32 bench_mcsgcn_64
+                                                       bench_mcsgcn_64_ref benchmark::benchmark)
+  target_compile_features(trajmicro_bench_models PRIVATE cxx_std_20)
+  target_compile_definitions(trajmicro_bench_models PRIVATE TRAJMICRO_OFFICIAL_SPEC="${official_spec}")
+endif()
