@@ -67,6 +67,15 @@ if(TARGET trajmicro-codegen)
   set_tests_properties(codegen.refuses_wrong_weights PROPERTIES PASS_REGULAR_EXPRESSION "not the weights the spec describes")
   set_tests_properties(codegen.refuses_zero_capacity PROPERTIES PASS_REGULAR_EXPRESSION "MaxAgents 0 outside")
   set_tests_properties(codegen.refuses_non_spec PROPERTIES PASS_REGULAR_EXPRESSION "needs a string 'format'")
+  # `trajmicro eval` through the generated code on the ETH test split (70 windows, under a second):
+  # our SGCN ETH weights reproduce PyTorch's mean-trajectory error to the printed digits (the
+  # forward is bit-exact; the mean trajectory is seed free) and a best-of-20 ADE near its 0.749 m.
+  if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/eth-ucy/eth/test)
+    add_test(NAME cli.eval_generated_sgcn_eth
+             COMMAND trajmicro eval --model sgcn --data ${PROJECT_SOURCE_DIR}/../shared/data/eth-ucy --split eth --json)
+    set_tests_properties(cli.eval_generated_sgcn_eth PROPERTIES
+      PASS_REGULAR_EXPRESSION "\"best_of_k.ade\": 0\\.7[345][0-9]*,.*\"mean_traj.ade\": 0\\.9158")
+  endif()
   foreach(m ${generated_models})
     list(APPEND firmware_libraries $<TARGET_FILE:${m}>)
   endforeach()

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +19,7 @@
 #include "trajmicro/constant_velocity.hpp"
 #include "trajmicro/host/dataset.hpp"
 #include "trajmicro/host/evaluate.hpp"
+#include "generated_models.hpp"
 
 namespace fs = std::filesystem;
 using namespace trajmicro;
@@ -164,10 +166,35 @@ struct CommonArgs {
   double sdd_divisor = 10.0;
 };
 
+std::string available_models() {
+  std::string names = "cv, cv-gauss";
+  std::string last;
+  for (const auto& m : tool::generated_models()) {
+    if (m.name == last) continue;
+    names += ", " + m.name;
+    last = m.name;
+  }
+  return names;
+}
+
+// The generated model `name` for a split: one trained on that split, else one for any split.
+const tool::GeneratedModel* find_generated(const std::string& name, const std::string& split) {
+  const tool::GeneratedModel* any = nullptr;
+  for (const auto& m : tool::generated_models()) {
+    if (m.name != name) continue;
+    if (m.split == split) return &m;
+    if (m.split.empty()) any = &m;
+  }
+  return any;
+}
+
 int run_eval(const CommonArgs& args, const std::string& model, int samples, std::uint64_t seed, int num_seeds,
              bool progress) {
-  if (model != "cv" && model != "cv-gauss") {
-    std::fprintf(stderr, "eval: unknown model '%s' (available: cv, cv-gauss)\n", model.c_str());
+  const bool generated = model != "cv" && model != "cv-gauss";
+  if (generated && find_generated(model, "") == nullptr &&
+      std::none_of(tool::generated_models().begin(), tool::generated_models().end(),
+                   [&](const tool::GeneratedModel& m) { return m.name == model; })) {
+    std::fprintf(stderr, "eval: unknown model '%s' (available: %s)\n", model.c_str(), available_models().c_str());
     return 2;
   }
   if (num_seeds < 1) {
@@ -207,7 +234,20 @@ int run_eval(const CommonArgs& args, const std::string& model, int samples, std:
       return 1;
     }
     std::unique_ptr<HostPredictor> predictor;
-    if (model == "cv") {
+    if (generated) {
+      const tool::GeneratedModel* m = find_generated(model, src.name);
+      if (m == nullptr) {
+        std::fprintf(stderr, "eval: model '%s' has no weights trained for split %s\n", model.c_str(), src.name.c_str());
+        return 2;
+      }
+      if (m->coordinate_divisor != static_cast<float>(wopt.coordinate_divisor)) {
+        std::fprintf(stderr, "eval: model '%s' expects coordinates divided by %g, split %s is read divided by %g\n",
+                     model.c_str(), static_cast<double>(m->coordinate_divisor), src.name.c_str(), wopt.coordinate_divisor);
+        return 2;
+      }
+      predictor = m->make();
+      fitted[src.name] = m->source;
+    } else if (model == "cv") {
       predictor = std::make_unique<PredictorAdapter<ConstantVelocity>>(ConstantVelocity());
     } else {
       const SplitData train = load_split(src.dir / "train", src.name, src.format, wopt, policy);
@@ -264,7 +304,7 @@ int run_eval(const CommonArgs& args, const std::string& model, int samples, std:
     for (const auto& s : summaries) splits[s.mean.split] = metrics_json(s, num_seeds > 1);
     out["splits"] = splits;
     if (with_average) out["eth_ucy_average"] = metrics_json(average, num_seeds > 1);
-    if (!fitted.empty()) out["fitted_log_sigma"] = fitted;
+    if (!fitted.empty()) out[generated ? "model_source" : "fitted_log_sigma"] = fitted;
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
@@ -380,7 +420,7 @@ int main(int argc, char** argv) {
 
   CLI::App* eval = app.add_subcommand("eval", "evaluate a model on benchmark test splits");
   add_common(eval);
-  eval->add_option("--model", model, "cv | cv-gauss")->required();
+  eval->add_option("--model", model, "one of: " + available_models())->required();
   eval->add_option("--samples", samples, "K futures per agent")->capture_default_str();
   eval->add_option("--seed", seed, "sampling seed (first seed with --seeds)")->capture_default_str();
   eval->add_option("--seeds", num_seeds, "evaluate seeds seed..seed+N-1, report mean and std")->capture_default_str();

@@ -1,0 +1,26 @@
+// The generated models the trajmicro tool can evaluate: each is a trajmicro-codegen forward pass
+// built into the tool (tools/trajmicro/CMakeLists.txt) at MaxAgents 64, which covers every test
+// window of ETH/UCY (at most 57 agents) and SDD (26).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "trajmicro/host/evaluate.hpp"
+
+namespace trajmicro::tool {
+
+struct GeneratedModel {
+  std::string name;        // the --model value
+  std::string split;       // the split whose training data made it ("" if any split may use it)
+  float coordinate_divisor;  // model units = data units / this (must match the data's protocol)
+  std::string source;      // spec file and weights, for the output
+  std::function<std::unique_ptr<host::HostPredictor>()> make;
+};
+
+// Every model built into this binary (none when it was built without the code generator).
+const std::vector<GeneratedModel>& generated_models();
+
+}  // namespace trajmicro::tool
