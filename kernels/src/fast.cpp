@@ -11,38 +11,82 @@ inline float prelu(float v, float slope) { return v > 0.0f ? v : slope * v; }
 inline int max_int(int a, int b) { return a > b ? a : b; }
 inline int min_int(int a, int b) { return a < b ? a : b; }
 
-// 3x3 convolution of one output channel, one row; Width > 0 fixes the row length at compile time.
-template <int Width>
-void conv3x3_row(const float* __restrict x, int in_channels, int height, int width_runtime, const float* __restrict w,
-                 int r, float* __restrict acc) {
-  const int width = Width > 0 ? Width : width_runtime;
-  const int plane = height * width;
-  for (int c = 0; c < width; ++c) acc[c] = 0.0f;
-  for (int ci = 0; ci < in_channels; ++ci) {
-    for (int kr = 0; kr < 3; ++kr) {
-      const int rr = r + kr - 1;
-      if (rr < 0 || rr >= height) continue;
-      const float* row = x + ci * plane + rr * width;
-      for (int kc = 0; kc < 3; ++kc) {
-        const float wv = w[(ci * 3 + kr) * 3 + kc];
-        // Output columns whose tap c + kc - 1 is inside the row.
-        const int lo = max_int(0, 1 - kc), hi = min_int(width, width + 1 - kc);
-        for (int c = lo; c < hi; ++c) acc[c] += wv * row[c + kc - 1];
+// 4-lane float vectors (GCC/Clang vector extensions): element-wise IEEE operations, so a lane
+// computes exactly what the scalar code computes. SSE on x86-64, NEON on Arm, plain scalar code
+// where the target has no float SIMD (Cortex-M4F).
+typedef float V4 __attribute__((vector_size(16)));
+inline V4 load4(const float* p) {
+  V4 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+inline V4 splat4(float s) { return V4{s, s, s, s}; }
+
+// 3x3 convolution on rows of 16, two output channels at a time, 4 vectors of 4 columns each.
+// Each input row is copied once into a zero-bordered row of 18, so all three column taps run over
+// the full row: a border tap adds w * 0 = +-0, which leaves the sum unchanged (it starts at +0 and
+// never becomes -0; the weights are finite), exactly like the reference's skipped tap.
+void conv3x3_prelu_rows16(const float* __restrict x, int in_channels, int height, const float* __restrict w,
+                          const float* __restrict b, int out_channels, float slope, bool residual,
+                          float* __restrict y) {
+  constexpr int kW = 16;
+  const int plane = height * kW;
+  float padded[kW + 2] = {};
+  for (int co = 0; co < out_channels; co += 2) {
+    const bool pair = co + 1 < out_channels;
+    const float* w0 = w + co * in_channels * 9;
+    const float* w1 = pair ? w0 + in_channels * 9 : w0;
+    for (int r = 0; r < height; ++r) {
+      V4 acc0[4] = {}, acc1[4] = {};
+      for (int ci = 0; ci < in_channels; ++ci) {
+        for (int kr = 0; kr < 3; ++kr) {
+          const int rr = r + kr - 1;
+          if (rr < 0 || rr >= height) continue;
+          __builtin_memcpy(padded + 1, x + ci * plane + rr * kW, kW * sizeof(float));
+          for (int kc = 0; kc < 3; ++kc) {
+            const V4 a = splat4(w0[(ci * 3 + kr) * 3 + kc]), bw = splat4(w1[(ci * 3 + kr) * 3 + kc]);
+            for (int j = 0; j < 4; ++j) {
+              const V4 xv = load4(padded + kc + 4 * j);
+              acc0[j] = acc0[j] + a * xv;
+              acc1[j] = acc1[j] + bw * xv;
+            }
+          }
+        }
+      }
+      for (int k = 0; k < (pair ? 2 : 1); ++k) {
+        const V4* acc = k == 0 ? acc0 : acc1;
+        const int channel = co + k;
+        float* out = y + channel * plane + r * kW;
+        const float* skip = x + channel * plane + r * kW;
+        for (int c = 0; c < kW; ++c) {
+          const float v = prelu(acc[c / 4][c % 4] + b[channel], slope);
+          out[c] = residual ? v + skip[c] : v;
+        }
       }
     }
   }
 }
 
-template <int Width>
-void conv3x3_prelu_impl(const float* __restrict x, int in_channels, int height, int width_runtime,
-                        const float* __restrict w, const float* __restrict b, int out_channels, float slope,
-                        bool residual, float* __restrict y) {
-  const int width = Width > 0 ? Width : width_runtime;
+// Any width: the reference's loop nest with the columns innermost and the border taps skipped.
+void conv3x3_prelu_any(const float* __restrict x, int in_channels, int height, int width, const float* __restrict w,
+                       const float* __restrict b, int out_channels, float slope, bool residual, float* __restrict y) {
   const int plane = height * width;
-  float acc[Width > 0 ? Width : kMaxRowLength];
+  float acc[kMaxRowLength];
   for (int co = 0; co < out_channels; ++co) {
     for (int r = 0; r < height; ++r) {
-      conv3x3_row<Width>(x, in_channels, height, width, w + co * in_channels * 9, r, acc);
+      for (int c = 0; c < width; ++c) acc[c] = 0.0f;
+      for (int ci = 0; ci < in_channels; ++ci) {
+        for (int kr = 0; kr < 3; ++kr) {
+          const int rr = r + kr - 1;
+          if (rr < 0 || rr >= height) continue;
+          const float* row = x + ci * plane + rr * width;
+          for (int kc = 0; kc < 3; ++kc) {
+            const float wv = w[((co * in_channels + ci) * 3 + kr) * 3 + kc];
+            const int lo = max_int(0, 1 - kc), hi = min_int(width, width + 1 - kc);
+            for (int c = lo; c < hi; ++c) acc[c] += wv * row[c + kc - 1];
+          }
+        }
+      }
       float* out = y + co * plane + r * width;
       const float* skip = x + co * plane + r * width;
       for (int c = 0; c < width; ++c) {
@@ -53,10 +97,75 @@ void conv3x3_prelu_impl(const float* __restrict x, int in_channels, int height, 
   }
 }
 
+// One output column c of row r of an asymmetric-convolution layer, all output channels, in the
+// reference's order (the tail of the vectorised rows).
+void asymmetric_conv_column(const float* x, int channels, int height, int width, const float* w31,
+                            const float* w13, const float* b13, float slope, int r, int c, float* y) {
+  const int plane = height * width;
+  for (int co = 0; co < channels; ++co) {
+    float c13 = 0.0f;
+    for (int ci = 0; ci < channels; ++ci) {
+      for (int kc = 0; kc < 3; ++kc) {
+        const int cc = c + kc - 1;
+        if (cc >= 0 && cc < width) c13 += w13[(co * channels + ci) * 3 + kc] * x[ci * plane + r * width + cc];
+      }
+    }
+    c13 = c13 + b13[co];
+    float c31 = 0.0f;
+    for (int ci = 0; ci < channels; ++ci) {
+      for (int kr = 0; kr < 3; ++kr) {
+        const int rr = r + kr - 1;
+        if (rr >= 0 && rr < height) c31 += w31[(co * channels + ci) * 3 + kr] * x[ci * plane + rr * width + c];
+      }
+    }
+    const int at = co * plane + r * width + c;
+    y[at] = prelu(c13 + c31, slope) + x[at];
+  }
+}
+
+// Any channel count: column by column.
+void asymmetric_conv_any(const float* x, int channels, int height, int width, const float* w31, const float* w13,
+                         const float* b13, float slope, float* y) {
+  for (int r = 0; r < height; ++r) {
+    for (int c = 0; c < width; ++c) asymmetric_conv_column(x, channels, height, width, w31, w13, b13, slope, r, c, y);
+  }
+}
+
 }  // namespace
 
-// Reference: for r, o: sum over k. Here: for r: for k: for o (outputs side by side).
+// Reference: for r, o: sum over k. Here, when out is a multiple of 16: blocks of 16 outputs (4
+// vectors) for two rows at a time, so each packed weight vector feeds two rows; otherwise for r:
+// for k: for o (outputs side by side).
 void linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y) {
+  if (out % 16 == 0) {
+    for (int o0 = 0; o0 < out; o0 += 16) {
+      for (int r = 0; r < rows; r += 2) {
+        const bool pair = r + 1 < rows;
+        const float* x0 = x + r * x_row_stride;
+        const float* x1 = pair ? x0 + x_row_stride : x0;
+        V4 acc0[4] = {}, acc1[4] = {};
+        for (int k = 0; k < in; ++k) {
+          const V4 s0 = splat4(x0[k]), s1 = splat4(x1[k]);
+          const float* wk = w_io + k * out + o0;
+          for (int j = 0; j < 4; ++j) {
+            const V4 wv = load4(wk + 4 * j);
+            acc0[j] = acc0[j] + s0 * wv;
+            acc1[j] = acc1[j] + s1 * wv;
+          }
+        }
+        for (int j = 0; j < 4; ++j) {
+          if (b != nullptr) {
+            const V4 bias = load4(b + o0 + 4 * j);
+            acc0[j] = acc0[j] + bias;
+            acc1[j] = acc1[j] + bias;
+          }
+          __builtin_memcpy(y + r * out + o0 + 4 * j, &acc0[j], sizeof(V4));
+          if (pair) __builtin_memcpy(y + (r + 1) * out + o0 + 4 * j, &acc1[j], sizeof(V4));
+        }
+      }
+    }
+    return;
+  }
   for (int r = 0; r < rows; ++r) {
     float* __restrict acc = y + r * out;
     for (int o = 0; o < out; ++o) acc[o] = 0.0f;
@@ -136,39 +245,53 @@ void fusion_channel(const float* x, int channels, int x_channel_stride, int plan
   for (int p = 0; p < plane; ++p) y[p] = prelu(y[p], slope) + own[p];
 }
 
-// Reference: for co, r, c: the 1x3 sum over (ci, kc), the 3x1 sum over (ci, kr). Here: for co, r:
-// both sums for the whole row at once, the row's columns side by side.
+// Reference: for co, r, c: the 1x3 sum over (ci, kc), the 3x1 sum over (ci, kr). Here, for the
+// 4-channel interaction-mask images: per row, 4 columns at a time for all 4 output channels (one
+// input load feeds four sums); the row's input is copied into zero-bordered rows first, so the
+// horizontal border taps add +-0 like the TCN's (see conv3x3_prelu_rows16). Columns past the last
+// multiple of 4 take the scalar path, in the same order.
 void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
                      const float* b13, float slope, float* y) {
+  constexpr int kC = 4;
+  if (channels != kC) {
+    asymmetric_conv_any(x, channels, height, width, w31, w13, b13, slope, y);
+    return;
+  }
   const int plane = height * width;
-  float c13[kMaxRowLength];
-  float c31[kMaxRowLength];
-  for (int co = 0; co < channels; ++co) {
-    for (int r = 0; r < height; ++r) {
-      for (int c = 0; c < width; ++c) c13[c] = 0.0f;
-      for (int ci = 0; ci < channels; ++ci) {
-        const float* row = x + ci * plane + r * width;
-        for (int kc = 0; kc < 3; ++kc) {
-          const float wv = w13[(co * channels + ci) * 3 + kc];
-          const int lo = max_int(0, 1 - kc), hi = min_int(width, width + 1 - kc);
-          for (int c = lo; c < hi; ++c) c13[c] += wv * row[c + kc - 1];
+  float padded[kC][kMaxRowLength + 2];
+  const int vector_end = width / 4 * 4;
+  for (int r = 0; r < height; ++r) {
+    for (int ci = 0; ci < kC; ++ci) {
+      padded[ci][0] = 0.0f;
+      __builtin_memcpy(&padded[ci][1], x + ci * plane + r * width, static_cast<unsigned>(width) * sizeof(float));
+      padded[ci][width + 1] = 0.0f;
+    }
+    for (int c0 = 0; c0 < vector_end; c0 += 4) {
+      V4 h[kC] = {}, v[kC] = {};
+      for (int ci = 0; ci < kC; ++ci) {
+        const V4 x0 = load4(&padded[ci][c0]), x1 = load4(&padded[ci][c0 + 1]), x2 = load4(&padded[ci][c0 + 2]);
+        for (int co = 0; co < kC; ++co) {
+          const float* wk = w13 + (co * kC + ci) * 3;
+          h[co] = h[co] + splat4(wk[0]) * x0;
+          h[co] = h[co] + splat4(wk[1]) * x1;
+          h[co] = h[co] + splat4(wk[2]) * x2;
         }
       }
-      for (int c = 0; c < width; ++c) c31[c] = 0.0f;
-      for (int ci = 0; ci < channels; ++ci) {
+      for (int ci = 0; ci < kC; ++ci) {
         for (int kr = 0; kr < 3; ++kr) {
           const int rr = r + kr - 1;
           if (rr < 0 || rr >= height) continue;
-          const float wv = w31[(co * channels + ci) * 3 + kr];
-          const float* row = x + ci * plane + rr * width;
-          for (int c = 0; c < width; ++c) c31[c] += wv * row[c];
+          const V4 xr = load4(x + ci * plane + rr * width + c0);
+          for (int co = 0; co < kC; ++co) v[co] = v[co] + splat4(w31[(co * kC + ci) * 3 + kr]) * xr;
         }
       }
-      const float bias = b13[co];
-      const float* own = x + co * plane + r * width;
-      float* out = y + co * plane + r * width;
-      for (int c = 0; c < width; ++c) out[c] = prelu((c13[c] + bias) + c31[c], slope) + own[c];
+      for (int co = 0; co < kC; ++co) {
+        const float* own = x + co * plane + r * width + c0;
+        float* out = y + co * plane + r * width + c0;
+        for (int l = 0; l < 4; ++l) out[l] = prelu((h[co][l] + b13[co]) + v[co][l], slope) + own[l];
+      }
     }
+    for (int c = vector_end; c < width; ++c) asymmetric_conv_column(x, kC, height, width, w31, w13, b13, slope, r, c, y);
   }
 }
 
@@ -189,9 +312,9 @@ void aggregate(const float* z, int rows, int len, const float* x, int x_row_stri
 void conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
                    int out_channels, float slope, bool residual, float* y) {
   if (width == 16) {
-    conv3x3_prelu_impl<16>(x, in_channels, height, width, w, b, out_channels, slope, residual, y);
+    conv3x3_prelu_rows16(x, in_channels, height, w, b, out_channels, slope, residual, y);
   } else {
-    conv3x3_prelu_impl<0>(x, in_channels, height, width, w, b, out_channels, slope, residual, y);
+    conv3x3_prelu_any(x, in_channels, height, width, w, b, out_channels, slope, residual, y);
   }
 }
 
