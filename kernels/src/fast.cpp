@@ -22,44 +22,47 @@ inline V4 load4(const float* p) {
 }
 inline V4 splat4(float s) { return V4{s, s, s, s}; }
 
-// 3x3 convolution on rows of 16, two output channels at a time, 4 vectors of 4 columns each.
-// Each input row is copied once into a zero-bordered row of 18, so all three column taps run over
-// the full row: a border tap adds w * 0 = +-0, which leaves the sum unchanged (it starts at +0 and
-// never becomes -0; the weights are finite), exactly like the reference's skipped tap.
+// 3x3 convolution on rows of 16, three output channels at a time (12 vector accumulators: each
+// input vector feeds three sums, each weight broadcast four). Each input row is copied once into a
+// zero-bordered row of 18, so all three column taps run over the full row: a border tap adds
+// w * 0 = +-0, which leaves the sum unchanged (it starts at +0 and never becomes -0; the weights
+// are finite), exactly like the reference's skipped tap.
 void conv3x3_prelu_rows16(const float* __restrict x, int in_channels, int height, const float* __restrict w,
                           const float* __restrict b, int out_channels, float slope, bool residual,
                           float* __restrict y) {
   constexpr int kW = 16;
+  constexpr int kBlock = 3;
   const int plane = height * kW;
   float padded[kW + 2] = {};
-  for (int co = 0; co < out_channels; co += 2) {
-    const bool pair = co + 1 < out_channels;
-    const float* w0 = w + co * in_channels * 9;
-    const float* w1 = pair ? w0 + in_channels * 9 : w0;
+  for (int co = 0; co < out_channels; co += kBlock) {
+    const int count = min_int(kBlock, out_channels - co);
+    const float* wc[kBlock];
+    for (int k = 0; k < kBlock; ++k) wc[k] = w + (co + min_int(k, count - 1)) * in_channels * 9;
     for (int r = 0; r < height; ++r) {
-      V4 acc0[4] = {}, acc1[4] = {};
+      V4 acc[kBlock][4] = {};
       for (int ci = 0; ci < in_channels; ++ci) {
         for (int kr = 0; kr < 3; ++kr) {
           const int rr = r + kr - 1;
           if (rr < 0 || rr >= height) continue;
           __builtin_memcpy(padded + 1, x + ci * plane + rr * kW, kW * sizeof(float));
+          const int tap = (ci * 3 + kr) * 3;
           for (int kc = 0; kc < 3; ++kc) {
-            const V4 a = splat4(w0[(ci * 3 + kr) * 3 + kc]), bw = splat4(w1[(ci * 3 + kr) * 3 + kc]);
+            const V4 s0 = splat4(wc[0][tap + kc]), s1 = splat4(wc[1][tap + kc]), s2 = splat4(wc[2][tap + kc]);
             for (int j = 0; j < 4; ++j) {
               const V4 xv = load4(padded + kc + 4 * j);
-              acc0[j] = acc0[j] + a * xv;
-              acc1[j] = acc1[j] + bw * xv;
+              acc[0][j] = acc[0][j] + s0 * xv;
+              acc[1][j] = acc[1][j] + s1 * xv;
+              acc[2][j] = acc[2][j] + s2 * xv;
             }
           }
         }
       }
-      for (int k = 0; k < (pair ? 2 : 1); ++k) {
-        const V4* acc = k == 0 ? acc0 : acc1;
+      for (int k = 0; k < count; ++k) {
         const int channel = co + k;
         float* out = y + channel * plane + r * kW;
         const float* skip = x + channel * plane + r * kW;
         for (int c = 0; c < kW; ++c) {
-          const float v = prelu(acc[c / 4][c % 4] + b[channel], slope);
+          const float v = prelu(acc[k][c / 4][c % 4] + b[channel], slope);
           out[c] = residual ? v + skip[c] : v;
         }
       }
