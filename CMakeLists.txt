@@ -14,11 +14,14 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 add_compile_options(-ffp-contract=off -fno-math-errno -Wall -Wextra -Wpedantic -Wshadow
                     -Wconversion -Wno-sign-conversion -Werror)
 
-# Firmware-grade flags for core, kernels and (later) generated code.
+# Firmware-grade flags for core, kernels and generated code, also for consumers of the installed
+# package (trajmicro_add_model applies them): no exceptions, no RTTI, and the numeric contract's
+# no-contraction rule, without which a compiler may fuse a*b+c and change the bits.
 add_library(trajmicro_firmware_flags INTERFACE)
-target_compile_options(trajmicro_firmware_flags INTERFACE -fno-exceptions -fno-rtti)
+target_compile_options(trajmicro_firmware_flags INTERFACE -fno-exceptions -fno-rtti -ffp-contract=off -fno-math-errno)
 target_compile_features(trajmicro_firmware_flags INTERFACE cxx_std_17)
 add_library(trajmicro::firmware_flags ALIAS trajmicro_firmware_flags)
+set_target_properties(trajmicro_firmware_flags PROPERTIES EXPORT_NAME firmware_flags)
 include(cmake/TrajmicroModel.cmake)
 
 # Eigen is header-only: kernels may use it with fixed sizes or Map over caller buffers, never with
@@ -76,3 +79,23 @@ if(TRAJMICRO_BUILD_HOST)
     add_subdirectory(bench)
   endif()
 endif()
+
+# Installation: the firmware libraries and headers, trajmicro-codegen and a CMake package, so an
+# out-of-tree project can find_package(trajmicro) and generate its own models with
+# trajmicro_add_model() (tests/consumer checks exactly that).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS trajmicro_core trajmicro_kernels trajmicro_firmware_flags EXPORT trajmicroTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY core/include/ kernels/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(TARGET trajmicro-codegen)
+  install(TARGETS trajmicro-codegen EXPORT trajmicroTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+set(package_dir ${CMAKE_INSTALL_LIBDIR}/cmake/trajmicro)
+install(EXPORT trajmicroTargets NAMESPACE trajmicro:: DESTINATION ${package_dir})
+configure_package_config_file(cmake/trajmicroConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/trajmicroConfig.cmake
+                              INSTALL_DESTINATION ${package_dir})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/trajmicroConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trajmicroConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/trajmicroConfigVersion.cmake
+              cmake/TrajmicroModel.cmake DESTINATION ${package_dir})

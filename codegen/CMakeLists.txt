@@ -6,3 +6,4 @@ target_compile_features(trajmicro_codegen_lib PUBLIC cxx_std_20)
 
 add_executable(trajmicro-codegen src/main.cpp)
 target_link_libraries(trajmicro-codegen PRIVATE trajmicro_codegen_lib trajmicro_host_digest CLI11::CLI11)
+set_target_properties(trajmicro-codegen PROPERTIES EXPORT_NAME codegen)

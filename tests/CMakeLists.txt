@@ -76,6 +76,15 @@ if(TARGET trajmicro-codegen)
     set_tests_properties(cli.eval_generated_sgcn_eth PROPERTIES
       PASS_REGULAR_EXPRESSION "\"best_of_k.ade\": 0\\.7[345][0-9]*,.*\"mean_traj.ade\": 0\\.9158")
   endif()
+  # Install, then find_package(trajmicro) from an out-of-tree project that generates its own model
+  # (one build flavour is enough: it tests the package, not the compiler).
+  if(CMAKE_BUILD_TYPE STREQUAL "Release" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+    add_test(NAME install.find_package_consumer
+             COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer
+                     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DSPEC=${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json
+                     -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+    set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 300)
+  endif()
   foreach(m ${generated_models})
     list(APPEND firmware_libraries $<TARGET_FILE:${m}>)
   endforeach()

@@ -15,6 +15,7 @@
 
 #include "../support/alloc_guard.hpp"
 #include "../support/golden.hpp"
+#include "../support/output_digest.hpp"
 #include "../support/scene_builders.hpp"
 #include "sgcn_eth_16.hpp"
 #include "sgcn_eth_16_ref.hpp"
@@ -233,24 +234,15 @@ template <typename Api>
 std::uint32_t output_digest() {
   auto ws = std::make_unique<typename Api::Workspace>();
   auto out = std::make_unique<typename Api::Output>();
-  std::uint32_t state = 0x9e3779b9u, hash = 2166136261u;
+  std::uint32_t state = 0x9e3779b9u;
+  test::OutputDigest digest;
   for (int k = 0; k < 64; ++k) {
     const int n = 1 + k % Api::kMaxAgents;
     const auto scene = test::make_pseudo_random_scene<Api::kMaxAgents>(n, &state);
     EXPECT_EQ(Api::forward(scene, *out, *ws), Status::kOk);
-    for (int p = 0; p < kPredLen; ++p) {
-      for (int i = 0; i < n; ++i) {
-        const StepGaussian& g = out->head[p][i];
-        for (const float v : {g.mean_dx, g.mean_dy, g.log_sx, g.log_sy, g.rho_raw}) {
-          for (int byte = 0; byte < 4; ++byte) {
-            hash ^= (bits(v) >> (8 * byte)) & 0xffu;
-            hash *= 16777619u;
-          }
-        }
-      }
-    }
+    digest.add(out->head, n);
   }
-  return hash;
+  return digest.value();
 }
 
 TEST(GeneratedModel, OutputDigestIsTheCommittedOne) {
@@ -258,6 +250,20 @@ TEST(GeneratedModel, OutputDigestIsTheCommittedOne) {
   std::printf("[digest] sgcn_eth_16 outputs 0x%08x (fast kernels), 0x%08x (reference kernels)\n", fast, reference);
   EXPECT_EQ(fast, kSgcnEth16OutputDigest);
   EXPECT_EQ(reference, kSgcnEth16OutputDigest);
+}
+
+// The installed-package consumer (tests/consumer) runs weights/sgcn_eth at MaxAgents 8 on this
+// 3-agent scene and must print the same digest: capacity never changes bits.
+constexpr std::uint32_t kConsumerSceneDigest = 0x88f089ebu;
+
+TEST(GeneratedModel, ConsumerSceneDigest) {
+  auto ws = std::make_unique<SgcnEth16::Workspace>();
+  auto out = std::make_unique<SgcnEth16::Output>();
+  ASSERT_EQ(SgcnEth16::forward(test::make_linear_scene<16>(3), *out, *ws), Status::kOk);
+  test::OutputDigest digest;
+  digest.add(out->head, 3);
+  std::printf("[digest] sgcn_eth_16, 3-agent linear scene: 0x%08x\n", digest.value());
+  EXPECT_EQ(digest.value(), kConsumerSceneDigest);
 }
 
 // Forward + sampling of a generated model under the allocation trap.
