@@ -9,11 +9,12 @@
 #   nlohmann-json3-dev       - JSON: --json output of the CLI, later spec and safetensors headers
 #   libcli11-dev             - command-line parsing of the host tools
 #   libssl-dev               - sha256 (libcrypto) of weights files in the code generator and tests
+#   libcairo2-dev, pkg-config - `trajmicro plot` (PNG / SVG scene pictures)
 #   binutils                 - nm, for the firmware symbol check
 set -euo pipefail
 
 packages=(cmake ninja-build g++ clang libeigen3-dev googletest libgtest-dev libbenchmark-dev
-          nlohmann-json3-dev libcli11-dev libssl-dev binutils)
+          nlohmann-json3-dev libcli11-dev libssl-dev libcairo2-dev pkg-config binutils)
 
 source "$(dirname "$0")/lib/apt-install.sh"
 apt_install install-deps "${packages[@]}"

@@ -85,6 +85,19 @@ if(TARGET trajmicro-codegen)
                      -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
     set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 300)
   endif()
+  # `trajmicro plot` through cairo: a PNG and an SVG of one ETH window; an out-of-range window fails.
+  if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/eth-ucy/eth/test AND TARGET PkgConfig::Cairo)
+    foreach(ext png svg)
+      add_test(NAME cli.plot_${ext}
+               COMMAND trajmicro plot --model sgcn --data ${PROJECT_SOURCE_DIR}/../shared/data/eth-ucy --split eth
+                       --window 20 --out ${CMAKE_CURRENT_BINARY_DIR}/eth_window_20.${ext})
+      set_tests_properties(cli.plot_${ext} PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*eth_window_20\\.${ext}")
+    endforeach()
+    add_test(NAME cli.plot_rejects_missing_window
+             COMMAND trajmicro plot --model sgcn --data ${PROJECT_SOURCE_DIR}/../shared/data/eth-ucy --split eth
+                     --window 70 --out ${CMAKE_CURRENT_BINARY_DIR}/none.png)
+    set_tests_properties(cli.plot_rejects_missing_window PROPERTIES PASS_REGULAR_EXPRESSION "out of range")
+  endif()
   foreach(m ${generated_models})
     list(APPEND firmware_libraries $<TARGET_FILE:${m}>)
   endforeach()

@@ -1,5 +1,11 @@
 add_executable(trajmicro main.cpp generated_models.cpp)
 target_link_libraries(trajmicro PRIVATE trajmicro_host nlohmann_json::nlohmann_json CLI11::CLI11)
+# `trajmicro plot` draws with cairo (Debian's libcairo2-dev); cross builds have no target cairo.
+if(TARGET PkgConfig::Cairo)
+  target_sources(trajmicro PRIVATE plot.cpp)
+  target_link_libraries(trajmicro PRIVATE PkgConfig::Cairo)
+  target_compile_definitions(trajmicro PRIVATE TRAJMICRO_HAVE_PLOT=1)
+endif()
 target_compile_features(trajmicro PRIVATE cxx_std_20)
 
 # Generated models for `trajmicro eval` (MaxAgents 64): the authors' Multiclass-SGCN SDD checkpoint

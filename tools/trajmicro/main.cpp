@@ -2,6 +2,8 @@
 //   trajmicro eval    --model <name> --data <dir> [--split s ...] [--samples 20] [--seed S]
 //                     [--seeds N] [--json]
 //   trajmicro windows --data <dir> [--split s ...] [--json] [--dump K]
+//   trajmicro plot    --model <name> --data <dir> [--split s] --window K --out scene.png|svg
+//                     [--samples 20] [--seed S]
 // --data takes the eth-ucy folder (all five leave-one-out splits, or those named by --split), one
 // split folder (with test/), or the sdd folder.
 #include <CLI/CLI.hpp>
@@ -20,6 +22,7 @@
 #include "trajmicro/host/dataset.hpp"
 #include "trajmicro/host/evaluate.hpp"
 #include "generated_models.hpp"
+#include "plot.hpp"
 
 namespace fs = std::filesystem;
 using namespace trajmicro;
@@ -188,12 +191,47 @@ const tool::GeneratedModel* find_generated(const std::string& name, const std::s
   return any;
 }
 
+// The predictor `model` for one split: a generated model (the split's own weights, else one for
+// any split; its coordinate divisor must match the data's), cv, or cv-gauss (its spread fitted on
+// the split's train/ windows). nullptr and *error on failure; *source describes what was built
+// (generated: spec and weights; cv-gauss: the fitted log sigmas as JSON).
+std::unique_ptr<HostPredictor> make_predictor(const std::string& model, const SplitSource& src, const WindowOptions& wopt,
+                                              MalformedPolicy policy, std::string* error, std::string* source) {
+  if (model == "cv") return std::make_unique<PredictorAdapter<ConstantVelocity>>(ConstantVelocity());
+  if (model == "cv-gauss") {
+    const SplitData train = load_split(src.dir / "train", src.name, src.format, wopt, policy);
+    print_diagnostics(train.diagnostics, src.name + "/train");
+    if (!train.ok) {
+      *error = "cv-gauss needs " + (src.dir / "train").string() + " to fit its spread";
+      return nullptr;
+    }
+    const auto log_sigma = fit_cv_log_sigma(train.windows);
+    float ls[kPredLen];
+    for (int t = 0; t < kPredLen; ++t) ls[t] = log_sigma[static_cast<std::size_t>(t)];
+    *source = nlohmann::json(log_sigma).dump();
+    return std::make_unique<PredictorAdapter<ConstantVelocity>>(ConstantVelocity(ls));
+  }
+  const tool::GeneratedModel* m = find_generated(model, src.name);
+  if (m == nullptr) {
+    *error = "model '" + model + "' has no weights for split " + src.name + " (available: " + available_models() + ")";
+    return nullptr;
+  }
+  if (m->coordinate_divisor != static_cast<float>(wopt.coordinate_divisor)) {
+    char text[200];
+    std::snprintf(text, sizeof text, "model '%s' expects coordinates divided by %g, split %s is read divided by %g",
+                  model.c_str(), static_cast<double>(m->coordinate_divisor), src.name.c_str(), wopt.coordinate_divisor);
+    *error = text;
+    return nullptr;
+  }
+  *source = m->source;
+  return m->make();
+}
+
 int run_eval(const CommonArgs& args, const std::string& model, int samples, std::uint64_t seed, int num_seeds,
              bool progress) {
   const bool generated = model != "cv" && model != "cv-gauss";
-  if (generated && find_generated(model, "") == nullptr &&
-      std::none_of(tool::generated_models().begin(), tool::generated_models().end(),
-                   [&](const tool::GeneratedModel& m) { return m.name == model; })) {
+  if (generated && std::none_of(tool::generated_models().begin(), tool::generated_models().end(),
+                                [&](const tool::GeneratedModel& m) { return m.name == model; })) {
     std::fprintf(stderr, "eval: unknown model '%s' (available: %s)\n", model.c_str(), available_models().c_str());
     return 2;
   }
@@ -233,35 +271,13 @@ int run_eval(const CommonArgs& args, const std::string& model, int samples, std:
       std::fprintf(stderr, "eval: cannot read %s\n", (src.dir / "test").string().c_str());
       return 1;
     }
-    std::unique_ptr<HostPredictor> predictor;
-    if (generated) {
-      const tool::GeneratedModel* m = find_generated(model, src.name);
-      if (m == nullptr) {
-        std::fprintf(stderr, "eval: model '%s' has no weights trained for split %s\n", model.c_str(), src.name.c_str());
-        return 2;
-      }
-      if (m->coordinate_divisor != static_cast<float>(wopt.coordinate_divisor)) {
-        std::fprintf(stderr, "eval: model '%s' expects coordinates divided by %g, split %s is read divided by %g\n",
-                     model.c_str(), static_cast<double>(m->coordinate_divisor), src.name.c_str(), wopt.coordinate_divisor);
-        return 2;
-      }
-      predictor = m->make();
-      fitted[src.name] = m->source;
-    } else if (model == "cv") {
-      predictor = std::make_unique<PredictorAdapter<ConstantVelocity>>(ConstantVelocity());
-    } else {
-      const SplitData train = load_split(src.dir / "train", src.name, src.format, wopt, policy);
-      print_diagnostics(train.diagnostics, src.name + "/train");
-      if (!train.ok) {
-        std::fprintf(stderr, "eval: cv-gauss needs %s to fit its spread\n", (src.dir / "train").string().c_str());
-        return 1;
-      }
-      const auto log_sigma = fit_cv_log_sigma(train.windows);
-      float ls[kPredLen];
-      for (int t = 0; t < kPredLen; ++t) ls[t] = log_sigma[static_cast<std::size_t>(t)];
-      predictor = std::make_unique<PredictorAdapter<ConstantVelocity>>(ConstantVelocity(ls));
-      fitted[src.name] = log_sigma;
+    std::string error, source;
+    const std::unique_ptr<HostPredictor> predictor = make_predictor(model, src, wopt, policy, &error, &source);
+    if (!predictor) {
+      std::fprintf(stderr, "eval: %s\n", error.c_str());
+      return 2;
     }
+    if (!source.empty()) fitted[src.name] = model == "cv-gauss" ? nlohmann::json::parse(source) : nlohmann::json(source);
     for (int k = 0; k < num_seeds; ++k) {
       ProgressBar bar(show_progress, num_seeds > 1 ? src.name + "#" + std::to_string(k) : src.name);
       EvalOptions eopt;
@@ -321,6 +337,66 @@ int run_eval(const CommonArgs& args, const std::string& model, int samples, std:
   std::printf(
       "minADE/minFDE: best-of-K (min taken separately); avgADE/avgFDE: mean over K; "
       "traj: predicted mean trajectory (seed free)\n");
+  return 0;
+}
+
+// Draws test window `index` of the first selected split with the model's prediction.
+int run_plot(const CommonArgs& args, const std::string& model, long index, const std::string& out_path, int samples,
+             std::uint64_t seed) {
+  const DataSelection sel = select_data(args.data, args.splits);
+  if (!sel.error.empty()) {
+    std::fprintf(stderr, "plot: %s\n", sel.error.c_str());
+    return 2;
+  }
+  if (samples < 1 || samples > kHostMaxSamples) {
+    std::fprintf(stderr, "plot: --samples must be in [1, %d]\n", kHostMaxSamples);
+    return 2;
+  }
+  const MalformedPolicy policy = args.strict ? MalformedPolicy::kFail : MalformedPolicy::kSkipAndReport;
+  const SplitSource& src = sel.splits.front();
+  const WindowOptions wopt = window_options_for(src.format, args.sdd_divisor);
+  const SplitData test = load_split(src.dir / "test", src.name, src.format, wopt, policy);
+  print_diagnostics(test.diagnostics, src.name + "/test");
+  if (!test.ok) return 1;
+  if (index < 0 || static_cast<std::size_t>(index) >= test.windows.size()) {
+    std::fprintf(stderr, "plot: --window %ld out of range (%zu test windows in %s)\n", index, test.windows.size(),
+                 src.name.c_str());
+    return 2;
+  }
+  std::string error, source;
+  const std::unique_ptr<HostPredictor> predictor = make_predictor(model, src, wopt, policy, &error, &source);
+  if (!predictor) {
+    std::fprintf(stderr, "plot: %s\n", error.c_str());
+    return 2;
+  }
+  auto scene = std::make_unique<HostScene>();
+  auto truth = std::make_unique<HostTruth>();
+  const SceneWindow& w = test.windows[static_cast<std::size_t>(index)];
+  if (const Status s = window_to_scene(w, *scene, *truth); s != Status::kOk) {
+    std::fprintf(stderr, "plot: window %ld is not a valid scene: %s\n", index, status_name(s));
+    return 1;
+  }
+  tool::PlotRequest request;
+  request.out_path = out_path;
+  const bool sdd = src.format == DatasetFormat::kSdd;
+  request.unit = sdd ? "px" : "m";
+  request.unit_scale = static_cast<float>(wopt.coordinate_divisor);
+  request.samples = samples;
+  request.seed = seed;
+  request.window_index = static_cast<std::uint32_t>(index);
+  request.title = model + " | " + src.name + " test window " + std::to_string(index) + " (" + w.file + ", " +
+                  std::to_string(w.num_agents()) + " agents) | K = " + std::to_string(samples) + ", seed " +
+                  std::to_string(seed);
+#ifdef TRAJMICRO_HAVE_PLOT
+  error = tool::plot_scene(*scene, *truth, *predictor, request);
+#else
+  error = "this build has no cairo (plot is built natively with libcairo2-dev)";
+#endif
+  if (!error.empty()) {
+    std::fprintf(stderr, "plot: %s\n", error.c_str());
+    return 1;
+  }
+  std::printf("wrote %s\n", out_path.c_str());
   return 0;
 }
 
@@ -432,7 +508,18 @@ int main(int argc, char** argv) {
   windows->add_option("--dump", dump_index, "print window K of the (first) test split as JSON")
       ->check(CLI::NonNegativeNumber);
 
+  CLI::App* plot = app.add_subcommand("plot", "draw one test window with a model's predicted distribution");
+  add_common(plot);
+  std::string out_path;
+  long window_index = 0;
+  plot->add_option("--model", model, "one of: " + available_models())->required();
+  plot->add_option("--window", window_index, "test window index (as `windows --dump` counts)")->required();
+  plot->add_option("--out", out_path, "output picture, .png or .svg")->required();
+  plot->add_option("--samples", samples, "K futures per agent")->capture_default_str();
+  plot->add_option("--seed", seed, "sampling seed")->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
+  if (plot->parsed()) return run_plot(common, model, window_index, out_path, samples, seed);
   if (eval->parsed()) return run_eval(common, model, samples, seed, num_seeds, !no_progress && !common.json);
   return run_windows(common, dump_index);
 }
