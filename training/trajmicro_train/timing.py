@@ -3,7 +3,7 @@ benchmarks can quote ratios measured in the same session on the same machine.
 
     cd training && /usr/bin/python3 -m trajmicro_train.timing [--json] [--repeats 200]
 
-For n = 2, 8, 16, 32, 64 agents (a deterministic synthetic scene), one thread and the default
+For n = 2, 4, 8, 16, 32, 64 agents (a deterministic synthetic scene), one thread and the default
 thread count; reports the median and the 10th/90th percentile of `repeats` forwards after warm-up.
 Weights: the official SDD checkpoint when present (timing does not depend on their values).
 """
@@ -24,7 +24,7 @@ from .model import SGCN, features_from_window, load_official
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 OFFICIAL = os.path.join(HERE, "..", "..", "..", "shared", "checkpoints", "multiclass-sgcn-sdd", "val_best.pth")
-AGENT_COUNTS = (2, 8, 16, 32, 64)
+AGENT_COUNTS = (2, 4, 8, 16, 32, 64)
 
 
 def scene(n: int) -> torch.Tensor:
@@ -54,6 +54,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description="PyTorch per-scene inference timing")
     parser.add_argument("--repeats", type=int, default=200)
     parser.add_argument("--json", action="store_true")
+    parser.add_argument("--one-thread", action="store_true", help="time one thread only (the C++ comparison)")
     args = parser.parse_args(argv)
 
     model = SGCN(True, "adaptive").eval()
@@ -63,7 +64,7 @@ def main(argv=None) -> int:
         weights = "official multiclass-sgcn-sdd"
     default_threads = os.cpu_count() or 1
     rows = []
-    for threads in (1, default_threads):
+    for threads in (1,) if args.one_thread else (1, default_threads):
         torch.set_num_threads(threads)
         for n in AGENT_COUNTS:
             rows.append({"threads": threads, "agents": n, **time_forward(model, scene(n), args.repeats)})

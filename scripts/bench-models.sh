@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Speed of the generated Multiclass-SGCN (official SDD checkpoint, MaxAgents 64) against the C++
+# float reference and PyTorch eager (one thread), measured in one session on this machine, plus
+# this core's peak FLOP rate and the generated footprints. Prints a table of times and ratios.
+#   scripts/bench-models.sh [build dir, default build/release]
+# Builds the benchmark if needed; needs ../shared/checkpoints and Debian's PyTorch
+# (scripts/install-training-deps.sh).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build/release}
+[ -d "$build" ] || cmake --preset release >/dev/null
+cmake --build "$build" --target trajmicro_bench_models >/dev/null
+out=$(mktemp -d)
+"$build/bench/trajmicro_bench_models" --benchmark_format=json --benchmark_min_time=0.5 --benchmark_repetitions=3 \
+    --benchmark_report_aggregates_only=true > "$out/cpp.json"
+(cd training && /usr/bin/python3 -m trajmicro_train.timing --json --one-thread --repeats 200) > "$out/torch.json"
+/usr/bin/python3 - "$out/cpp.json" "$out/torch.json" <<'PY'
+import json, sys
+cpp = json.load(open(sys.argv[1]))
+torch = json.load(open(sys.argv[2]))
+ms, rate, counters = {}, {}, {}
+for b in cpp["benchmarks"]:
+    if b.get("aggregate_name") != "median":
+        continue
+    name = b["run_name"]
+    ms[name] = b["real_time"] / 1e6 if b["time_unit"] == "ns" else b["real_time"]
+    rate[name] = b.get("FLOP/s", 0.0)
+    counters[name] = b
+py = {r["agents"]: r["median_ms"] for r in torch["results"] if r["threads"] == 1}
+ctx = cpp["context"]
+print(f"machine: {ctx.get('host_name')}, {ctx.get('num_cpus')} CPUs @ {ctx.get('mhz_per_cpu')} MHz; "
+      f"C++ medians of 3 repetitions; PyTorch {torch['torch']} median of {torch['repeats']} forwards, 1 thread")
+peak_fma, peak_muladd = rate.get("BM_PeakFma", 0.0), rate.get("BM_PeakMulAdd", 0.0)
+print(f"peak FLOP/s: AVX2 FMA {peak_fma/1e9:.1f} G, SSE2 mul+add {peak_muladd/1e9:.1f} G")
+print(f"{'n':>3} {'MFLOP':>7} {'generated ms':>12} {'ref-kernels ms':>14} {'float ref ms':>12} {'PyTorch ms':>10}"
+      f" {'vs float ref':>12} {'vs PyTorch':>10} {'GFLOP/s':>8} {'% FMA peak':>10}")
+for n in (2, 4, 8, 16, 32, 64):
+    g = ms[f"BM_GeneratedFast/{n}"]
+    r = ms[f"BM_GeneratedReferenceKernels/{n}"]
+    f = ms[f"BM_FloatReference/{n}"]
+    mflop = counters[f"BM_GeneratedFast/{n}"]["MFLOP"]
+    gf = rate[f"BM_GeneratedFast/{n}"]
+    p = py.get(n)
+    print(f"{n:3d} {mflop:7.2f} {g:12.3f} {r:14.3f} {f:12.3f} {p if p else float('nan'):10.3f} {f/g:11.2f}x"
+          f" {(p/g if p else float('nan')):9.2f}x {gf/1e9:8.2f} {100*gf/peak_fma if peak_fma else float('nan'):9.1f}%")
+fp = counters["BM_Footprint/iterations:1"]
+print(f"arena bytes: MaxAgents 16: {fp['arena16_B']:.0f}, 32: {fp['arena32_B']:.0f}, 64: {fp['arena64_B']:.0f}; "
+      f"weights: {fp['weights_B']:.0f} bytes")
+PY
+rm -rf "$out"
