@@ -100,40 +100,6 @@ void conv3x3_prelu_any(const float* __restrict x, int in_channels, int height, i
   }
 }
 
-// One output column c of row r of an asymmetric-convolution layer, all output channels, in the
-// reference's order (the tail of the vectorised rows).
-void asymmetric_conv_column(const float* x, int channels, int height, int width, const float* w31,
-                            const float* w13, const float* b13, float slope, int r, int c, float* y) {
-  const int plane = height * width;
-  for (int co = 0; co < channels; ++co) {
-    float c13 = 0.0f;
-    for (int ci = 0; ci < channels; ++ci) {
-      for (int kc = 0; kc < 3; ++kc) {
-        const int cc = c + kc - 1;
-        if (cc >= 0 && cc < width) c13 += w13[(co * channels + ci) * 3 + kc] * x[ci * plane + r * width + cc];
-      }
-    }
-    c13 = c13 + b13[co];
-    float c31 = 0.0f;
-    for (int ci = 0; ci < channels; ++ci) {
-      for (int kr = 0; kr < 3; ++kr) {
-        const int rr = r + kr - 1;
-        if (rr >= 0 && rr < height) c31 += w31[(co * channels + ci) * 3 + kr] * x[ci * plane + rr * width + c];
-      }
-    }
-    const int at = co * plane + r * width + c;
-    y[at] = prelu(c13 + c31, slope) + x[at];
-  }
-}
-
-// Any channel count: column by column.
-void asymmetric_conv_any(const float* x, int channels, int height, int width, const float* w31, const float* w13,
-                         const float* b13, float slope, float* y) {
-  for (int r = 0; r < height; ++r) {
-    for (int c = 0; c < width; ++c) asymmetric_conv_column(x, channels, height, width, w31, w13, b13, slope, r, c, y);
-  }
-}
-
 }  // namespace
 
 // Reference: for r, o: sum over k. Here, when out is a multiple of 16: blocks of 16 outputs (4
@@ -252,12 +218,12 @@ void fusion_channel(const float* x, int channels, int x_channel_stride, int plan
 // 4-channel interaction-mask images: per row, 4 columns at a time for all 4 output channels (one
 // input load feeds four sums); the row's input is copied into zero-bordered rows first, so the
 // horizontal border taps add +-0 like the TCN's (see conv3x3_prelu_rows16). Columns past the last
-// multiple of 4 take the scalar path, in the same order.
+// multiple of 4 take the reference's per-position path.
 void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
                      const float* b13, float slope, float* y) {
   constexpr int kC = 4;
   if (channels != kC) {
-    asymmetric_conv_any(x, channels, height, width, w31, w13, b13, slope, y);
+    ref::asymmetric_conv(x, channels, height, width, w31, w13, b13, slope, y);  // any channel count
     return;
   }
   const int plane = height * width;
@@ -294,7 +260,11 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
         for (int l = 0; l < 4; ++l) out[l] = prelu((h[co][l] + b13[co]) + v[co][l], slope) + own[l];
       }
     }
-    for (int c = vector_end; c < width; ++c) asymmetric_conv_column(x, kC, height, width, w31, w13, b13, slope, r, c, y);
+    for (int co = 0; co < kC; ++co) {
+      for (int c = vector_end; c < width; ++c) {
+        y[co * plane + r * width + c] = ref::asymmetric_conv_at(x, kC, height, width, w31, w13, b13, slope, co, r, c);
+      }
+    }
   }
 }
 

@@ -57,6 +57,10 @@ void fusion_channel(const float* x, int channels, int x_channel_stride, int plan
 // out-of-range taps skipped (zero padding). w13: (co, ci, 1, 3), w31: (co, ci, 3, 1) as stored.
 void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
                      const float* b13, float slope, float* y);
+// The same layer's output at one position (co, r, c), in the same order; asymmetric_conv is this
+// at every position (tuned kernels use it for the columns they do not vectorise).
+float asymmetric_conv_at(const float* x, int channels, int height, int width, const float* w31, const float* w13,
+                         const float* b13, float slope, int co, int r, int c);
 
 // Copies a rows x cols block: y[r * y_row_stride + c] = x[r * x_row_stride + c] (layout changes).
 void copy_rows(const float* x, int rows, int cols, int x_row_stride, float* y, int y_row_stride);
