@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <memory>
 #include <filesystem>
 
 #include "../support/golden.hpp"
@@ -101,6 +104,44 @@ void check_set(const std::string& set_name) {
       }
     }
   }
+}
+
+// The model input built on the device (build_sgcn_input: float positions, float differences)
+// against PyTorch's (differences taken in float64, then rounded): equal up to the rounding of the
+// positions themselves, at most 2 ulp of the largest coordinate of the scene.
+TEST(SgcnReference, DeviceFeaturesMatchGoldenInput) {
+  const test::GoldenIndex index = test::load_golden_index();
+  int scenes = 0;
+  for (const auto& set : index.sets) {
+    const bool classes = SgcnSpec::load(set.spec).class_features;
+    for (const auto& g : set.scenes) {
+      if (g.num_agents > 64) continue;
+      const SafetensorsFile file = SafetensorsFile::load(g.file);
+      const auto positions = file.f32("positions");
+      const auto want = file.f32("input");
+      const auto classes_of = file.contains("class_ids") ? file.i32("class_ids") : std::vector<std::int32_t>();
+      auto scene = std::make_unique<Scene<64>>();
+      scene->num_agents = g.num_agents;
+      float largest = 0.0f;
+      for (int i = 0; i < g.num_agents; ++i) {
+        for (int t = 0; t < kObsLen; ++t) {
+          const float x = positions[static_cast<std::size_t>((i * 20 + t) * 2)];
+          const float y = positions[static_cast<std::size_t>((i * 20 + t) * 2 + 1)];
+          scene->positions[i][t] = Point{x, y};
+          largest = std::max({largest, std::fabs(x), std::fabs(y)});
+        }
+        scene->class_ids[i] = classes_of.empty() ? kNoClass : static_cast<std::int8_t>(classes_of[static_cast<std::size_t>(i)]);
+      }
+      const auto got = host::sgcn_input(*scene, classes);
+      ASSERT_EQ(got.size(), want.size()) << g.name;
+      const float allowed = 2.0f * (std::nextafter(largest, 2.0f * largest + 1.0f) - largest);
+      for (std::size_t k = 0; k < got.size(); ++k) {
+        ASSERT_LE(std::fabs(got[k] - want[k]), allowed) << set.name << " " << g.name << " element " << k;
+      }
+      ++scenes;
+    }
+  }
+  EXPECT_GE(scenes, 14);
 }
 
 TEST(SgcnReference, MatchesOfficialMulticlassSgcnGoldens) { check_set("mcsgcn-sdd-official"); }
