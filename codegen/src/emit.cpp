@@ -175,7 +175,9 @@ GeneratedFiles emit_sgcn(const host::SgcnSpec& spec, const host::SgcnWeights& we
   for (const auto& t : plan.peak_tensors) r << "    " << t << " " << graph.tensor(t).floats * sizeof(float) << " B\n";
   r << "  FLOPs(n) = " << number(flops.c0) << " + " << number(flops.c1) << " n + " << number(flops.c2) << " n^2:";
   for (int n : {2, 4, 8, 16, 32, 64}) {
-    if (n <= options.max_agents) r << "  n=" << n << " " << number(std::round(flops.at(n) / 1e4) / 1e2) << " M";
+    char text[48];
+    std::snprintf(text, sizeof text, "  n=%d %.2f M", n, flops.at(n) / 1e6);
+    if (n <= options.max_agents) r << text;
   }
   r << "\n";
   return {h.str(), c.str(), r.str()};

@@ -83,11 +83,10 @@ Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents, bool packed_l
       {"temporal_maps", m * 4 * 64, "(n, 4, 8, 8)"},
       {"tmask_tile_a", 4 * 64, "(4, 8, 8)"},
       {"tmask_tile_b", 4 * 64, "(4, 8, 8)"},
-      {"st_maps", 8 * 4 * m * 16, "(8, 4, n, 16)"},
-      {"ts_maps", m * 4 * 8 * 16, "(n, 4, 8, 16)"},
+      {"hidden", m * 4 * 8 * 16, "(n, 4, 8, 16)"},
+      {"branch_tile", 8 * m * 16, "(8, n, 16) or (n, 8, 16)"},
       {"gcn_agg", rows * 16, "(rows, <= 16)"},
       {"gcn_rows", rows * 16, "(rows, 16)"},
-      {"mix_tile", 4 * 16, "(4, 16)"},
       {"tcn_image", 8 * 4 * 16, "(8, 4, 16)"},
       {"tcn_a", 12 * 4 * 16, "(12, 4, 16)"},
       {"tcn_b", 12 * 4 * 16, "(12, 4, 16)"},
@@ -181,76 +180,60 @@ Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents, bool packed_l
                    temporal_mask,
                    {0, 4 * 64 * (7 * (2 * 4 * 6 + 4) + 8 + 6), 0}});
 
+  // 7. The two graph-convolution branches, one head at a time, so only one head's (8 x n x 16)
+  // maps are live besides H. Pass 1 accumulates H = head_mix(ST) over the input heads in
+  // ascending order (conv1x1's own sum order, term by term); pass 2 adds TS head by head.
   g.ops.push_back(
-      {"7. ST branch, spatial: st_maps[t][h] = PReLU(W (Z_s[t][h] X[t])) (8, 4, n, 16)",
-       {"spatial_adjacency", "input"},
-       {"st_maps", "gcn_agg"},
-       code("  for (int t = 0; t < 8; ++t) {\n"
-            "    for (int h = 0; h < 4; ++h) {\n"
-            "      k::aggregate(spatial_adjacency + (t * 4 + h) * n * n, n, n, input + t * n * ${F} + 1, ${F}, ${XF}, gcn_agg);\n"
-            "      k::linear_prelu(gcn_agg, n, ${XF}, ${w}, nullptr, 16, ${s}[0], st_maps + (t * 4 + h) * n * 16);\n"
-            "    }\n"
-            "  }\n",
-            {{"w", linear_weight("gcn_st_spatial.linear.weight")}, {"s", weight_id("gcn_st_spatial.prelu.weight")}}),
-       {0, 32.0 * (2 * xf * 16 + 1), 32.0 * 2 * xf}});
-
-  g.ops.push_back(
-      {"7. ST branch, temporal, in place per (agent, head): st_maps[.][h][i] = PReLU(W (Z_t[i][h] st_maps[.][h][i]))",
-       {"temporal_maps", "st_maps"},
-       {"st_maps", "gcn_agg", "gcn_rows"},
-       code("  for (int i = 0; i < n; ++i) {\n"
-            "    for (int h = 0; h < 4; ++h) {\n"
-            "      k::aggregate(temporal_maps + (i * 4 + h) * 64, 8, 8, st_maps + (h * n + i) * 16, 4 * n * 16, 16, gcn_agg);\n"
-            "      k::linear_prelu(gcn_agg, 8, 16, ${w}, nullptr, 16, ${s}[0], gcn_rows);\n"
-            "      k::copy_rows(gcn_rows, 8, 16, 16, st_maps + (h * n + i) * 16, 4 * n * 16);\n"
-            "    }\n"
-            "  }\n",
-            {{"w", linear_weight("gcn_st_temporal.linear.weight")}, {"s", weight_id("gcn_st_temporal.prelu.weight")}}),
-       {0, 4.0 * (2 * 64 * 16 + 2 * 8 * 16 * 16 + 8 * 16), 0}});
-
-  g.ops.push_back(
-      {"7. TS branch, temporal: ts_maps[i][h] = PReLU(W (Z_t[i][h] X_i)) (n, 4, 8, 16)",
-       {"temporal_maps", "input"},
-       {"ts_maps", "gcn_agg"},
-       code("  for (int i = 0; i < n; ++i) {\n"
-            "    for (int h = 0; h < 4; ++h) {\n"
-            "      k::aggregate(temporal_maps + (i * 4 + h) * 64, 8, 8, input + i * ${F} + 1, n * ${F}, ${XF}, gcn_agg);\n"
-            "      k::linear_prelu(gcn_agg, 8, ${XF}, ${w}, nullptr, 16, ${s}[0], ts_maps + (i * 4 + h) * 8 * 16);\n"
-            "    }\n"
-            "  }\n",
-            {{"w", linear_weight("gcn_ts_temporal.linear.weight")}, {"s", weight_id("gcn_ts_temporal.prelu.weight")}}),
-       {0, 4.0 * (2 * 64 * xf + 2 * 8 * xf * 16 + 8 * 16), 0}});
-
-  g.ops.push_back(
-      {"7. TS branch, spatial, in place per (step, head): ts_maps[.][h][t] = PReLU(W (Z_s[t][h] ts_maps[.][h][t]))",
-       {"spatial_adjacency", "ts_maps"},
-       {"ts_maps", "gcn_agg", "gcn_rows"},
-       code("  for (int t = 0; t < 8; ++t) {\n"
-            "    for (int h = 0; h < 4; ++h) {\n"
-            "      k::aggregate(spatial_adjacency + (t * 4 + h) * n * n, n, n, ts_maps + (h * 8 + t) * 16, 4 * 8 * 16, 16,\n"
-            "                   gcn_agg);\n"
-            "      k::linear_prelu(gcn_agg, n, 16, ${w}, nullptr, 16, ${s}[0], gcn_rows);\n"
-            "      k::copy_rows(gcn_rows, n, 16, 16, ts_maps + (h * 8 + t) * 16, 4 * 8 * 16);\n"
-            "    }\n"
-            "  }\n",
-            {{"w", linear_weight("gcn_ts_spatial.linear.weight")}, {"s", weight_id("gcn_ts_spatial.prelu.weight")}}),
-       {0, 32.0 * (2 * 16 * 16 + 16), 32.0 * 2 * 16}});
-
-  g.ops.push_back(
-      {"7. H = head_mix(ST) + TS, per agent and step over the 4 heads, into ts_maps",
-       {"st_maps", "ts_maps"},
-       {"ts_maps", "mix_tile"},
-       code("  for (int i = 0; i < n; ++i) {\n"
+      {"7. ST branch per head (spatial, then temporal in place), H[.][h'] += head_mix[h'][h] ST_h",
+       {"spatial_adjacency", "temporal_maps", "input"},
+       {"hidden", "branch_tile", "gcn_agg", "gcn_rows"},
+       code("  k::zero(hidden, n * 4 * 8 * 16);\n"
+            "  for (int h = 0; h < 4; ++h) {\n"
             "    for (int t = 0; t < 8; ++t) {\n"
-            "      k::conv1x1(st_maps + (t * 4 * n + i) * 16, 4, n * 16, 16, ${w}, nullptr, 4, 16, mix_tile);\n"
-            "      for (int h = 0; h < 4; ++h) k::add(ts_maps + ((i * 4 + h) * 8 + t) * 16, mix_tile + h * 16, 16);\n"
+            "      k::aggregate(spatial_adjacency + (t * 4 + h) * n * n, n, n, input + t * n * ${F} + 1, ${F}, ${XF}, gcn_agg);\n"
+            "      k::linear_prelu(gcn_agg, n, ${XF}, ${ws}, nullptr, 16, ${ss}[0], branch_tile + t * n * 16);\n"
+            "    }\n"
+            "    for (int i = 0; i < n; ++i) {\n"
+            "      k::aggregate(temporal_maps + (i * 4 + h) * 64, 8, 8, branch_tile + i * 16, n * 16, 16, gcn_agg);\n"
+            "      k::linear_prelu(gcn_agg, 8, 16, ${wt}, nullptr, 16, ${st}[0], gcn_rows);\n"
+            "      k::copy_rows(gcn_rows, 8, 16, 16, branch_tile + i * 16, n * 16);\n"
+            "    }\n"
+            "    for (int i = 0; i < n; ++i) {\n"
+            "      for (int o = 0; o < 4; ++o) {\n"
+            "        for (int t = 0; t < 8; ++t) {\n"
+            "          k::axpy(hidden + ((i * 4 + o) * 8 + t) * 16, ${wm}[o * 4 + h], branch_tile + (t * n + i) * 16, 16);\n"
+            "        }\n"
+            "      }\n"
             "    }\n"
             "  }\n",
-            {{"w", weight_id("head_mix.weight")}}),
-       {0, 8.0 * 4 * 16 * (2 * 4 + 1), 0}});
+            {{"ws", linear_weight("gcn_st_spatial.linear.weight")}, {"ss", weight_id("gcn_st_spatial.prelu.weight")},
+             {"wt", linear_weight("gcn_st_temporal.linear.weight")}, {"st", weight_id("gcn_st_temporal.prelu.weight")},
+             {"wm", weight_id("head_mix.weight")}}),
+       {0, 32.0 * (2 * xf * 16 + 1) + 4.0 * (2 * 64 * 16 + 2 * 8 * 16 * 16 + 8 * 16) + 8.0 * 4 * 16 * 2 * 4,
+        32.0 * 2 * xf}});
+
+  g.ops.push_back(
+      {"7. TS branch per head (temporal, then spatial in place), H[.][h] += TS_h",
+       {"spatial_adjacency", "temporal_maps", "input", "hidden"},
+       {"hidden", "branch_tile", "gcn_agg", "gcn_rows"},
+       code("  for (int h = 0; h < 4; ++h) {\n"
+            "    for (int i = 0; i < n; ++i) {\n"
+            "      k::aggregate(temporal_maps + (i * 4 + h) * 64, 8, 8, input + i * ${F} + 1, n * ${F}, ${XF}, gcn_agg);\n"
+            "      k::linear_prelu(gcn_agg, 8, ${XF}, ${wt}, nullptr, 16, ${st}[0], branch_tile + i * 8 * 16);\n"
+            "    }\n"
+            "    for (int t = 0; t < 8; ++t) {\n"
+            "      k::aggregate(spatial_adjacency + (t * 4 + h) * n * n, n, n, branch_tile + t * 16, 8 * 16, 16, gcn_agg);\n"
+            "      k::linear_prelu(gcn_agg, n, 16, ${ws}, nullptr, 16, ${ss}[0], gcn_rows);\n"
+            "      k::copy_rows(gcn_rows, n, 16, 16, branch_tile + t * 16, 8 * 16);\n"
+            "    }\n"
+            "    for (int i = 0; i < n; ++i) k::add(hidden + (i * 4 + h) * 8 * 16, branch_tile + i * 8 * 16, 8 * 16);\n"
+            "  }\n",
+            {{"wt", linear_weight("gcn_ts_temporal.linear.weight")}, {"st", weight_id("gcn_ts_temporal.prelu.weight")},
+             {"ws", linear_weight("gcn_ts_spatial.linear.weight")}, {"ss", weight_id("gcn_ts_spatial.prelu.weight")}}),
+       {0, 4.0 * (2 * 64 * xf + 2 * 8 * xf * 16 + 8 * 16) + 32.0 * (2 * 16 * 16 + 16) + 8.0 * 4 * 16, 32.0 * 2 * 16}});
 
   std::string tcn = "  for (int i = 0; i < n; ++i) {\n"
-                    "    for (int h = 0; h < 4; ++h) k::copy_rows(ts_maps + (i * 4 + h) * 8 * 16, 8, 16, 16, tcn_image + h * 16, 4 * 16);\n";
+                    "    for (int h = 0; h < 4; ++h) k::copy_rows(hidden + (i * 4 + h) * 8 * 16, 8, 16, 16, tcn_image + h * 16, 4 * 16);\n";
   tcn += fill("    k::conv3x3_prelu(tcn_image, 8, 4, 16, ${w}, ${b}, 12, ${s}[0], false, tcn_a);\n",
               {{"w", weight_id("tcn.0.conv.weight")}, {"b", weight_id("tcn.0.conv.bias")}, {"s", weight_id("tcn.0.prelu.weight")}});
   std::string in = "tcn_a";
@@ -270,7 +253,7 @@ Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents, bool packed_l
               "  }\n",
               {{"in", in}, {"w", linear_weight("output.weight")}, {"b", weight_id("output.bias")}});
   g.ops.push_back({"8-9. TCN on (8 channels, 4 x 16) per agent, output head, mean over heads -> head",
-                   {"ts_maps"},
+                   {"hidden"},
                    {"tcn_image", "tcn_a", "tcn_b", "head_tile", "head_mean"},
                    tcn,
                    {0, 64.0 * 12 * (2 * 9 * 8 + 2) + 4 * 64.0 * 12 * (2 * 9 * 12 + 3) + 48.0 * (2 * 16 * 5) + 12 * 5 * 4, 0}});

@@ -111,6 +111,14 @@ void add(float* y, const float* x, int count) {
   for (int i = 0; i < count; ++i) y[i] = y[i] + x[i];
 }
 
+void axpy(float* y, float a, const float* x, int count) {
+  for (int i = 0; i < count; ++i) y[i] = y[i] + a * x[i];
+}
+
+void zero(float* y, int count) {
+  for (int i = 0; i < count; ++i) y[i] = 0.0f;
+}
+
 void sigmoid(float* v, int count) {
   for (int i = 0; i < count; ++i) v[i] = det::sigmoid(v[i]);
 }

@@ -39,11 +39,13 @@ void conv3x3_prelu(const float* x, int in_channels, int height, int width, const
                    int out_channels, float slope, bool residual, float* y);
 
 using ref::add;
+using ref::axpy;
 using ref::copy_rows;
 using ref::mask_adaptive;
 using ref::mask_fixed;
 using ref::mean_of;
 using ref::sigmoid;
+using ref::zero;
 using ref::zero_softmax;
 
 }  // namespace trajmicro::kernels::fast

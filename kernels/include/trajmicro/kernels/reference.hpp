@@ -67,6 +67,11 @@ void copy_rows(const float* x, int rows, int cols, int x_row_stride, float* y, i
 
 // In place: y[i] = y[i] + x[i].
 void add(float* y, const float* x, int count);
+// In place: y[i] = y[i] + a * x[i]. Starting from zero and applied for ci ascending, this is
+// conv1x1's sum term by term (0 + w0 x0 gives w0 x0's bits, +0 for a -0 product, as acc does).
+void axpy(float* y, float a, const float* x, int count);
+// y[i] = +0.
+void zero(float* y, int count);
 
 // In place: v = det::sigmoid(v).
 void sigmoid(float* v, int count);
