@@ -23,17 +23,24 @@ inline V4 load4(const float* p) {
 inline V4 splat4(float s) { return V4{s, s, s, s}; }
 
 // 3x3 convolution on rows of 16, three output channels at a time (12 vector accumulators: each
-// input vector feeds three sums, each weight broadcast four). Each input row is copied once into a
-// zero-bordered row of 18, so all three column taps run over the full row: a border tap adds
-// w * 0 = +-0, which leaves the sum unchanged (it starts at +0 and never becomes -0; the weights
-// are finite), exactly like the reference's skipped tap.
+// input vector feeds three sums, each weight broadcast four). The input is first copied into
+// zero-bordered rows of 18 (at most kMaxPaddedRows of them, 4.6 KiB of stack), so all three column
+// taps run over the full row: a border tap adds w * 0 = +-0, which leaves the sum unchanged (it
+// starts at +0 and never becomes -0; the weights are finite), exactly like the reference's skipped
+// tap.
+constexpr int kMaxPaddedRows = 64;
 void conv3x3_prelu_rows16(const float* __restrict x, int in_channels, int height, const float* __restrict w,
                           const float* __restrict b, int out_channels, float slope, bool residual,
                           float* __restrict y) {
   constexpr int kW = 16;
   constexpr int kBlock = 3;
   const int plane = height * kW;
-  float padded[kW + 2] = {};
+  float padded[kMaxPaddedRows][kW + 2];
+  for (int row = 0; row < in_channels * height; ++row) {
+    padded[row][0] = 0.0f;
+    __builtin_memcpy(&padded[row][1], x + row * kW, kW * sizeof(float));
+    padded[row][kW + 1] = 0.0f;
+  }
   for (int co = 0; co < out_channels; co += kBlock) {
     const int count = min_int(kBlock, out_channels - co);
     const float* wc[kBlock];
@@ -44,12 +51,12 @@ void conv3x3_prelu_rows16(const float* __restrict x, int in_channels, int height
         for (int kr = 0; kr < 3; ++kr) {
           const int rr = r + kr - 1;
           if (rr < 0 || rr >= height) continue;
-          __builtin_memcpy(padded + 1, x + ci * plane + rr * kW, kW * sizeof(float));
+          const float* row = padded[ci * height + rr];
           const int tap = (ci * 3 + kr) * 3;
           for (int kc = 0; kc < 3; ++kc) {
             const V4 s0 = splat4(wc[0][tap + kc]), s1 = splat4(wc[1][tap + kc]), s2 = splat4(wc[2][tap + kc]);
             for (int j = 0; j < 4; ++j) {
-              const V4 xv = load4(padded + kc + 4 * j);
+              const V4 xv = load4(row + kc + 4 * j);
               acc[0][j] = acc[0][j] + s0 * xv;
               acc[1][j] = acc[1][j] + s1 * xv;
               acc[2][j] = acc[2][j] + s2 * xv;
@@ -284,7 +291,7 @@ void aggregate(const float* z, int rows, int len, const float* x, int x_row_stri
 
 void conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
                    int out_channels, float slope, bool residual, float* y) {
-  if (width == 16) {
+  if (width == 16 && in_channels * height <= kMaxPaddedRows) {
     conv3x3_prelu_rows16(x, in_channels, height, w, b, out_channels, slope, residual, y);
   } else {
     conv3x3_prelu_any(x, in_channels, height, width, w, b, out_channels, slope, residual, y);
