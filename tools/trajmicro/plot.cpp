@@ -2,6 +2,7 @@
 
 #include <cairo-svg.h>
 #include <cairo.h>
+#include <fontconfig/fontconfig.h>
 
 #include <algorithm>
 #include <cmath>
@@ -199,6 +200,10 @@ std::string plot_scene(const host::HostScene& scene, const host::HostTruth& trut
   cairo_surface_finish(surface);
   if (error.empty() && cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) error = "cairo failed writing " + request.out_path;
   cairo_surface_destroy(surface);
+  // Release cairo's and fontconfig's process-wide caches (one picture per run), so leak checkers
+  // see a clean exit.
+  cairo_debug_reset_static_data();
+  FcFini();
   return error;
 }
 
