@@ -42,7 +42,7 @@ using host::SgcnReference;
     static constexpr int kMaxAgents = models::ns::kMaxAgents;                                                   \
     using Workspace = models::ns::Workspace;                                                                    \
     using Output = models::ns::Output;                                                                          \
-    static constexpr const char* kSpec = spec_file;                                                             \
+    [[maybe_unused]] static constexpr const char* kSpec = spec_file;                                            \
     static Status forward(const Scene<kMaxAgents>& s, Output& o, Workspace& w) { return models::ns::forward(s, o, w); } \
     template <int S>                                                                                            \
     static Status predict(const Scene<kMaxAgents>& s, Prediction<kMaxAgents, S>& p, Workspace& w) {             \
