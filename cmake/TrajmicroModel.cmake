@@ -36,15 +36,27 @@ function(trajmicro_add_model target)
     set(weights_dep ${weights})
   endif()
   set(out ${CMAKE_CURRENT_BINARY_DIR}/generated/${ARG_NAME})
+  # An imported generator (cmake/HostCodegen.cmake) is a file dependency, plus the nested build
+  # that makes it, if any.
+  get_target_property(generator_imported ${generator} IMPORTED)
+  if(generator_imported)
+    set(generator_dep $<TARGET_FILE:${generator}>)
+  else()
+    set(generator_dep ${generator})
+  endif()
   add_custom_command(
     OUTPUT ${out}/${ARG_NAME}.hpp ${out}/${ARG_NAME}.cpp
     COMMAND $<TARGET_FILE:${generator}> --spec ${spec} ${weights_args} --max-agents ${ARG_MAX_AGENTS}
             --name ${ARG_NAME} --out-dir ${out} --kernels ${ARG_KERNELS}
-    DEPENDS ${spec} ${weights_dep} ${generator}
+    DEPENDS ${spec} ${weights_dep} ${generator_dep}
     COMMENT "trajmicro-codegen: ${ARG_NAME} (MaxAgents ${ARG_MAX_AGENTS})"
     VERBATIM)
   add_library(${target} STATIC ${out}/${ARG_NAME}.cpp ${out}/${ARG_NAME}.hpp)
   target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${out}>)
   target_link_libraries(${target} PUBLIC trajmicro::core PRIVATE trajmicro::firmware_flags)
   set_target_properties(${target} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+  get_property(generator_build GLOBAL PROPERTY TRAJMICRO_CODEGEN_BUILD_TARGET)
+  if(generator_build)
+    add_dependencies(${target} ${generator_build})
+  endif()
 endfunction()

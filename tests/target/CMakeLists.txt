@@ -1,8 +1,20 @@
 # Bit-exactness checks shared by every target (see target_checks.hpp), built with the firmware
 # flags so they compile wherever the core does.
-add_library(trajmicro_target_checks STATIC target_checks.cpp)
+add_library(trajmicro_target_checks STATIC target_checks.cpp model_checks.cpp)
 target_include_directories(trajmicro_target_checks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(trajmicro_target_checks PUBLIC trajmicro_core PRIVATE trajmicro_firmware_flags)
+
+# The generated models whose output bits every target must reproduce, at MaxAgents 16: our SGCN
+# (weights/) always, Multiclass-SGCN from the authors' checkpoint when ../shared has it.
+trajmicro_add_model(target_sgcn_eth_16 SPEC ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json MAX_AGENTS 16)
+target_link_libraries(trajmicro_target_checks PRIVATE target_sgcn_eth_16)
+target_compile_definitions(trajmicro_target_checks PRIVATE TRAJMICRO_TARGET_MODEL_SGCN_ETH=1)
+if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/checkpoints/multiclass-sgcn-sdd/val_best.safetensors)
+  trajmicro_add_model(target_mcsgcn_official_16 SPEC ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json
+                      MAX_AGENTS 16)
+  target_link_libraries(trajmicro_target_checks PRIVATE target_mcsgcn_official_16)
+  target_compile_definitions(trajmicro_target_checks PRIVATE TRAJMICRO_TARGET_MODEL_MCSGCN_OFFICIAL=1)
+endif()
 set_target_properties(trajmicro_target_checks PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
 
 # The runner prints every digest and exits with the number of mismatches. ctest runs it natively,

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "../support/scene_builders.hpp"
+#include "model_checks.hpp"
 #include "trajmicro/constant_velocity.hpp"
 #include "trajmicro/kernels/det_math.hpp"
 #include "trajmicro/prediction.hpp"
@@ -18,6 +19,8 @@ namespace {
 constexpr std::uint32_t kDetMathDigest = 0x4e854fbcu;
 constexpr std::uint32_t kSamplingDigest = 0x86deeefbu;
 constexpr std::uint32_t kValidationDigest = 0x43eeb066u;
+constexpr std::uint32_t kSgcnEthModelDigest = 0x4bf8c1a9u;
+constexpr std::uint32_t kMcsgcnOfficialModelDigest = 0xfb304b59u;
 
 class Fnv1a {
  public:
@@ -136,6 +139,12 @@ const Check* all_checks(int* count) {
       {"det_math", det_math_digest, kDetMathDigest},
       {"sampling", sampling_digest, kSamplingDigest},
       {"validation", validation_digest, kValidationDigest},
+#ifdef TRAJMICRO_TARGET_MODEL_SGCN_ETH
+      {"sgcn_eth", sgcn_eth_model_digest, kSgcnEthModelDigest},
+#endif
+#ifdef TRAJMICRO_TARGET_MODEL_MCSGCN_OFFICIAL
+      {"mcsgcn_sdd", mcsgcn_official_model_digest, kMcsgcnOfficialModelDigest},
+#endif
   };
   *count = static_cast<int>(sizeof kChecks / sizeof kChecks[0]);
   return kChecks;
