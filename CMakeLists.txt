@@ -21,7 +21,8 @@ add_compile_options(-ffp-contract=off -fno-math-errno -Wall -Wextra -Wpedantic -
 # package (trajmicro_add_model applies them): no exceptions, no RTTI, and the numeric contract's
 # no-contraction rule, without which a compiler may fuse a*b+c and change the bits.
 add_library(trajmicro_firmware_flags INTERFACE)
-target_compile_options(trajmicro_firmware_flags INTERFACE -fno-exceptions -fno-rtti -ffp-contract=off -fno-math-errno)
+target_compile_options(trajmicro_firmware_flags INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>
+                                                         -ffp-contract=off -fno-math-errno)
 target_compile_features(trajmicro_firmware_flags INTERFACE cxx_std_17)
 add_library(trajmicro::firmware_flags ALIAS trajmicro_firmware_flags)
 set_target_properties(trajmicro_firmware_flags PROPERTIES EXPORT_NAME firmware_flags)

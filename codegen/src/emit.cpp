@@ -47,6 +47,10 @@ std::string shape_text(const std::vector<std::int64_t>& shape) {
 GeneratedFiles emit_sgcn(const host::SgcnSpec& spec, const host::SgcnWeights& weights, const EmitOptions& options) {
   if (!is_identifier(options.name)) throw CodegenError("model name '" + options.name + "' is not a C++ identifier");
   if (options.kernels != "ref" && options.kernels != "fast") throw CodegenError("kernels must be ref or fast");
+  if (options.c_max_samples < 1 || options.c_max_samples > kMaxCSamples) {
+    throw CodegenError("C API samples " + std::to_string(options.c_max_samples) + " outside [1, " +
+                       std::to_string(kMaxCSamples) + "]");
+  }
   const bool packed = options.kernels == "fast";
   const Graph graph = build_sgcn_graph(spec, options.max_agents, packed);
   const MemoryPlan plan = plan_arena(graph, kArenaAlignFloats);
@@ -125,9 +129,12 @@ GeneratedFiles emit_sgcn(const host::SgcnSpec& spec, const host::SgcnWeights& we
 
   std::ostringstream c;
   c << banner.str() << "#include \"" << options.name << ".hpp\"\n\n"
+    << "#include <cstring>\n\n"
     << (options.kernels == "ref" ? "#include \"trajmicro/kernels/reference.hpp\"\n" : "#include \"trajmicro/kernels/fast.hpp\"\n")
+    << "#include \"trajmicro/sampling.hpp\"\n"
     << "#include \"trajmicro/sgcn_features.hpp\"\n"
-    << "#include \"trajmicro/validate.hpp\"\n\n"
+    << "#include \"trajmicro/validate.hpp\"\n"
+    << "#include \"" << options.name << "_c.h\"\n\n"
     << "namespace " << ns << " {\n"
     << "namespace {\n\n"
     << "namespace k = ::trajmicro::kernels::" << options.kernels << ";\n\n";
@@ -148,12 +155,12 @@ GeneratedFiles emit_sgcn(const host::SgcnSpec& spec, const host::SgcnWeights& we
     }
     c << "\n};\n";
   }
-  c << "\n}  // namespace\n\n"
-    << "Status forward_into(const Input& scene, StepGaussian (&head)[kPredLen][kMaxAgents], Workspace& workspace) {\n"
+  c << "\n// The forward pass over a caller's arena (kArenaFloats, 16-byte aligned): forward_into and the C\n"
+    << "// API's " << options.name << "_predict both run this.\n"
+    << "Status run_forward(const Input& scene, StepGaussian (&head)[kPredLen][kMaxAgents], float* const arena) {\n"
     << "  const Status status = validate_scene(scene);\n"
     << "  if (status != Status::kOk) return status;\n"
     << "  const int n = scene.live_agents();\n"
-    << "  float* const arena = workspace.arena;\n"
     << "  // Arena tensors: offset and capacity in floats, shape, ops during which it is live.\n";
   for (const auto& t : graph.tensors) {
     const Lifetime& l = plan.lifetime.at(t.name);
@@ -165,7 +172,113 @@ GeneratedFiles emit_sgcn(const host::SgcnSpec& spec, const host::SgcnWeights& we
   }
   c << "  return Status::kOk;\n"
     << "}\n\n"
-    << "}  // namespace " << ns << "\n";
+    << "// The C API's scene, copied into the C++ one (same member types; the copy is the C entry\n"
+    << "// points' only stack cost beyond the C++ forward's).\n"
+    << "void copy_scene(const " << options.name << "_scene& from, Input& to) {\n"
+    << "  to.num_agents = from.num_agents;\n"
+    << "  static_assert(sizeof to.positions == sizeof from.positions && sizeof to.observed_mask == sizeof from.observed_mask &&\n"
+    << "                    sizeof to.agent_ids == sizeof from.agent_ids && sizeof to.class_ids == sizeof from.class_ids,\n"
+    << "                \"C and C++ scene layouts differ\");\n"
+    << "  std::memcpy(to.positions, from.positions, sizeof to.positions);\n"
+    << "  std::memcpy(to.observed_mask, from.observed_mask, sizeof to.observed_mask);\n"
+    << "  std::memcpy(to.agent_ids, from.agent_ids, sizeof to.agent_ids);\n"
+    << "  std::memcpy(to.class_ids, from.class_ids, sizeof to.class_ids);\n"
+    << "}\n\n"
+    << "}  // namespace\n\n"
+    << "Status forward_into(const Input& scene, StepGaussian (&head)[kPredLen][kMaxAgents], Workspace& workspace) {\n"
+    << "  return run_forward(scene, head, workspace.arena);\n"
+    << "}\n\n"
+    << "}  // namespace " << ns << "\n\n"
+    << "extern \"C\" trajmicro_status " << options.name << "_predict(const " << options.name << "_scene* scene,\n"
+    << "                                   " << options.name << "_prediction* prediction, " << options.name << "_workspace* workspace) {\n"
+    << "  using namespace ::trajmicro;\n"
+    << "  using namespace " << ns << ";\n"
+    << "  if (scene == nullptr || prediction == nullptr || workspace == nullptr) return TRAJMICRO_INVALID_ARGUMENT;\n"
+    << "  Input cxx_scene;\n"
+    << "  copy_scene(*scene, cxx_scene);\n"
+    << "  const Status status = run_forward(cxx_scene, prediction->head, workspace->arena);\n"
+    << "  if (status == Status::kOk) {\n"
+    << "    prediction->num_agents = cxx_scene.num_agents;\n"
+    << "    prediction->num_samples = 0;\n"
+    << "  }\n"
+    << "  return static_cast<trajmicro_status>(status);\n"
+    << "}\n\n"
+    << "extern \"C\" trajmicro_status " << options.name << "_sample(const " << options.name << "_scene* scene,\n"
+    << "                                  " << options.name << "_prediction* prediction, int num_samples, uint64_t seed,\n"
+    << "                                  uint32_t window) {\n"
+    << "  using namespace ::trajmicro;\n"
+    << "  using namespace " << ns << ";\n"
+    << "  if (scene == nullptr || prediction == nullptr) return TRAJMICRO_INVALID_ARGUMENT;\n"
+    << "  Input cxx_scene;\n"
+    << "  copy_scene(*scene, cxx_scene);\n"
+    << "  const Status status = sample_futures_into(cxx_scene, prediction->head, prediction->num_agents, prediction->samples,\n"
+    << "                                            num_samples, SampleKey{seed, window});\n"
+    << "  if (status == Status::kOk) prediction->num_samples = num_samples;\n"
+    << "  return static_cast<trajmicro_status>(status);\n"
+    << "}\n";
+
+  // The C header: fixed-capacity structs and the two entry points, for plain-C firmware.
+  std::string upper = options.name;
+  for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  const std::string& cn = options.name;
+  std::ostringstream ch;
+  ch << "/* C interface of the generated model " << cn << " (see " << cn << ".hpp for the C++ one).\n";
+  std::istringstream banner_lines(banner.str());
+  for (std::string line; std::getline(banner_lines, line);) ch << " * " << line.substr(3) << "\n";
+  ch << " * No heap, no libm, no exceptions. " << cn << "_predict needs about sizeof(" << cn << "_scene) of stack\n"
+     << " * beyond the forward pass's own (the scene is copied into the C++ type); everything else lives in the\n"
+     << " * caller's structs. */\n"
+     << "#ifndef TRAJMICRO_MODEL_" << upper << "_C_H\n"
+     << "#define TRAJMICRO_MODEL_" << upper << "_C_H\n\n"
+     << "#include <stdint.h>\n\n"
+     << "#include \"trajmicro/c_api.h\"\n\n"
+     << "#ifdef __cplusplus\n"
+     << "extern \"C\" {\n"
+     << "#endif\n\n"
+     << "#define " << upper << "_MAX_AGENTS " << options.max_agents << "\n"
+     << "#define " << upper << "_MAX_SAMPLES " << options.c_max_samples << "\n"
+     << "#define " << upper << "_ARENA_FLOATS " << plan.arena_floats << "\n"
+     << "#define " << upper << "_CLASS_FEATURES " << (spec.class_features ? 1 : 0) << "\n"
+     << "/* Scene coordinates are model units: source units divided by this (10 for SDD pixels). */\n"
+     << "#define " << upper << "_COORDINATE_DIVISOR " << hex_float(spec.coordinate_divisor) << "\n\n"
+     << "/* One window's observed tracks: rows 0..num_agents-1 live, positions oldest first; every live\n"
+     << " * agent needs observed_mask TRAJMICRO_ALL_OBSERVED, a unique id and a class id (or NO_CLASS). */\n"
+     << "typedef struct " << cn << "_scene {\n"
+     << "  int num_agents;\n"
+     << "  trajmicro_point positions[" << upper << "_MAX_AGENTS][TRAJMICRO_OBS_LEN];\n"
+     << "  uint8_t observed_mask[" << upper << "_MAX_AGENTS];\n"
+     << "  int32_t agent_ids[" << upper << "_MAX_AGENTS];\n"
+     << "  int8_t class_ids[" << upper << "_MAX_AGENTS];\n"
+     << "} " << cn << "_scene;\n\n"
+     << "/* head[step][agent]: the predicted displacement distributions; samples[k][agent][step]: absolute\n"
+     << " * positions of sample k, in the scene's units. */\n"
+     << "typedef struct " << cn << "_prediction {\n"
+     << "  int num_agents;\n"
+     << "  int num_samples;\n"
+     << "  trajmicro_step_gaussian head[TRAJMICRO_PRED_LEN][" << upper << "_MAX_AGENTS];\n"
+     << "  trajmicro_point samples[" << upper << "_MAX_SAMPLES][" << upper << "_MAX_AGENTS][TRAJMICRO_PRED_LEN];\n"
+     << "} " << cn << "_prediction;\n\n"
+     << "/* Every intermediate of the forward pass; its contents on entry do not matter. */\n"
+     << "typedef struct " << cn << "_workspace {\n"
+     << "  TRAJMICRO_ALIGN16 float arena[" << upper << "_ARENA_FLOATS];\n"
+     << "} " << cn << "_workspace;\n\n"
+     << "/* Validates the scene and writes prediction->head, num_agents, and num_samples = 0. Errors: a null\n"
+     << " * pointer -> TRAJMICRO_INVALID_ARGUMENT; an invalid scene -> its status (NO_AGENTS, TOO_MANY_AGENTS,\n"
+     << " * NON_FINITE_INPUT, COORDINATE_OUT_OF_RANGE, TRACK_GAP, DUPLICATE_AGENT_ID, INVALID_CLASS_ID); the\n"
+     << " * prediction is then untouched. */\n"
+     << "trajmicro_status " << cn << "_predict(const " << cn << "_scene* scene, " << cn << "_prediction* prediction,\n"
+     << "                                   " << cn << "_workspace* workspace);\n\n"
+     << "/* Draws num_samples (1.." << upper << "_MAX_SAMPLES) futures per agent from prediction->head (the\n"
+     << " * counter-based sampler: the same seed and window give the same bits on every target). Errors: a\n"
+     << " * null pointer, num_samples out of range or a prediction not made for this scene ->\n"
+     << " * TRAJMICRO_INVALID_ARGUMENT; an invalid scene -> its status; a non-finite head ->\n"
+     << " * TRAJMICRO_NON_FINITE_INPUT; the prediction is then untouched. */\n"
+     << "trajmicro_status " << cn << "_sample(const " << cn << "_scene* scene, " << cn << "_prediction* prediction,\n"
+     << "                                  int num_samples, uint64_t seed, uint32_t window);\n\n"
+     << "#ifdef __cplusplus\n"
+     << "}\n"
+     << "#endif\n\n"
+     << "#endif\n";
 
   std::ostringstream r;
   r << options.name << ": " << spec.model << ", MaxAgents " << options.max_agents << ", kernels " << options.kernels << "\n"
@@ -180,7 +293,7 @@ GeneratedFiles emit_sgcn(const host::SgcnSpec& spec, const host::SgcnWeights& we
     if (n <= options.max_agents) r << text;
   }
   r << "\n";
-  return {h.str(), c.str(), r.str()};
+  return {h.str(), c.str(), ch.str(), r.str()};
 }
 
 }  // namespace trajmicro::codegen

@@ -1,7 +1,7 @@
 // trajmicro-codegen: model spec + safetensors weights -> static-allocation C++17 forward pass.
 //   trajmicro-codegen --spec S.json [--weights W.safetensors] --max-agents M --name N --out-dir D
-//                     [--kernels ref|fast] [--report]
-// Writes D/N.hpp and D/N.cpp (only when their contents change, so a rebuild stays incremental).
+//                     [--kernels ref|fast] [--c-samples K] [--report]
+// Writes D/N.hpp, D/N.cpp and D/N_c.h (the C interface) (only when their contents change, so a rebuild stays incremental).
 // Refuses, with a message naming the problem, a malformed spec or weights file, weights whose
 // sha256 differs from the spec's, a MaxAgents outside the supported range and non-finite weights.
 #include <CLI/CLI.hpp>
@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   CLI::App app{"trajmicro-codegen: generates a static-allocation C++ forward pass from a model spec and its weights"};
   std::string spec_path, weights_path, name, out_dir, kernels = "ref";
   int max_agents = 0;
+  int c_samples = 20;
   bool report = false;
   app.add_option("--spec", spec_path, "model spec JSON")->required();
   app.add_option("--weights", weights_path, "safetensors weights (default: the spec's \"weights\")");
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
   app.add_option("--out-dir", out_dir, "folder for <name>.hpp and <name>.cpp")->required();
   app.add_option("--kernels", kernels, "kernel set the code calls: ref (scalar reference) or fast (hand-tuned)")
       ->check(CLI::IsMember({"ref", "fast"}));
+  app.add_option("--c-samples", c_samples, "sample capacity of the C interface's prediction struct (default 20)");
   app.add_flag("--report", report, "print the footprint and FLOP summary");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -63,12 +65,14 @@ int main(int argc, char** argv) {
     options.name = name;
     options.max_agents = max_agents;
     options.kernels = kernels;
+    options.c_max_samples = c_samples;
     options.spec_label = fs::path(spec_path).filename().string();
     options.weights_label = weights_file.filename().string();
     const codegen::GeneratedFiles files = codegen::emit_sgcn(spec, weights, options);
     fs::create_directories(out_dir);
     write_if_changed(fs::path(out_dir) / (name + ".hpp"), files.header);
     write_if_changed(fs::path(out_dir) / (name + ".cpp"), files.source);
+    write_if_changed(fs::path(out_dir) / (name + "_c.h"), files.c_header);
     if (report) std::fputs(files.report.c_str(), stdout);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "trajmicro-codegen: %s\n", e.what());

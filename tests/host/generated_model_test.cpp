@@ -18,6 +18,7 @@
 #include "../support/output_digest.hpp"
 #include "../support/scene_builders.hpp"
 #include "sgcn_eth_16.hpp"
+#include "sgcn_eth_16_c.h"
 #include "sgcn_eth_16_ref.hpp"
 #include "sgcn_eth_64.hpp"
 #include "trajmicro/host/sgcn_reference.hpp"
@@ -280,6 +281,77 @@ TEST(GeneratedModel, ForwardAndSamplingDoNotAllocate) {
   EXPECT_EQ(forward_status, Status::kOk);
   EXPECT_EQ(sample_status, Status::kOk);
   EXPECT_EQ(allocations, 0u);
+}
+
+// The C interface (sgcn_eth_16_c.h) gives the C++ interface's bits, head and samples alike, and
+// reports null pointers and bad input as a status without touching the prediction.
+TEST(GeneratedModelCApi, SameBitsAsCxx) {
+  constexpr int kSamples = 20;
+  auto c_scene = std::make_unique<sgcn_eth_16_scene>();
+  auto c_prediction = std::make_unique<sgcn_eth_16_prediction>();
+  auto c_workspace = std::make_unique<sgcn_eth_16_workspace>();
+  auto cxx_prediction = std::make_unique<Prediction<16, kSamples>>();
+  auto cxx_workspace = std::make_unique<SgcnEth16::Workspace>();
+  std::uint32_t state = 77u;
+  for (int n = 1; n <= 16; ++n) {
+    const Scene<16> scene = test::make_pseudo_random_scene<16>(n, &state);
+    c_scene->num_agents = scene.num_agents;
+    std::memcpy(c_scene->positions, scene.positions, sizeof scene.positions);
+    std::memcpy(c_scene->observed_mask, scene.observed_mask, sizeof scene.observed_mask);
+    std::memcpy(c_scene->agent_ids, scene.agent_ids, sizeof scene.agent_ids);
+    std::memcpy(c_scene->class_ids, scene.class_ids, sizeof scene.class_ids);
+    ASSERT_EQ(sgcn_eth_16_predict(c_scene.get(), c_prediction.get(), c_workspace.get()), TRAJMICRO_OK);
+    ASSERT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), kSamples, 5u, static_cast<std::uint32_t>(n)), TRAJMICRO_OK);
+    ASSERT_EQ(SgcnEth16::predict(scene, *cxx_prediction, *cxx_workspace), Status::kOk);
+    ASSERT_EQ(sample_futures(scene, *cxx_prediction, kSamples, SampleKey{5u, static_cast<std::uint32_t>(n)}), Status::kOk);
+    EXPECT_EQ(c_prediction->num_agents, n);
+    EXPECT_EQ(c_prediction->num_samples, kSamples);
+    EXPECT_EQ(std::memcmp(c_prediction->head, cxx_prediction->head, sizeof c_prediction->head), 0) << "n = " << n;
+    EXPECT_EQ(std::memcmp(c_prediction->samples, cxx_prediction->samples, sizeof c_prediction->samples), 0) << "n = " << n;
+  }
+}
+
+TEST(GeneratedModelCApi, BadInputIsAStatusAndLeavesThePredictionUntouched) {
+  auto c_scene = std::make_unique<sgcn_eth_16_scene>();
+  auto c_prediction = std::make_unique<sgcn_eth_16_prediction>();
+  auto c_workspace = std::make_unique<sgcn_eth_16_workspace>();
+  const Scene<16> scene = test::make_linear_scene<16>(3);
+  c_scene->num_agents = 3;
+  std::memcpy(c_scene->positions, scene.positions, sizeof scene.positions);
+  std::memcpy(c_scene->observed_mask, scene.observed_mask, sizeof scene.observed_mask);
+  std::memcpy(c_scene->agent_ids, scene.agent_ids, sizeof scene.agent_ids);
+  std::memcpy(c_scene->class_ids, scene.class_ids, sizeof scene.class_ids);
+  std::memset(c_prediction.get(), 0xab, sizeof *c_prediction);
+  const auto before = std::make_unique<sgcn_eth_16_prediction>(*c_prediction);
+  auto untouched = [&] { return std::memcmp(c_prediction.get(), before.get(), sizeof *c_prediction) == 0; };
+
+  EXPECT_EQ(sgcn_eth_16_predict(nullptr, c_prediction.get(), c_workspace.get()), TRAJMICRO_INVALID_ARGUMENT);
+  EXPECT_EQ(sgcn_eth_16_predict(c_scene.get(), nullptr, c_workspace.get()), TRAJMICRO_INVALID_ARGUMENT);
+  EXPECT_EQ(sgcn_eth_16_predict(c_scene.get(), c_prediction.get(), nullptr), TRAJMICRO_INVALID_ARGUMENT);
+  EXPECT_EQ(sgcn_eth_16_sample(nullptr, c_prediction.get(), 20, 1u, 0u), TRAJMICRO_INVALID_ARGUMENT);
+  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), nullptr, 20, 1u, 0u), TRAJMICRO_INVALID_ARGUMENT);
+  c_scene->num_agents = 17;
+  EXPECT_EQ(sgcn_eth_16_predict(c_scene.get(), c_prediction.get(), c_workspace.get()), TRAJMICRO_TOO_MANY_AGENTS);
+  c_scene->num_agents = 0;
+  EXPECT_EQ(sgcn_eth_16_predict(c_scene.get(), c_prediction.get(), c_workspace.get()), TRAJMICRO_NO_AGENTS);
+  c_scene->num_agents = 3;
+  c_scene->positions[1][2].y = std::nanf("");
+  EXPECT_EQ(sgcn_eth_16_predict(c_scene.get(), c_prediction.get(), c_workspace.get()), TRAJMICRO_NON_FINITE_INPUT);
+  // Sampling: the invalid scene first, then a head never predicted for it (num_agents 0xabababab).
+  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), 20, 1u, 0u), TRAJMICRO_NON_FINITE_INPUT);
+  c_scene->positions[1][2].y = 0.0f;
+  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), 20, 1u, 0u), TRAJMICRO_INVALID_ARGUMENT);
+  EXPECT_TRUE(untouched());
+  // A valid prediction, then sample counts outside [1, 20].
+  ASSERT_EQ(sgcn_eth_16_predict(c_scene.get(), c_prediction.get(), c_workspace.get()), TRAJMICRO_OK);
+  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), 0, 1u, 0u), TRAJMICRO_INVALID_ARGUMENT);
+  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), SGCN_ETH_16_MAX_SAMPLES + 1, 1u, 0u),
+            TRAJMICRO_INVALID_ARGUMENT);
+  EXPECT_EQ(c_prediction->num_samples, 0);
+  EXPECT_STREQ(trajmicro_status_name(TRAJMICRO_TRACK_GAP), "track_gap");
+  // (C code may pass any int; C++ may only name values within the enum's bit range.)
+  EXPECT_STREQ(trajmicro_status_name(static_cast<trajmicro_status>(9)), "unknown");
+  EXPECT_STREQ(trajmicro_status_name(static_cast<trajmicro_status>(15)), "unknown");
 }
 
 }  // namespace

@@ -47,3 +47,19 @@ if(TRAJMICRO_BOARD)
     set_tests_properties(target.stack_high_water PROPERTIES TIMEOUT 30)
   endif()
 endif()
+
+# The plain-C firmware example (toolchains/example/firmware_main.c) over the C interface of one
+# generated model: it must print the committed checksum of its output bits on every target.
+enable_language(C)
+trajmicro_add_model(firmware_sgcn SPEC ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json MAX_AGENTS 8)
+set(example_source ${PROJECT_SOURCE_DIR}/toolchains/example/firmware_main.c)
+if(TRAJMICRO_BOARD)
+  trajmicro_add_firmware_executable(trajmicro_firmware_example ${example_source})
+else()
+  add_executable(trajmicro_firmware_example ${example_source})
+endif()
+target_link_libraries(trajmicro_firmware_example PRIVATE firmware_sgcn)
+set_target_properties(trajmicro_firmware_example PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+add_test(NAME target.firmware_c_example COMMAND trajmicro_firmware_example)
+set_tests_properties(target.firmware_c_example PROPERTIES TIMEOUT 60
+                     PASS_REGULAR_EXPRESSION "empty scene: no_agents.*checksum 0x000360dd")

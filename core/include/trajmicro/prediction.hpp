@@ -11,13 +11,9 @@
 
 namespace trajmicro {
 
-struct StepGaussian {
-  float mean_dx;
-  float mean_dy;
-  float log_sx;
-  float log_sy;
-  float rho_raw;
-};
+// The C API's struct (c_api.h): a C prediction's head is written in place.
+using StepGaussian = ::trajmicro_step_gaussian;
+static_assert(kPredLen == TRAJMICRO_PRED_LEN, "c_api.h and scene.hpp disagree");
 
 template <int MaxAgents, int MaxSamples>
 struct Prediction {

@@ -50,28 +50,30 @@ inline bool head_entry_valid(const StepGaussian& g) {
 }
 }  // namespace detail
 
-// Fills prediction.samples[0..num_samples) for the scene's agents from prediction.head.
-// Errors (outputs untouched): invalid scene -> its validation Status; num_samples outside
-// [1, MaxSamples] or prediction.num_agents != scene.num_agents -> kInvalidArgument; a NaN / +-Inf
+// Fills samples[0..num_samples) for the scene's agents from head (head_agents of its rows live):
+// the array form of sample_futures, for callers that keep head and samples outside a Prediction
+// (the C API). Errors (outputs untouched): invalid scene -> its validation Status; num_samples
+// outside [1, MaxSamples] or head_agents != scene.num_agents -> kInvalidArgument; a NaN / +-Inf
 // mean or rho, or a log sigma that is NaN, +Inf or above kMaxLogSigma -> kNonFiniteInput.
 template <int MaxAgents, int MaxSamples>
-Status sample_futures(const Scene<MaxAgents>& scene, Prediction<MaxAgents, MaxSamples>& prediction, int num_samples,
-                      SampleKey key) {
+Status sample_futures_into(const Scene<MaxAgents>& scene, const StepGaussian (&head)[kPredLen][MaxAgents],
+                           int head_agents, Point (&samples)[MaxSamples][MaxAgents][kPredLen], int num_samples,
+                           SampleKey key) {
   const Status scene_status = validate_scene(scene);
   if (scene_status != Status::kOk) return scene_status;
   if (num_samples < 1 || num_samples > MaxSamples) return Status::kInvalidArgument;
   const int n = scene.live_agents();
-  if (prediction.num_agents != n) return Status::kInvalidArgument;
+  if (head_agents != n) return Status::kInvalidArgument;
   for (int t = 0; t < kPredLen; ++t) {
     for (int i = 0; i < n; ++i) {
-      if (!detail::head_entry_valid(prediction.head[t][i])) return Status::kNonFiniteInput;
+      if (!detail::head_entry_valid(head[t][i])) return Status::kNonFiniteInput;
     }
   }
   for (int i = 0; i < n; ++i) {
     // Per-step Cholesky factors do not depend on k: compute them once per agent.
     float sx[kPredLen], sy[kPredLen], rho[kPredLen], rho_c[kPredLen];
     for (int t = 0; t < kPredLen; ++t) {
-      const StepGaussian& g = prediction.head[t][i];
+      const StepGaussian& g = head[t][i];
       sx[t] = det::exp(g.log_sx);
       sy[t] = det::exp(g.log_sy);
       rho[t] = det::tanh(g.rho_raw);
@@ -82,7 +84,7 @@ Status sample_futures(const Scene<MaxAgents>& scene, Prediction<MaxAgents, MaxSa
       float x = last.x;
       float y = last.y;
       for (int t = 0; t < kPredLen; ++t) {
-        const StepGaussian& g = prediction.head[t][i];
+        const StepGaussian& g = head[t][i];
         float z0, z1;
         standard_normal_pair(
             draw_block(key.seed, SampleCounter{key.window, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(t),
@@ -92,12 +94,23 @@ Status sample_futures(const Scene<MaxAgents>& scene, Prediction<MaxAgents, MaxSa
         const float dy = g.mean_dy + sy[t] * (rho[t] * z0 + rho_c[t] * z1);
         x = x + dx;
         y = y + dy;
-        prediction.samples[k][i][t] = Point{x, y};
+        samples[k][i][t] = Point{x, y};
       }
     }
   }
-  prediction.num_samples = num_samples;
   return Status::kOk;
+}
+
+// Fills prediction.samples[0..num_samples) for the scene's agents from prediction.head and sets
+// prediction.num_samples. Errors as sample_futures_into (with prediction.num_agents as
+// head_agents); on an error the prediction is untouched.
+template <int MaxAgents, int MaxSamples>
+Status sample_futures(const Scene<MaxAgents>& scene, Prediction<MaxAgents, MaxSamples>& prediction, int num_samples,
+                      SampleKey key) {
+  const Status status =
+      sample_futures_into(scene, prediction.head, prediction.num_agents, prediction.samples, num_samples, key);
+  if (status == Status::kOk) prediction.num_samples = num_samples;
+  return status;
 }
 
 // The trajectory of the predicted means: last observed position + running sum of (mean_dx,

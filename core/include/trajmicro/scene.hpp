@@ -7,6 +7,8 @@
 
 #include <cstdint>
 
+#include "trajmicro/c_api.h"
+
 namespace trajmicro {
 
 inline constexpr int kObsLen = 8;    // observed steps (3.2 s at 2.5 Hz)
@@ -20,10 +22,11 @@ inline constexpr float kMaxAbsCoordinate = 1.0e6f;
 // One-hot class order of the published Multiclass-SGCN checkpoint (index 0..5).
 enum class AgentClass : std::int8_t { kCart = 0, kSkater, kBus, kCar, kPedestrian, kBiker };
 
-struct Point {
-  float x;
-  float y;
-};
+// The C API's struct (c_api.h), so C firmware and C++ share scene and sample arrays as they are.
+using Point = ::trajmicro_point;
+static_assert(kObsLen == TRAJMICRO_OBS_LEN && kNumAgentClasses == TRAJMICRO_NUM_AGENT_CLASSES &&
+                  kNoClass == TRAJMICRO_NO_CLASS,
+              "c_api.h and scene.hpp disagree");
 
 template <int MaxAgents>
 struct Scene {

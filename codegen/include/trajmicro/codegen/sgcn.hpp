@@ -11,7 +11,8 @@ namespace trajmicro::codegen {
 
 inline constexpr int kMinMaxAgents = 1;
 inline constexpr int kMaxMaxAgents = 256;  // the (8, 4, N, N) maps alone are 8 MiB there
-inline constexpr std::size_t kArenaAlignFloats = 4;  // 16 bytes: SSE, NEON and Cortex-M7 LDRD/VLDM
+inline constexpr std::size_t kArenaAlignFloats = 4;
+inline constexpr int kMaxCSamples = 1000;  // sample capacity of the C API's prediction struct  // 16 bytes: SSE, NEON and Cortex-M7 LDRD/VLDM
 
 // The forward pass of MODELS.md as ops over arena tensors. The order keeps the arena small: the
 // spatial interaction-mask pipeline (fusion, 7 asymmetric convolutions, sigmoid, threshold,
@@ -28,17 +29,19 @@ struct EmitOptions {
   std::string name;              // C++ namespace and file stem, e.g. "mcsgcn_sdd_official_16"
   int max_agents = 16;
   std::string kernels = "ref";   // kernel namespace the code calls: "ref" (scalar reference) or "fast"
+  int c_max_samples = 20;        // sample capacity of <name>_c.h's prediction struct (K = 20: the protocol)
   std::string spec_label;        // how the header names the spec file (no absolute paths: reproducible)
   std::string weights_label;
 };
 
 struct GeneratedFiles {
   std::string header;  // <name>.hpp
-  std::string source;  // <name>.cpp
+  std::string source;  // <name>.cpp (the C++ forward pass and the C entry points)
+  std::string c_header;  // <name>_c.h
   std::string report;  // human-readable footprint and FLOP summary
 };
 
-// Throws CodegenError for a bad name, MaxAgents out of [kMinMaxAgents, kMaxMaxAgents], or a weight
+// Throws CodegenError for a bad name, a C sample capacity outside [1, kMaxCSamples], MaxAgents out of [kMinMaxAgents, kMaxMaxAgents], or a weight
 // that is NaN or infinite.
 GeneratedFiles emit_sgcn(const host::SgcnSpec& spec, const host::SgcnWeights& weights, const EmitOptions& options);
 

@@ -1,0 +1,59 @@
+/* C interface of trajmicro: the value types and status codes that plain-C firmware shares with
+ * the C++ core. Each generated model adds its own header <name>_c.h (fixed-capacity scene,
+ * prediction and workspace structs, <name>_predict and <name>_sample). C99 + C11 _Alignas, or
+ * C++; no heap, no I/O. The C++ core uses these very structs (trajmicro::Point and
+ * trajmicro::StepGaussian are aliases of them), so outputs are written in place, never copied. */
+#ifndef TRAJMICRO_C_API_H
+#define TRAJMICRO_C_API_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+#define TRAJMICRO_ALIGN16 alignas(16)
+extern "C" {
+#else
+#define TRAJMICRO_ALIGN16 _Alignas(16)
+#endif
+
+#define TRAJMICRO_OBS_LEN 8           /* observed steps (3.2 s at 2.5 Hz) */
+#define TRAJMICRO_PRED_LEN 12         /* predicted steps (4.8 s) */
+#define TRAJMICRO_NUM_AGENT_CLASSES 6 /* class ids 0..5: cart, skater, bus, car, pedestrian, biker */
+#define TRAJMICRO_NO_CLASS (-1)       /* class id of an agent whose source has no class */
+#define TRAJMICRO_ALL_OBSERVED 0xffu  /* observed_mask of an agent seen at every step */
+
+typedef struct trajmicro_point {
+  float x;
+  float y;
+} trajmicro_point;
+
+/* One future step's displacement distribution: mean (mean_dx, mean_dy), sx = exp(log_sx),
+ * sy = exp(log_sy), correlation tanh(rho_raw). */
+typedef struct trajmicro_step_gaussian {
+  float mean_dx;
+  float mean_dy;
+  float log_sx;
+  float log_sy;
+  float rho_raw;
+} trajmicro_step_gaussian;
+
+/* Same values as trajmicro::Status. */
+typedef enum trajmicro_status {
+  TRAJMICRO_OK = 0,
+  TRAJMICRO_NO_AGENTS,               /* scene.num_agents == 0 */
+  TRAJMICRO_TOO_MANY_AGENTS,         /* scene.num_agents above the model's capacity */
+  TRAJMICRO_NON_FINITE_INPUT,        /* a NaN or +-Inf coordinate among the live agents */
+  TRAJMICRO_COORDINATE_OUT_OF_RANGE, /* |x| or |y| above 1e6 */
+  TRAJMICRO_TRACK_GAP,               /* a live agent misses one of the observed steps */
+  TRAJMICRO_DUPLICATE_AGENT_ID,      /* two live agents carry the same id */
+  TRAJMICRO_INVALID_CLASS_ID,        /* class id outside [0, 6) and not TRAJMICRO_NO_CLASS */
+  TRAJMICRO_INVALID_ARGUMENT         /* a null pointer, or a size outside its documented range */
+} trajmicro_status;
+
+/* A short static name ("ok", "too_many_agents", ...); "unknown" for other values. */
+const char* trajmicro_status_name(trajmicro_status status);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* TRAJMICRO_C_API_H */
