@@ -8,9 +8,10 @@ set(CMAKE_CXX_COMPILER ${TRAJMICRO_CROSS_PREFIX}-g++)
 # No OS to link a test executable against during compiler checks.
 set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 
-# Sections per function/object so the linker drops what the image does not reach.
-set(CMAKE_C_FLAGS_INIT "${TRAJMICRO_CPU_FLAGS} -ffunction-sections -fdata-sections")
-set(CMAKE_CXX_FLAGS_INIT "${TRAJMICRO_CPU_FLAGS} -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti")
+# Sections per function/object so the linker drops what the image does not reach; a .su file of
+# stack frames beside every object (the footprint report reads them).
+set(CMAKE_C_FLAGS_INIT "${TRAJMICRO_CPU_FLAGS} -ffunction-sections -fdata-sections -fstack-usage")
+set(CMAKE_CXX_FLAGS_INIT "${TRAJMICRO_CPU_FLAGS} -ffunction-sections -fdata-sections -fstack-usage -fno-exceptions -fno-rtti")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "-Wl,--gc-sections")
 
 set(CMAKE_FIND_ROOT_PATH ${TRAJMICRO_CROSS_ROOT})

@@ -63,3 +63,46 @@ set_target_properties(trajmicro_firmware_example PROPERTIES C_STANDARD 11 C_STAN
 add_test(NAME target.firmware_c_example COMMAND trajmicro_firmware_example)
 set_tests_properties(target.firmware_c_example PROPERTIES TIMEOUT 60
                      PASS_REGULAR_EXPRESSION "empty scene: no_agents.*checksum 0x000360dd")
+
+# Footprint report (issue 5) from linked Cortex-M7 images, one per generated model and MaxAgents:
+# flash (weights, code), RAM (arena, other static), stack (measured on the board, and the .su
+# chain); each test fails if a number grows more than 3% over tests/target/footprint_cortex_m7.json
+# (after a deliberate change, commit the new numbers there: scripts/footprint-report.sh prints them).
+if(TRAJMICRO_BOARD STREQUAL "mps2-an500")
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  find_program(TRAJMICRO_SIZE_TOOL ${TRAJMICRO_CROSS_PREFIX}-size REQUIRED)
+  set(footprint_models sgcn_eth)
+  set(footprint_spec_sgcn_eth ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/checkpoints/multiclass-sgcn-sdd/val_best.safetensors)
+    list(APPEND footprint_models mcsgcn_official)
+    set(footprint_spec_mcsgcn_official ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json)
+  endif()
+  foreach(model ${footprint_models})
+    foreach(m 8 16 32 64)
+      set(name footprint_${model}_${m})
+      trajmicro_add_model(${name}_model SPEC ${footprint_spec_${model}} MAX_AGENTS ${m} NAME ${name})
+      trajmicro_add_firmware_executable(${name} footprint_main.cpp)
+      target_compile_definitions(${name} PRIVATE TRAJMICRO_FOOTPRINT_MODEL=${name})
+      target_link_libraries(${name} PRIVATE ${name}_model trajmicro_core)
+      add_test(NAME footprint.${model}_${m}
+               COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/footprint.py --elf $<TARGET_FILE:${name}>
+                       --nm ${CMAKE_NM} --size ${TRAJMICRO_SIZE_TOOL} --key ${model}_${m}
+                       --su-dir ${PROJECT_BINARY_DIR}/kernels --su-dir ${PROJECT_BINARY_DIR}/core
+                       --su-dir ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/${name}_model.dir
+                       --expected ${CMAKE_CURRENT_SOURCE_DIR}/footprint_cortex_m7.json -- ${TRAJMICRO_BOARD_EMULATOR} -kernel)
+      set_tests_properties(footprint.${model}_${m} PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "within the committed")
+    endforeach()
+  endforeach()
+  # The check itself: against committed values 10% below what the image has, it must fail.
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/footprint_cortex_m7.json committed_footprint)
+  string(JSON committed_arena GET ${committed_footprint} sgcn_eth_8 arena_bytes)
+  math(EXPR shrunk_arena "${committed_arena} * 9 / 10")
+  string(JSON shrunk_footprint SET ${committed_footprint} sgcn_eth_8 arena_bytes ${shrunk_arena})
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/footprint_shrunk.json ${shrunk_footprint})
+  add_test(NAME footprint.check_fails_on_growth
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/footprint.py --elf $<TARGET_FILE:footprint_sgcn_eth_8>
+                   --nm ${CMAKE_NM} --size ${TRAJMICRO_SIZE_TOOL} --key sgcn_eth_8
+                   --expected ${CMAKE_CURRENT_BINARY_DIR}/footprint_shrunk.json -- ${TRAJMICRO_BOARD_EMULATOR} -kernel)
+  set_tests_properties(footprint.check_fails_on_growth PROPERTIES TIMEOUT 120
+                       PASS_REGULAR_EXPRESSION "arena_bytes: [0-9]+ grew more than 3% over the committed ${shrunk_arena}")
+endif()

@@ -10,6 +10,9 @@ extern "C" {
 
 /* Deepest stack use since reset, in bytes (the stack is painted at reset; measured, not estimated). */
 uint32_t trajmicro_stack_high_water_bytes(void);
+/* Paints the unused stack again: later high-water readings measure the deepest use from the
+ * caller's frame on (the frames above it included), not since reset. */
+void trajmicro_stack_repaint(void);
 /* Size of the stack region the linker script reserves. */
 uint32_t trajmicro_stack_reserved_bytes(void);
 

@@ -44,6 +44,14 @@ uint32_t trajmicro_stack_high_water_bytes(void) {
   return (uint32_t)((uintptr_t)__stack_top - (uintptr_t)p);
 }
 
+/* Paints the unused stack again (below the caller's frame, with the same 64-byte margin), so the
+ * next high-water reading measures from here on: the caller's depth plus what it calls next. */
+__attribute__((noinline)) void trajmicro_stack_repaint(void) {
+  uint32_t* sp;
+  __asm volatile("mov %0, sp" : "=r"(sp));
+  for (uint32_t* p = __stack_limit; p < sp - 16; ++p) *p = STACK_PAINT;
+}
+
 uint32_t trajmicro_stack_reserved_bytes(void) { return (uint32_t)((uintptr_t)__stack_top - (uintptr_t)__stack_limit); }
 
 void Reset_Handler(void) {
