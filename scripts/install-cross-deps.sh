@@ -11,6 +11,7 @@
 #   googletest                                     - its sources, built by each cross preset
 set -euo pipefail
 packages=(g++-aarch64-linux-gnu g++-riscv64-linux-gnu qemu-user gcc-arm-none-eabi libnewlib-arm-none-eabi
-          libstdc++-arm-none-eabi-newlib qemu-system-arm picolibc-aarch64-linux-gnu googletest)
+          libstdc++-arm-none-eabi-newlib qemu-system-arm picolibc-aarch64-linux-gnu googletest
+          python3)  # python3: the Cortex-M7 footprint report (scripts/footprint.py)
 source "$(dirname "$0")/lib/apt-install.sh"
 apt_install install-cross-deps "${packages[@]}"

@@ -7,3 +7,10 @@ target_include_directories(trajmicro_target_bench PRIVATE ${CMAKE_CURRENT_SOURCE
 add_test(NAME target.instruction_counter
          COMMAND ${TRAJMICRO_BOARD_EMULATOR} -icount shift=0 -kernel $<TARGET_FILE:trajmicro_target_bench>)
 set_tests_properties(target.instruction_counter PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "calibration ok.*done")
+
+# The generated Multiclass-SGCN (authors' SDD checkpoint, MaxAgents 32) when ../shared has it.
+if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/checkpoints/multiclass-sgcn-sdd/val_best.safetensors)
+  trajmicro_add_model(target_bench_mcsgcn_32 SPEC ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json MAX_AGENTS 32)
+  target_link_libraries(trajmicro_target_bench PRIVATE target_bench_mcsgcn_32)
+  target_compile_definitions(trajmicro_target_bench PRIVATE TRAJMICRO_BENCH_MCSGCN=1)
+endif()

@@ -10,6 +10,10 @@
 #include "trajmicro/kernels/det_math.hpp"
 #include "trajmicro/sampling.hpp"
 #include "trajmicro/validate.hpp"
+#ifdef TRAJMICRO_BENCH_MCSGCN
+#include "../../tests/support/scene_builders.hpp"
+#include "target_bench_mcsgcn_32.hpp"
+#endif
 
 namespace {
 
@@ -49,6 +53,11 @@ constexpr int kCap = 32;
 constexpr int kSamples = 20;
 Scene<kCap> g_scene;
 Prediction<kCap, kSamples> g_prediction;
+#ifdef TRAJMICRO_BENCH_MCSGCN
+namespace mcsgcn = models::target_bench_mcsgcn_32;
+static_assert(mcsgcn::kMaxAgents == kCap, "the benchmark scene and the model share a capacity");
+mcsgcn::Workspace g_mcsgcn_workspace;
+#endif
 
 void make_scene(int n) {
   g_scene = Scene<kCap>{};
@@ -99,6 +108,23 @@ int main() {
                  sample_futures(g_scene, g_prediction, kSamples, SampleKey{7, static_cast<std::uint32_t>(i)}));
            }));
   }
+#ifdef TRAJMICRO_BENCH_MCSGCN
+  // One forward pass of the generated model per count (tens of millions of instructions each), on
+  // the pseudo-random scenes the host benchmarks use; FLOPs from the op graph for scale.
+  for (const int n : kAgentCounts) {
+    std::uint32_t state = 2026u;
+    g_scene = test::make_pseudo_random_scene<kCap>(n, &state);
+    char name[40];
+    std::snprintf(name, sizeof name, "mcsgcn forward n=%d", n);
+    Status status = Status::kOk;
+    const double per_call = instructions_per_call(1, [&status](int) {
+      status = mcsgcn::predict(g_scene, g_prediction, g_mcsgcn_workspace);
+    });
+    if (status != Status::kOk) return 3;
+    std::printf("%-28s %10.0f  (%.2f MFLOP, %.2f instr/FLOP)\n", name, per_call - loop, mcsgcn::forward_flops(n) / 1e6,
+                (per_call - loop) / mcsgcn::forward_flops(n));
+  }
+#endif
   std::printf("done\n");
   return 0;
 }
