@@ -1,14 +1,18 @@
 // Google Benchmark: the generated Multiclass-SGCN (official SDD checkpoint, MaxAgents 64) with the
 // hand-tuned kernels and with the reference kernels, against the C++ float reference, on the same
 // pseudo-random scenes, for n = 2 .. 64 live agents; plus this core's peak FLOP rate (so the
-// forward's FLOP/s can be read as a fraction of it) and the generated footprints.
+// forward's FLOP/s can be read as a fraction of it) and the generated footprints (arena, weights,
+// measured stack).
 //
 // Read ratios measured in one run (shared machines drift); scripts/bench-models.sh prints them next
 // to PyTorch's times from training/trajmicro_train/timing.py run in the same session.
 #include <benchmark/benchmark.h>
 
 #include <immintrin.h>
+#include <pthread.h>
 
+#include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -19,6 +23,7 @@
 #include "bench_mcsgcn_64_ref.hpp"
 #include "trajmicro/host/safetensors.hpp"
 #include "trajmicro/host/sgcn_reference.hpp"
+#include "trajmicro/sampling.hpp"
 
 namespace {
 
@@ -45,11 +50,15 @@ void generated(benchmark::State& state) {
   const auto scene = std::make_unique<Scene<64>>(scene_of<64>(n));
   auto ws = std::make_unique<Workspace>();
   auto out = std::make_unique<Output>();
+  const unsigned long long tsc_begin = __rdtsc();
   for (auto _ : state) {
     const Status s = Forward(*scene, *out, *ws);
     benchmark::DoNotOptimize(s);
     benchmark::DoNotOptimize(out->head[0][0]);
   }
+  // Time-stamp-counter ticks per forward: host cycles at the TSC's constant rate (the nominal
+  // clock), beside the emulated instruction counts of the firmware targets.
+  state.counters["tsc_cycles"] = static_cast<double>(__rdtsc() - tsc_begin) / static_cast<double>(state.iterations());
   set_counters(state, n);
 }
 
@@ -111,8 +120,67 @@ void BM_PeakFma(benchmark::State& state) {
   peak_fma(state);
 }
 
+// Bytes of a thread's stack that fn(arg) touched: the stack is painted first, then scanned from
+// its low end for the first byte the thread wrote.
+std::size_t painted_stack_use(void* (*fn)(void*), void* arg) {
+  constexpr std::size_t kStackBytes = 1u << 20;
+  constexpr unsigned char kPaint = 0xa5;
+  auto* stack = static_cast<unsigned char*>(std::aligned_alloc(4096, kStackBytes));
+  if (stack == nullptr) return 0;
+  std::memset(stack, kPaint, kStackBytes);
+  pthread_attr_t attr;
+  pthread_attr_init(&attr);
+  pthread_attr_setstack(&attr, stack, kStackBytes);
+  pthread_t thread;
+  std::size_t used = 0;
+  if (pthread_create(&thread, &attr, fn, arg) == 0) {
+    pthread_join(thread, nullptr);
+    std::size_t untouched = 0;
+    while (untouched < kStackBytes && stack[untouched] == kPaint) ++untouched;
+    used = kStackBytes - untouched;
+  }
+  pthread_attr_destroy(&attr);
+  std::free(stack);
+  return used;
+}
+
+void* do_nothing(void*) { return nullptr; }
+
+// Deepest stack use of body() beyond what an empty thread uses (thread start-up, and glibc's TLS
+// and thread descriptor, which live at the top of a caller-supplied stack).
+template <typename Body>
+std::size_t stack_bytes_of(Body body) {
+  auto call = [](void* b) -> void* {
+    (*static_cast<Body*>(b))();
+    return nullptr;
+  };
+  const std::size_t with_body = painted_stack_use(call, &body);
+  const std::size_t baseline = painted_stack_use(&do_nothing, nullptr);
+  return with_body > baseline ? with_body - baseline : 0;
+}
+
+// Forward at n = MaxAgents and 20 samples, the model state on the heap (firmware keeps it static).
+template <int M, typename Workspace, Status (*Predict)(const Scene<M>&, Prediction<M, 20>&, Workspace&)>
+std::size_t model_stack_bytes() {
+  auto ws = std::make_unique<Workspace>();
+  auto prediction = std::make_unique<Prediction<M, 20>>();
+  const auto scene = std::make_unique<Scene<M>>(scene_of<M>(M));
+  Status status = Status::kOk;
+  const std::size_t bytes = stack_bytes_of([&] {
+    status = Predict(*scene, *prediction, *ws);
+    if (status == Status::kOk) status = sample_futures(*scene, *prediction, 20, SampleKey{1, 0});
+  });
+  return status == Status::kOk ? bytes : 0;
+}
+
 void BM_Footprint(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(state.iterations());
+  namespace m16 = models::bench_mcsgcn_16;
+  namespace m32 = models::bench_mcsgcn_32;
+  // Measured, forward + sampling at n = MaxAgents (0 would mean the run failed).
+  state.counters["stack16_B"] = static_cast<double>(model_stack_bytes<16, m16::Workspace, &m16::predict<20>>());
+  state.counters["stack32_B"] = static_cast<double>(model_stack_bytes<32, m32::Workspace, &m32::predict<20>>());
+  state.counters["stack64_B"] = static_cast<double>(model_stack_bytes<64, fast64::Workspace, &fast64::predict<20>>());
   state.counters["arena16_B"] = static_cast<double>(models::bench_mcsgcn_16::kArenaBytes);
   state.counters["arena32_B"] = static_cast<double>(models::bench_mcsgcn_32::kArenaBytes);
   state.counters["arena64_B"] = static_cast<double>(fast64::kArenaBytes);

@@ -33,7 +33,7 @@ print(f"machine: {ctx.get('host_name')}, {ctx.get('num_cpus')} CPUs @ {ctx.get('
 peak_fma, peak_muladd = rate.get("BM_PeakFma", 0.0), rate.get("BM_PeakMulAdd", 0.0)
 print(f"peak FLOP/s: AVX2 FMA {peak_fma/1e9:.1f} G, SSE2 mul+add {peak_muladd/1e9:.1f} G")
 print(f"{'n':>3} {'MFLOP':>7} {'generated ms':>12} {'ref-kernels ms':>14} {'float ref ms':>12} {'PyTorch ms':>10}"
-      f" {'vs float ref':>12} {'vs PyTorch':>10} {'GFLOP/s':>8} {'% FMA peak':>10}")
+      f" {'vs float ref':>12} {'vs PyTorch':>10} {'GFLOP/s':>8} {'% FMA peak':>10} {'TSC Mcycles':>11}")
 for n in (2, 4, 8, 16, 32, 64):
     g = ms[f"BM_GeneratedFast/{n}"]
     r = ms[f"BM_GeneratedReferenceKernels/{n}"]
@@ -42,9 +42,12 @@ for n in (2, 4, 8, 16, 32, 64):
     gf = rate[f"BM_GeneratedFast/{n}"]
     p = py.get(n)
     print(f"{n:3d} {mflop:7.2f} {g:12.3f} {r:14.3f} {f:12.3f} {p if p else float('nan'):10.3f} {f/g:11.2f}x"
-          f" {(p/g if p else float('nan')):9.2f}x {gf/1e9:8.2f} {100*gf/peak_fma if peak_fma else float('nan'):9.1f}%")
+          f" {(p/g if p else float('nan')):9.2f}x {gf/1e9:8.2f} {100*gf/peak_fma if peak_fma else float('nan'):9.1f}%"
+          f" {counters[f'BM_GeneratedFast/{n}']['tsc_cycles']/1e6:11.3f}")
 fp = counters["BM_Footprint/iterations:1"]
 print(f"arena bytes: MaxAgents 16: {fp['arena16_B']:.0f}, 32: {fp['arena32_B']:.0f}, 64: {fp['arena64_B']:.0f}; "
       f"weights: {fp['weights_B']:.0f} bytes")
+print(f"max stack bytes (measured, forward + 20 samples at n = MaxAgents): MaxAgents 16: {fp['stack16_B']:.0f}, "
+      f"32: {fp['stack32_B']:.0f}, 64: {fp['stack64_B']:.0f}")
 PY
 rm -rf "$out"
