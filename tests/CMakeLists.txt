@@ -38,6 +38,30 @@ if(TARGET trajmicro-codegen)
       list(APPEND generated_models mcsgcn_official_${m})
     endforeach()
   endif()
+  # Every other model this project trained (weights/<model>_<split>.json; the glob re-runs when
+  # one is exported) at MaxAgents 16, bit-exact with the float reference on random scenes (the
+  # tool builds each at 64 for `trajmicro eval`). Optimised g++ builds only: these are compile-heavy
+  # and the kernels' bits across flavours are already proven on sgcn_eth and the official model.
+  set(trained_model_headers "")
+  set(trained_model_tests "")
+  if(CMAKE_BUILD_TYPE STREQUAL "Release" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+    file(GLOB trained_specs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/weights/*_*.json)
+    foreach(spec ${trained_specs})
+      get_filename_component(stem ${spec} NAME_WE)
+      if(stem STREQUAL "sgcn_eth")
+        continue()
+      endif()
+      trajmicro_add_model(trained_${stem}_16 SPEC ${spec} MAX_AGENTS 16)
+      list(APPEND generated_models trained_${stem}_16)
+      string(APPEND trained_model_headers "#include \"trained_${stem}_16.hpp\"\n")
+      string(APPEND trained_model_tests
+             "TRAJMICRO_MODEL_API(Trained_${stem}_16, trained_${stem}_16, \"weights/${stem}.json\");\n"
+             "TEST(GeneratedTrainedModel, ${stem}_16_BitExactWithFloatReference) { check_random_scenes<Trained_${stem}_16>(200); }\n")
+    endforeach()
+  endif()
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/trained_model_headers.inc CONTENT "${trained_model_headers}")
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/trained_model_tests.inc CONTENT "${trained_model_tests}")
+  target_include_directories(trajmicro_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
   target_sources(trajmicro_tests PRIVATE host/codegen_test.cpp host/generated_model_test.cpp)
   target_link_libraries(trajmicro_tests PRIVATE trajmicro_codegen_lib ${generated_models})
   if(EXISTS ${official_weights})

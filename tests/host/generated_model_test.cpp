@@ -23,6 +23,7 @@
 #include "sgcn_eth_64.hpp"
 #include "trajmicro/host/sgcn_reference.hpp"
 #include "trajmicro/sampling.hpp"
+#include "trained_model_headers.inc"  // the other trained models' headers (tests/CMakeLists.txt)
 #ifdef TRAJMICRO_HAVE_OFFICIAL_MODEL
 #include "mcsgcn_official_16.hpp"
 #include "mcsgcn_official_64.hpp"
@@ -122,6 +123,20 @@ int bit_differences(const Scene<Api::kMaxAgents>& scene, typename Api::Workspace
 }
 
 template <typename Api>
+void check_random_scenes(int count) {
+  auto ws = std::make_unique<typename Api::Workspace>();
+  auto out = std::make_unique<typename Api::Output>();
+  std::mt19937 rng(20261214u + Api::kMaxAgents);
+  std::uniform_int_distribution<int> size(1, Api::kMaxAgents);
+  int differing_scenes = 0;
+  for (int k = 0; k < count; ++k) {
+    const int n = size(rng);
+    differing_scenes += bit_differences<Api>(random_scene<Api::kMaxAgents>(rng, n), *ws, *out) != 0;
+  }
+  EXPECT_EQ(differing_scenes, 0) << "of " << count << " random scenes";
+}
+
+template <typename Api>
 void check_goldens_and_random_scenes(const char* set_name) {
   auto ws = std::make_unique<typename Api::Workspace>();
   auto out = std::make_unique<typename Api::Output>();
@@ -151,15 +166,12 @@ void check_goldens_and_random_scenes(const char* set_name) {
     }
   }
   EXPECT_GE(golden_scenes, 4) << "too few golden scenes fit MaxAgents " << Api::kMaxAgents;
-  std::mt19937 rng(20261214u + Api::kMaxAgents);
-  std::uniform_int_distribution<int> size(1, Api::kMaxAgents);
-  int differing_scenes = 0;
-  for (int k = 0; k < TRAJMICRO_RANDOM_SCENES; ++k) {
-    const int n = size(rng);
-    differing_scenes += bit_differences<Api>(random_scene<Api::kMaxAgents>(rng, n), *ws, *out) != 0;
-  }
-  EXPECT_EQ(differing_scenes, 0) << "of " << TRAJMICRO_RANDOM_SCENES << " random scenes";
+  check_random_scenes<Api>(TRAJMICRO_RANDOM_SCENES);
 }
+
+// The generated models of every other trained weights file (tests/CMakeLists.txt writes this:
+// one model API and one check_random_scenes test per file; empty where they are not built).
+#include "trained_model_tests.inc"
 
 TEST(GeneratedModel, SgcnEth16BitExactWithFloatReference) { check_goldens_and_random_scenes<SgcnEth16>("sgcn_eth-ours"); }
 TEST(GeneratedModel, SgcnEth64BitExactWithFloatReference) { check_goldens_and_random_scenes<SgcnEth64>("sgcn_eth-ours"); }

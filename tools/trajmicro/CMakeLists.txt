@@ -9,18 +9,35 @@ endif()
 target_compile_features(trajmicro PRIVATE cxx_std_20)
 
 # Generated models for `trajmicro eval` (MaxAgents 64): the authors' Multiclass-SGCN SDD checkpoint
-# (read from ../shared/checkpoints) and every SGCN this project trained (weights/sgcn_<split>.json;
-# the glob re-runs when a new one is exported). Native builds only: the generator is a host tool.
+# (read from ../shared/checkpoints) and every model this project trained (weights/<model>_<split>.json,
+# e.g. sgcn_eth, mcsgcn_sdd; the glob re-runs when a new one is exported). Native builds only: the
+# generator is a host tool. The registry generated_models.cpp compiles is written from the same
+# list (eval_model_headers.inc, eval_model_entries.inc), so a new weights file needs no code.
+set(eval_model_headers "")
+set(eval_model_entries "")
+function(trajmicro_add_eval_model target model split source spec)
+  trajmicro_add_model(${target} SPEC ${spec} MAX_AGENTS 64)
+  target_link_libraries(trajmicro PRIVATE ${target})
+  set(eval_model_headers "${eval_model_headers}#include \"${target}.hpp\"\n" PARENT_SCOPE)
+  set(eval_model_entries
+      "${eval_model_entries}  list.push_back(TRAJMICRO_GENERATED(${target}, \"${model}\", \"${split}\", \"${source}\"));\n"
+      PARENT_SCOPE)
+endfunction()
 if(TARGET trajmicro-codegen)
   if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/checkpoints/multiclass-sgcn-sdd/val_best.safetensors)
-    trajmicro_add_model(eval_mcsgcn_sdd_official SPEC ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json
-                        MAX_AGENTS 64)
-    target_link_libraries(trajmicro PRIVATE eval_mcsgcn_sdd_official)
+    trajmicro_add_eval_model(eval_mcsgcn_sdd_official mcsgcn-sdd-official "" "codegen/specs/mcsgcn_sdd_official.json + the authors' SDD checkpoint"
+                             ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json)
   endif()
-  file(GLOB sgcn_specs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/weights/sgcn_*.json)
-  foreach(spec ${sgcn_specs})
+  file(GLOB trained_specs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/weights/*_*.json)
+  foreach(spec ${trained_specs})
     get_filename_component(stem ${spec} NAME_WE)
-    trajmicro_add_model(eval_${stem} SPEC ${spec} MAX_AGENTS 64)
-    target_link_libraries(trajmicro PRIVATE eval_${stem})
+    string(FIND ${stem} "_" cut)
+    string(SUBSTRING ${stem} 0 ${cut} model)
+    math(EXPR split_begin "${cut} + 1")
+    string(SUBSTRING ${stem} ${split_begin} -1 split)
+    trajmicro_add_eval_model(eval_${stem} ${model} ${split} "weights/${stem}.json" ${spec})
   endforeach()
 endif()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/eval_model_headers.inc CONTENT "${eval_model_headers}")
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/eval_model_entries.inc CONTENT "${eval_model_entries}")
+target_include_directories(trajmicro PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

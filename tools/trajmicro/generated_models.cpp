@@ -2,24 +2,8 @@
 
 #include <algorithm>
 
-#if __has_include("eval_mcsgcn_sdd_official.hpp")
-#include "eval_mcsgcn_sdd_official.hpp"
-#endif
-#if __has_include("eval_sgcn_eth.hpp")
-#include "eval_sgcn_eth.hpp"
-#endif
-#if __has_include("eval_sgcn_hotel.hpp")
-#include "eval_sgcn_hotel.hpp"
-#endif
-#if __has_include("eval_sgcn_univ.hpp")
-#include "eval_sgcn_univ.hpp"
-#endif
-#if __has_include("eval_sgcn_zara1.hpp")
-#include "eval_sgcn_zara1.hpp"
-#endif
-#if __has_include("eval_sgcn_zara2.hpp")
-#include "eval_sgcn_zara2.hpp"
-#endif
+// One #include per model built into the tool (written by CMakeLists.txt).
+#include "eval_model_headers.inc"
 
 namespace trajmicro::tool {
 namespace {
@@ -73,25 +57,8 @@ class GeneratedPredictor final : public host::HostPredictor {
 
 std::vector<GeneratedModel> build_list() {
   std::vector<GeneratedModel> list;
-#if __has_include("eval_mcsgcn_sdd_official.hpp")
-  list.push_back(TRAJMICRO_GENERATED(eval_mcsgcn_sdd_official, "mcsgcn-sdd-official", "",
-                                     "codegen/specs/mcsgcn_sdd_official.json + the authors' SDD checkpoint"));
-#endif
-#if __has_include("eval_sgcn_eth.hpp")
-  list.push_back(TRAJMICRO_GENERATED(eval_sgcn_eth, "sgcn", "eth", "weights/sgcn_eth.json"));
-#endif
-#if __has_include("eval_sgcn_hotel.hpp")
-  list.push_back(TRAJMICRO_GENERATED(eval_sgcn_hotel, "sgcn", "hotel", "weights/sgcn_hotel.json"));
-#endif
-#if __has_include("eval_sgcn_univ.hpp")
-  list.push_back(TRAJMICRO_GENERATED(eval_sgcn_univ, "sgcn", "univ", "weights/sgcn_univ.json"));
-#endif
-#if __has_include("eval_sgcn_zara1.hpp")
-  list.push_back(TRAJMICRO_GENERATED(eval_sgcn_zara1, "sgcn", "zara1", "weights/sgcn_zara1.json"));
-#endif
-#if __has_include("eval_sgcn_zara2.hpp")
-  list.push_back(TRAJMICRO_GENERATED(eval_sgcn_zara2, "sgcn", "zara2", "weights/sgcn_zara2.json"));
-#endif
+  // One entry per model built into the tool (written by CMakeLists.txt).
+#include "eval_model_entries.inc"
   return list;
 }
 
