@@ -3,7 +3,7 @@
 // sampler, digested. Only the models this build generated are compiled in (see CMakeLists.txt).
 #include "model_checks.hpp"
 
-#include <cstring>
+#include "fnv1a.hpp"
 
 #include "../support/scene_builders.hpp"
 #include "trajmicro/prediction.hpp"
@@ -49,22 +49,12 @@ class ModelDigest {
       }
     }
   }
-  void add_u32(std::uint32_t v) {
-    for (int byte = 0; byte < 4; ++byte) {
-      hash_ ^= (v >> (8 * byte)) & 0xffu;
-      hash_ *= 16777619u;
-    }
-  }
-  std::uint32_t value() const { return hash_; }
+  void add_u32(std::uint32_t v) { hash_.add_u32(v); }
+  std::uint32_t value() const { return hash_.value(); }
 
  private:
-  void add_float(float f) {
-    std::uint32_t b;
-    std::memcpy(&b, &f, sizeof b);
-    if ((b & 0x7f800000u) == 0x7f800000u && (b & 0x007fffffu) != 0u) b = 0x7fc00000u;
-    add_u32(b);
-  }
-  std::uint32_t hash_ = 2166136261u;
+  void add_float(float f) { hash_.add_float(f); }
+  Fnv1a hash_;
 };
 
 // Runs every scene of the set through Model (a generated namespace's predict + Workspace); a

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "../support/scene_builders.hpp"
+#include "fnv1a.hpp"
 #include "model_checks.hpp"
 #include "trajmicro/constant_velocity.hpp"
 #include "trajmicro/kernels/det_math.hpp"
@@ -21,27 +22,6 @@ constexpr std::uint32_t kSamplingDigest = 0x86deeefbu;
 constexpr std::uint32_t kValidationDigest = 0x43eeb066u;
 constexpr std::uint32_t kSgcnEthModelDigest = 0x4bf8c1a9u;
 constexpr std::uint32_t kMcsgcnOfficialModelDigest = 0xfb304b59u;
-
-class Fnv1a {
- public:
-  void add_u32(std::uint32_t v) {
-    for (int byte = 0; byte < 4; ++byte) {
-      hash_ ^= (v >> (8 * byte)) & 0xffu;
-      hash_ *= 16777619u;
-    }
-  }
-  // The float's bits; every NaN folds as the canonical quiet NaN 0x7fc00000.
-  void add_float(float f) {
-    std::uint32_t b;
-    std::memcpy(&b, &f, sizeof b);
-    if ((b & 0x7f800000u) == 0x7f800000u && (b & 0x007fffffu) != 0u) b = 0x7fc00000u;
-    add_u32(b);
-  }
-  std::uint32_t value() const { return hash_; }
-
- private:
-  std::uint32_t hash_ = 2166136261u;
-};
 
 float from_bits(std::uint32_t b) {
   float f;
