@@ -82,35 +82,49 @@ void BM_FloatReference(benchmark::State& state) {
   set_counters(state, n);
 }
 
-// Peak of what the kernels can issue: independent multiply-then-add chains (no FMA: the numeric
-// contract forbids contraction), SSE2 4-wide as the default x86-64 build compiles them.
+// Peak FLOP rates of this core. Each loop runs kChains independent chains a = a * x + y, enough to
+// cover the pipelines' latency, with the accumulators in registers for the whole timed loop (a
+// memory clobber inside it would store and reload them every round and measure store forwarding
+// instead: an earlier version of these loops did that and read about a third of the real peak).
+constexpr int kPeakIters = 1 << 16;
+
+// What the default x86-64 build's kernels can issue: SSE2 4-wide multiply, then add (no FMA: the
+// numeric contract forbids contraction).
 void BM_PeakMulAdd(benchmark::State& state) {
-  __m128 acc[8], x = _mm_set1_ps(0.999f), y = _mm_set1_ps(1e-7f);
-  for (auto& a : acc) a = _mm_set1_ps(1.0f);
-  constexpr int kIters = 4096;
+  constexpr int kChains = 12;
+  const __m128 x = _mm_set1_ps(0.999f), y = _mm_set1_ps(1e-7f);
   for (auto _ : state) {
-    for (int i = 0; i < kIters; ++i) {
-      for (auto& a : acc) a = _mm_add_ps(_mm_mul_ps(a, x), y);
-      benchmark::ClobberMemory();
+    __m128 acc[kChains];
+    for (int c = 0; c < kChains; ++c) acc[c] = _mm_set1_ps(1.0f + static_cast<float>(c));
+    for (int i = 0; i < kPeakIters; ++i) {
+#pragma GCC unroll 16
+      for (int c = 0; c < kChains; ++c) acc[c] = _mm_add_ps(_mm_mul_ps(acc[c], x), y);
     }
-    benchmark::DoNotOptimize(acc);
+    __m128 sum = acc[0];
+    for (int c = 1; c < kChains; ++c) sum = _mm_add_ps(sum, acc[c]);
+    benchmark::DoNotOptimize(sum);
   }
-  state.counters["FLOP/s"] = benchmark::Counter(kIters * 8.0 * 4 * 2, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["FLOP/s"] =
+      benchmark::Counter(kPeakIters * kChains * 4.0 * 2, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-// The core's arithmetic peak: 8-wide AVX2 fused multiply-adds, 10 independent chains.
+// The core's arithmetic peak: 8-wide AVX2 fused multiply-adds.
 __attribute__((target("avx2,fma"))) void peak_fma(benchmark::State& state) {
-  __m256 acc[10], x = _mm256_set1_ps(0.999f), y = _mm256_set1_ps(1e-7f);
-  for (auto& a : acc) a = _mm256_set1_ps(1.0f);
-  constexpr int kIters = 4096;
+  constexpr int kChains = 12;
+  const __m256 x = _mm256_set1_ps(0.999f), y = _mm256_set1_ps(1e-7f);
   for (auto _ : state) {
-    for (int i = 0; i < kIters; ++i) {
-      for (auto& a : acc) a = _mm256_fmadd_ps(a, x, y);
-      benchmark::ClobberMemory();
+    __m256 acc[kChains];
+    for (int c = 0; c < kChains; ++c) acc[c] = _mm256_set1_ps(1.0f + static_cast<float>(c));
+    for (int i = 0; i < kPeakIters; ++i) {
+#pragma GCC unroll 16
+      for (int c = 0; c < kChains; ++c) acc[c] = _mm256_fmadd_ps(acc[c], x, y);
     }
-    benchmark::DoNotOptimize(acc);
+    __m256 sum = acc[0];
+    for (int c = 1; c < kChains; ++c) sum = _mm256_add_ps(sum, acc[c]);
+    benchmark::DoNotOptimize(sum);
   }
-  state.counters["FLOP/s"] = benchmark::Counter(kIters * 10.0 * 8 * 2, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["FLOP/s"] =
+      benchmark::Counter(kPeakIters * kChains * 8.0 * 2, benchmark::Counter::kIsIterationInvariantRate);
 }
 void BM_PeakFma(benchmark::State& state) {
   if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) {

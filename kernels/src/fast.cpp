@@ -4,6 +4,8 @@
 // order. The comments name the reference loop each one reorders.
 #include "trajmicro/kernels/fast.hpp"
 
+#include "trajmicro/kernels/det_math.hpp"
+
 namespace trajmicro::kernels::fast {
 namespace {
 
@@ -21,6 +23,17 @@ inline V4 load4(const float* p) {
   return v;
 }
 inline V4 splat4(float s) { return V4{s, s, s, s}; }
+// Lane-wise mask ? a : b for a comparison result (all-ones or all-zero lanes): exact, bitwise.
+typedef int V4i __attribute__((vector_size(16)));
+inline V4 select4(V4i mask, V4 a, V4 b) {
+  V4i ai, bi;
+  __builtin_memcpy(&ai, &a, sizeof a);
+  __builtin_memcpy(&bi, &b, sizeof b);
+  const V4i bits = (mask & ai) | (~mask & bi);
+  V4 out;
+  __builtin_memcpy(&out, &bits, sizeof out);
+  return out;
+}
 
 // 3x3 convolution on rows of 16, three output channels at a time (12 vector accumulators: each
 // input vector feeds three sums, each weight broadcast four). The input is first copied into
@@ -186,7 +199,7 @@ void attention_scores(const float* q, const float* k, int len, int heads, int he
         for (int jj = 0; jj < nj; ++jj) row[jj] = acc[jj] / scale;
       }
     }
-    for (int i = 0; i < len; ++i) ref::softmax_row(scores + (h * len + i) * len, len);
+    for (int i = 0; i < len; ++i) softmax_row(scores + (h * len + i) * len, len);
   }
 }
 
@@ -222,56 +235,115 @@ void fusion_channel(const float* x, int channels, int x_channel_stride, int plan
 }
 
 // Reference: for co, r, c: the 1x3 sum over (ci, kc), the 3x1 sum over (ci, kr). Here, for the
-// 4-channel interaction-mask images: per row, 4 columns at a time for all 4 output channels (one
-// input load feeds four sums); the row's input is copied into zero-bordered rows first, so the
-// horizontal border taps add +-0 like the TCN's (see conv3x3_prelu_rows16). Columns past the last
-// multiple of 4 take the reference's per-position path.
+// 4-channel interaction-mask images: per row, blocks of 16 columns, one output channel at a time,
+// so each broadcast weight feeds four vector sums. Each block's input columns are first copied into
+// zero-bordered strips (a column outside the image reads 0), so the horizontal border taps add
+// +-0 like the TCN's (see conv3x3_prelu_rows16). Columns past the last multiple of 4 take the
+// reference's per-position path.
+namespace {
+
+// Output row r, columns [c0, c0 + 4 kVec), every output channel: the sums in the reference's
+// order, then prelu((c13 + b) + c31) + x lane by lane.
+template <int kVec>
+inline void asymmetric_conv_block(const float* __restrict x, int height, int width, int r, int c0,
+                                  const float* __restrict w31, const float* __restrict w13,
+                                  const float* __restrict b13, float slope, float* __restrict y) {
+  constexpr int kC = 4;
+  constexpr int kCols = 4 * kVec;
+  const int plane = height * width;
+  float strip[kC][kCols + 2];  // columns c0 - 1 .. c0 + kCols of row r
+  for (int ci = 0; ci < kC; ++ci) {
+    const float* row = x + ci * plane + r * width;
+    strip[ci][0] = c0 > 0 ? row[c0 - 1] : 0.0f;
+    __builtin_memcpy(&strip[ci][1], row + c0, kCols * sizeof(float));
+    strip[ci][kCols + 1] = c0 + kCols < width ? row[c0 + kCols] : 0.0f;
+  }
+  const V4 zero = {}, slope4 = splat4(slope);
+  for (int co = 0; co < kC; ++co) {
+    V4 h[kVec] = {}, v[kVec] = {};
+    for (int ci = 0; ci < kC; ++ci) {
+      for (int kc = 0; kc < 3; ++kc) {
+        const V4 s = splat4(w13[(co * kC + ci) * 3 + kc]);
+        for (int j = 0; j < kVec; ++j) h[j] = h[j] + s * load4(&strip[ci][kc + 4 * j]);
+      }
+    }
+    for (int ci = 0; ci < kC; ++ci) {
+      for (int kr = 0; kr < 3; ++kr) {
+        const int rr = r + kr - 1;
+        if (rr < 0 || rr >= height) continue;
+        const V4 s = splat4(w31[(co * kC + ci) * 3 + kr]);
+        const float* row = x + ci * plane + rr * width + c0;
+        for (int j = 0; j < kVec; ++j) v[j] = v[j] + s * load4(row + 4 * j);
+      }
+    }
+    const V4 bias = splat4(b13[co]);
+    const float* own = x + co * plane + r * width + c0;
+    float* out = y + co * plane + r * width + c0;
+    for (int j = 0; j < kVec; ++j) {
+      const V4 sum = (h[j] + bias) + v[j];
+      const V4 activated = select4(sum > zero, sum, slope4 * sum) + load4(own + 4 * j);
+      __builtin_memcpy(out + 4 * j, &activated, sizeof activated);
+    }
+  }
+}
+
+}  // namespace
+
 void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
                      const float* b13, float slope, float* y) {
   constexpr int kC = 4;
+  constexpr int kBlockVec = 4;  // h and v of four vectors: 8 accumulators
   if (channels != kC) {
     ref::asymmetric_conv(x, channels, height, width, w31, w13, b13, slope, y);  // any channel count
     return;
   }
   const int plane = height * width;
-  float padded[kC][kMaxRowLength + 2];
   const int vector_end = width / 4 * 4;
   for (int r = 0; r < height; ++r) {
-    for (int ci = 0; ci < kC; ++ci) {
-      padded[ci][0] = 0.0f;
-      __builtin_memcpy(&padded[ci][1], x + ci * plane + r * width, static_cast<unsigned>(width) * sizeof(float));
-      padded[ci][width + 1] = 0.0f;
+    int c0 = 0;
+    for (; c0 + 4 * kBlockVec <= vector_end; c0 += 4 * kBlockVec) {
+      asymmetric_conv_block<kBlockVec>(x, height, width, r, c0, w31, w13, b13, slope, y);
     }
-    for (int c0 = 0; c0 < vector_end; c0 += 4) {
-      V4 h[kC] = {}, v[kC] = {};
-      for (int ci = 0; ci < kC; ++ci) {
-        const V4 x0 = load4(&padded[ci][c0]), x1 = load4(&padded[ci][c0 + 1]), x2 = load4(&padded[ci][c0 + 2]);
-        for (int co = 0; co < kC; ++co) {
-          const float* wk = w13 + (co * kC + ci) * 3;
-          h[co] = h[co] + splat4(wk[0]) * x0;
-          h[co] = h[co] + splat4(wk[1]) * x1;
-          h[co] = h[co] + splat4(wk[2]) * x2;
-        }
-      }
-      for (int ci = 0; ci < kC; ++ci) {
-        for (int kr = 0; kr < 3; ++kr) {
-          const int rr = r + kr - 1;
-          if (rr < 0 || rr >= height) continue;
-          const V4 xr = load4(x + ci * plane + rr * width + c0);
-          for (int co = 0; co < kC; ++co) v[co] = v[co] + splat4(w31[(co * kC + ci) * 3 + kr]) * xr;
-        }
-      }
-      for (int co = 0; co < kC; ++co) {
-        const float* own = x + co * plane + r * width + c0;
-        float* out = y + co * plane + r * width + c0;
-        for (int l = 0; l < 4; ++l) out[l] = prelu((h[co][l] + b13[co]) + v[co][l], slope) + own[l];
-      }
-    }
+    for (; c0 < vector_end; c0 += 4) asymmetric_conv_block<1>(x, height, width, r, c0, w31, w13, b13, slope, y);
     for (int co = 0; co < kC; ++co) {
       for (int c = vector_end; c < width; ++c) {
         y[co * plane + r * width + c] = ref::asymmetric_conv_at(x, kC, height, width, w31, w13, b13, slope, co, r, c);
       }
     }
+  }
+}
+
+// The exponential kernels below run the reference's element-wise steps as separate passes so the
+// exponentials go through det::exp_n (four lanes at a time); each sum still runs over j ascending.
+void softmax_row(float* x, int len) {
+  float m = x[0];
+  for (int j = 1; j < len; ++j) m = x[j] > m ? x[j] : m;
+  for (int j = 0; j < len; ++j) x[j] = x[j] - m;
+  det::exp_n(x, x, len);
+  float s = 0.0f;
+  for (int j = 0; j < len; ++j) s += x[j];
+  for (int j = 0; j < len; ++j) x[j] = x[j] / s;
+}
+
+void sigmoid(float* v, int count) {
+  for (int i = 0; i < count; ++i) v[i] = -v[i];
+  det::exp_n(v, v, count);
+  for (int i = 0; i < count; ++i) v[i] = 1.0f / (1.0f + v[i]);
+}
+
+void zero_softmax(const float* a, const float* m, int rows, int len, float* z) {
+  for (int r = 0; r < rows; ++r) {
+    float* zr = z + r * len;
+    for (int j = 0; j < len; ++j) zr[j] = a[r * len + j] * m[r * len + j];  // z may be a: same index
+    det::exp_n(zr, zr, len);
+    float s = 0.0f;
+    for (int j = 0; j < len; ++j) {
+      const float t = zr[j] - 1.0f;
+      zr[j] = t * t;
+      s += zr[j];
+    }
+    const float denominator = s + 1e-5f;
+    for (int j = 0; j < len; ++j) zr[j] = zr[j] / denominator;
   }
 }
 

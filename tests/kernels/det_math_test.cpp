@@ -5,13 +5,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <random>
 #include <string>
+#include <vector>
 
 namespace trajmicro {
 namespace {
@@ -135,6 +138,37 @@ TEST(DetMath, SinCosTurnsAccuracy) {
     EXPECT_LE(s.max_ulp, 2.0) << "range up to " << hi;
     EXPECT_LE(c.max_ulp, 2.0) << "range up to " << hi;
   }
+}
+
+// exp_n against exp, bit for bit: every kStride-th float bit pattern, every 31st one with
+// 0.5 <= |x| <= 88 (where the reduction and scaling do their work), every float near the edges of exp_n's four-lane range (-87, 88) and of exp's own thresholds, and the special values,
+// shuffled so vectors mix lanes inside and outside the range; odd counts leave a scalar tail.
+TEST(DetMath, ExpNIsExp) {
+  std::vector<float> x;
+  for (std::uint64_t bits = 0; bits <= 0xffffffffu; bits += kStride) x.push_back(from_bits(static_cast<std::uint32_t>(bits)));
+  for (std::uint32_t bits = to_bits(0.5f); bits <= to_bits(88.0f); bits += 31) {
+    x.push_back(from_bits(bits));
+    x.push_back(-from_bits(bits));
+  }
+  for (const float edge : {-87.0f, 88.0f, 88.72283935546875f, -103.97208404541015625f, -87.33654f, 0.0f}) {
+    for (int d = -300; d <= 300; ++d) x.push_back(from_bits(to_bits(edge) + static_cast<std::uint32_t>(d)));
+  }
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const float special : {inf, -inf, std::numeric_limits<float>::quiet_NaN(), -0.0f,
+                              std::numeric_limits<float>::denorm_min(), std::numeric_limits<float>::max()}) {
+    x.push_back(special);
+  }
+  std::mt19937 rng(3);
+  std::shuffle(x.begin(), x.end(), rng);
+  x.push_back(1.0f);  // an odd count: the last lanes take the scalar tail
+  std::vector<float> got(x.size());
+  det::exp_n(x.data(), got.data(), static_cast<int>(x.size()));
+  std::size_t mismatches = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) mismatches += to_bits(got[i]) != to_bits(det::exp(x[i]));
+  EXPECT_EQ(mismatches, 0u) << "of " << x.size();
+  std::vector<float> in_place(x.begin(), x.begin() + 1001);
+  det::exp_n(in_place.data(), in_place.data(), 1001);
+  for (int i = 0; i < 1001; ++i) ASSERT_EQ(to_bits(in_place[i]), to_bits(det::exp(x[i]))) << x[i];
 }
 
 TEST(DetMath, SpecialValues) {

@@ -142,5 +142,34 @@ TEST(FastKernels, Conv3x3Prelu) {
   }
 }
 
+// Values up to +-100 (some exponentials leave exp's common range, so whole vectors take the
+// scalar path) and up to 1e4 from Values::make, exact zeros and negative zeros included.
+TEST(FastKernels, SoftmaxSigmoidZeroSoftmax) {
+  Values v(7);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const int rows = v.size(1, 9), len = v.size(1, 70);
+    auto x = v.make(rows * len);
+    for (std::size_t i = 0; i < x.size(); i += 7) x[i] *= 100.0f;
+    const auto m = v.make(rows * len, 0.5);  // a sparse mask
+    std::vector<float> want = x, got = x;
+    for (int r = 0; r < rows; ++r) {
+      ref::softmax_row(want.data() + r * len, len);
+      fast::softmax_row(got.data() + r * len, len);
+    }
+    EXPECT_EQ(bit_mismatches(want, got), 0u) << "softmax " << rows << "x" << len;
+    want = x;
+    got = x;
+    ref::sigmoid(want.data(), rows * len);
+    fast::sigmoid(got.data(), rows * len);
+    EXPECT_EQ(bit_mismatches(want, got), 0u) << "sigmoid " << rows * len;
+    ref::zero_softmax(x.data(), m.data(), rows, len, want.data());
+    fast::zero_softmax(x.data(), m.data(), rows, len, got.data());
+    EXPECT_EQ(bit_mismatches(want, got), 0u) << "zero_softmax " << rows << "x" << len;
+    got = x;  // in place, as the generated temporal branch calls it
+    fast::zero_softmax(got.data(), m.data(), rows, len, got.data());
+    EXPECT_EQ(bit_mismatches(want, got), 0u) << "zero_softmax in place " << rows << "x" << len;
+  }
+}
+
 }  // namespace
 }  // namespace trajmicro

@@ -10,8 +10,9 @@
 //    the weights packed for these kernels.
 //  - aggregate skips exact-zero adjacency entries (the sparse masks make many): bit-exact because
 //    the sum starts at +0 and never becomes -0 (reference.hpp, aggregate).
-// Kernels without a tuned version are the reference ones (the using-declarations at the end): they
-// are dominated by det::exp, which is scalar.
+// softmax_row, sigmoid and zero_softmax evaluate their exponentials through det::exp_n, four
+// lanes at a time. Kernels without a tuned version are the reference ones (the using-declarations
+// at the end).
 //
 // Stack use: at most a few KiB per call (fixed-size blocks), no heap. Row lengths up to
 // kMaxRowLength.
@@ -34,6 +35,9 @@ void fusion_channel(const float* x, int channels, int x_channel_stride, int plan
                     float slope, int c, float* y);
 void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
                      const float* b13, float slope, float* y);
+void softmax_row(float* x, int len);
+void sigmoid(float* v, int count);
+void zero_softmax(const float* a, const float* m, int rows, int len, float* z);
 void aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y);
 void conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
                    int out_channels, float slope, bool residual, float* y);
@@ -44,8 +48,6 @@ using ref::copy_rows;
 using ref::mask_adaptive;
 using ref::mask_fixed;
 using ref::mean_of;
-using ref::sigmoid;
 using ref::zero;
-using ref::zero_softmax;
 
 }  // namespace trajmicro::kernels::fast
