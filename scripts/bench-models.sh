@@ -1,23 +1,45 @@
 #!/usr/bin/env bash
 # Speed of the generated Multiclass-SGCN (official SDD checkpoint, MaxAgents 64) against the C++
 # float reference and PyTorch eager (one thread), measured in one session on this machine, plus
-# this core's peak FLOP rate and the generated footprints. Prints a table of times and ratios.
-#   scripts/bench-models.sh [build dir, default build/release]
-# Builds the benchmark if needed; needs ../shared/checkpoints and Debian's PyTorch
-# (scripts/install-training-deps.sh).
+# this core's peak FLOP rates and the generated footprints. Prints one table of times and ratios
+# per build directory given.
+#   scripts/bench-models.sh [build dir ...]   (default: build/release, and build/release-v3 when
+#                                             this CPU has AVX2)
+# PyTorch runs twice before and twice after the C++ benchmarks (each a fresh process: its median
+# moves by up to 40% from one process to the next on this VM); each n's ratio uses the fastest of
+# the four medians, the conservative choice for our ratios. Builds the benchmarks if needed (configuring a missing preset
+# build/<preset>); needs ../shared/checkpoints and Debian's PyTorch (scripts/install-training-deps.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-build=${1:-build/release}
-[ -d "$build" ] || cmake --preset release >/dev/null
-cmake --build "$build" --target trajmicro_bench_models >/dev/null
+builds=("$@")
+if [ "${#builds[@]}" -eq 0 ]; then
+  builds=(build/release)
+  if grep -qw avx2 /proc/cpuinfo; then builds+=(build/release-v3); fi
+fi
 out=$(mktemp -d)
-"$build/bench/trajmicro_bench_models" --benchmark_format=json --benchmark_min_time=0.5 --benchmark_repetitions=3 \
-    --benchmark_report_aggregates_only=true > "$out/cpp.json"
-(cd training && /usr/bin/python3 -m trajmicro_train.timing --json --one-thread --repeats 200) > "$out/torch.json"
-/usr/bin/python3 - "$out/cpp.json" "$out/torch.json" <<'PY'
+for build in "${builds[@]}"; do
+  [ -d "$build" ] || cmake --preset "$(basename "$build")" >/dev/null
+  cmake --build "$build" --target trajmicro_bench_models >/dev/null
+done
+torch_timing() {
+  (cd training && /usr/bin/python3 -m trajmicro_train.timing --json --one-thread --repeats 200) > "$1"
+}
+torch_timing "$out/torch0.json"
+torch_timing "$out/torch1.json"
+for i in "${!builds[@]}"; do
+  "${builds[$i]}/bench/trajmicro_bench_models" --benchmark_format=json --benchmark_min_time=0.5 \
+      --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > "$out/cpp$i.json"
+done
+torch_timing "$out/torch2.json"
+torch_timing "$out/torch3.json"
+for i in "${!builds[@]}"; do
+flags=$(grep -m1 -E '^CMAKE_CXX_FLAGS:' "${builds[$i]}/CMakeCache.txt" | cut -d= -f2-)
+echo "=== ${builds[$i]}: CMAKE_CXX_FLAGS='${flags}', Release (-O3), -ffp-contract=off"
+/usr/bin/python3 - "$out/cpp$i.json" "$out"/torch[0-3].json <<'PY'
 import json, sys
 cpp = json.load(open(sys.argv[1]))
-torch = json.load(open(sys.argv[2]))
+torch_runs = [json.load(open(a)) for a in sys.argv[2:]]
+torch = torch_runs[0]
 ms, rate, counters = {}, {}, {}
 for b in cpp["benchmarks"]:
     if b.get("aggregate_name") != "median":
@@ -26,10 +48,17 @@ for b in cpp["benchmarks"]:
     ms[name] = b["real_time"] / 1e6 if b["time_unit"] == "ns" else b["real_time"]
     rate[name] = b.get("FLOP/s", 0.0)
     counters[name] = b
-py = {r["agents"]: r["median_ms"] for r in torch["results"] if r["threads"] == 1}
+py = {}
+for run in torch_runs:
+    for r in run["results"]:
+        if r["threads"] == 1:
+            py[r["agents"]] = min(py.get(r["agents"], float("inf")), r["median_ms"])
+py_runs = [{r["agents"]: r["median_ms"] for r in run["results"] if r["threads"] == 1} for run in torch_runs]
 ctx = cpp["context"]
 print(f"machine: {ctx.get('host_name')}, {ctx.get('num_cpus')} CPUs @ {ctx.get('mhz_per_cpu')} MHz; "
-      f"C++ medians of 3 repetitions; PyTorch {torch['torch']} median of {torch['repeats']} forwards, 1 thread")
+      f"C++ medians of 3 repetitions; PyTorch {torch['torch']}, 1 thread, the fastest of {len(py_runs)} medians of "
+      f"{torch['repeats']} forwards (all four: "
+      + "; ".join(f"n={n}: " + "/".join(f"{run.get(n, float('nan')):.2f}" for run in py_runs) + " ms" for n in (4, 32)) + ")")
 peak_fma, peak_muladd = rate.get("BM_PeakFma", 0.0), rate.get("BM_PeakMulAdd", 0.0)
 print(f"peak FLOP/s: AVX2 FMA {peak_fma/1e9:.1f} G, SSE2 mul+add {peak_muladd/1e9:.1f} G")
 print(f"{'n':>3} {'MFLOP':>7} {'generated ms':>12} {'ref-kernels ms':>14} {'float ref ms':>12} {'PyTorch ms':>10}"
@@ -50,4 +79,5 @@ print(f"arena bytes: MaxAgents 16: {fp['arena16_B']:.0f}, 32: {fp['arena32_B']:.
 print(f"max stack bytes (measured, forward + 20 samples at n = MaxAgents): MaxAgents 16: {fp['stack16_B']:.0f}, "
       f"32: {fp['stack32_B']:.0f}, 64: {fp['stack64_B']:.0f}")
 PY
+done
 rm -rf "$out"

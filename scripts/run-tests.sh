@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the dependencies, then builds and runs every test in each build flavour:
-#   release (g++ -O3), debug (g++ -O0), asan (ASan + UBSan), clang-release (clang++ -O3), the full
-#   GoogleTest suite each;
+#   release (g++ -O3), debug (g++ -O0), asan (ASan + UBSan), clang-release (clang++ -O3),
+#   release-v3 (g++ -O3 -march=x86-64-v3, the 8-lane AVX2 kernels; skipped on a CPU without AVX2),
+#   the full GoogleTest suite each;
 #   gcc-O2, clang-O2: the target checks only (core, kernels and the bit-exactness digests);
 #   aarch64, riscv64 (Linux cross g++ -O3, the suite under qemu-user), cortex-m4f, cortex-m7
 #   (bare metal, the target checks on QEMU's mps2 boards), aarch64-virt (bare metal on QEMU's virt
@@ -18,6 +19,10 @@ presets=("$@")
 [ "${#presets[@]}" -gt 0 ] || presets=("${all_presets[@]}")
 for preset in "${presets[@]}"; do
   [[ "${cross_presets}" != *" ${preset} "* ]] || scripts/install-cross-deps.sh
+  if [[ "${avx2_presets}" == *" ${preset} "* ]] && ! grep -qw avx2 /proc/cpuinfo; then
+    echo "=== ${preset}: skipped, this CPU has no AVX2 ==="
+    continue
+  fi
   echo "=== ${preset} ==="
   cmake --preset "${preset}" >/dev/null
   cmake --build --preset "${preset}"

@@ -36,23 +36,30 @@ constexpr float kLn2Hi = 0.693145751953125f;      // 0x3f317200
 constexpr float kLn2Lo = 1.428606765330187e-06f;  // ln 2 - kLn2Hi
 constexpr float kLog2e = 1.44269502162933349609375f;
 
-// Four float lanes (GCC/Clang vector extensions): lane-wise IEEE operations, so each lane
-// computes what the scalar code computes; exp_n runs exp's common path on them.
-typedef float V4 __attribute__((vector_size(16)));
-typedef int V4i __attribute__((vector_size(16)));
+// Float vectors (GCC/Clang vector extensions): lane-wise IEEE operations, so each lane computes
+// what the scalar code computes; exp_n runs exp's common path on them, 8 lanes when the build
+// enables AVX2 (x86-64-v3), else 4 (SSE2, NEON, or plain scalar code on Cortex-M).
+#if defined(__AVX2__)
+typedef float VF __attribute__((vector_size(32)));
+typedef int VFi __attribute__((vector_size(32)));
+#else
+typedef float VF __attribute__((vector_size(16)));
+typedef int VFi __attribute__((vector_size(16)));
+#endif
+constexpr int kLanes = static_cast<int>(sizeof(VF) / sizeof(float));
 template <typename T>
-T constant(float c);
+T constant(float c) {
+  T v;
+  for (int l = 0; l < static_cast<int>(sizeof(T) / sizeof(float)); ++l) v[l] = c;
+  return v;
+}
 template <>
 float constant<float>(float c) {
   return c;
 }
-template <>
-V4 constant<V4>(float c) {
-  return V4{c, c, c, c};
-}
 
 // e^r for |r| <= ln2/2 + small: Taylor to degree 7 (truncation < 6e-9 relative). One source for
-// the scalar and the four-lane exp, so both evaluate the same operations in the same order.
+// the scalar and the vector exp, so both evaluate the same operations in the same order.
 template <typename T>
 T exp_reduced(T r) {
   T p = constant<T>(1.0f / 5040.0f);
@@ -66,24 +73,24 @@ T exp_reduced(T r) {
   return p;
 }
 
-// exp on four lanes that all lie in [-87, 88], where exp's result is normal (k in [-126, 127]) and
+// exp on lanes that all lie in [-87, 88], where exp's result is normal (k in [-126, 127]) and
 // none of its special cases applies: exp's operations lane by lane (a comparison's all-ones lanes
 // select +0.5, the int conversion truncates like static_cast<int>, 2^k is built from its bits).
-V4 exp4_normal_range(V4 x) {
-  const V4 kf = x * constant<V4>(kLog2e);
-  const V4i positive = kf >= constant<V4>(0.0f);
-  V4i half_bits, minus_half_bits;
-  const V4 half = constant<V4>(0.5f), minus_half = constant<V4>(-0.5f);
+VF exp_normal_range(VF x) {
+  const VF kf = x * constant<VF>(kLog2e);
+  const VFi positive = kf >= constant<VF>(0.0f);
+  VFi half_bits, minus_half_bits;
+  const VF half = constant<VF>(0.5f), minus_half = constant<VF>(-0.5f);
   __builtin_memcpy(&half_bits, &half, sizeof half);
   __builtin_memcpy(&minus_half_bits, &minus_half, sizeof minus_half);
-  const V4i rounding_bits = (positive & half_bits) | (~positive & minus_half_bits);
-  V4 rounding;
+  const VFi rounding_bits = (positive & half_bits) | (~positive & minus_half_bits);
+  VF rounding;
   __builtin_memcpy(&rounding, &rounding_bits, sizeof rounding);
-  const V4i k = __builtin_convertvector(kf + rounding, V4i);
-  const V4 kk = __builtin_convertvector(k, V4);
-  const V4 r = (x - kk * constant<V4>(kLn2Hi)) - kk * constant<V4>(kLn2Lo);
-  const V4i scale_bits = (k + 127) << 23;
-  V4 scale;
+  const VFi k = __builtin_convertvector(kf + rounding, VFi);
+  const VF kk = __builtin_convertvector(k, VF);
+  const VF r = (x - kk * constant<VF>(kLn2Hi)) - kk * constant<VF>(kLn2Lo);
+  const VFi scale_bits = (k + 127) << 23;
+  VF scale;
   __builtin_memcpy(&scale, &scale_bits, sizeof scale);
   return exp_reduced(r) * scale;
 }
@@ -129,15 +136,17 @@ float exp(float x) {
 
 void exp_n(const float* x, float* y, int count) {
   int i = 0;
-  for (; i + 4 <= count; i += 4) {
-    V4 v;
+  for (; i + kLanes <= count; i += kLanes) {
+    VF v;
     __builtin_memcpy(&v, x + i, sizeof v);
-    const V4i in_range = (v >= constant<V4>(-87.0f)) & (v <= constant<V4>(88.0f));  // false for NaN
-    if ((in_range[0] & in_range[1] & in_range[2] & in_range[3]) != 0) {
-      const V4 e = exp4_normal_range(v);
+    const VFi in_range = (v >= constant<VF>(-87.0f)) & (v <= constant<VF>(88.0f));  // false for NaN
+    int all_in_range = -1;
+    for (int l = 0; l < kLanes; ++l) all_in_range &= in_range[l];
+    if (all_in_range != 0) {
+      const VF e = exp_normal_range(v);
       __builtin_memcpy(y + i, &e, sizeof e);
     } else {
-      for (int l = 0; l < 4; ++l) y[i + l] = exp(x[i + l]);
+      for (int l = 0; l < kLanes; ++l) y[i + l] = exp(x[i + l]);
     }
   }
   for (; i < count; ++i) y[i] = exp(x[i]);

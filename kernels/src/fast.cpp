@@ -13,30 +13,65 @@ inline float prelu(float v, float slope) { return v > 0.0f ? v : slope * v; }
 inline int max_int(int a, int b) { return a > b ? a : b; }
 inline int min_int(int a, int b) { return a < b ? a : b; }
 
-// 4-lane float vectors (GCC/Clang vector extensions): element-wise IEEE operations, so a lane
-// computes exactly what the scalar code computes. SSE on x86-64, NEON on Arm, plain scalar code
-// where the target has no float SIMD (Cortex-M4F).
+// Float vectors (GCC/Clang vector extensions): element-wise IEEE operations, so a lane computes
+// exactly what the scalar code computes. V4 has 4 lanes (SSE2 on x86-64, NEON on Arm, plain
+// scalar code where the target has no float SIMD: Cortex-M4F/M7); VF is the widest vector the
+// build enables: 8 lanes when AVX2 is on (x86-64-v3 builds), else V4. Lane count never changes a
+// result, only how many independent outputs run side by side.
 typedef float V4 __attribute__((vector_size(16)));
-inline V4 load4(const float* p) {
-  V4 v;
+typedef int V4i __attribute__((vector_size(16)));
+#if defined(__AVX2__)
+typedef float V8 __attribute__((vector_size(32)));
+typedef int V8i __attribute__((vector_size(32)));
+typedef V8 VF;
+#else
+typedef V4 VF;
+#endif
+constexpr int kLanes = static_cast<int>(sizeof(VF) / sizeof(float));
+
+template <typename V>
+inline V load(const float* p) {
+  V v;
   __builtin_memcpy(&v, p, sizeof v);
   return v;
 }
-inline V4 splat4(float s) { return V4{s, s, s, s}; }
+template <typename V>
+inline void store(float* p, V v) {
+  __builtin_memcpy(p, &v, sizeof v);
+}
+// All lanes = s (a broadcast).
+template <typename V>
+inline V splat(float s);
+template <>
+inline V4 splat<V4>(float s) {
+  return V4{s, s, s, s};
+}
+#if defined(__AVX2__)
+template <>
+inline V8 splat<V8>(float s) {
+  return V8{s, s, s, s, s, s, s, s};
+}
+#endif
 // Lane-wise mask ? a : b for a comparison result (all-ones or all-zero lanes): exact, bitwise.
-typedef int V4i __attribute__((vector_size(16)));
-inline V4 select4(V4i mask, V4 a, V4 b) {
-  V4i ai, bi;
+template <typename V, typename Mask>
+inline V select(Mask mask, V a, V b) {
+  Mask ai, bi;
   __builtin_memcpy(&ai, &a, sizeof a);
   __builtin_memcpy(&bi, &b, sizeof b);
-  const V4i bits = (mask & ai) | (~mask & bi);
-  V4 out;
+  const Mask bits = (mask & ai) | (~mask & bi);
+  V out;
   __builtin_memcpy(&out, &bits, sizeof out);
   return out;
 }
+// prelu(v) = v > 0 ? v : slope * v, lane by lane.
+template <typename V>
+inline V prelu_lanes(V v, V slope) {
+  return select(v > V{}, v, slope * v);
+}
 
-// 3x3 convolution on rows of 16, three output channels at a time (12 vector accumulators: each
-// input vector feeds three sums, each weight broadcast four). The input is first copied into
+// 3x3 convolution on rows of 16, a block of output channels at a time with 12 vector accumulators
+// (3 channels x 4 vectors with 4 lanes, 6 x 2 with 8): each input vector feeds every channel of
+// the block, each broadcast weight every vector of the row. The input is first copied into
 // zero-bordered rows of 18 (at most kMaxPaddedRows of them, 4.6 KiB of stack), so all three column
 // taps run over the full row: a border tap adds w * 0 = +-0, which leaves the sum unchanged (it
 // starts at +0 and never becomes -0; the weights are finite), exactly like the reference's skipped
@@ -46,7 +81,8 @@ void conv3x3_prelu_rows16(const float* __restrict x, int in_channels, int height
                           const float* __restrict b, int out_channels, float slope, bool residual,
                           float* __restrict y) {
   constexpr int kW = 16;
-  constexpr int kBlock = 3;
+  constexpr int kVecPerRow = kW / kLanes;
+  constexpr int kBlock = 12 / kVecPerRow;
   const int plane = height * kW;
   float padded[kMaxPaddedRows][kW + 2];
   for (int row = 0; row < in_channels * height; ++row) {
@@ -54,12 +90,13 @@ void conv3x3_prelu_rows16(const float* __restrict x, int in_channels, int height
     __builtin_memcpy(&padded[row][1], x + row * kW, kW * sizeof(float));
     padded[row][kW + 1] = 0.0f;
   }
+  const VF slope_v = splat<VF>(slope);
   for (int co = 0; co < out_channels; co += kBlock) {
     const int count = min_int(kBlock, out_channels - co);
     const float* wc[kBlock];
     for (int k = 0; k < kBlock; ++k) wc[k] = w + (co + min_int(k, count - 1)) * in_channels * 9;
     for (int r = 0; r < height; ++r) {
-      V4 acc[kBlock][4] = {};
+      VF acc[kBlock][kVecPerRow] = {};
       for (int ci = 0; ci < in_channels; ++ci) {
         for (int kr = 0; kr < 3; ++kr) {
           const int rr = r + kr - 1;
@@ -67,12 +104,11 @@ void conv3x3_prelu_rows16(const float* __restrict x, int in_channels, int height
           const float* row = padded[ci * height + rr];
           const int tap = (ci * 3 + kr) * 3;
           for (int kc = 0; kc < 3; ++kc) {
-            const V4 s0 = splat4(wc[0][tap + kc]), s1 = splat4(wc[1][tap + kc]), s2 = splat4(wc[2][tap + kc]);
-            for (int j = 0; j < 4; ++j) {
-              const V4 xv = load4(row + kc + 4 * j);
-              acc[0][j] = acc[0][j] + s0 * xv;
-              acc[1][j] = acc[1][j] + s1 * xv;
-              acc[2][j] = acc[2][j] + s2 * xv;
+            VF xv[kVecPerRow];
+            for (int j = 0; j < kVecPerRow; ++j) xv[j] = load<VF>(row + kc + kLanes * j);
+            for (int k = 0; k < kBlock; ++k) {
+              const VF s = splat<VF>(wc[k][tap + kc]);
+              for (int j = 0; j < kVecPerRow; ++j) acc[k][j] = acc[k][j] + s * xv[j];
             }
           }
         }
@@ -81,9 +117,10 @@ void conv3x3_prelu_rows16(const float* __restrict x, int in_channels, int height
         const int channel = co + k;
         float* out = y + channel * plane + r * kW;
         const float* skip = x + channel * plane + r * kW;
-        for (int c = 0; c < kW; ++c) {
-          const float v = prelu(acc[k][c / 4][c % 4] + b[channel], slope);
-          out[c] = residual ? v + skip[c] : v;
+        const VF bias = splat<VF>(b[channel]);
+        for (int j = 0; j < kVecPerRow; ++j) {
+          const VF v = prelu_lanes(acc[k][j] + bias, slope_v);
+          store(out + kLanes * j, residual ? v + load<VF>(skip + kLanes * j) : v);
         }
       }
     }
@@ -122,38 +159,84 @@ void conv3x3_prelu_any(const float* __restrict x, int in_channels, int height, i
 
 }  // namespace
 
-// Reference: for r, o: sum over k. Here, when out is a multiple of 16: blocks of 16 outputs (4
-// vectors) for two rows at a time, so each packed weight vector feeds two rows; otherwise for r:
-// for k: for o (outputs side by side).
+// linear for out < 16 (the 5-number output head): the weights are first copied into rows padded
+// to kVecOut vectors (zero lanes past out, whose sums are never stored), then 4 rows at a time:
+// for k: for the rows: for the vectors, every sum in a register.
+namespace {
+constexpr int kMaxNarrowIn = 32;
+template <int kVecOut>
+void linear_narrow(const float* __restrict x, int rows, int in, int x_row_stride, const float* __restrict w_io,
+                   const float* __restrict b, int out, float* __restrict y) {
+  constexpr int kWidth = kVecOut * kLanes;
+  constexpr int kRows = 4;
+  float w_padded[kMaxNarrowIn][kWidth];
+  float b_padded[kWidth];
+  for (int k = 0; k < in; ++k) {
+    for (int o = 0; o < kWidth; ++o) w_padded[k][o] = o < out ? w_io[k * out + o] : 0.0f;
+  }
+  for (int o = 0; o < kWidth; ++o) b_padded[o] = b != nullptr && o < out ? b[o] : 0.0f;
+  for (int r = 0; r < rows; r += kRows) {
+    const int count = min_int(kRows, rows - r);
+    const float* xr[kRows];  // rows past the end repeat the last one; their sums are not stored
+    for (int q = 0; q < kRows; ++q) xr[q] = x + (r + min_int(q, count - 1)) * x_row_stride;
+    VF acc[kRows][kVecOut] = {};
+    for (int k = 0; k < in; ++k) {
+      VF wv[kVecOut];
+      for (int v = 0; v < kVecOut; ++v) wv[v] = load<VF>(&w_padded[k][kLanes * v]);
+      for (int q = 0; q < kRows; ++q) {
+        const VF s = splat<VF>(xr[q][k]);
+        for (int v = 0; v < kVecOut; ++v) acc[q][v] = acc[q][v] + s * wv[v];
+      }
+    }
+    for (int q = 0; q < count; ++q) {
+      float sums[kWidth];
+      for (int v = 0; v < kVecOut; ++v) {
+        const VF sum = b != nullptr ? acc[q][v] + load<VF>(b_padded + kLanes * v) : acc[q][v];
+        store(sums + kLanes * v, sum);
+      }
+      for (int o = 0; o < out; ++o) y[(r + q) * out + o] = sums[o];
+    }
+  }
+}
+}  // namespace
+
+// Reference: for r, o: sum over k. Here, when out is a multiple of 16: blocks of 16 outputs for
+// kRows rows at a time (8 vector accumulators: 2 rows x 4 vectors with 4 lanes, 4 x 2 with 8), so
+// each packed weight vector feeds every row of the block; out < 16: linear_narrow; otherwise for
+// r: for k: for o (outputs side by side).
 void linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y) {
+  constexpr int kVec = 16 / kLanes;
+  constexpr int kRows = 8 / kVec;
   if (out % 16 == 0) {
     for (int o0 = 0; o0 < out; o0 += 16) {
-      for (int r = 0; r < rows; r += 2) {
-        const bool pair = r + 1 < rows;
-        const float* x0 = x + r * x_row_stride;
-        const float* x1 = pair ? x0 + x_row_stride : x0;
-        V4 acc0[4] = {}, acc1[4] = {};
+      for (int r = 0; r < rows; r += kRows) {
+        const int count = min_int(kRows, rows - r);
+        const float* xr[kRows];  // rows past the end repeat the last one; their sums are not stored
+        for (int q = 0; q < kRows; ++q) xr[q] = x + (r + min_int(q, count - 1)) * x_row_stride;
+        VF acc[kRows][kVec] = {};
         for (int k = 0; k < in; ++k) {
-          const V4 s0 = splat4(x0[k]), s1 = splat4(x1[k]);
           const float* wk = w_io + k * out + o0;
-          for (int j = 0; j < 4; ++j) {
-            const V4 wv = load4(wk + 4 * j);
-            acc0[j] = acc0[j] + s0 * wv;
-            acc1[j] = acc1[j] + s1 * wv;
+          VF wv[kVec];
+          for (int j = 0; j < kVec; ++j) wv[j] = load<VF>(wk + kLanes * j);
+          for (int q = 0; q < kRows; ++q) {
+            const VF s = splat<VF>(xr[q][k]);
+            for (int j = 0; j < kVec; ++j) acc[q][j] = acc[q][j] + s * wv[j];
           }
         }
-        for (int j = 0; j < 4; ++j) {
-          if (b != nullptr) {
-            const V4 bias = load4(b + o0 + 4 * j);
-            acc0[j] = acc0[j] + bias;
-            acc1[j] = acc1[j] + bias;
+        for (int q = 0; q < count; ++q) {
+          for (int j = 0; j < kVec; ++j) {
+            const VF sum = b != nullptr ? acc[q][j] + load<VF>(b + o0 + kLanes * j) : acc[q][j];
+            store(y + (r + q) * out + o0 + kLanes * j, sum);
           }
-          __builtin_memcpy(y + r * out + o0 + 4 * j, &acc0[j], sizeof(V4));
-          if (pair) __builtin_memcpy(y + (r + 1) * out + o0 + 4 * j, &acc1[j], sizeof(V4));
         }
       }
     }
     return;
+  }
+  if (out < 16 && in <= kMaxNarrowIn) {
+    if (out <= kLanes) return linear_narrow<1>(x, rows, in, x_row_stride, w_io, b, out, y);
+    if (out <= 2 * kLanes) return linear_narrow<2>(x, rows, in, x_row_stride, w_io, b, out, y);
+    return linear_narrow<4>(x, rows, in, x_row_stride, w_io, b, out, y);  // 4 lanes, out 9..15
   }
   for (int r = 0; r < rows; ++r) {
     float* __restrict acc = y + r * out;
@@ -174,29 +257,44 @@ void linear_prelu(const float* x, int rows, int in, const float* w_io, const flo
   for (int i = 0; i < rows * out; ++i) y[i] = prelu(y[i], slope);
 }
 
-// Reference: for h, i, j: dot over c. Here: for h, blocks of 16 keys (transposed into a 1 KiB
-// tile), for i: for c: for j in the block; then the softmax of each row as in the reference.
+// Reference: for h, i, j: dot over c. Here: for h, blocks of 16 keys (transposed into a 4 KiB
+// tile, so a key block's c-th components are one run of 16 floats), kQueries queries at a time:
+// for c: for the block's vectors (8 vector sums side by side: 2 queries x 4 vectors with 4
+// lanes, 4 x 2 with 8); then the softmax of each row as in the reference.
 void attention_scores(const float* q, const float* k, int len, int heads, int head_dim, float scale, float* scores) {
-  constexpr int kBlock = 16;
+  constexpr int kKeys = 16;
+  constexpr int kVec = kKeys / kLanes;
+  constexpr int kQueries = 8 / kVec;
   constexpr int kMaxHeadDim = 64;
   const int width = heads * head_dim;
-  float kt[kMaxHeadDim * kBlock];
-  float acc[kBlock];
+  const VF scale_v = splat<VF>(scale);
+  float kt[kMaxHeadDim * kKeys];
   for (int h = 0; h < heads; ++h) {
-    for (int j0 = 0; j0 < len; j0 += kBlock) {
-      const int nj = min_int(kBlock, len - j0);
-      for (int jj = 0; jj < nj; ++jj) {
-        for (int c = 0; c < head_dim; ++c) kt[c * kBlock + jj] = k[(j0 + jj) * width + h * head_dim + c];
+    for (int j0 = 0; j0 < len; j0 += kKeys) {
+      const int nj = min_int(kKeys, len - j0);
+      for (int jj = 0; jj < kKeys; ++jj) {
+        const int j = j0 + min_int(jj, nj - 1);  // lanes past the last key repeat it, never stored
+        for (int c = 0; c < head_dim; ++c) kt[c * kKeys + jj] = k[j * width + h * head_dim + c];
       }
-      for (int i = 0; i < len; ++i) {
-        for (int jj = 0; jj < kBlock; ++jj) acc[jj] = 0.0f;
-        const float* qi = q + i * width + h * head_dim;
+      for (int i0 = 0; i0 < len; i0 += kQueries) {
+        const int ni = min_int(kQueries, len - i0);
+        const float* qi[kQueries];
+        for (int t = 0; t < kQueries; ++t) qi[t] = q + (i0 + min_int(t, ni - 1)) * width + h * head_dim;
+        VF acc[kQueries][kVec] = {};
         for (int c = 0; c < head_dim; ++c) {
-          const float qv = qi[c];
-          for (int jj = 0; jj < kBlock; ++jj) acc[jj] += qv * kt[c * kBlock + jj];
+          VF kv[kVec];
+          for (int v = 0; v < kVec; ++v) kv[v] = load<VF>(kt + c * kKeys + kLanes * v);
+          for (int t = 0; t < kQueries; ++t) {
+            const VF s = splat<VF>(qi[t][c]);
+            for (int v = 0; v < kVec; ++v) acc[t][v] = acc[t][v] + s * kv[v];
+          }
         }
-        float* row = scores + (h * len + i) * len + j0;
-        for (int jj = 0; jj < nj; ++jj) row[jj] = acc[jj] / scale;
+        for (int t = 0; t < ni; ++t) {
+          float dots[kKeys];
+          for (int v = 0; v < kVec; ++v) store(dots + kLanes * v, acc[t][v] / scale_v);
+          float* row = scores + (h * len + i0 + t) * len + j0;
+          for (int jj = 0; jj < nj; ++jj) row[jj] = dots[jj];
+        }
       }
     }
     for (int i = 0; i < len; ++i) softmax_row(scores + (h * len + i) * len, len);
@@ -235,21 +333,22 @@ void fusion_channel(const float* x, int channels, int x_channel_stride, int plan
 }
 
 // Reference: for co, r, c: the 1x3 sum over (ci, kc), the 3x1 sum over (ci, kr). Here, for the
-// 4-channel interaction-mask images: per row, blocks of 16 columns, one output channel at a time,
-// so each broadcast weight feeds four vector sums. Each block's input columns are first copied into
-// zero-bordered strips (a column outside the image reads 0), so the horizontal border taps add
-// +-0 like the TCN's (see conv3x3_prelu_rows16). Columns past the last multiple of 4 take the
-// reference's per-position path.
+// 4-channel interaction-mask images: per row, blocks of 4 vectors of columns, one output channel
+// at a time, so each broadcast weight feeds four vector sums; then single vectors (VF, and V4
+// when VF is wider) and the reference's per-position path for the last columns. Each block's
+// input columns are first copied into zero-bordered strips (a column outside the image reads 0),
+// so the horizontal border taps add +-0 like the TCN's (see conv3x3_prelu_rows16).
 namespace {
 
-// Output row r, columns [c0, c0 + 4 kVec), every output channel: the sums in the reference's
-// order, then prelu((c13 + b) + c31) + x lane by lane.
-template <int kVec>
+// Output row r, columns [c0, c0 + kVec lanes(V)), every output channel: the sums in the
+// reference's order, then prelu((c13 + b) + c31) + x lane by lane.
+template <typename V, int kVec>
 inline void asymmetric_conv_block(const float* __restrict x, int height, int width, int r, int c0,
                                   const float* __restrict w31, const float* __restrict w13,
                                   const float* __restrict b13, float slope, float* __restrict y) {
   constexpr int kC = 4;
-  constexpr int kCols = 4 * kVec;
+  constexpr int kL = static_cast<int>(sizeof(V) / sizeof(float));
+  constexpr int kCols = kL * kVec;
   const int plane = height * width;
   float strip[kC][kCols + 2];  // columns c0 - 1 .. c0 + kCols of row r
   for (int ci = 0; ci < kC; ++ci) {
@@ -258,31 +357,29 @@ inline void asymmetric_conv_block(const float* __restrict x, int height, int wid
     __builtin_memcpy(&strip[ci][1], row + c0, kCols * sizeof(float));
     strip[ci][kCols + 1] = c0 + kCols < width ? row[c0 + kCols] : 0.0f;
   }
-  const V4 zero = {}, slope4 = splat4(slope);
+  const V slope_v = splat<V>(slope);
   for (int co = 0; co < kC; ++co) {
-    V4 h[kVec] = {}, v[kVec] = {};
+    V h[kVec] = {}, v[kVec] = {};
     for (int ci = 0; ci < kC; ++ci) {
       for (int kc = 0; kc < 3; ++kc) {
-        const V4 s = splat4(w13[(co * kC + ci) * 3 + kc]);
-        for (int j = 0; j < kVec; ++j) h[j] = h[j] + s * load4(&strip[ci][kc + 4 * j]);
+        const V s = splat<V>(w13[(co * kC + ci) * 3 + kc]);
+        for (int j = 0; j < kVec; ++j) h[j] = h[j] + s * load<V>(&strip[ci][kc + kL * j]);
       }
     }
     for (int ci = 0; ci < kC; ++ci) {
       for (int kr = 0; kr < 3; ++kr) {
         const int rr = r + kr - 1;
         if (rr < 0 || rr >= height) continue;
-        const V4 s = splat4(w31[(co * kC + ci) * 3 + kr]);
+        const V s = splat<V>(w31[(co * kC + ci) * 3 + kr]);
         const float* row = x + ci * plane + rr * width + c0;
-        for (int j = 0; j < kVec; ++j) v[j] = v[j] + s * load4(row + 4 * j);
+        for (int j = 0; j < kVec; ++j) v[j] = v[j] + s * load<V>(row + kL * j);
       }
     }
-    const V4 bias = splat4(b13[co]);
+    const V bias = splat<V>(b13[co]);
     const float* own = x + co * plane + r * width + c0;
     float* out = y + co * plane + r * width + c0;
     for (int j = 0; j < kVec; ++j) {
-      const V4 sum = (h[j] + bias) + v[j];
-      const V4 activated = select4(sum > zero, sum, slope4 * sum) + load4(own + 4 * j);
-      __builtin_memcpy(out + 4 * j, &activated, sizeof activated);
+      store(out + kL * j, prelu_lanes((h[j] + bias) + v[j], slope_v) + load<V>(own + kL * j));
     }
   }
 }
@@ -298,15 +395,18 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
     return;
   }
   const int plane = height * width;
-  const int vector_end = width / 4 * 4;
   for (int r = 0; r < height; ++r) {
     int c0 = 0;
-    for (; c0 + 4 * kBlockVec <= vector_end; c0 += 4 * kBlockVec) {
-      asymmetric_conv_block<kBlockVec>(x, height, width, r, c0, w31, w13, b13, slope, y);
+    for (; c0 + kLanes * kBlockVec <= width; c0 += kLanes * kBlockVec) {
+      asymmetric_conv_block<VF, kBlockVec>(x, height, width, r, c0, w31, w13, b13, slope, y);
     }
-    for (; c0 < vector_end; c0 += 4) asymmetric_conv_block<1>(x, height, width, r, c0, w31, w13, b13, slope, y);
+    for (; c0 + kLanes <= width; c0 += kLanes) asymmetric_conv_block<VF, 1>(x, height, width, r, c0, w31, w13, b13, slope, y);
+    if (kLanes > 4 && c0 + 4 <= width) {
+      asymmetric_conv_block<V4, 1>(x, height, width, r, c0, w31, w13, b13, slope, y);
+      c0 += 4;
+    }
     for (int co = 0; co < kC; ++co) {
-      for (int c = vector_end; c < width; ++c) {
+      for (int c = c0; c < width; ++c) {
         y[co * plane + r * width + c] = ref::asymmetric_conv_at(x, kC, height, width, w31, w13, b13, slope, co, r, c);
       }
     }
@@ -347,8 +447,45 @@ void zero_softmax(const float* a, const float* m, int rows, int len, float* z) {
   }
 }
 
-// Reference: for i, f: sum over j. Here: for i: for j with z != 0: for f.
+// Reference: for i, f: sum over j. Here, when features is 1, 2 or 4 vectors: 4 rows at a time,
+// for j: for the rows: for the feature vectors (4 x kVecF independent vector sums); a column j
+// whose four z are all exact zeros is skipped, and a zero z inside a column that is not skipped
+// adds 0 * x = +-0 (both leave the sum's bits unchanged: reference.hpp, aggregate). Otherwise for i: for j with
+// z != 0: for f.
+namespace {
+template <int kVecF>
+void aggregate_rows4(const float* __restrict z, int rows, int len, const float* __restrict x, int x_row_stride,
+                     float* __restrict y) {
+  constexpr int kRows = 4;
+  constexpr int kFeatures = kVecF * kLanes;
+  for (int i0 = 0; i0 < rows; i0 += kRows) {
+    const int ni = min_int(kRows, rows - i0);
+    const float* zr[kRows];  // rows past the end repeat the last one; their sums are not stored
+    for (int t = 0; t < kRows; ++t) zr[t] = z + (i0 + min_int(t, ni - 1)) * len;
+    VF acc[kRows][kVecF] = {};
+    for (int j = 0; j < len; ++j) {
+      const float z0 = zr[0][j], z1 = zr[1][j], z2 = zr[2][j], z3 = zr[3][j];
+      if (z0 == 0.0f && z1 == 0.0f && z2 == 0.0f && z3 == 0.0f) continue;
+      const float* xj = x + j * x_row_stride;
+      VF xv[kVecF];
+      for (int v = 0; v < kVecF; ++v) xv[v] = load<VF>(xj + kLanes * v);
+      const float zs[kRows] = {z0, z1, z2, z3};
+      for (int t = 0; t < kRows; ++t) {
+        const VF s = splat<VF>(zs[t]);
+        for (int v = 0; v < kVecF; ++v) acc[t][v] = acc[t][v] + s * xv[v];
+      }
+    }
+    for (int t = 0; t < ni; ++t) {
+      for (int v = 0; v < kVecF; ++v) store(y + (i0 + t) * kFeatures + kLanes * v, acc[t][v]);
+    }
+  }
+}
+}  // namespace
+
 void aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y) {
+  if (features == kLanes) return aggregate_rows4<1>(z, rows, len, x, x_row_stride, y);
+  if (features == 2 * kLanes) return aggregate_rows4<2>(z, rows, len, x, x_row_stride, y);
+  if (features == 4 * kLanes) return aggregate_rows4<4>(z, rows, len, x, x_row_stride, y);
   for (int i = 0; i < rows; ++i) {
     float* __restrict acc = y + i * features;
     for (int f = 0; f < features; ++f) acc[f] = 0.0f;

@@ -59,7 +59,9 @@ constexpr int kTrials = 60;
 TEST(FastKernels, LinearAndLinearPrelu) {
   Values v(1);
   for (int trial = 0; trial < kTrials; ++trial) {
-    const int rows = v.size(1, 40), in = v.size(1, 64), out = v.size(1, 64), stride = in + v.size(0, 3);
+    const bool narrow = trial % 3 == 0;  // out < 16: the padded-weight path (the output head is 16 -> 5)
+    const int rows = v.size(1, 60), in = narrow ? v.size(1, 32) : v.size(1, 64);
+    const int out = narrow ? v.size(1, 15) : v.size(1, 64), stride = in + v.size(0, 3);
     const auto x = v.make(rows * stride), w = v.make(out * in), b = v.make(out);
     const auto w_io = transpose(w, out, in);
     std::vector<float> want(static_cast<std::size_t>(rows * out)), got(want.size(), 7.0f);

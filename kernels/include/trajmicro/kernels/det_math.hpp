@@ -12,7 +12,7 @@ namespace trajmicro::det {
 
 // e^x. NaN -> NaN, +Inf -> +Inf, -Inf -> +0, overflow -> +Inf, underflow -> 0 or a subnormal.
 float exp(float x);
-// y[i] = exp(x[i]) for i < count, bit for bit, four lanes at a time where the target has float
+// y[i] = exp(x[i]) for i < count, bit for bit: 4 or 8 lanes at a time where the target has float
 // SIMD (the lanes run exp's own operations). x == y is allowed.
 void exp_n(const float* x, float* y, int count);
 // e^x - 1, accurate near 0 (relative error bound holds for tiny x).
