@@ -1,13 +1,15 @@
 // Instructions per call on a bare-metal target (run under QEMU with `-icount shift=0`, see
 // instruction_counter.hpp): the deterministic math, validation and the sampler. First a
 // calibration loop of known length checks the counter itself; the exit status is nonzero if it
-// is off by more than 1%.
+// is off by more than 1%. Then the hand-tuned kernels one by one, and (with the generated model
+// linked) whole forward passes.
 #include <cstdint>
 #include <cstdio>
 
 #include "instruction_counter.hpp"
 #include "trajmicro/constant_velocity.hpp"
 #include "trajmicro/kernels/det_math.hpp"
+#include "trajmicro/kernels/fast.hpp"
 #include "trajmicro/sampling.hpp"
 #include "trajmicro/validate.hpp"
 #ifdef TRAJMICRO_BENCH_MCSGCN
@@ -75,6 +77,21 @@ void make_scene(int n) {
 
 float input(int i) { return -4.0f + 0.0078125f * static_cast<float>(i % 1024); }  // [-4, 4)
 
+// Operands of the kernel measurements: pseudo-random values in [-1, 1), a third of the adjacency
+// entries exact zeros (as the sparse masks leave them).
+float g_x[4 * 32 * 32], g_y[4 * 32 * 32], g_w[64 * 64], g_b[64], g_z[32 * 32];
+void fill_kernel_operands() {
+  std::uint32_t state = 12345u;
+  auto next = [&state] {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<float>(state >> 8) * (2.0f / 16777216.0f) - 1.0f;
+  };
+  for (float& v : g_x) v = next();
+  for (float& v : g_w) v = next();
+  for (float& v : g_b) v = next();
+  for (float& v : g_z) v = next() < -0.33f ? 0.0f : next() * 0.5f + 0.5f;
+}
+
 }  // namespace
 
 int main() {
@@ -92,6 +109,32 @@ int main() {
            det::sincos_turns(input(i), &s, &c);
            g_sink = s + c;
          }));
+  // The hand-tuned kernels at the shapes the generated SGCN family runs (MaxAgents 32 scenes):
+  // instructions per call and per FLOP (multiply and add counted separately).
+  fill_kernel_operands();
+  namespace k = kernels::fast;
+  auto report_kernel = [loop](const char* name, double per_call, double flops) {
+    std::printf("%-28s %10.0f  (%.2f instr/FLOP)\n", name, per_call - loop, (per_call - loop) / flops);
+  };
+  report_kernel("linear 32x64->64", instructions_per_call(4, [](int) {
+                  k::linear(g_x, 32, 64, 64, g_w, g_b, 64, g_y);
+                }), 2.0 * 32 * 64 * 64);
+  report_kernel("linear 48x16->5", instructions_per_call(16, [](int) {
+                  k::linear(g_x, 48, 16, 16, g_w, g_b, 5, g_y);
+                }), 2.0 * 48 * 16 * 5);
+  report_kernel("attention_scores n=32", instructions_per_call(4, [](int) {
+                  k::attention_scores(g_x, g_x + 2048, 32, 4, 16, 8.0f, g_y);
+                }), 2.0 * 4 * 32 * 32 * 16);
+  report_kernel("asymmetric_conv 4x32x32", instructions_per_call(4, [](int) {
+                  k::asymmetric_conv(g_x, 4, 32, 32, g_w, g_w + 48, g_b, 0.25f, g_y);
+                }), 4.0 * 32 * 32 * 4 * 2 * 6);
+  report_kernel("aggregate 32x32, 8 features", instructions_per_call(16, [](int) {
+                  k::aggregate(g_z, 32, 32, g_x, 9, 8, g_y);
+                }), 2.0 * 32 * 32 * 8);
+  report_kernel("conv3x3_prelu 12x4x16->12", instructions_per_call(16, [](int) {
+                  k::conv3x3_prelu(g_x, 12, 4, 16, g_w, g_b, 12, 0.25f, true, g_y);
+                }), 2.0 * 12 * 64 * 12 * 9);
+  report_kernel("sigmoid 4096", instructions_per_call(4, [](int) { k::sigmoid(g_y, 4096); }), 4096.0);
   float log_sigma[kPredLen];
   for (float& v : log_sigma) v = -1.0f;
   const ConstantVelocity model(log_sigma);

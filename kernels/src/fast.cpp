@@ -28,6 +28,12 @@ typedef V8 VF;
 typedef V4 VF;
 #endif
 constexpr int kLanes = static_cast<int>(sizeof(VF) / sizeof(float));
+// Without float SIMD (Cortex-M4F/M7) a vector is four scalar registers, and blocks sized for
+// vector registers spill: there attention_scores and asymmetric_conv keep their scalar-friendly
+// loop nests (TRAJMICRO_FLOAT_SIMD unset; chosen by bench/target's instruction counts).
+#if defined(__SSE2__) || defined(__ARM_NEON)
+#define TRAJMICRO_FLOAT_SIMD 1
+#endif
 
 template <typename V>
 inline V load(const float* p) {
@@ -63,10 +69,17 @@ inline V select(Mask mask, V a, V b) {
   __builtin_memcpy(&out, &bits, sizeof out);
   return out;
 }
-// prelu(v) = v > 0 ? v : slope * v, lane by lane.
+// prelu(v) = v > 0 ? v : slope * v, lane by lane (a bitwise select on SIMD targets; on scalar
+// ones the bits would have to move through integer registers).
 template <typename V>
 inline V prelu_lanes(V v, V slope) {
+#if defined(TRAJMICRO_FLOAT_SIMD)
   return select(v > V{}, v, slope * v);
+#else
+  V out;
+  for (int l = 0; l < static_cast<int>(sizeof(V) / sizeof(float)); ++l) out[l] = prelu(v[l], slope[l]);
+  return out;
+#endif
 }
 
 // 3x3 convolution on rows of 16, a block of output channels at a time with 12 vector accumulators
@@ -104,11 +117,20 @@ void conv3x3_prelu_rows16(const float* __restrict x, int in_channels, int height
           const float* row = padded[ci * height + rr];
           const int tap = (ci * 3 + kr) * 3;
           for (int kc = 0; kc < 3; ++kc) {
-            VF xv[kVecPerRow];
-            for (int j = 0; j < kVecPerRow; ++j) xv[j] = load<VF>(row + kc + kLanes * j);
-            for (int k = 0; k < kBlock; ++k) {
-              const VF s = splat<VF>(wc[k][tap + kc]);
-              for (int j = 0; j < kVecPerRow; ++j) acc[k][j] = acc[k][j] + s * xv[j];
+            if (kLanes == 4) {  // 3 broadcasts, then each input vector feeds the block's 3 sums
+              VF s[kBlock];
+              for (int k = 0; k < kBlock; ++k) s[k] = splat<VF>(wc[k][tap + kc]);
+              for (int j = 0; j < kVecPerRow; ++j) {
+                const VF xv = load<VF>(row + kc + kLanes * j);
+                for (int k = 0; k < kBlock; ++k) acc[k][j] = acc[k][j] + s[k] * xv;
+              }
+            } else {  // 8 lanes: the row's 2 input vectors, then each broadcast feeds both
+              VF xv[kVecPerRow];
+              for (int j = 0; j < kVecPerRow; ++j) xv[j] = load<VF>(row + kc + kLanes * j);
+              for (int k = 0; k < kBlock; ++k) {
+                const VF s = splat<VF>(wc[k][tap + kc]);
+                for (int j = 0; j < kVecPerRow; ++j) acc[k][j] = acc[k][j] + s * xv[j];
+              }
             }
           }
         }
@@ -164,6 +186,11 @@ void conv3x3_prelu_any(const float* __restrict x, int in_channels, int height, i
 // for k: for the rows: for the vectors, every sum in a register.
 namespace {
 constexpr int kMaxNarrowIn = 32;
+#if defined(TRAJMICRO_FLOAT_SIMD)
+constexpr bool kNarrowPath = true;
+#else
+constexpr bool kNarrowPath = false;  // more instructions than the plain loop on scalar targets
+#endif
 template <int kVecOut>
 void linear_narrow(const float* __restrict x, int rows, int in, int x_row_stride, const float* __restrict w_io,
                    const float* __restrict b, int out, float* __restrict y) {
@@ -216,11 +243,20 @@ void linear(const float* x, int rows, int in, int x_row_stride, const float* w_i
         VF acc[kRows][kVec] = {};
         for (int k = 0; k < in; ++k) {
           const float* wk = w_io + k * out + o0;
-          VF wv[kVec];
-          for (int j = 0; j < kVec; ++j) wv[j] = load<VF>(wk + kLanes * j);
-          for (int q = 0; q < kRows; ++q) {
-            const VF s = splat<VF>(xr[q][k]);
-            for (int j = 0; j < kVec; ++j) acc[q][j] = acc[q][j] + s * wv[j];
+          if (kLanes == 4) {  // the rows' broadcasts, then each weight vector feeds every row
+            VF s[kRows];
+            for (int q = 0; q < kRows; ++q) s[q] = splat<VF>(xr[q][k]);
+            for (int j = 0; j < kVec; ++j) {
+              const VF wv = load<VF>(wk + kLanes * j);
+              for (int q = 0; q < kRows; ++q) acc[q][j] = acc[q][j] + s[q] * wv;
+            }
+          } else {  // 8 lanes: the 2 weight vectors, then each row's broadcast feeds both
+            VF wv[kVec];
+            for (int j = 0; j < kVec; ++j) wv[j] = load<VF>(wk + kLanes * j);
+            for (int q = 0; q < kRows; ++q) {
+              const VF s = splat<VF>(xr[q][k]);
+              for (int j = 0; j < kVec; ++j) acc[q][j] = acc[q][j] + s * wv[j];
+            }
           }
         }
         for (int q = 0; q < count; ++q) {
@@ -233,7 +269,7 @@ void linear(const float* x, int rows, int in, int x_row_stride, const float* w_i
     }
     return;
   }
-  if (out < 16 && in <= kMaxNarrowIn) {
+  if (kNarrowPath && out < 16 && in <= kMaxNarrowIn) {
     if (out <= kLanes) return linear_narrow<1>(x, rows, in, x_row_stride, w_io, b, out, y);
     if (out <= 2 * kLanes) return linear_narrow<2>(x, rows, in, x_row_stride, w_io, b, out, y);
     return linear_narrow<4>(x, rows, in, x_row_stride, w_io, b, out, y);  // 4 lanes, out 9..15
@@ -261,6 +297,7 @@ void linear_prelu(const float* x, int rows, int in, const float* w_io, const flo
 // tile, so a key block's c-th components are one run of 16 floats), kQueries queries at a time:
 // for c: for the block's vectors (8 vector sums side by side: 2 queries x 4 vectors with 4
 // lanes, 4 x 2 with 8); then the softmax of each row as in the reference.
+#if defined(TRAJMICRO_FLOAT_SIMD)
 void attention_scores(const float* q, const float* k, int len, int heads, int head_dim, float scale, float* scores) {
   constexpr int kKeys = 16;
   constexpr int kVec = kKeys / kLanes;
@@ -300,6 +337,35 @@ void attention_scores(const float* q, const float* k, int len, int heads, int he
     for (int i = 0; i < len; ++i) softmax_row(scores + (h * len + i) * len, len);
   }
 }
+#else
+// Scalar targets: one query at a time, its 16 sums in registers.
+void attention_scores(const float* q, const float* k, int len, int heads, int head_dim, float scale, float* scores) {
+  constexpr int kBlock = 16;
+  constexpr int kMaxHeadDim = 64;
+  const int width = heads * head_dim;
+  float kt[kMaxHeadDim * kBlock];
+  float acc[kBlock];
+  for (int h = 0; h < heads; ++h) {
+    for (int j0 = 0; j0 < len; j0 += kBlock) {
+      const int nj = min_int(kBlock, len - j0);
+      for (int jj = 0; jj < nj; ++jj) {
+        for (int c = 0; c < head_dim; ++c) kt[c * kBlock + jj] = k[(j0 + jj) * width + h * head_dim + c];
+      }
+      for (int i = 0; i < len; ++i) {
+        for (int jj = 0; jj < kBlock; ++jj) acc[jj] = 0.0f;
+        const float* qi = q + i * width + h * head_dim;
+        for (int c = 0; c < head_dim; ++c) {
+          const float qv = qi[c];
+          for (int jj = 0; jj < kBlock; ++jj) acc[jj] += qv * kt[c * kBlock + jj];
+        }
+        float* row = scores + (h * len + i) * len + j0;
+        for (int jj = 0; jj < nj; ++jj) row[jj] = acc[jj] / scale;
+      }
+    }
+    for (int i = 0; i < len; ++i) ref::softmax_row(scores + (h * len + i) * len, len);
+  }
+}
+#endif
 
 // Reference: for co, p: sum over ci. Here: for co, chunks of 64 positions: for ci: for p.
 void conv1x1(const float* x, int in_channels, int x_channel_stride, int plane, const float* w, const float* b,
@@ -386,6 +452,7 @@ inline void asymmetric_conv_block(const float* __restrict x, int height, int wid
 
 }  // namespace
 
+#if defined(TRAJMICRO_FLOAT_SIMD)
 void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
                      const float* b13, float slope, float* y) {
   constexpr int kC = 4;
@@ -412,6 +479,58 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
     }
   }
 }
+#else
+// Scalar targets: 4 columns at a time for all 4 output channels, so each input load feeds four
+// sums (from zero-bordered copies of the row, as above).
+void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
+                     const float* b13, float slope, float* y) {
+  constexpr int kC = 4;
+  if (channels != kC) {
+    ref::asymmetric_conv(x, channels, height, width, w31, w13, b13, slope, y);  // any channel count
+    return;
+  }
+  const int plane = height * width;
+  float padded[kC][kMaxRowLength + 2];
+  const int vector_end = width / 4 * 4;
+  for (int r = 0; r < height; ++r) {
+    for (int ci = 0; ci < kC; ++ci) {
+      padded[ci][0] = 0.0f;
+      __builtin_memcpy(&padded[ci][1], x + ci * plane + r * width, static_cast<unsigned>(width) * sizeof(float));
+      padded[ci][width + 1] = 0.0f;
+    }
+    for (int c0 = 0; c0 < vector_end; c0 += 4) {
+      V4 h[kC] = {}, v[kC] = {};
+      for (int ci = 0; ci < kC; ++ci) {
+        const V4 x0 = load<V4>(&padded[ci][c0]), x1 = load<V4>(&padded[ci][c0 + 1]), x2 = load<V4>(&padded[ci][c0 + 2]);
+        for (int co = 0; co < kC; ++co) {
+          const float* wk = w13 + (co * kC + ci) * 3;
+          h[co] = h[co] + splat<V4>(wk[0]) * x0;
+          h[co] = h[co] + splat<V4>(wk[1]) * x1;
+          h[co] = h[co] + splat<V4>(wk[2]) * x2;
+        }
+      }
+      for (int ci = 0; ci < kC; ++ci) {
+        for (int kr = 0; kr < 3; ++kr) {
+          const int rr = r + kr - 1;
+          if (rr < 0 || rr >= height) continue;
+          const V4 xr = load<V4>(x + ci * plane + rr * width + c0);
+          for (int co = 0; co < kC; ++co) v[co] = v[co] + splat<V4>(w31[(co * kC + ci) * 3 + kr]) * xr;
+        }
+      }
+      for (int co = 0; co < kC; ++co) {
+        const float* own = x + co * plane + r * width + c0;
+        float* out = y + co * plane + r * width + c0;
+        for (int l = 0; l < 4; ++l) out[l] = prelu((h[co][l] + b13[co]) + v[co][l], slope) + own[l];
+      }
+    }
+    for (int co = 0; co < kC; ++co) {
+      for (int c = vector_end; c < width; ++c) {
+        y[co * plane + r * width + c] = ref::asymmetric_conv_at(x, kC, height, width, w31, w13, b13, slope, co, r, c);
+      }
+    }
+  }
+}
+#endif
 
 // The exponential kernels below run the reference's element-wise steps as separate passes so the
 // exponentials go through det::exp_n (four lanes at a time); each sum still runs over j ascending.
