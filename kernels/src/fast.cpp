@@ -185,6 +185,33 @@ void conv3x3_prelu_any(const float* __restrict x, int in_channels, int height, i
 // to kVecOut vectors (zero lanes past out, whose sums are never stored), then 4 rows at a time:
 // for k: for the rows: for the vectors, every sum in a register.
 namespace {
+// The sums of a linear block: acc[q][j] = sum over k ascending of xr[q][k] * w[k][kLanes j ..],
+// w's rows w_stride apart. Loop order by lane count: with 4 lanes the rows' broadcasts first, then
+// each weight vector feeds every row; with 8 the weight vectors first, then each row's broadcast
+// feeds them all (the order that keeps both within the registers).
+template <int kRows, int kVec>
+inline void linear_block_sums(const float* const (&xr)[kRows], int in, const float* __restrict w, int w_stride,
+                              VF (&acc)[kRows][kVec]) {
+  for (int k = 0; k < in; ++k) {
+    const float* wk = w + k * w_stride;
+    if (kLanes == 4) {
+      VF s[kRows];
+      for (int q = 0; q < kRows; ++q) s[q] = splat<VF>(xr[q][k]);
+      for (int j = 0; j < kVec; ++j) {
+        const VF wv = load<VF>(wk + kLanes * j);
+        for (int q = 0; q < kRows; ++q) acc[q][j] = acc[q][j] + s[q] * wv;
+      }
+    } else {
+      VF wv[kVec];
+      for (int j = 0; j < kVec; ++j) wv[j] = load<VF>(wk + kLanes * j);
+      for (int q = 0; q < kRows; ++q) {
+        const VF s = splat<VF>(xr[q][k]);
+        for (int j = 0; j < kVec; ++j) acc[q][j] = acc[q][j] + s * wv[j];
+      }
+    }
+  }
+}
+
 constexpr int kMaxNarrowIn = 32;
 #if defined(TRAJMICRO_FLOAT_SIMD)
 constexpr bool kNarrowPath = true;
@@ -207,14 +234,7 @@ void linear_narrow(const float* __restrict x, int rows, int in, int x_row_stride
     const float* xr[kRows];  // rows past the end repeat the last one; their sums are not stored
     for (int q = 0; q < kRows; ++q) xr[q] = x + (r + min_int(q, count - 1)) * x_row_stride;
     VF acc[kRows][kVecOut] = {};
-    for (int k = 0; k < in; ++k) {
-      VF wv[kVecOut];
-      for (int v = 0; v < kVecOut; ++v) wv[v] = load<VF>(&w_padded[k][kLanes * v]);
-      for (int q = 0; q < kRows; ++q) {
-        const VF s = splat<VF>(xr[q][k]);
-        for (int v = 0; v < kVecOut; ++v) acc[q][v] = acc[q][v] + s * wv[v];
-      }
-    }
+    linear_block_sums(xr, in, &w_padded[0][0], kWidth, acc);
     for (int q = 0; q < count; ++q) {
       float sums[kWidth];
       for (int v = 0; v < kVecOut; ++v) {
@@ -241,24 +261,7 @@ void linear(const float* x, int rows, int in, int x_row_stride, const float* w_i
         const float* xr[kRows];  // rows past the end repeat the last one; their sums are not stored
         for (int q = 0; q < kRows; ++q) xr[q] = x + (r + min_int(q, count - 1)) * x_row_stride;
         VF acc[kRows][kVec] = {};
-        for (int k = 0; k < in; ++k) {
-          const float* wk = w_io + k * out + o0;
-          if (kLanes == 4) {  // the rows' broadcasts, then each weight vector feeds every row
-            VF s[kRows];
-            for (int q = 0; q < kRows; ++q) s[q] = splat<VF>(xr[q][k]);
-            for (int j = 0; j < kVec; ++j) {
-              const VF wv = load<VF>(wk + kLanes * j);
-              for (int q = 0; q < kRows; ++q) acc[q][j] = acc[q][j] + s[q] * wv;
-            }
-          } else {  // 8 lanes: the 2 weight vectors, then each row's broadcast feeds both
-            VF wv[kVec];
-            for (int j = 0; j < kVec; ++j) wv[j] = load<VF>(wk + kLanes * j);
-            for (int q = 0; q < kRows; ++q) {
-              const VF s = splat<VF>(xr[q][k]);
-              for (int j = 0; j < kVec; ++j) acc[q][j] = acc[q][j] + s * wv[j];
-            }
-          }
-        }
+        linear_block_sums(xr, in, w_io + o0, out, acc);
         for (int q = 0; q < count; ++q) {
           for (int j = 0; j < kVec; ++j) {
             const VF sum = b != nullptr ? acc[q][j] + load<VF>(b + o0 + kLanes * j) : acc[q][j];
