@@ -19,10 +19,8 @@ inline int min_int(int a, int b) { return a < b ? a : b; }
 // build enables: 8 lanes when AVX2 is on (x86-64-v3 builds), else V4. Lane count never changes a
 // result, only how many independent outputs run side by side.
 typedef float V4 __attribute__((vector_size(16)));
-typedef int V4i __attribute__((vector_size(16)));
 #if defined(__AVX2__)
 typedef float V8 __attribute__((vector_size(32)));
-typedef int V8i __attribute__((vector_size(32)));
 typedef V8 VF;
 #else
 typedef V4 VF;
