@@ -2,6 +2,10 @@ add_executable(trajmicro_bench bench_core.cpp)
 target_link_libraries(trajmicro_bench PRIVATE trajmicro_core benchmark::benchmark)
 target_compile_features(trajmicro_bench PRIVATE cxx_std_20)
 
+add_executable(trajmicro_bench_kernels bench_kernels.cpp)
+target_link_libraries(trajmicro_bench_kernels PRIVATE trajmicro_kernels benchmark::benchmark)
+target_compile_features(trajmicro_bench_kernels PRIVATE cxx_std_20)
+
 # Generated Multiclass-SGCN from the authors' SDD checkpoint (read from ../shared/checkpoints at
 # build time): fast kernels at MaxAgents 16, 32 and 64, reference kernels at 64.
 set(official_spec ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json)

@@ -14,7 +14,8 @@ for preset in "${presets[@]}"; do
     continue
   fi
   # ctest -V prefixes the test's output lines with "<test number>: ".
-  ctest --preset "${preset}" -R '^target\.checks$' -V 2>/dev/null |
+  # A failing check must print its FAIL line, not end the script (pipefail).
+  { ctest --preset "${preset}" -R '^target\.checks$' -V 2>/dev/null || true; } |
     sed -nE 's/^[0-9]+: (ok  |FAIL) ([a-z_]+) +(0x[0-9a-f]+) \(expected (0x[0-9a-f]+)\)$/\1 \2 \3 \4/p' |
     while read -r verdict check digest expected; do
       printf '%-14s %-12s %-10s %s %s\n' "${preset}" "${check}" "${digest}" "${expected}" "${verdict}"

@@ -76,7 +76,13 @@ T exp_reduced(T r) {
 // exp on lanes that all lie in [-87, 88], where exp's result is normal (k in [-126, 127]) and
 // none of its special cases applies: exp's operations lane by lane (a comparison's all-ones lanes
 // select +0.5, the int conversion truncates like static_cast<int>, 2^k is built from its bits).
-VF exp_normal_range(VF x) {
+#if defined(__SSE2__) || defined(__ARM_NEON)
+#define TRAJMICRO_EXP_SIMD 1
+#define TRAJMICRO_EXP_INLINE __attribute__((always_inline)) inline  // two chains interleave in exp_n
+#else
+#define TRAJMICRO_EXP_INLINE  // a vector is scalar registers: one copy of the code
+#endif
+TRAJMICRO_EXP_INLINE VF exp_normal_range(VF x) {
   const VF kf = x * constant<VF>(kLog2e);
   const VFi positive = kf >= constant<VF>(0.0f);
   VFi half_bits, minus_half_bits;
@@ -134,21 +140,63 @@ float exp(float x) {
   return p * pow2(k);
 }
 
+namespace {
+
+// Whether every lane of a comparison result is true (all-ones): folded with shuffles on SIMD
+// targets (a lane-by-lane loop became eight extracts), lane by lane where a vector is scalars.
+inline bool all_lanes(VFi m) {
+#if defined(__AVX2__)
+  const VFi a = m & __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3);
+  const VFi b = a & __builtin_shufflevector(a, a, 2, 3, 0, 1, 2, 3, 0, 1);
+  return (b & __builtin_shufflevector(b, b, 1, 0, 3, 2, 1, 0, 3, 2))[0] != 0;
+#elif defined(TRAJMICRO_EXP_SIMD)
+  const VFi b = m & __builtin_shufflevector(m, m, 2, 3, 0, 1);
+  return (b & __builtin_shufflevector(b, b, 1, 0, 3, 2))[0] != 0;
+#else
+  int all = -1;
+  for (int l = 0; l < kLanes; ++l) all &= m[l];
+  return all != 0;
+#endif
+}
+
+// Lanes whose exp takes the common path (false for NaN).
+inline VFi in_normal_range(VF v) { return (v >= constant<VF>(-87.0f)) & (v <= constant<VF>(88.0f)); }
+
+// exp of one vector at x + i into y + i: the vector path, or exp lane by lane when any lane leaves
+// the common range.
+inline void exp_vector(const float* x, float* y, int i) {
+  VF v;
+  __builtin_memcpy(&v, x + i, sizeof v);
+  if (all_lanes(in_normal_range(v))) {
+    const VF e = exp_normal_range(v);
+    __builtin_memcpy(y + i, &e, sizeof e);
+  } else {
+    for (int l = 0; l < kLanes; ++l) y[i + l] = exp(x[i + l]);
+  }
+}
+
+}  // namespace
+
+// With SIMD two vectors per round where both are in range (two independent polynomial chains),
+// then one at a time.
 void exp_n(const float* x, float* y, int count) {
   int i = 0;
-  for (; i + kLanes <= count; i += kLanes) {
-    VF v;
-    __builtin_memcpy(&v, x + i, sizeof v);
-    const VFi in_range = (v >= constant<VF>(-87.0f)) & (v <= constant<VF>(88.0f));  // false for NaN
-    int all_in_range = -1;
-    for (int l = 0; l < kLanes; ++l) all_in_range &= in_range[l];
-    if (all_in_range != 0) {
-      const VF e = exp_normal_range(v);
-      __builtin_memcpy(y + i, &e, sizeof e);
+#if defined(TRAJMICRO_EXP_SIMD)
+  for (; i + 2 * kLanes <= count; i += 2 * kLanes) {
+    VF v0, v1;
+    __builtin_memcpy(&v0, x + i, sizeof v0);
+    __builtin_memcpy(&v1, x + i + kLanes, sizeof v1);
+    if (all_lanes(in_normal_range(v0) & in_normal_range(v1))) {
+      const VF e0 = exp_normal_range(v0), e1 = exp_normal_range(v1);
+      __builtin_memcpy(y + i, &e0, sizeof e0);
+      __builtin_memcpy(y + i + kLanes, &e1, sizeof e1);
     } else {
-      for (int l = 0; l < kLanes; ++l) y[i + l] = exp(x[i + l]);
+      exp_vector(x, y, i);
+      exp_vector(x, y, i + kLanes);
     }
   }
+#endif
+  for (; i + kLanes <= count; i += kLanes) exp_vector(x, y, i);
   for (; i < count; ++i) y[i] = exp(x[i]);
 }
 

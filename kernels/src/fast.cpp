@@ -88,6 +88,7 @@ inline V prelu_lanes(V v, V slope) {
 // starts at +0 and never becomes -0; the weights are finite), exactly like the reference's skipped
 // tap.
 constexpr int kMaxPaddedRows = 64;
+#if defined(TRAJMICRO_FLOAT_SIMD)
 void conv3x3_prelu_rows16(const float* __restrict x, int in_channels, int height, const float* __restrict w,
                           const float* __restrict b, int out_channels, float slope, bool residual,
                           float* __restrict y) {
@@ -146,6 +147,64 @@ void conv3x3_prelu_rows16(const float* __restrict x, int in_channels, int height
     }
   }
 }
+
+#else
+// Scalar targets (32 single-precision registers, no float SIMD): the vector blocks above need 48
+// accumulator floats and spill; here 2 output channels x 8 columns of sums stay in registers, and
+// the 10 inputs a row of 8 columns needs are loaded once per (ci, kr) for all three column taps
+// of both channels. Same zero-bordered rows, same sum order (ci, kr, kc).
+void conv3x3_prelu_rows16_scalar(const float* __restrict x, int in_channels, int height, const float* __restrict w,
+                                 const float* __restrict b, int out_channels, float slope, bool residual,
+                                 float* __restrict y) {
+  constexpr int kW = 16;
+  constexpr int kCols = 8;
+  constexpr int kBlock = 2;
+  const int plane = height * kW;
+  float padded[kMaxPaddedRows][kW + 2];
+  for (int row = 0; row < in_channels * height; ++row) {
+    padded[row][0] = 0.0f;
+    __builtin_memcpy(&padded[row][1], x + row * kW, kW * sizeof(float));
+    padded[row][kW + 1] = 0.0f;
+  }
+  for (int co = 0; co < out_channels; co += kBlock) {
+    const int count = min_int(kBlock, out_channels - co);
+    const float* w0 = w + co * in_channels * 9;
+    const float* w1 = w + (co + count - 1) * in_channels * 9;  // repeats the last channel when alone
+    for (int r = 0; r < height; ++r) {
+      for (int c0 = 0; c0 < kW; c0 += kCols) {
+        float acc0[kCols] = {}, acc1[kCols] = {};
+        for (int ci = 0; ci < in_channels; ++ci) {
+          for (int kr = 0; kr < 3; ++kr) {
+            const int rr = r + kr - 1;
+            if (rr < 0 || rr >= height) continue;
+            const float* row = &padded[ci * height + rr][c0];
+            float xv[kCols + 2];
+            for (int q = 0; q < kCols + 2; ++q) xv[q] = row[q];
+            const int tap = (ci * 3 + kr) * 3;
+            for (int kc = 0; kc < 3; ++kc) {
+              const float a = w0[tap + kc], c = w1[tap + kc];
+              for (int j = 0; j < kCols; ++j) {
+                acc0[j] += a * xv[j + kc];
+                acc1[j] += c * xv[j + kc];
+              }
+            }
+          }
+        }
+        for (int k = 0; k < count; ++k) {
+          const int channel = co + k;
+          const float* acc = k == 0 ? acc0 : acc1;
+          float* out = y + channel * plane + r * kW + c0;
+          const float* skip = x + channel * plane + r * kW + c0;
+          for (int j = 0; j < kCols; ++j) {
+            const float v = prelu(acc[j] + b[channel], slope);
+            out[j] = residual ? v + skip[j] : v;
+          }
+        }
+      }
+    }
+  }
+}
+#endif
 
 // Any width: the reference's loop nest with the columns innermost and the border taps skipped.
 void conv3x3_prelu_any(const float* __restrict x, int in_channels, int height, int width, const float* __restrict w,
@@ -249,9 +308,14 @@ void linear_narrow(const float* __restrict x, int rows, int in, int x_row_stride
 // kRows rows at a time (8 vector accumulators: 2 rows x 4 vectors with 4 lanes, 4 x 2 with 8), so
 // each packed weight vector feeds every row of the block; out < 16: linear_narrow; otherwise for
 // r: for k: for o (outputs side by side).
-void linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y) {
+// With SIMD, linear_prelu applies the PReLU as the 16-wide blocks are stored (else a pass over y).
+namespace {
+template <bool kPrelu>
+void linear_blocks(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out,
+                   float slope, float* y) {
   constexpr int kVec = 16 / kLanes;
   constexpr int kRows = 8 / kVec;
+  const VF slope_v = splat<VF>(slope);
   if (out % 16 == 0) {
     for (int o0 = 0; o0 < out; o0 += 16) {
       for (int r = 0; r < rows; r += kRows) {
@@ -263,11 +327,16 @@ void linear(const float* x, int rows, int in, int x_row_stride, const float* w_i
         for (int q = 0; q < count; ++q) {
           for (int j = 0; j < kVec; ++j) {
             const VF sum = b != nullptr ? acc[q][j] + load<VF>(b + o0 + kLanes * j) : acc[q][j];
-            store(y + (r + q) * out + o0 + kLanes * j, sum);
+            store(y + (r + q) * out + o0 + kLanes * j, kPrelu ? prelu_lanes(sum, slope_v) : sum);
           }
         }
       }
     }
+    return;
+  }
+  if (kPrelu) {
+    linear(x, rows, in, x_row_stride, w_io, b, out, y);
+    for (int i = 0; i < rows * out; ++i) y[i] = prelu(y[i], slope);
     return;
   }
   if (kNarrowPath && out < 16 && in <= kMaxNarrowIn) {
@@ -288,10 +357,53 @@ void linear(const float* x, int rows, int in, int x_row_stride, const float* w_i
     }
   }
 }
+}  // namespace
+
+#if !defined(TRAJMICRO_FLOAT_SIMD)
+namespace {
+// Scalar targets, out a multiple of 8: 2 rows x 8 outputs of sums in registers (the vector blocks'
+// 2 x 16 spill 32 single-precision registers); each weight loaded once for both rows.
+void linear_scalar_blocks(const float* __restrict x, int rows, int in, int x_row_stride, const float* __restrict w_io,
+                          const float* __restrict b, int out, float* __restrict y) {
+  constexpr int kOut = 8;
+  for (int o0 = 0; o0 < out; o0 += kOut) {
+    for (int r = 0; r < rows; r += 2) {
+      const bool pair = r + 1 < rows;
+      const float* x0 = x + r * x_row_stride;
+      const float* x1 = pair ? x0 + x_row_stride : x0;  // a lone last row runs twice, stored once
+      float acc0[kOut] = {}, acc1[kOut] = {};
+      for (int k = 0; k < in; ++k) {
+        const float a = x0[k], c = x1[k];
+        const float* wk = w_io + k * out + o0;
+        for (int o = 0; o < kOut; ++o) {
+          acc0[o] += a * wk[o];
+          acc1[o] += c * wk[o];
+        }
+      }
+      for (int o = 0; o < kOut; ++o) {
+        y[r * out + o0 + o] = b != nullptr ? acc0[o] + b[o0 + o] : acc0[o];
+        if (pair) y[(r + 1) * out + o0 + o] = b != nullptr ? acc1[o] + b[o0 + o] : acc1[o];
+      }
+    }
+  }
+}
+}  // namespace
+#endif
+
+void linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y) {
+#if !defined(TRAJMICRO_FLOAT_SIMD)
+  if (out % 8 == 0) return linear_scalar_blocks(x, rows, in, x_row_stride, w_io, b, out, y);
+#endif
+  linear_blocks<false>(x, rows, in, x_row_stride, w_io, b, out, 0.0f, y);
+}
 
 void linear_prelu(const float* x, int rows, int in, const float* w_io, const float* b, int out, float slope, float* y) {
+#if defined(TRAJMICRO_FLOAT_SIMD)
+  linear_blocks<true>(x, rows, in, in, w_io, b, out, slope, y);
+#else  // one copy of the block code on scalar targets (flash), the PReLU as a pass
   linear(x, rows, in, in, w_io, b, out, y);
   for (int i = 0; i < rows * out; ++i) y[i] = prelu(y[i], slope);
+#endif
 }
 
 // Reference: for h, i, j: dot over c. Here: for h, blocks of 16 keys (transposed into a 4 KiB
@@ -335,7 +447,7 @@ void attention_scores(const float* q, const float* k, int len, int heads, int he
         }
       }
     }
-    for (int i = 0; i < len; ++i) softmax_row(scores + (h * len + i) * len, len);
+    softmax_rows(scores + h * len * len, len, len);
   }
 }
 #else
@@ -392,61 +504,96 @@ void conv1x1(const float* x, int in_channels, int x_channel_stride, int plane, c
   }
 }
 
+// With SIMD: blocks of 4 vectors of positions, their sums over the input channels in registers,
+// then prelu(sum + b) + own as the reference; the last positions through conv1x1.
 void fusion_channel(const float* x, int channels, int x_channel_stride, int plane, const float* w, const float* b,
                     float slope, int c, float* y) {
-  conv1x1(x, channels, x_channel_stride, plane, w + c * channels, b + c, 1, plane, y);
+  const float* wc = w + c * channels;
   const float* own = x + c * x_channel_stride;
-  for (int p = 0; p < plane; ++p) y[p] = prelu(y[p], slope) + own[p];
+  int p0 = 0;
+#if defined(TRAJMICRO_FLOAT_SIMD)
+  constexpr int kVec = 4;
+  const VF bias = splat<VF>(b[c]), slope_v = splat<VF>(slope);
+  for (; p0 + kVec * kLanes <= plane; p0 += kVec * kLanes) {
+    VF acc[kVec] = {};
+    for (int ci = 0; ci < channels; ++ci) {
+      const VF s = splat<VF>(wc[ci]);
+      const float* xs = x + ci * x_channel_stride + p0;
+      for (int j = 0; j < kVec; ++j) acc[j] = acc[j] + s * load<VF>(xs + kLanes * j);
+    }
+    for (int j = 0; j < kVec; ++j) {
+      store(y + p0 + kLanes * j, prelu_lanes(acc[j] + bias, slope_v) + load<VF>(own + p0 + kLanes * j));
+    }
+  }
+#endif
+  if (p0 == plane) return;
+  conv1x1(x + p0, channels, x_channel_stride, plane - p0, wc, b + c, 1, plane - p0, y + p0);
+  for (int p = p0; p < plane; ++p) y[p] = prelu(y[p], slope) + own[p];
 }
 
 // Reference: for co, r, c: the 1x3 sum over (ci, kc), the 3x1 sum over (ci, kr). Here, for the
-// 4-channel interaction-mask images: per row, blocks of 4 vectors of columns, one output channel
-// at a time, so each broadcast weight feeds four vector sums; then single vectors (VF, and V4
-// when VF is wider) and the reference's per-position path for the last columns. Each block's
-// input columns are first copied into zero-bordered strips (a column outside the image reads 0),
-// so the horizontal border taps add +-0 like the TCN's (see conv3x3_prelu_rows16).
+// 4-channel interaction-mask images: per row, blocks of columns for a group of output channels,
+// the two sums of every (channel, vector) pair advancing together over ci so eight independent
+// chains are in flight (blocks of 2 vectors x 2 channels, then single vectors x 4 channels, then
+// the reference's per-position path for the last columns). Each block's input columns are first
+// copied into zero-bordered strips (a column outside the image reads 0), and a row outside the
+// image is read from a zero row, so every tap runs: a border tap adds w * 0 = +-0, which leaves
+// the sum unchanged like the TCN's (see conv3x3_prelu_rows16).
 namespace {
 
-// Output row r, columns [c0, c0 + kVec lanes(V)), every output channel: the sums in the
-// reference's order, then prelu((c13 + b) + c31) + x lane by lane.
-template <typename V, int kVec>
+constexpr int kMaskChannels = 4;
+constexpr int kMaxBlockColumns = 32;
+alignas(32) constexpr float kZeroRow[kMaxBlockColumns] = {};
+
+// Output row r, columns [c0, c0 + kVec lanes(V)), every output channel in groups of kCo: the sums
+// in the reference's order, then prelu((c13 + b) + c31) + x lane by lane.
+template <typename V, int kVec, int kCo>
 inline void asymmetric_conv_block(const float* __restrict x, int height, int width, int r, int c0,
                                   const float* __restrict w31, const float* __restrict w13,
                                   const float* __restrict b13, float slope, float* __restrict y) {
-  constexpr int kC = 4;
+  constexpr int kC = kMaskChannels;
   constexpr int kL = static_cast<int>(sizeof(V) / sizeof(float));
   constexpr int kCols = kL * kVec;
+  static_assert(kCols <= kMaxBlockColumns, "the zero row covers one block");
   const int plane = height * width;
   float strip[kC][kCols + 2];  // columns c0 - 1 .. c0 + kCols of row r
+  const float* taps[kC][3];    // rows r - 1, r, r + 1 from column c0 (or the zero row)
   for (int ci = 0; ci < kC; ++ci) {
     const float* row = x + ci * plane + r * width;
     strip[ci][0] = c0 > 0 ? row[c0 - 1] : 0.0f;
     __builtin_memcpy(&strip[ci][1], row + c0, kCols * sizeof(float));
     strip[ci][kCols + 1] = c0 + kCols < width ? row[c0 + kCols] : 0.0f;
+    for (int kr = 0; kr < 3; ++kr) {
+      const int rr = r + kr - 1;
+      taps[ci][kr] = rr >= 0 && rr < height ? x + ci * plane + rr * width + c0 : kZeroRow;
+    }
   }
   const V slope_v = splat<V>(slope);
-  for (int co = 0; co < kC; ++co) {
-    V h[kVec] = {}, v[kVec] = {};
+  for (int co0 = 0; co0 < kC; co0 += kCo) {
+    V h[kCo][kVec] = {}, v[kCo][kVec] = {};
     for (int ci = 0; ci < kC; ++ci) {
-      for (int kc = 0; kc < 3; ++kc) {
-        const V s = splat<V>(w13[(co * kC + ci) * 3 + kc]);
-        for (int j = 0; j < kVec; ++j) h[j] = h[j] + s * load<V>(&strip[ci][kc + kL * j]);
+      for (int k = 0; k < 3; ++k) {  // the k-th 1x3 tap and the k-th 3x1 tap of every sum
+        V across[kVec], down[kVec];
+        for (int j = 0; j < kVec; ++j) {
+          across[j] = load<V>(&strip[ci][k + kL * j]);
+          down[j] = load<V>(taps[ci][k] + kL * j);
+        }
+        for (int g = 0; g < kCo; ++g) {
+          const V s13 = splat<V>(w13[((co0 + g) * kC + ci) * 3 + k]);
+          for (int j = 0; j < kVec; ++j) h[g][j] = h[g][j] + s13 * across[j];
+          const V s31 = splat<V>(w31[((co0 + g) * kC + ci) * 3 + k]);
+          for (int j = 0; j < kVec; ++j) v[g][j] = v[g][j] + s31 * down[j];
+        }
       }
     }
-    for (int ci = 0; ci < kC; ++ci) {
-      for (int kr = 0; kr < 3; ++kr) {
-        const int rr = r + kr - 1;
-        if (rr < 0 || rr >= height) continue;
-        const V s = splat<V>(w31[(co * kC + ci) * 3 + kr]);
-        const float* row = x + ci * plane + rr * width + c0;
-        for (int j = 0; j < kVec; ++j) v[j] = v[j] + s * load<V>(row + kL * j);
+    for (int g = 0; g < kCo; ++g) {
+      const int co = co0 + g;
+      const V bias = splat<V>(b13[co]);
+      const float* own = x + co * plane + r * width + c0;
+      float* out = y + co * plane + r * width + c0;
+      for (int j = 0; j < kVec; ++j) {
+        store(out + kL * j, prelu_lanes((h[g][j] + bias) + v[g][j], slope_v) + load<V>(own + kL * j));
       }
-    }
-    const V bias = splat<V>(b13[co]);
-    const float* own = x + co * plane + r * width + c0;
-    float* out = y + co * plane + r * width + c0;
-    for (int j = 0; j < kVec; ++j) {
-      store(out + kL * j, prelu_lanes((h[j] + bias) + v[j], slope_v) + load<V>(own + kL * j));
     }
   }
 }
@@ -456,8 +603,7 @@ inline void asymmetric_conv_block(const float* __restrict x, int height, int wid
 #if defined(TRAJMICRO_FLOAT_SIMD)
 void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
                      const float* b13, float slope, float* y) {
-  constexpr int kC = 4;
-  constexpr int kBlockVec = 4;  // h and v of four vectors: 8 accumulators
+  constexpr int kC = kMaskChannels;
   if (channels != kC) {
     ref::asymmetric_conv(x, channels, height, width, w31, w13, b13, slope, y);  // any channel count
     return;
@@ -465,12 +611,15 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
   const int plane = height * width;
   for (int r = 0; r < height; ++r) {
     int c0 = 0;
-    for (; c0 + kLanes * kBlockVec <= width; c0 += kLanes * kBlockVec) {
-      asymmetric_conv_block<VF, kBlockVec>(x, height, width, r, c0, w31, w13, b13, slope, y);
+    for (; c0 + 4 * kLanes <= width; c0 += 4 * kLanes) {
+      asymmetric_conv_block<VF, 4, 1>(x, height, width, r, c0, w31, w13, b13, slope, y);
     }
-    for (; c0 + kLanes <= width; c0 += kLanes) asymmetric_conv_block<VF, 1>(x, height, width, r, c0, w31, w13, b13, slope, y);
+    for (; c0 + 2 * kLanes <= width; c0 += 2 * kLanes) {
+      asymmetric_conv_block<VF, 2, 2>(x, height, width, r, c0, w31, w13, b13, slope, y);
+    }
+    for (; c0 + kLanes <= width; c0 += kLanes) asymmetric_conv_block<VF, 1, 4>(x, height, width, r, c0, w31, w13, b13, slope, y);
     if (kLanes > 4 && c0 + 4 <= width) {
-      asymmetric_conv_block<V4, 1>(x, height, width, r, c0, w31, w13, b13, slope, y);
+      asymmetric_conv_block<V4, 1, 4>(x, height, width, r, c0, w31, w13, b13, slope, y);
       c0 += 4;
     }
     for (int co = 0; co < kC; ++co) {
@@ -481,51 +630,64 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
   }
 }
 #else
-// Scalar targets: 4 columns at a time for all 4 output channels, so each input load feeds four
-// sums (from zero-bordered copies of the row, as above).
+// Scalar targets (32 single-precision registers): one output channel and kCols columns at a time,
+// its two sums (2 x kCols floats) in registers; the zero-bordered row's kCols + 2 inputs are
+// loaded once per input channel for all three column taps. Blocks of 8 columns, then 4, then the
+// reference's per-position path.
+namespace {
+template <int kCols>
+inline void asymmetric_conv_columns(const float* __restrict x, const float (*__restrict padded)[kMaxRowLength + 2],
+                                    int height, int width, int r, int c0, const float* __restrict w31,
+                                    const float* __restrict w13, const float* __restrict b13, float slope,
+                                    float* __restrict y) {
+  constexpr int kC = kMaskChannels;
+  const int plane = height * width;
+  for (int co = 0; co < kC; ++co) {
+    float h[kCols] = {}, v[kCols] = {};
+    for (int ci = 0; ci < kC; ++ci) {
+      float xv[kCols + 2];
+      for (int q = 0; q < kCols + 2; ++q) xv[q] = padded[ci][c0 + q];
+      for (int kc = 0; kc < 3; ++kc) {
+        const float wv = w13[(co * kC + ci) * 3 + kc];
+        for (int j = 0; j < kCols; ++j) h[j] += wv * xv[j + kc];
+      }
+    }
+    for (int ci = 0; ci < kC; ++ci) {
+      for (int kr = 0; kr < 3; ++kr) {
+        const int rr = r + kr - 1;
+        if (rr < 0 || rr >= height) continue;
+        const float wv = w31[(co * kC + ci) * 3 + kr];
+        const float* row = x + ci * plane + rr * width + c0;
+        for (int j = 0; j < kCols; ++j) v[j] += wv * row[j];
+      }
+    }
+    const float* own = x + co * plane + r * width + c0;
+    float* out = y + co * plane + r * width + c0;
+    for (int j = 0; j < kCols; ++j) out[j] = prelu((h[j] + b13[co]) + v[j], slope) + own[j];
+  }
+}
+}  // namespace
+
 void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
                      const float* b13, float slope, float* y) {
-  constexpr int kC = 4;
-  if (channels != kC) {
+  constexpr int kC = kMaskChannels;
+  if (channels != kC || width > kMaxRowLength) {
     ref::asymmetric_conv(x, channels, height, width, w31, w13, b13, slope, y);  // any channel count
     return;
   }
   const int plane = height * width;
   float padded[kC][kMaxRowLength + 2];
-  const int vector_end = width / 4 * 4;
   for (int r = 0; r < height; ++r) {
     for (int ci = 0; ci < kC; ++ci) {
       padded[ci][0] = 0.0f;
       __builtin_memcpy(&padded[ci][1], x + ci * plane + r * width, static_cast<unsigned>(width) * sizeof(float));
       padded[ci][width + 1] = 0.0f;
     }
-    for (int c0 = 0; c0 < vector_end; c0 += 4) {
-      V4 h[kC] = {}, v[kC] = {};
-      for (int ci = 0; ci < kC; ++ci) {
-        const V4 x0 = load<V4>(&padded[ci][c0]), x1 = load<V4>(&padded[ci][c0 + 1]), x2 = load<V4>(&padded[ci][c0 + 2]);
-        for (int co = 0; co < kC; ++co) {
-          const float* wk = w13 + (co * kC + ci) * 3;
-          h[co] = h[co] + splat<V4>(wk[0]) * x0;
-          h[co] = h[co] + splat<V4>(wk[1]) * x1;
-          h[co] = h[co] + splat<V4>(wk[2]) * x2;
-        }
-      }
-      for (int ci = 0; ci < kC; ++ci) {
-        for (int kr = 0; kr < 3; ++kr) {
-          const int rr = r + kr - 1;
-          if (rr < 0 || rr >= height) continue;
-          const V4 xr = load<V4>(x + ci * plane + rr * width + c0);
-          for (int co = 0; co < kC; ++co) v[co] = v[co] + splat<V4>(w31[(co * kC + ci) * 3 + kr]) * xr;
-        }
-      }
-      for (int co = 0; co < kC; ++co) {
-        const float* own = x + co * plane + r * width + c0;
-        float* out = y + co * plane + r * width + c0;
-        for (int l = 0; l < 4; ++l) out[l] = prelu((h[co][l] + b13[co]) + v[co][l], slope) + own[l];
-      }
-    }
+    int c0 = 0;
+    for (; c0 + 8 <= width; c0 += 8) asymmetric_conv_columns<8>(x, padded, height, width, r, c0, w31, w13, b13, slope, y);
+    for (; c0 + 4 <= width; c0 += 4) asymmetric_conv_columns<4>(x, padded, height, width, r, c0, w31, w13, b13, slope, y);
     for (int co = 0; co < kC; ++co) {
-      for (int c = vector_end; c < width; ++c) {
+      for (int c = c0; c < width; ++c) {
         y[co * plane + r * width + c] = ref::asymmetric_conv_at(x, kC, height, width, w31, w13, b13, slope, co, r, c);
       }
     }
@@ -534,16 +696,78 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
 #endif
 
 // The exponential kernels below run the reference's element-wise steps as separate passes so the
-// exponentials go through det::exp_n (four lanes at a time); each sum still runs over j ascending.
-void softmax_row(float* x, int len) {
-  float m = x[0];
-  for (int j = 1; j < len; ++j) m = x[j] > m ? x[j] : m;
-  for (int j = 0; j < len; ++j) x[j] = x[j] - m;
-  det::exp_n(x, x, len);
-  float s = 0.0f;
-  for (int j = 0; j < len; ++j) s += x[j];
-  for (int j = 0; j < len; ++j) x[j] = x[j] / s;
+// exponentials go through det::exp_n (four or eight lanes at a time), and take four rows at a
+// time so the rows' sums, each still over j ascending, run as four independent chains.
+namespace {
+
+constexpr int kSumRows = 4;
+
+// s[q] = sum over j ascending of rows[q][j], for kSumRows rows side by side.
+inline void row_sums(const float* const (&rows)[kSumRows], int len, float (&s)[kSumRows]) {
+  float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f, s3 = 0.0f;
+  for (int j = 0; j < len; ++j) {
+    s0 += rows[0][j];
+    s1 += rows[1][j];
+    s2 += rows[2][j];
+    s3 += rows[3][j];
+  }
+  s[0] = s0;
+  s[1] = s1;
+  s[2] = s2;
+  s[3] = s3;
 }
+
+// The reference's running maximum (m = x[j] > m ? x[j] : m from m = x[0]). With SIMD each lane
+// keeps its own running maximum from x[0]: the same value (a NaN x[0] stays NaN in every lane,
+// a later NaN is never taken), except that equal +0 and -0 may trade places — harmless to the
+// softmax, whose x - m then differ only in the sign of a zero, and exp(+-0) = 1.
+inline float row_max(const float* x, int len) {
+  float m = x[0];
+  int j = 1;
+#if defined(TRAJMICRO_FLOAT_SIMD)
+  if (len >= kLanes) {
+    VF lanes = splat<VF>(x[0]);
+    for (j = 0; j + kLanes <= len; j += kLanes) {
+      const VF v = load<VF>(x + j);
+      lanes = select(v > lanes, v, lanes);
+    }
+    for (int l = 0; l < kLanes; ++l) m = lanes[l] > m ? lanes[l] : m;
+  }
+#endif
+  for (; j < len; ++j) m = x[j] > m ? x[j] : m;
+  return m;
+}
+
+}  // namespace
+
+void softmax_rows(float* x, int rows, int len) {
+  for (int r0 = 0; r0 < rows; r0 += kSumRows) {
+    const int count = min_int(kSumRows, rows - r0);
+    float* block = x + r0 * len;
+    for (int q = 0; q < count; ++q) {
+      float* row = block + q * len;
+      const float m = row_max(row, len);
+      for (int j = 0; j < len; ++j) row[j] = row[j] - m;
+    }
+    det::exp_n(block, block, count * len);
+    float s[kSumRows];
+    if (count == kSumRows) {
+      const float* const starts[kSumRows] = {block, block + len, block + 2 * len, block + 3 * len};
+      row_sums(starts, len, s);
+    } else {
+      for (int q = 0; q < count; ++q) {
+        s[q] = 0.0f;
+        for (int j = 0; j < len; ++j) s[q] += block[q * len + j];
+      }
+    }
+    for (int q = 0; q < count; ++q) {
+      float* row = block + q * len;
+      for (int j = 0; j < len; ++j) row[j] = row[j] / s[q];
+    }
+  }
+}
+
+void softmax_row(float* x, int len) { softmax_rows(x, 1, len); }
 
 void sigmoid(float* v, int count) {
   for (int i = 0; i < count; ++i) v[i] = -v[i];
@@ -552,19 +776,70 @@ void sigmoid(float* v, int count) {
 }
 
 void zero_softmax(const float* a, const float* m, int rows, int len, float* z) {
-  for (int r = 0; r < rows; ++r) {
-    float* zr = z + r * len;
-    for (int j = 0; j < len; ++j) zr[j] = a[r * len + j] * m[r * len + j];  // z may be a: same index
-    det::exp_n(zr, zr, len);
-    float s = 0.0f;
-    for (int j = 0; j < len; ++j) {
-      const float t = zr[j] - 1.0f;
-      zr[j] = t * t;
-      s += zr[j];
+  for (int r0 = 0; r0 < rows; r0 += kSumRows) {
+    const int count = min_int(kSumRows, rows - r0);
+    const int items = count * len;
+    float* zb = z + r0 * len;
+    const float* ab = a + r0 * len;
+    const float* mb = m + r0 * len;
+    for (int i = 0; i < items; ++i) zb[i] = ab[i] * mb[i];  // z may be a: same index
+    det::exp_n(zb, zb, items);
+    for (int i = 0; i < items; ++i) {
+      const float t = zb[i] - 1.0f;
+      zb[i] = t * t;
     }
-    const float denominator = s + 1e-5f;
-    for (int j = 0; j < len; ++j) zr[j] = zr[j] / denominator;
+    float s[kSumRows];
+    if (count == kSumRows) {
+      const float* const starts[kSumRows] = {zb, zb + len, zb + 2 * len, zb + 3 * len};
+      row_sums(starts, len, s);
+    } else {
+      for (int q = 0; q < count; ++q) {
+        s[q] = 0.0f;
+        for (int j = 0; j < len; ++j) s[q] += zb[q * len + j];
+      }
+    }
+    for (int q = 0; q < count; ++q) {
+      const float denominator = s[q] + 1e-5f;
+      float* zr = zb + q * len;
+      for (int j = 0; j < len; ++j) zr[j] = zr[j] / denominator;
+    }
   }
+}
+
+// Reference: for p: the mean over the heads, then each head's threshold. Here, for 4 heads, 4 or 8
+// positions at a time (the mean as ((m0 + m1) + m2) + m3 then / 4, as the reference sums).
+void mask_adaptive(float* m, int heads, int rows, int cols) {
+#if defined(TRAJMICRO_FLOAT_SIMD)
+  if (heads == 4) {
+    const int map = rows * cols;
+    float* m0 = m;
+    float* m1 = m + map;
+    float* m2 = m + 2 * map;
+    float* m3 = m + 3 * map;
+    const VF four = splat<VF>(4.0f);
+    int p = 0;
+    for (; p + kLanes <= map; p += kLanes) {
+      const VF a = load<VF>(m0 + p), b = load<VF>(m1 + p), c = load<VF>(m2 + p), d = load<VF>(m3 + p);
+      const VF threshold = (((a + b) + c) + d) / four;
+      store(m0 + p, select(a > threshold, a, VF{}));
+      store(m1 + p, select(b > threshold, b, VF{}));
+      store(m2 + p, select(c > threshold, c, VF{}));
+      store(m3 + p, select(d > threshold, d, VF{}));
+    }
+    for (; p < map; ++p) {
+      const float threshold = (((m0[p] + m1[p]) + m2[p]) + m3[p]) / 4.0f;
+      m0[p] = m0[p] > threshold ? m0[p] : 0.0f;
+      m1[p] = m1[p] > threshold ? m1[p] : 0.0f;
+      m2[p] = m2[p] > threshold ? m2[p] : 0.0f;
+      m3[p] = m3[p] > threshold ? m3[p] : 0.0f;
+    }
+    for (int h = 0; h < heads; ++h) {  // the identity, as the reference adds it
+      for (int i = 0; i < rows && i < cols; ++i) m[(h * rows + i) * cols + i] += 1.0f;
+    }
+    return;
+  }
+#endif
+  ref::mask_adaptive(m, heads, rows, cols);
 }
 
 // Reference: for i, f: sum over j. Here, when features is 1, 2 or 4 vectors: 4 rows at a time,
@@ -600,9 +875,42 @@ void aggregate_rows4(const float* __restrict z, int rows, int len, const float* 
     }
   }
 }
+
+#if !defined(TRAJMICRO_FLOAT_SIMD)
+// Scalar targets: 2 rows x 8 features of sums in registers (the vector blocks' 4 rows x 8 or 16
+// features spill), a column skipped when both z are exact zeros.
+void aggregate_rows2_scalar(const float* __restrict z, int rows, int len, const float* __restrict x, int x_row_stride,
+                            int features, float* __restrict y) {
+  constexpr int kF = 8;
+  for (int i = 0; i < rows; i += 2) {
+    const bool pair = i + 1 < rows;
+    const float* z0 = z + i * len;
+    const float* z1 = pair ? z0 + len : z0;  // a lone last row runs twice, stored once
+    for (int f0 = 0; f0 < features; f0 += kF) {
+      float acc0[kF] = {}, acc1[kF] = {};
+      for (int j = 0; j < len; ++j) {
+        const float a = z0[j], c = z1[j];
+        if (a == 0.0f && c == 0.0f) continue;
+        const float* xj = x + j * x_row_stride + f0;
+        for (int f = 0; f < kF; ++f) {
+          acc0[f] += a * xj[f];
+          acc1[f] += c * xj[f];
+        }
+      }
+      for (int f = 0; f < kF; ++f) {
+        y[i * features + f0 + f] = acc0[f];
+        if (pair) y[(i + 1) * features + f0 + f] = acc1[f];
+      }
+    }
+  }
+}
+#endif
 }  // namespace
 
 void aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y) {
+#if !defined(TRAJMICRO_FLOAT_SIMD)
+  if (features % 8 == 0) return aggregate_rows2_scalar(z, rows, len, x, x_row_stride, features, y);
+#endif
   if (features == kLanes) return aggregate_rows4<1>(z, rows, len, x, x_row_stride, y);
   if (features == 2 * kLanes) return aggregate_rows4<2>(z, rows, len, x, x_row_stride, y);
   if (features == 4 * kLanes) return aggregate_rows4<4>(z, rows, len, x, x_row_stride, y);
@@ -621,7 +929,11 @@ void aggregate(const float* z, int rows, int len, const float* x, int x_row_stri
 void conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
                    int out_channels, float slope, bool residual, float* y) {
   if (width == 16 && in_channels * height <= kMaxPaddedRows) {
+#if defined(TRAJMICRO_FLOAT_SIMD)
     conv3x3_prelu_rows16(x, in_channels, height, w, b, out_channels, slope, residual, y);
+#else
+    conv3x3_prelu_rows16_scalar(x, in_channels, height, w, b, out_channels, slope, residual, y);
+#endif
   } else {
     conv3x3_prelu_any(x, in_channels, height, width, w, b, out_channels, slope, residual, y);
   }

@@ -159,6 +159,9 @@ TEST(FastKernels, SoftmaxSigmoidZeroSoftmax) {
       fast::softmax_row(got.data() + r * len, len);
     }
     EXPECT_EQ(bit_mismatches(want, got), 0u) << "softmax " << rows << "x" << len;
+    got = x;  // all rows in one call: four at a time, then the rest
+    fast::softmax_rows(got.data(), rows, len);
+    EXPECT_EQ(bit_mismatches(want, got), 0u) << "softmax_rows " << rows << "x" << len;
     want = x;
     got = x;
     ref::sigmoid(want.data(), rows * len);
@@ -170,6 +173,42 @@ TEST(FastKernels, SoftmaxSigmoidZeroSoftmax) {
     got = x;  // in place, as the generated temporal branch calls it
     fast::zero_softmax(got.data(), m.data(), rows, len, got.data());
     EXPECT_EQ(bit_mismatches(want, got), 0u) << "zero_softmax in place " << rows << "x" << len;
+  }
+}
+
+// The maximum of a row whose largest entries are +0 and -0: the SIMD running maximum may keep the
+// other zero than the reference's, which must not change the softmax.
+TEST(FastKernels, SoftmaxWithSignedZeroMaximum) {
+  for (int len : {8, 9, 16, 17, 33}) {
+    for (int first_zero = 0; first_zero < 2; ++first_zero) {
+      std::vector<float> x(static_cast<std::size_t>(len));
+      for (int j = 0; j < len; ++j) x[static_cast<std::size_t>(j)] = -0.25f * static_cast<float>(j % 5 + 1);
+      x[static_cast<std::size_t>(first_zero ? 0 : 3)] = -0.0f;
+      x[static_cast<std::size_t>(len - 1)] = 0.0f;
+      x[static_cast<std::size_t>(len / 2)] = -0.0f;
+      std::vector<float> want = x, got = x;
+      ref::softmax_row(want.data(), len);
+      fast::softmax_row(got.data(), len);
+      EXPECT_EQ(bit_mismatches(want, got), 0u) << len;
+    }
+  }
+}
+
+TEST(FastKernels, MaskAdaptive) {
+  Values v(8);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const int heads = trial % 5 == 0 ? v.size(1, 6) : 4, rows = v.size(1, 40), cols = v.size(1, 40);
+    auto m = v.make(heads * rows * cols);
+    for (std::size_t i = 0; i < m.size(); i += 3) m[i] = m[i] * m[i] / (1.0f + m[i] * m[i]);  // sigmoid-like, in [0, 1)
+    if (trial % 7 == 0) {  // ties with the mean
+      for (int p = 0; p < rows * cols; p += 2) {
+        for (int h = 0; h < heads; ++h) m[static_cast<std::size_t>(h * rows * cols + p)] = 0.5f;
+      }
+    }
+    std::vector<float> want = m, got = m;
+    ref::mask_adaptive(want.data(), heads, rows, cols);
+    fast::mask_adaptive(got.data(), heads, rows, cols);
+    EXPECT_EQ(bit_mismatches(want, got), 0u) << heads << "x" << rows << "x" << cols;
   }
 }
 

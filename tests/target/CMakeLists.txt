@@ -1,6 +1,6 @@
 # Bit-exactness checks shared by every target (see target_checks.hpp), built with the firmware
 # flags so they compile wherever the core does.
-add_library(trajmicro_target_checks STATIC target_checks.cpp model_checks.cpp)
+add_library(trajmicro_target_checks STATIC target_checks.cpp model_checks.cpp kernel_checks.cpp)
 target_include_directories(trajmicro_target_checks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(trajmicro_target_checks PUBLIC trajmicro_core PRIVATE trajmicro_firmware_flags)
 

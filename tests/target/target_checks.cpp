@@ -4,6 +4,7 @@
 
 #include "../support/scene_builders.hpp"
 #include "fnv1a.hpp"
+#include "kernel_checks.hpp"
 #include "model_checks.hpp"
 #include "trajmicro/constant_velocity.hpp"
 #include "trajmicro/kernels/det_math.hpp"
@@ -20,6 +21,7 @@ namespace {
 constexpr std::uint32_t kDetMathDigest = 0x4e854fbcu;
 constexpr std::uint32_t kSamplingDigest = 0x86deeefbu;
 constexpr std::uint32_t kValidationDigest = 0x43eeb066u;
+constexpr std::uint32_t kFastKernelsDigest = 0xf47a5782u;
 constexpr std::uint32_t kSgcnEthModelDigest = 0x4bf8c1a9u;
 constexpr std::uint32_t kMcsgcnOfficialModelDigest = 0xfb304b59u;
 
@@ -119,6 +121,7 @@ const Check* all_checks(int* count) {
       {"det_math", det_math_digest, kDetMathDigest},
       {"sampling", sampling_digest, kSamplingDigest},
       {"validation", validation_digest, kValidationDigest},
+      {"fast_kernels", fast_kernels_digest, kFastKernelsDigest},
 #ifdef TRAJMICRO_TARGET_MODEL_SGCN_ETH
       {"sgcn_eth", sgcn_eth_model_digest, kSgcnEthModelDigest},
 #endif

@@ -36,8 +36,11 @@ void fusion_channel(const float* x, int channels, int x_channel_stride, int plan
 void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
                      const float* b13, float slope, float* y);
 void softmax_row(float* x, int len);
+// softmax_row on each of `rows` consecutive rows of len.
+void softmax_rows(float* x, int rows, int len);
 void sigmoid(float* v, int count);
 void zero_softmax(const float* a, const float* m, int rows, int len, float* z);
+void mask_adaptive(float* m, int heads, int rows, int cols);
 void aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y);
 void conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
                    int out_channels, float slope, bool residual, float* y);
@@ -45,7 +48,6 @@ void conv3x3_prelu(const float* x, int in_channels, int height, int width, const
 using ref::add;
 using ref::axpy;
 using ref::copy_rows;
-using ref::mask_adaptive;
 using ref::mask_fixed;
 using ref::mean_of;
 using ref::zero;

@@ -1,0 +1,14 @@
+// The hand-tuned kernels against their scalar references on the target itself: every target
+// compiles its own loop nests (vector blocks with SIMD, register-sized scalar blocks on the
+// Cortex-M parts), so each one's fast == reference is checked where it runs.
+#pragma once
+
+#include <cstdint>
+
+namespace trajmicro::target {
+
+// FNV-1a over the fast kernels' outputs on fixed pseudo-random cases (the model's shapes and
+// random ones), or 0 if any output's bits differ from the reference kernel's.
+std::uint32_t fast_kernels_digest();
+
+}  // namespace trajmicro::target
