@@ -5,10 +5,13 @@
 # per build directory given.
 #   scripts/bench-models.sh [build dir ...]   (default: build/release, and build/release-v3 when
 #                                             this CPU has AVX2)
-# PyTorch runs twice before and twice after the C++ benchmarks (each a fresh process: its median
-# moves by up to 40% from one process to the next on this VM); each n's ratio uses the fastest of
-# the four medians, the conservative choice for our ratios. Builds the benchmarks if needed (configuring a missing preset
-# build/<preset>); needs ../shared/checkpoints and Debian's PyTorch (scripts/install-training-deps.sh).
+# The machine's speed drifts (a VM: one process's median moves by up to 40% from one launch to
+# the next), so the measurements run in 4 interleaved rounds — each a fresh PyTorch process, then
+# each build's benchmarks — and every number is the fastest of its 4 round medians, the same
+# statistic on both sides of a ratio; the ratios to PyTorch of each round's pair (adjacent in
+# time) are printed as a range beside them. Builds the benchmarks if needed (configuring a missing
+# preset build/<preset>); needs ../shared/checkpoints and Debian's PyTorch
+# (scripts/install-training-deps.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 builds=("$@")
@@ -24,55 +27,62 @@ done
 torch_timing() {
   (cd training && /usr/bin/python3 -m trajmicro_train.timing --json --one-thread --repeats 200) > "$1"
 }
-torch_timing "$out/torch0.json"
-torch_timing "$out/torch1.json"
-for i in "${!builds[@]}"; do
-  "${builds[$i]}/bench/trajmicro_bench_models" --benchmark_format=json --benchmark_min_time=0.5 \
-      --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > "$out/cpp$i.json"
+rounds=4
+for r in $(seq 0 $((rounds - 1))); do
+  torch_timing "$out/torch$r.json"
+  for i in "${!builds[@]}"; do
+    "${builds[$i]}/bench/trajmicro_bench_models" --benchmark_format=json --benchmark_min_time=0.2 \
+        --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > "$out/cpp${i}_$r.json"
+  done
 done
-torch_timing "$out/torch2.json"
-torch_timing "$out/torch3.json"
 for i in "${!builds[@]}"; do
 flags=$(grep -m1 -E '^CMAKE_CXX_FLAGS:' "${builds[$i]}/CMakeCache.txt" | cut -d= -f2-)
 echo "=== ${builds[$i]}: CMAKE_CXX_FLAGS='${flags}', Release (-O3), -ffp-contract=off"
-/usr/bin/python3 - "$out/cpp$i.json" "$out"/torch[0-3].json <<'PY'
-import json, sys
-cpp = json.load(open(sys.argv[1]))
-torch_runs = [json.load(open(a)) for a in sys.argv[2:]]
+/usr/bin/python3 - "$rounds" "$out"/cpp${i}_*.json "$out"/torch*.json <<'PY'
+import json, statistics, sys
+rounds = int(sys.argv[1])
+cpp_runs = [json.load(open(a)) for a in sys.argv[2:2 + rounds]]
+torch_runs = [json.load(open(a)) for a in sys.argv[2 + rounds:2 + 2 * rounds]]
 torch = torch_runs[0]
-ms, rate, counters = {}, {}, {}
-for b in cpp["benchmarks"]:
-    if b.get("aggregate_name") != "median":
-        continue
-    name = b["run_name"]
-    ms[name] = b["real_time"] / 1e6 if b["time_unit"] == "ns" else b["real_time"]
-    rate[name] = b.get("FLOP/s", 0.0)
-    counters[name] = b
-py = {}
-for run in torch_runs:
-    for r in run["results"]:
-        if r["threads"] == 1:
-            py[r["agents"]] = min(py.get(r["agents"], float("inf")), r["median_ms"])
-py_runs = [{r["agents"]: r["median_ms"] for r in run["results"] if r["threads"] == 1} for run in torch_runs]
-ctx = cpp["context"]
-print(f"machine: {ctx.get('host_name')}, {ctx.get('num_cpus')} CPUs @ {ctx.get('mhz_per_cpu')} MHz; "
-      f"C++ medians of 3 repetitions; PyTorch {torch['torch']}, 1 thread, the fastest of {len(py_runs)} medians of "
-      f"{torch['repeats']} forwards (all four: "
-      + "; ".join(f"n={n}: " + "/".join(f"{run.get(n, float('nan')):.2f}" for run in py_runs) + " ms" for n in (4, 32)) + ")")
+def cpp_round(run):
+    ms, rate, counters = {}, {}, {}
+    for b in run["benchmarks"]:
+        if b.get("aggregate_name") != "median":
+            continue
+        name = b["run_name"]
+        ms[name] = b["real_time"] / 1e6 if b["time_unit"] == "ns" else b["real_time"]
+        rate[name] = b.get("FLOP/s", 0.0)
+        counters[name] = b
+    return ms, rate, counters
+per_round = [cpp_round(run) for run in cpp_runs]
+ms = {k: min(r[0][k] for r in per_round) for k in per_round[0][0]}
+rate = {k: max(r[1][k] for r in per_round) for k in per_round[0][1]}
+counters = per_round[0][2]
+py_rounds = [{r["agents"]: r["median_ms"] for r in run["results"] if r["threads"] == 1} for run in torch_runs]
+py = {n: min(run[n] for run in py_rounds) for n in py_rounds[0]}
+ctx = cpp_runs[0]["context"]
+print(f"machine: {ctx.get('host_name')}, {ctx.get('num_cpus')} CPUs @ {ctx.get('mhz_per_cpu')} MHz; {rounds} interleaved rounds, "
+      f"each number the fastest of its {rounds} round medians (C++: median of 3 repetitions; PyTorch {torch['torch']}, 1 thread: "
+      f"median of {torch['repeats']} forwards in a fresh process)")
+print("round medians, generated (ms) / PyTorch (ms): "
+      + "; ".join(f"n={n}: " + "/".join(f"{r[0][f'BM_GeneratedFast/{n}']:.3f}" for r in per_round) + " | "
+                  + "/".join(f"{run[n]:.2f}" for run in py_rounds) for n in (4, 32)))
 peak_fma, peak_muladd = rate.get("BM_PeakFma", 0.0), rate.get("BM_PeakMulAdd", 0.0)
-print(f"peak FLOP/s: AVX2 FMA {peak_fma/1e9:.1f} G, SSE2 mul+add {peak_muladd/1e9:.1f} G")
+print(f"peak FLOP/s (fastest round): AVX2 FMA {peak_fma/1e9:.1f} G, SSE2 mul+add {peak_muladd/1e9:.1f} G")
 print(f"{'n':>3} {'MFLOP':>7} {'generated ms':>12} {'ref-kernels ms':>14} {'float ref ms':>12} {'PyTorch ms':>10}"
-      f" {'vs float ref':>12} {'vs PyTorch':>10} {'GFLOP/s':>8} {'% FMA peak':>10} {'TSC Mcycles':>11}")
+      f" {'vs float ref':>12} {'vs PyTorch':>10} {'paired rounds':>13} {'GFLOP/s':>8} {'% FMA peak':>10} {'TSC Mcycles':>11}")
 for n in (2, 4, 8, 16, 32, 64):
     g = ms[f"BM_GeneratedFast/{n}"]
     r = ms[f"BM_GeneratedReferenceKernels/{n}"]
     f = ms[f"BM_FloatReference/{n}"]
     mflop = counters[f"BM_GeneratedFast/{n}"]["MFLOP"]
-    gf = rate[f"BM_GeneratedFast/{n}"]
-    p = py.get(n)
-    print(f"{n:3d} {mflop:7.2f} {g:12.3f} {r:14.3f} {f:12.3f} {p if p else float('nan'):10.3f} {f/g:11.2f}x"
-          f" {(p/g if p else float('nan')):9.2f}x {gf/1e9:8.2f} {100*gf/peak_fma if peak_fma else float('nan'):9.1f}%"
-          f" {counters[f'BM_GeneratedFast/{n}']['tsc_cycles']/1e6:11.3f}")
+    gf = mflop * 1e6 / (g * 1e-3)
+    p = py[n]
+    paired = [run[n] / rr[0][f"BM_GeneratedFast/{n}"] for run, rr in zip(py_rounds, per_round)]
+    tsc = min(rr[2][f"BM_GeneratedFast/{n}"]["tsc_cycles"] for rr in per_round)
+    print(f"{n:3d} {mflop:7.2f} {g:12.3f} {r:14.3f} {f:12.3f} {p:10.3f} {f/g:11.2f}x"
+          f" {p/g:9.2f}x {min(paired):6.1f}-{max(paired):4.1f}x {gf/1e9:8.2f} {100*gf/peak_fma if peak_fma else float('nan'):9.1f}%"
+          f" {tsc/1e6:11.3f}")
 fp = counters["BM_Footprint/iterations:1"]
 print(f"arena bytes: MaxAgents 16: {fp['arena16_B']:.0f}, 32: {fp['arena32_B']:.0f}, 64: {fp['arena64_B']:.0f}; "
       f"weights: {fp['weights_B']:.0f} bytes")

@@ -73,12 +73,14 @@ Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents, bool packed_l
   Graph g;
   g.tensors = {
       {"input", 8 * m * static_cast<std::size_t>(f), "(8, n, " + std::to_string(f) + ")"},
-      {"attn_e", rows * 64, "(rows, 64)"},
-      {"attn_q", rows * 64, "(rows, 64)"},
-      {"attn_k", rows * 64, "(rows, 64)"},
+      {"spatial_e", m * 64, "(n, 64)"},
+      {"spatial_q", m * 64, "(n, 64)"},
+      {"spatial_k", m * 64, "(n, 64)"},
+      {"temporal_e", 8 * 64, "(8, 64)"},
+      {"temporal_q", 8 * 64, "(8, 64)"},
+      {"temporal_k", 8 * 64, "(8, 64)"},
       {"spatial_maps", 8 * 4 * m * m, "(8, 4, n, n)"},
-      {"mask_tile_a", 4 * m * m, "(4, n, n)"},
-      {"mask_tile_b", 4 * m * m, "(4, n, n)"},
+      {"mask_tile", 4 * m * m, "(4, n, n)"},
       {"spatial_adjacency", 8 * 4 * m * m, "(8, 4, n, n)"},
       {"temporal_maps", m * 4 * 64, "(n, 4, 8, 8)"},
       {"tmask_tile_a", 4 * 64, "(4, 8, 8)"},
@@ -93,26 +95,32 @@ Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents, bool packed_l
       {"head_tile", 12 * 4 * 5, "(12, 4, 5)"},
       {"head_mean", 5, "(5)"},
   };
-  if (classes) g.tensors.push_back({"attn_class", rows * 64, "(rows, 64)"});
-  std::vector<std::string> attn_scratch = {"attn_e", "attn_q", "attn_k"};
-  if (classes) attn_scratch.push_back("attn_class");
-
-  auto attention_block = [&](const std::string& branch, const std::string& x, const std::string& len,
-                             const std::string& stride, const std::string& motion, const std::string& out) {
-    std::string s = code("    k::linear(${x}, ${len}, ${motion}, ${stride}, ${we}, ${be}, 64, attn_e);\n",
-                         {{"x", x}, {"len", len}, {"motion", motion}, {"stride", stride},
-                          {"we", linear_weight(branch + ".motion_embed.weight")}, {"be", weight_id(branch + ".motion_embed.bias")}});
+  // The class embedding goes through the Q buffer (free until Q is computed), so each attention
+  // needs three (len, 64) buffers; spatial and temporal have their own, sized for their len, so
+  // neither stays live across the other's ops.
+  auto attention_block = [&](const std::string& branch, const std::string& scratch, const std::string& x,
+                             const std::string& len, const std::string& stride, const std::string& motion,
+                             const std::string& out) {
+    const std::map<std::string, std::string> buffers = {
+        {"e", scratch + "_e"}, {"q", scratch + "_q"}, {"kk", scratch + "_k"}, {"x", x}, {"len", len}, {"motion", motion},
+        {"stride", stride}, {"out", out}};
+    auto with = [&](std::map<std::string, std::string> extra) {
+      extra.insert(buffers.begin(), buffers.end());
+      return extra;
+    };
+    std::string s = code("    k::linear(${x}, ${len}, ${motion}, ${stride}, ${we}, ${be}, 64, ${e});\n",
+                         with({{"we", linear_weight(branch + ".motion_embed.weight")},
+                               {"be", weight_id(branch + ".motion_embed.bias")}}));
     if (classes) {
-      s += code("    k::linear(${x} + ${motion}, ${len}, 6, ${stride}, ${wc}, ${bc}, 64, attn_class);\n"
-                "    k::add(attn_e, attn_class, ${len} * 64);\n",
-                {{"x", x}, {"len", len}, {"motion", motion}, {"stride", stride},
-                 {"wc", linear_weight(branch + ".class_embed.weight")}, {"bc", weight_id(branch + ".class_embed.bias")}});
+      s += code("    k::linear(${x} + ${motion}, ${len}, 6, ${stride}, ${wc}, ${bc}, 64, ${q});\n"
+                "    k::add(${e}, ${q}, ${len} * 64);\n",
+                with({{"wc", linear_weight(branch + ".class_embed.weight")}, {"bc", weight_id(branch + ".class_embed.bias")}}));
     }
-    s += code("    k::linear(attn_e, ${len}, 64, 64, ${wq}, ${bq}, 64, attn_q);\n"
-              "    k::linear(attn_e, ${len}, 64, 64, ${wk}, ${bk}, 64, attn_k);\n"
-              "    k::attention_scores(attn_q, attn_k, ${len}, 4, 16, 8.0f, ${out});\n",
-              {{"len", len}, {"out", out}, {"wq", linear_weight(branch + ".query.weight")}, {"bq", weight_id(branch + ".query.bias")},
-               {"wk", linear_weight(branch + ".key.weight")}, {"bk", weight_id(branch + ".key.bias")}});
+    s += code("    k::linear(${e}, ${len}, 64, 64, ${wq}, ${bq}, 64, ${q});\n"
+              "    k::linear(${e}, ${len}, 64, 64, ${wk}, ${bk}, 64, ${kk});\n"
+              "    k::attention_scores(${q}, ${kk}, ${len}, 4, 16, 8.0f, ${out});\n",
+              with({{"wq", linear_weight(branch + ".query.weight")}, {"bq", weight_id(branch + ".query.bias")},
+                    {"wk", linear_weight(branch + ".key.weight")}, {"bk", weight_id(branch + ".key.bias")}}));
     return s;
   };
   // FLOPs per attention item besides its motion embedding: class embedding + add, Q and K.
@@ -125,46 +133,50 @@ Graph build_sgcn_graph(const host::SgcnSpec& spec, int max_agents, bool packed_l
                    {0, 8 * 2, 0}});
 
   std::string spatial_attention = "  for (int t = 0; t < 8; ++t) {\n" +
-                                  attention_block("spatial_attn", "input + t * n * ${F} + 1", "n", "${F}", "2",
+                                  attention_block("spatial_attn", "spatial", "input + t * n * ${F} + 1", "n", "${F}", "2",
                                                   "spatial_maps + t * 4 * n * n") +
                                   "  }\n";
   g.ops.push_back({"1. spatial attention per step over agents -> spatial_maps (8, 4, n, n)",
                    {"input"},
-                   {"spatial_maps", "attn_e", "attn_q", "attn_k"},
+                   {"spatial_maps", "spatial_e", "spatial_q", "spatial_k"},
                    code(spatial_attention),
                    {0, 8 * (2 * 2 * 64 + embed), 8 * (4 * 16 * 2 + 4 * 4)}});
-  if (classes) g.ops.back().writes.push_back("attn_class");
 
+  // Step t's fused maps go into its adjacency slot (free until ZeroSoftmax fills it); the seven
+  // mask layers ping-pong between that slot and one tile, an odd count, so the mask ends in the
+  // tile and ZeroSoftmax writes the slot.
+  static_assert(host::kSgcnMaskLayers % 2 == 1, "the spatial mask must end in the tile");
   std::string result;
+  const std::string slot = "spatial_adjacency + t * 4 * n * n";
   std::string spatial_mask = "  for (int t = 0; t < 8; ++t) {\n"
                              "    for (int h = 0; h < 4; ++h) {\n"
                              "      k::fusion_channel(spatial_maps + h * n * n, 8, 4 * n * n, n * n, ${wf}, ${bf}, ${sf}[0], t,\n"
-                             "                        mask_tile_a + h * n * n);\n"
+                             "                        ${slot} + h * n * n);\n"
                              "    }\n";
   spatial_mask = fill(spatial_mask, {{"wf", weight_id("fusion_conv.weight")}, {"bf", weight_id("fusion_conv.bias")},
-                                     {"sf", weight_id("fusion_prelu.weight")}});
-  spatial_mask += mask_layers("spatial_mask_layers", "mask_tile_a", "mask_tile_a", "mask_tile_b", "n", &result);
+                                     {"sf", weight_id("fusion_prelu.weight")}, {"slot", slot}});
+  spatial_mask += mask_layers("spatial_mask_layers", slot, "mask_tile", slot, "n", &result);
   spatial_mask += fill("    k::sigmoid(${r}, 4 * n * n);\n"
                        "    k::${mask}(${r}, 4, n, n);\n"
-                       "    k::zero_softmax(spatial_maps + t * 4 * n * n, ${r}, 4 * n, n, spatial_adjacency + t * 4 * n * n);\n"
+                       "    k::zero_softmax(spatial_maps + t * 4 * n * n, ${r}, 4 * n, n, ${slot});\n"
                        "  }\n",
-                       {{"r", result}, {"mask", mask_kernel}});
-  g.ops.push_back({"3-6. spatial fusion, interaction mask and ZeroSoftmax adjacency, one step at a time in two tiles",
+                       {{"r", result}, {"mask", mask_kernel}, {"slot", slot}});
+  g.ops.push_back({"3-6. spatial fusion, interaction mask and ZeroSoftmax adjacency, one step at a time in its "
+                   "adjacency slot and one tile",
                    {"spatial_maps"},
-                   {"spatial_adjacency", "mask_tile_a", "mask_tile_b"},
+                   {"spatial_adjacency", "mask_tile"},
                    spatial_mask,
                    {0, 0, 8 * 4 * (2 * 8 + 2 + 7 * (2 * 4 * 6 + 4) + 8 + 6)}});
 
   std::string temporal_attention = "  for (int i = 0; i < n; ++i) {\n" +
-                                   attention_block("temporal_attn", "input + i * ${F}", "8", "n * ${F}", "3",
+                                   attention_block("temporal_attn", "temporal", "input + i * ${F}", "8", "n * ${F}", "3",
                                                    "temporal_maps + i * 4 * 64") +
                                    "  }\n";
   g.ops.push_back({"2. temporal attention per agent over steps -> temporal_maps (n, 4, 8, 8)",
                    {"input"},
-                   attn_scratch,
+                   {"temporal_maps", "temporal_e", "temporal_q", "temporal_k"},
                    code(temporal_attention),
                    {0, 8 * (2 * 3 * 64 + embed) + 4 * 64 * (16 * 2 + 4), 0}});
-  g.ops.back().writes.insert(g.ops.back().writes.begin(), "temporal_maps");
 
   std::string temporal_mask = "  for (int i = 0; i < n; ++i) {\n";
   temporal_mask += mask_layers("temporal_mask_layers", "temporal_maps + i * 4 * 64", "tmask_tile_a", "tmask_tile_b", "8",
