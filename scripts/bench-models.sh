@@ -14,11 +14,7 @@
 # (scripts/install-training-deps.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-builds=("$@")
-if [ "${#builds[@]}" -eq 0 ]; then
-  builds=(build/release)
-  if grep -qw avx2 /proc/cpuinfo; then builds+=(build/release-v3); fi
-fi
+source scripts/lib/bench-builds.sh
 out=$(mktemp -d)
 for build in "${builds[@]}"; do
   [ -d "$build" ] || cmake --preset "$(basename "$build")" >/dev/null

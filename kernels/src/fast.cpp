@@ -88,20 +88,25 @@ inline V prelu_lanes(V v, V slope) {
 // starts at +0 and never becomes -0; the weights are finite), exactly like the reference's skipped
 // tap.
 constexpr int kMaxPaddedRows = 64;
+constexpr int kTcnWidth = 16;
+// The `rows` rows of 16 of x, each between two zeros.
+inline void pad_rows16(const float* __restrict x, int rows, float (*__restrict padded)[kTcnWidth + 2]) {
+  for (int row = 0; row < rows; ++row) {
+    padded[row][0] = 0.0f;
+    __builtin_memcpy(&padded[row][1], x + row * kTcnWidth, kTcnWidth * sizeof(float));
+    padded[row][kTcnWidth + 1] = 0.0f;
+  }
+}
 #if defined(TRAJMICRO_FLOAT_SIMD)
 void conv3x3_prelu_rows16(const float* __restrict x, int in_channels, int height, const float* __restrict w,
                           const float* __restrict b, int out_channels, float slope, bool residual,
                           float* __restrict y) {
-  constexpr int kW = 16;
+  constexpr int kW = kTcnWidth;
   constexpr int kVecPerRow = kW / kLanes;
   constexpr int kBlock = 12 / kVecPerRow;
   const int plane = height * kW;
   float padded[kMaxPaddedRows][kW + 2];
-  for (int row = 0; row < in_channels * height; ++row) {
-    padded[row][0] = 0.0f;
-    __builtin_memcpy(&padded[row][1], x + row * kW, kW * sizeof(float));
-    padded[row][kW + 1] = 0.0f;
-  }
+  pad_rows16(x, in_channels * height, padded);
   const VF slope_v = splat<VF>(slope);
   for (int co = 0; co < out_channels; co += kBlock) {
     const int count = min_int(kBlock, out_channels - co);
@@ -156,16 +161,12 @@ void conv3x3_prelu_rows16(const float* __restrict x, int in_channels, int height
 void conv3x3_prelu_rows16_scalar(const float* __restrict x, int in_channels, int height, const float* __restrict w,
                                  const float* __restrict b, int out_channels, float slope, bool residual,
                                  float* __restrict y) {
-  constexpr int kW = 16;
+  constexpr int kW = kTcnWidth;
   constexpr int kCols = 8;
   constexpr int kBlock = 2;
   const int plane = height * kW;
   float padded[kMaxPaddedRows][kW + 2];
-  for (int row = 0; row < in_channels * height; ++row) {
-    padded[row][0] = 0.0f;
-    __builtin_memcpy(&padded[row][1], x + row * kW, kW * sizeof(float));
-    padded[row][kW + 1] = 0.0f;
-  }
+  pad_rows16(x, in_channels * height, padded);
   for (int co = 0; co < out_channels; co += kBlock) {
     const int count = min_int(kBlock, out_channels - co);
     const float* w0 = w + co * in_channels * 9;
@@ -702,19 +703,28 @@ namespace {
 
 constexpr int kSumRows = 4;
 
-// s[q] = sum over j ascending of rows[q][j], for kSumRows rows side by side.
-inline void row_sums(const float* const (&rows)[kSumRows], int len, float (&s)[kSumRows]) {
-  float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f, s3 = 0.0f;
-  for (int j = 0; j < len; ++j) {
-    s0 += rows[0][j];
-    s1 += rows[1][j];
-    s2 += rows[2][j];
-    s3 += rows[3][j];
+// s[q] = sum over j ascending of block[q * len + j] for the block's count <= kSumRows rows; a full
+// block's four sums run side by side.
+inline void block_row_sums(const float* block, int count, int len, float (&s)[kSumRows]) {
+  if (count == kSumRows) {
+    const float *r0 = block, *r1 = block + len, *r2 = block + 2 * len, *r3 = block + 3 * len;
+    float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f, s3 = 0.0f;
+    for (int j = 0; j < len; ++j) {
+      s0 += r0[j];
+      s1 += r1[j];
+      s2 += r2[j];
+      s3 += r3[j];
+    }
+    s[0] = s0;
+    s[1] = s1;
+    s[2] = s2;
+    s[3] = s3;
+    return;
   }
-  s[0] = s0;
-  s[1] = s1;
-  s[2] = s2;
-  s[3] = s3;
+  for (int q = 0; q < count; ++q) {
+    s[q] = 0.0f;
+    for (int j = 0; j < len; ++j) s[q] += block[q * len + j];
+  }
 }
 
 // The reference's running maximum (m = x[j] > m ? x[j] : m from m = x[0]). With SIMD each lane
@@ -751,15 +761,7 @@ void softmax_rows(float* x, int rows, int len) {
     }
     det::exp_n(block, block, count * len);
     float s[kSumRows];
-    if (count == kSumRows) {
-      const float* const starts[kSumRows] = {block, block + len, block + 2 * len, block + 3 * len};
-      row_sums(starts, len, s);
-    } else {
-      for (int q = 0; q < count; ++q) {
-        s[q] = 0.0f;
-        for (int j = 0; j < len; ++j) s[q] += block[q * len + j];
-      }
-    }
+    block_row_sums(block, count, len, s);
     for (int q = 0; q < count; ++q) {
       float* row = block + q * len;
       for (int j = 0; j < len; ++j) row[j] = row[j] / s[q];
@@ -789,15 +791,7 @@ void zero_softmax(const float* a, const float* m, int rows, int len, float* z) {
       zb[i] = t * t;
     }
     float s[kSumRows];
-    if (count == kSumRows) {
-      const float* const starts[kSumRows] = {zb, zb + len, zb + 2 * len, zb + 3 * len};
-      row_sums(starts, len, s);
-    } else {
-      for (int q = 0; q < count; ++q) {
-        s[q] = 0.0f;
-        for (int j = 0; j < len; ++j) s[q] += zb[q * len + j];
-      }
-    }
+    block_row_sums(zb, count, len, s);
     for (int q = 0; q < count; ++q) {
       const float denominator = s[q] + 1e-5f;
       float* zr = zb + q * len;
