@@ -58,10 +58,17 @@ float constant<float>(float c) {
   return c;
 }
 
+#if defined(__SSE2__) || defined(__ARM_NEON)
+#define TRAJMICRO_EXP_SIMD 1
+#define TRAJMICRO_EXP_INLINE __attribute__((always_inline)) inline  // two chains interleave in exp_n
+#else
+#define TRAJMICRO_EXP_INLINE  // a vector is scalar registers: one copy of the code
+#endif
+
 // e^r for |r| <= ln2/2 + small: Taylor to degree 7 (truncation < 6e-9 relative). One source for
 // the scalar and the vector exp, so both evaluate the same operations in the same order.
 template <typename T>
-T exp_reduced(T r) {
+TRAJMICRO_EXP_INLINE T exp_reduced(T r) {
   T p = constant<T>(1.0f / 5040.0f);
   p = p * r + constant<T>(1.0f / 720.0f);
   p = p * r + constant<T>(1.0f / 120.0f);
@@ -76,12 +83,6 @@ T exp_reduced(T r) {
 // exp on lanes that all lie in [-87, 88], where exp's result is normal (k in [-126, 127]) and
 // none of its special cases applies: exp's operations lane by lane (a comparison's all-ones lanes
 // select +0.5, the int conversion truncates like static_cast<int>, 2^k is built from its bits).
-#if defined(__SSE2__) || defined(__ARM_NEON)
-#define TRAJMICRO_EXP_SIMD 1
-#define TRAJMICRO_EXP_INLINE __attribute__((always_inline)) inline  // two chains interleave in exp_n
-#else
-#define TRAJMICRO_EXP_INLINE  // a vector is scalar registers: one copy of the code
-#endif
 TRAJMICRO_EXP_INLINE VF exp_normal_range(VF x) {
   const VF kf = x * constant<VF>(kLog2e);
   const VFi positive = kf >= constant<VF>(0.0f);
