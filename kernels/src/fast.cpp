@@ -535,8 +535,8 @@ void fusion_channel(const float* x, int channels, int x_channel_stride, int plan
 // Reference: for co, r, c: the 1x3 sum over (ci, kc), the 3x1 sum over (ci, kr). Here, for the
 // 4-channel interaction-mask images: per row, blocks of columns for a group of output channels,
 // the two sums of every (channel, vector) pair advancing together over ci so eight independent
-// chains are in flight (blocks of 2 vectors x 2 channels, then single vectors x 4 channels, then
-// the reference's per-position path for the last columns). Each block's input columns are first
+// chains are in flight (blocks of 4 vectors x 1 channel, then 2 x 2, then single vectors x 4
+// channels, then the reference's per-position path for the last columns). Each block's input columns are first
 // copied into zero-bordered strips (a column outside the image reads 0), and a row outside the
 // image is read from a zero row, so every tap runs: a border tap adds w * 0 = +-0, which leaves
 // the sum unchanged like the TCN's (see conv3x3_prelu_rows16).

@@ -176,20 +176,24 @@ TEST(FastKernels, SoftmaxSigmoidZeroSoftmax) {
   }
 }
 
-// The maximum of a row whose largest entries are +0 and -0: the SIMD running maximum may keep the
-// other zero than the reference's, which must not change the softmax.
+// The maximum of a row whose largest entries are a -0 and a +0, at every pair of positions in the
+// first 16: the SIMD running maximum (one per lane, then across the lanes) may keep the other zero
+// than the reference's first one, which must not change the softmax.
 TEST(FastKernels, SoftmaxWithSignedZeroMaximum) {
   for (int len : {8, 9, 16, 17, 33}) {
-    for (int first_zero = 0; first_zero < 2; ++first_zero) {
-      std::vector<float> x(static_cast<std::size_t>(len));
-      for (int j = 0; j < len; ++j) x[static_cast<std::size_t>(j)] = -0.25f * static_cast<float>(j % 5 + 1);
-      x[static_cast<std::size_t>(first_zero ? 0 : 3)] = -0.0f;
-      x[static_cast<std::size_t>(len - 1)] = 0.0f;
-      x[static_cast<std::size_t>(len / 2)] = -0.0f;
-      std::vector<float> want = x, got = x;
-      ref::softmax_row(want.data(), len);
-      fast::softmax_row(got.data(), len);
-      EXPECT_EQ(bit_mismatches(want, got), 0u) << len;
+    const int span = len < 16 ? len : 16;
+    for (int minus = 0; minus < span; ++minus) {
+      for (int plus = 0; plus < span; ++plus) {
+        if (plus == minus) continue;
+        std::vector<float> x(static_cast<std::size_t>(len));
+        for (int j = 0; j < len; ++j) x[static_cast<std::size_t>(j)] = -0.25f * static_cast<float>(j % 5 + 1);
+        x[static_cast<std::size_t>(minus)] = -0.0f;
+        x[static_cast<std::size_t>(plus)] = 0.0f;
+        std::vector<float> want = x, got = x;
+        ref::softmax_row(want.data(), len);
+        fast::softmax_row(got.data(), len);
+        EXPECT_EQ(bit_mismatches(want, got), 0u) << len << " -0 at " << minus << ", +0 at " << plus;
+      }
     }
   }
 }
