@@ -35,7 +35,7 @@ for i in "${!builds[@]}"; do
 flags=$(grep -m1 -E '^CMAKE_CXX_FLAGS:' "${builds[$i]}/CMakeCache.txt" | cut -d= -f2-)
 echo "=== ${builds[$i]}: CMAKE_CXX_FLAGS='${flags}', Release (-O3), -ffp-contract=off"
 /usr/bin/python3 - "$rounds" "$out"/cpp${i}_*.json "$out"/torch*.json <<'PY'
-import json, statistics, sys
+import json, sys
 rounds = int(sys.argv[1])
 cpp_runs = [json.load(open(a)) for a in sys.argv[2:2 + rounds]]
 torch_runs = [json.load(open(a)) for a in sys.argv[2 + rounds:2 + 2 * rounds]]
