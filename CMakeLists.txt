@@ -61,9 +61,12 @@ if(TRAJMICRO_BUILD_HOST)
     endif()
   endif()
   add_subdirectory(core/host)
-  if(NOT CMAKE_CROSSCOMPILING)
-    add_subdirectory(codegen)
-  endif()
+endif()
+# Every model family (codegen/models/<family>): its firmware headers for the generated code, its
+# spec reader and float reference on hosts, its graph builder for the generator.
+add_subdirectory(codegen/models)
+if(TRAJMICRO_BUILD_HOST AND NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(codegen)
 endif()
 # Builds without an in-tree generator get a native one (TRAJMICRO_CODEGEN or a nested build).
 include(cmake/HostCodegen.cmake)

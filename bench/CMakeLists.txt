@@ -15,7 +15,7 @@ if(TARGET trajmicro-codegen AND EXISTS ${PROJECT_SOURCE_DIR}/../shared/checkpoin
   endforeach()
   trajmicro_add_model(bench_mcsgcn_64_ref SPEC ${official_spec} MAX_AGENTS 64 KERNELS ref)
   add_executable(trajmicro_bench_models bench_models.cpp)
-  target_link_libraries(trajmicro_bench_models PRIVATE trajmicro_host bench_mcsgcn_16 bench_mcsgcn_32 bench_mcsgcn_64
+  target_link_libraries(trajmicro_bench_models PRIVATE trajmicro_host trajmicro_models_host bench_mcsgcn_16 bench_mcsgcn_32 bench_mcsgcn_64
                                                        bench_mcsgcn_64_ref benchmark::benchmark)
   target_compile_features(trajmicro_bench_models PRIVATE cxx_std_20)
   target_compile_definitions(trajmicro_bench_models PRIVATE TRAJMICRO_OFFICIAL_SPEC="${official_spec}")

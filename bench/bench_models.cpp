@@ -22,7 +22,7 @@
 #include "bench_mcsgcn_64.hpp"
 #include "bench_mcsgcn_64_ref.hpp"
 #include "trajmicro/host/safetensors.hpp"
-#include "trajmicro/host/sgcn_reference.hpp"
+#include "trajmicro/models/sgcn/reference.hpp"
 #include "trajmicro/sampling.hpp"
 
 namespace {

@@ -14,10 +14,13 @@ add_executable(trajmicro_tests
   host/dataset_test.cpp
   host/benchmark_data_test.cpp
   host/evaluate_test.cpp
-  host/sgcn_reference_test.cpp
   host/safetensors_spec_test.cpp
   $<TARGET_OBJECTS:trajmicro_alloc_guard>)
-target_link_libraries(trajmicro_tests PRIVATE trajmicro_host GTest::gtest GTest::gtest_main)
+# Each model family's own tests (codegen/models/<family>/tests).
+get_property(family_tests GLOBAL PROPERTY TRAJMICRO_FAMILY_TESTS_SOURCES)
+target_sources(trajmicro_tests PRIVATE ${family_tests})
+target_include_directories(trajmicro_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(trajmicro_tests PRIVATE trajmicro_host trajmicro_models_host GTest::gtest GTest::gtest_main)
 target_compile_features(trajmicro_tests PRIVATE cxx_std_20)
 target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET trajmicro-codegen)

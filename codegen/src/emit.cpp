@@ -1,13 +1,19 @@
-// Emits the generated header and source of an SGCN-family model. The output depends only on the
-// spec, the weights and the options: no dates, no absolute paths, no locale (weights are written
-// with std::to_chars as hex floats, which are exact and locale-free).
+// The shared emitter (emit.hpp). The output depends only on the spec, the weights and the options:
+// no dates, no absolute paths, no locale (weights are written with std::to_chars as hex floats,
+// which are exact and locale-free).
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
+#include <set>
 #include <sstream>
 
-#include "trajmicro/codegen/sgcn.hpp"
+#include "trajmicro/codegen/emit.hpp"
+
+#ifndef TRAJMICRO_CODEGEN_VERSION
+#error "the build defines TRAJMICRO_CODEGEN_VERSION (the project version)"
+#endif
 
 namespace trajmicro::codegen {
 namespace {
@@ -30,50 +36,198 @@ bool is_identifier(const std::string& s) {
   return true;
 }
 
-std::string number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 std::string shape_text(const std::vector<std::int64_t>& shape) {
   std::string s = "(";
   for (std::size_t i = 0; i < shape.size(); ++i) s += (i ? ", " : "") + std::to_string(shape[i]);
   return s + ")";
 }
 
+// A float argument: "8.0f" for small integers (readable), else the exact hex float.
+std::string float_literal(float v) {
+  if (std::isfinite(v) && v == static_cast<float>(static_cast<int>(v)) && v > -1e6f && v < 1e6f) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1ff", static_cast<double>(v));
+    return buf;
+  }
+  return hex_float(v);
+}
+
+std::string pointer_text(const std::string& base, const Size& offset) {
+  return offset == Size(0) ? base : base + " + " + offset.cxx();
+}
+
+// Prints the typed op list: kernel calls with their arguments, wrapped under 120 columns, and loops.
+class BodyPrinter {
+ public:
+  BodyPrinter(const KernelTable& kernels, const std::set<std::string>& packed) : kernels_(kernels), packed_(packed) {}
+
+  void print(const std::vector<Stmt>& body, int indent, std::ostringstream& out) const {
+    const std::string pad(static_cast<std::size_t>(indent), ' ');
+    for (const Stmt& s : body) {
+      if (s.is_loop) {
+        out << pad << "for (int " << s.loop.index << " = 0; " << s.loop.index << " < " << s.loop.extent.cxx() << "; ++"
+            << s.loop.index << ") {\n";
+        print(s.loop.body, indent + 2, out);
+        out << pad << "}\n";
+        continue;
+      }
+      const KernelDecl& k = kernels_.at(s.call.kernel);
+      std::vector<std::string> args;
+      std::string slot;
+      for (std::size_t i = 0; i < s.call.args.size(); ++i) {
+        if (k.params[i].second == Param::kHeadSlot) {
+          slot = arg_text(s.call.args[i]);
+        } else {
+          args.push_back(arg_text(s.call.args[i]));
+        }
+      }
+      std::string line = pad + (k.returns_head_entry ? slot + " = " : "") + k.callee + "(";
+      const std::size_t open = line.size();
+      for (std::size_t i = 0; i < args.size(); ++i) {
+        const std::string piece = args[i] + (i + 1 < args.size() ? ", " : ");");
+        if (line.size() + piece.size() > 120 && line.size() > open) {
+          while (!line.empty() && line.back() == ' ') line.pop_back();
+          out << line << "\n";
+          line = std::string(open, ' ');
+        }
+        line += piece;
+      }
+      if (args.empty()) line += ");";
+      out << line << "\n";
+    }
+  }
+
+ private:
+  std::string weight_name(const std::string& name) const {
+    return packed_.count(name) ? packed_weight_id(name) : weight_id(name);
+  }
+  std::string arg_text(const Arg& a) const {
+    switch (a.kind) {
+      case Arg::Kind::kTensor: return pointer_text(a.name, a.value);
+      case Arg::Kind::kWeight: return pointer_text(weight_name(a.name), a.value);
+      case Arg::Kind::kNull: return "nullptr";
+      case Arg::Kind::kSize: return a.value.cxx();
+      case Arg::Kind::kReal: return float_literal(a.real);
+      case Arg::Kind::kWeightValue: return weight_name(a.name) + "[" + a.value.cxx() + "]";
+      case Arg::Kind::kBool: return a.flag ? "true" : "false";
+      case Arg::Kind::kScene: return "scene";
+      case Arg::Kind::kHeadSlot: return "head[" + a.value.cxx() + "][" + a.agent.cxx() + "]";
+    }
+    throw CodegenError("unknown argument kind");
+  }
+  const KernelTable& kernels_;
+  const std::set<std::string>& packed_;
+};
+
+// The weights passed as Linear weights (packed for the fast kernels), and a check that every weight
+// argument names one of the model's tensors and is used in one layout only.
+void collect_weight_uses(const KernelTable& kernels, const std::vector<Stmt>& body, std::set<std::string>& linear,
+                         std::set<std::string>& plain) {
+  for (const Stmt& s : body) {
+    if (s.is_loop) {
+      collect_weight_uses(kernels, s.loop.body, linear, plain);
+      continue;
+    }
+    const KernelDecl& k = kernels.at(s.call.kernel);
+    for (std::size_t i = 0; i < s.call.args.size(); ++i) {
+      const Arg& a = s.call.args[i];
+      if (a.kind != Arg::Kind::kWeight && a.kind != Arg::Kind::kWeightValue) continue;
+      (k.params[i].second == Param::kLinearWeight ? linear : plain).insert(a.name);
+    }
+  }
+}
+
+// FLOPs(n) = c0 + c1 n + c2 n^2 + ...: the text of the polynomial, as C++ or for people.
+std::string polynomial_text(const std::vector<long long>& c, bool cxx) {
+  std::string text;
+  for (std::size_t d = 0; d < c.size(); ++d) {
+    if (c[d] == 0 && (d > 0 || c.size() > 1)) continue;
+    if (!text.empty()) text += " + ";
+    text += std::to_string(c[d]);
+    for (std::size_t p = 0; p < d; ++p) text += cxx ? " * n" : (p == 0 ? " n" : "");
+    if (!cxx && d >= 2) {
+      text += '^';  // appended piecewise: GCC 12's -Wrestrict misfires on "literal" + std::string
+      text += std::to_string(d);
+    }
+  }
+  return text;
+}
+
+double polynomial_at(const std::vector<long long>& c, double n) {
+  double v = 0.0, power = 1.0;
+  for (long long coefficient : c) {
+    v += static_cast<double>(coefficient) * power;
+    power *= n;
+  }
+  return v;
+}
+
 }  // namespace
 
-GeneratedFiles emit_sgcn(const host::SgcnSpec& spec, const host::SgcnWeights& weights, const EmitOptions& options) {
+std::string weight_id(const std::string& name) {
+  std::string id = "w_" + name;
+  std::replace(id.begin(), id.end(), '.', '_');
+  return id;
+}
+
+std::string packed_weight_id(const std::string& name) { return weight_id(name) + "_io"; }
+
+GeneratedFiles emit_model(const ModelSource& source, const EmitOptions& options) {
   if (!is_identifier(options.name)) throw CodegenError("model name '" + options.name + "' is not a C++ identifier");
   if (options.kernels != "ref" && options.kernels != "fast") throw CodegenError("kernels must be ref or fast");
   if (options.c_max_samples < 1 || options.c_max_samples > kMaxCSamples) {
     throw CodegenError("C API samples " + std::to_string(options.c_max_samples) + " outside [1, " +
                        std::to_string(kMaxCSamples) + "]");
   }
-  const bool packed = options.kernels == "fast";
-  const Graph graph = build_sgcn_graph(spec, options.max_agents, packed);
+  if (options.max_agents < kMinMaxAgents || options.max_agents > kMaxMaxAgents) {
+    throw CodegenError("MaxAgents " + std::to_string(options.max_agents) + " outside [" + std::to_string(kMinMaxAgents) +
+                       ", " + std::to_string(kMaxMaxAgents) + "]");
+  }
+  const bool fast = options.kernels == "fast";
+  const BuiltModel model = source.build(options.max_agents, fast);
+  const Graph& graph = model.graph;
+  const ModelFacts& facts = model.facts;
   const MemoryPlan plan = plan_arena(graph, kArenaAlignFloats);
-  const Flops flops = graph.total_flops();
+
+  Size flops;
+  std::size_t scratch_bytes = 0;
+  std::set<std::string> linear, plain;
+  for (const Op& op : graph.ops) {
+    flops += count_flops(model.kernels, op.body);
+    scratch_bytes = std::max(scratch_bytes, max_scratch_bytes(model.kernels, op.body));
+    collect_weight_uses(model.kernels, op.body, linear, plain);
+  }
+  const std::vector<long long> flop_terms = flops.coefficients("n");
+  std::set<std::string> weight_names;
+  for (const auto& w : model.weights) weight_names.insert(w.name);
+  for (const auto& name : linear) {
+    if (plain.count(name)) throw CodegenError("weight '" + name + "' is used both as a Linear weight and in its stored layout");
+  }
+  for (const auto* uses : {&linear, &plain}) {
+    for (const auto& name : *uses) {
+      if (!weight_names.count(name)) throw CodegenError("the op graph uses weight '" + name + "', which the model lacks");
+    }
+  }
+  const std::set<std::string> packed = fast ? linear : std::set<std::string>{};
+  const std::size_t kernel_scratch = fast ? scratch_bytes : 0;
 
   std::size_t weight_floats = 0;
-  for (const auto& [name, shape] : spec.tensors) weight_floats += weights[name].size();
+  for (const auto& w : model.weights) weight_floats += w.values.size();
   const std::size_t arena_bytes = plan.arena_floats * sizeof(float);
   const std::size_t weight_bytes = weight_floats * sizeof(float);
 
   std::ostringstream banner;
-  banner << "// Generated by trajmicro-codegen; do not edit (the build regenerates it).\n"
+  banner << "// Generated by trajmicro-codegen " << TRAJMICRO_CODEGEN_VERSION << "; do not edit (the build regenerates it).\n"
          << "//   spec:    " << options.spec_label << "\n"
-         << "//   weights: " << options.weights_label << " (sha256 " << spec.sha256 << ")\n"
-         << "// Model: " << spec.model << " (" << (spec.class_features ? "class features" : "no class features") << ", "
-         << (spec.mask == host::MaskKind::kFixed ? "fixed 0.5 mask" : "adaptive head-mean mask")
-         << "), MaxAgents = " << options.max_agents << ", kernels: " << options.kernels << ".\n"
+         << "//   weights: " << options.weights_label << " (sha256 " << options.weights_sha256 << ")\n"
+         << "// Model: " << facts.model << " (" << facts.description << "), MaxAgents = " << options.max_agents
+         << ", kernels: " << options.kernels << ".\n"
          << "// Footprint: weights " << weight_bytes << " bytes (" << weight_floats << " const floats), arena "
-         << arena_bytes << " bytes (" << plan.unshared_floats * sizeof(float) << " without reuse).\n"
+         << arena_bytes << " bytes (" << plan.unshared_floats * sizeof(float) << " without reuse), kernel scratch "
+         << kernel_scratch << " bytes of stack.\n"
          << "// The arena is held by the live set of \"" << plan.peak_op << "\":\n//  ";
   for (const auto& t : plan.peak_tensors) banner << " " << t << " (" << graph.tensor(t).floats * sizeof(float) << " B)";
-  banner << "\n// FLOPs of one forward with n live agents: " << number(flops.c0) << " + " << number(flops.c1) << " n + "
-         << number(flops.c2) << " n^2.\n";
+  banner << "\n// FLOPs of one forward with n live agents: " << polynomial_text(flop_terms, false) << ".\n";
 
   const std::string ns = "trajmicro::models::" + options.name;
   std::ostringstream h;
@@ -84,16 +238,19 @@ GeneratedFiles emit_sgcn(const host::SgcnSpec& spec, const host::SgcnWeights& we
     << "#include \"trajmicro/status.hpp\"\n\n"
     << "namespace " << ns << " {\n\n"
     << "inline constexpr int kMaxAgents = " << options.max_agents << ";\n"
-    << "inline constexpr bool kClassFeatures = " << (spec.class_features ? "true" : "false") << ";\n"
+    << "inline constexpr bool kClassFeatures = " << (facts.class_features ? "true" : "false") << ";\n"
     << "// Scene coordinates are model units: source units divided by this (10 for SDD pixels).\n"
-    << "inline constexpr float kCoordinateDivisor = " << hex_float(spec.coordinate_divisor) << ";\n"
+    << "inline constexpr float kCoordinateDivisor = " << hex_float(facts.coordinate_divisor) << ";\n"
     << "inline constexpr std::size_t kArenaFloats = " << plan.arena_floats << ";\n"
     << "inline constexpr std::size_t kArenaBytes = kArenaFloats * sizeof(float);\n"
     << "inline constexpr std::size_t kWeightFloats = " << weight_floats << ";\n"
     << "inline constexpr std::size_t kWeightBytes = kWeightFloats * sizeof(float);\n"
-    << "// Floating-point operations of one forward pass with n live agents, counted from the op graph.\n"
+    << "// Stack the kernels' local blocks take at most, beyond the call frames (their declarations).\n"
+    << "inline constexpr std::size_t kKernelScratchBytes = " << kernel_scratch << ";\n"
+    << "// Floating-point operations of one forward pass with n live agents: the kernels' declared\n"
+    << "// counts summed over the op list.\n"
     << "constexpr double forward_flops(int n) {\n"
-    << "  return " << number(flops.c0) << " + " << number(flops.c1) << " * n + " << number(flops.c2) << " * n * n;\n"
+    << "  return " << polynomial_text(flop_terms, true) << ";\n"
     << "}\n\n"
     << "using Input = Scene<kMaxAgents>;\n\n"
     << "struct Output {\n"
@@ -130,26 +287,26 @@ GeneratedFiles emit_sgcn(const host::SgcnSpec& spec, const host::SgcnWeights& we
   std::ostringstream c;
   c << banner.str() << "#include \"" << options.name << ".hpp\"\n\n"
     << "#include <cstring>\n\n"
-    << (options.kernels == "ref" ? "#include \"trajmicro/kernels/reference.hpp\"\n" : "#include \"trajmicro/kernels/fast.hpp\"\n")
-    << "#include \"trajmicro/sampling.hpp\"\n"
-    << "#include \"trajmicro/sgcn_features.hpp\"\n"
-    << "#include \"trajmicro/validate.hpp\"\n"
+    << (fast ? "#include \"trajmicro/kernels/fast.hpp\"\n" : "#include \"trajmicro/kernels/reference.hpp\"\n")
+    << "#include \"trajmicro/sampling.hpp\"\n";
+  for (const auto& include : model.includes) c << "#include \"" << include << "\"\n";
+  c << "#include \"trajmicro/validate.hpp\"\n"
     << "#include \"" << options.name << "_c.h\"\n\n"
     << "namespace " << ns << " {\n"
     << "namespace {\n\n"
     << "namespace k = ::trajmicro::kernels::" << options.kernels << ";\n\n";
-  for (const auto& [name, shape] : spec.tensors) {
-    // The 2-D tensors are the Linear weights; the fast kernels take them packed as (in, out).
-    const bool pack = packed && shape.size() == 2;
-    std::vector<float> values = weights[name];
+  for (const auto& w : model.weights) {
+    const bool pack = packed.count(w.name) > 0;
+    std::vector<float> values = w.values;
     if (pack) {
-      const std::size_t out = static_cast<std::size_t>(shape[0]), in = static_cast<std::size_t>(shape[1]);
+      if (w.shape.size() != 2) throw CodegenError("Linear weight '" + w.name + "' is not 2-D");
+      const std::size_t out = static_cast<std::size_t>(w.shape[0]), in = static_cast<std::size_t>(w.shape[1]);
       for (std::size_t o = 0; o < out; ++o) {
-        for (std::size_t k = 0; k < in; ++k) values[k * out + o] = weights[name][o * in + k];
+        for (std::size_t k = 0; k < in; ++k) values[k * out + o] = w.values[o * in + k];
       }
     }
-    c << "// " << name << " " << shape_text(shape) << (pack ? ", packed as (in, out)" : "") << "\n"
-      << "alignas(16) const float " << (pack ? packed_weight_id(name) : weight_id(name)) << "[" << values.size() << "] = {";
+    c << "// " << w.name << " " << shape_text(w.shape) << (pack ? ", packed as (in, out)" : "") << "\n"
+      << "alignas(16) const float " << (pack ? packed_weight_id(w.name) : weight_id(w.name)) << "[" << values.size() << "] = {";
     for (std::size_t i = 0; i < values.size(); ++i) {
       c << (i % 6 == 0 ? "\n    " : " ") << hex_float(values[i]) << (i + 1 < values.size() ? "," : "");
     }
@@ -161,14 +318,20 @@ GeneratedFiles emit_sgcn(const host::SgcnSpec& spec, const host::SgcnWeights& we
     << "  const Status status = validate_scene(scene);\n"
     << "  if (status != Status::kOk) return status;\n"
     << "  const int n = scene.live_agents();\n"
-    << "  // Arena tensors: offset and capacity in floats, shape, ops during which it is live.\n";
-  for (const auto& t : graph.tensors) {
-    const Lifetime& l = plan.lifetime.at(t.name);
-    c << "  float* const " << t.name << " = arena + " << plan.offset.at(t.name) << ";  // " << t.floats << " " << t.shape
+    << "  // Arena tensors by offset: offset and capacity in floats, shape, the ops during which it is live.\n";
+  std::vector<const Tensor*> by_offset;
+  for (const auto& t : graph.tensors) by_offset.push_back(&t);
+  std::stable_sort(by_offset.begin(), by_offset.end(),
+                   [&](const Tensor* a, const Tensor* b) { return plan.offset.at(a->name) < plan.offset.at(b->name); });
+  for (const Tensor* t : by_offset) {
+    const Lifetime& l = plan.lifetime.at(t->name);
+    c << "  float* const " << t->name << " = arena + " << plan.offset.at(t->name) << ";  // " << t->floats << " " << t->shape
       << ", ops " << l.first << "-" << l.last << "\n";
   }
+  const BodyPrinter printer(model.kernels, packed);
   for (std::size_t i = 0; i < graph.ops.size(); ++i) {
-    c << "\n  // op " << i << ": " << graph.ops[i].title << "\n" << graph.ops[i].code;
+    c << "\n  // op " << i << ": " << graph.ops[i].title << "\n";
+    printer.print(graph.ops[i].body, 2, c);
   }
   c << "  return Status::kOk;\n"
     << "}\n\n"
@@ -238,9 +401,9 @@ GeneratedFiles emit_sgcn(const host::SgcnSpec& spec, const host::SgcnWeights& we
      << "#define " << upper << "_MAX_AGENTS " << options.max_agents << "\n"
      << "#define " << upper << "_MAX_SAMPLES " << options.c_max_samples << "\n"
      << "#define " << upper << "_ARENA_FLOATS " << plan.arena_floats << "\n"
-     << "#define " << upper << "_CLASS_FEATURES " << (spec.class_features ? 1 : 0) << "\n"
+     << "#define " << upper << "_CLASS_FEATURES " << (facts.class_features ? 1 : 0) << "\n"
      << "/* Scene coordinates are model units: source units divided by this (10 for SDD pixels). */\n"
-     << "#define " << upper << "_COORDINATE_DIVISOR " << hex_float(spec.coordinate_divisor) << "\n\n"
+     << "#define " << upper << "_COORDINATE_DIVISOR " << hex_float(facts.coordinate_divisor) << "\n\n"
      << "/* One window's observed tracks: rows 0..num_agents-1 live, positions oldest first; every live\n"
      << " * agent needs observed_mask TRAJMICRO_ALL_OBSERVED, a unique id and a class id (or NO_CLASS). */\n"
      << "typedef struct " << cn << "_scene {\n"
@@ -281,15 +444,16 @@ GeneratedFiles emit_sgcn(const host::SgcnSpec& spec, const host::SgcnWeights& we
      << "#endif\n";
 
   std::ostringstream r;
-  r << options.name << ": " << spec.model << ", MaxAgents " << options.max_agents << ", kernels " << options.kernels << "\n"
+  r << options.name << ": " << facts.model << ", MaxAgents " << options.max_agents << ", kernels " << options.kernels << "\n"
     << "  weights " << weight_bytes << " B (" << weight_floats << " floats)\n"
     << "  arena   " << arena_bytes << " B planned, " << plan.unshared_floats * sizeof(float) << " B without reuse\n"
+    << "  kernel scratch " << kernel_scratch << " B of stack\n"
     << "  largest live set at: " << plan.peak_op << "\n";
   for (const auto& t : plan.peak_tensors) r << "    " << t << " " << graph.tensor(t).floats * sizeof(float) << " B\n";
-  r << "  FLOPs(n) = " << number(flops.c0) << " + " << number(flops.c1) << " n + " << number(flops.c2) << " n^2:";
+  r << "  FLOPs(n) = " << polynomial_text(flop_terms, false) << ":";
   for (int n : {2, 4, 8, 16, 32, 64}) {
     char text[48];
-    std::snprintf(text, sizeof text, "  n=%d %.2f M", n, flops.at(n) / 1e6);
+    std::snprintf(text, sizeof text, "  n=%d %.2f M", n, polynomial_at(flop_terms, n) / 1e6);
     if (n <= options.max_agents) r << text;
   }
   r << "\n";

@@ -1,5 +1,7 @@
 #include "trajmicro/codegen/graph.hpp"
 
+#include "trajmicro/codegen/kernels.hpp"
+
 #include <algorithm>
 #include <set>
 
@@ -11,17 +13,136 @@ bool overlaps(const Lifetime& a, const Lifetime& b) { return a.first <= b.last &
 
 }  // namespace
 
+Arg tensor(const std::string& name, const Size& offset) {
+  Arg a;
+  a.kind = Arg::Kind::kTensor;
+  a.name = name;
+  a.value = offset;
+  return a;
+}
+
+Arg weight(const std::string& name, const Size& offset) {
+  Arg a = tensor(name, offset);
+  a.kind = Arg::Kind::kWeight;
+  return a;
+}
+
+Arg null() { return Arg{}; }
+
+Arg size(const Size& value) {
+  Arg a;
+  a.kind = Arg::Kind::kSize;
+  a.value = value;
+  return a;
+}
+
+Arg real(float value) {
+  Arg a;
+  a.kind = Arg::Kind::kReal;
+  a.real = value;
+  return a;
+}
+
+Arg weight_value(const std::string& name, const Size& index) {
+  Arg a = tensor(name, index);
+  a.kind = Arg::Kind::kWeightValue;
+  return a;
+}
+
+Arg flag(bool value) {
+  Arg a;
+  a.kind = Arg::Kind::kBool;
+  a.flag = value;
+  return a;
+}
+
+Arg scene() {
+  Arg a;
+  a.kind = Arg::Kind::kScene;
+  return a;
+}
+
+Arg head_slot(const Size& step, const Size& agent) {
+  Arg a;
+  a.kind = Arg::Kind::kHeadSlot;
+  a.value = step;
+  a.agent = agent;
+  return a;
+}
+
+Call call(const std::string& kernel, std::vector<Arg> args) { return Call{kernel, std::move(args)}; }
+
+Loop loop(const std::string& index, const Size& extent, std::vector<Stmt> body) {
+  return Loop{index, extent, std::move(body)};
+}
+
+namespace {
+
+bool accepts(Param param, Arg::Kind kind) {
+  using K = Arg::Kind;
+  switch (param) {
+    case Param::kIn: return kind == K::kTensor || kind == K::kWeight || kind == K::kNull;
+    case Param::kOut:
+    case Param::kInOut: return kind == K::kTensor;
+    case Param::kLinearWeight: return kind == K::kWeight;
+    case Param::kSize: return kind == K::kSize;
+    case Param::kFloat: return kind == K::kReal || kind == K::kWeightValue;
+    case Param::kBool: return kind == K::kBool;
+    case Param::kScene: return kind == K::kScene;
+    case Param::kHeadSlot: return kind == K::kHeadSlot;
+  }
+  return false;
+}
+
+// Program order: a tensor is one of the op's reads when some call reads it before any call of the
+// op has written it.
+void collect_uses(const KernelTable& kernels, const std::vector<Stmt>& body, const std::string& title,
+                  std::vector<std::string>& reads, std::vector<std::string>& writes) {
+  auto note = [](std::vector<std::string>& list, const std::string& name) {
+    if (std::find(list.begin(), list.end(), name) == list.end()) list.push_back(name);
+  };
+  for (const Stmt& s : body) {
+    if (s.is_loop) {
+      collect_uses(kernels, s.loop.body, title, reads, writes);
+      continue;
+    }
+    const KernelDecl& k = kernels.at(s.call.kernel);
+    if (k.params.size() != s.call.args.size()) {
+      throw CodegenError("op '" + title + "': " + s.call.kernel + " takes " + std::to_string(k.params.size()) +
+                         " arguments, not " + std::to_string(s.call.args.size()));
+    }
+    for (std::size_t i = 0; i < k.params.size(); ++i) {
+      const Arg& a = s.call.args[i];
+      const Param p = k.params[i].second;
+      if (!accepts(p, a.kind)) {
+        throw CodegenError("op '" + title + "': argument '" + k.params[i].first + "' of " + s.call.kernel + " has the wrong kind");
+      }
+      if (a.kind != Arg::Kind::kTensor) continue;
+      const bool written_before = std::find(writes.begin(), writes.end(), a.name) != writes.end();
+      if ((p == Param::kIn || p == Param::kInOut) && !written_before) note(reads, a.name);
+    }
+    for (std::size_t i = 0; i < k.params.size(); ++i) {
+      const Param p = k.params[i].second;
+      if (s.call.args[i].kind == Arg::Kind::kTensor && (p == Param::kOut || p == Param::kInOut)) note(writes, s.call.args[i].name);
+    }
+  }
+}
+
+}  // namespace
+
+Op make_op(const KernelTable& kernels, std::string title, std::vector<Stmt> body) {
+  Op op;
+  op.title = std::move(title);
+  op.body = std::move(body);
+  collect_uses(kernels, op.body, op.title, op.reads, op.writes);
+  return op;
+}
+
 const Tensor& Graph::tensor(const std::string& name) const {
   for (const auto& t : tensors) {
     if (t.name == name) return t;
   }
   throw CodegenError("graph has no tensor '" + name + "'");
-}
-
-Flops Graph::total_flops() const {
-  Flops f;
-  for (const auto& op : ops) f += op.flops;
-  return f;
 }
 
 std::map<std::string, Lifetime> tensor_lifetimes(const Graph& graph) {

@@ -1,7 +1,8 @@
 // trajmicro-codegen: model spec + safetensors weights -> static-allocation C++17 forward pass.
 //   trajmicro-codegen --spec S.json [--weights W.safetensors] --max-agents M --name N --out-dir D
 //                     [--kernels ref|fast] [--c-samples K] [--report]
-// Writes D/N.hpp, D/N.cpp and D/N_c.h (the C interface) (only when their contents change, so a rebuild stays incremental).
+// Writes D/N.hpp, D/N.cpp and D/N_c.h (the C interface), only when their contents change, so a
+// rebuild stays incremental. The spec's "model" field picks the family (codegen/models/<family>).
 // Refuses, with a message naming the problem, a malformed spec or weights file, weights whose
 // sha256 differs from the spec's, a MaxAgents outside the supported range and non-finite weights.
 #include <CLI/CLI.hpp>
@@ -9,12 +10,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 
-#include "trajmicro/codegen/sgcn.hpp"
-#include "trajmicro/host/safetensors.hpp"
-#include "trajmicro/host/sgcn_spec.hpp"
+#include "trajmicro/codegen/emit.hpp"
+#include "trajmicro/codegen/family.hpp"
 #include "trajmicro/host/sha256.hpp"
 
 namespace fs = std::filesystem;
@@ -53,14 +54,16 @@ int main(int argc, char** argv) {
   app.add_flag("--report", report, "print the footprint and FLOP summary");
   CLI11_PARSE(app, argc, argv);
   try {
-    const host::SgcnSpec spec = host::SgcnSpec::load(spec_path);
-    const fs::path weights_file = weights_path.empty() ? spec.weights : fs::path(weights_path);
+    // The family is the one that reads the spec's "model"; the weights must be the spec's.
+    const codegen::SpecHeader header = codegen::read_spec_header(spec_path);
+    const codegen::Family& family = codegen::family_for_model(header.model);
+    const fs::path weights_file = weights_path.empty() ? header.weights : fs::path(weights_path);
     const std::string digest = host::sha256_of_file(weights_file);
-    if (digest != spec.sha256) {
+    if (digest != header.sha256) {
       throw codegen::CodegenError(weights_file.string() + " has sha256 " + digest + ", but " + spec_path + " expects " +
-                                  spec.sha256 + ": these are not the weights the spec describes");
+                                  header.sha256 + ": these are not the weights the spec describes");
     }
-    const host::SgcnWeights weights = host::load_sgcn_weights(spec, host::SafetensorsFile::load(weights_file));
+    const std::unique_ptr<codegen::ModelSource> source = family.load(spec_path, weights_file);
     codegen::EmitOptions options;
     options.name = name;
     options.max_agents = max_agents;
@@ -68,7 +71,8 @@ int main(int argc, char** argv) {
     options.c_max_samples = c_samples;
     options.spec_label = fs::path(spec_path).filename().string();
     options.weights_label = weights_file.filename().string();
-    const codegen::GeneratedFiles files = codegen::emit_sgcn(spec, weights, options);
+    options.weights_sha256 = header.sha256;
+    const codegen::GeneratedFiles files = codegen::emit_model(*source, options);
     fs::create_directories(out_dir);
     write_if_changed(fs::path(out_dir) / (name + ".hpp"), files.header);
     write_if_changed(fs::path(out_dir) / (name + ".cpp"), files.source);

@@ -87,8 +87,6 @@ inline V prelu_lanes(V v, V slope) {
 // taps run over the full row: a border tap adds w * 0 = +-0, which leaves the sum unchanged (it
 // starts at +0 and never becomes -0; the weights are finite), exactly like the reference's skipped
 // tap.
-constexpr int kMaxPaddedRows = 64;
-constexpr int kTcnWidth = 16;
 // The `rows` rows of 16 of x, each between two zeros.
 inline void pad_rows16(const float* __restrict x, int rows, float (*__restrict padded)[kTcnWidth + 2]) {
   for (int row = 0; row < rows; ++row) {
@@ -106,6 +104,7 @@ void conv3x3_prelu_rows16(const float* __restrict x, int in_channels, int height
   constexpr int kBlock = 12 / kVecPerRow;
   const int plane = height * kW;
   float padded[kMaxPaddedRows][kW + 2];
+  static_assert(sizeof padded <= kConv3x3PreluScratchBytes, "declared scratch");
   pad_rows16(x, in_channels * height, padded);
   const VF slope_v = splat<VF>(slope);
   for (int co = 0; co < out_channels; co += kBlock) {
@@ -166,6 +165,7 @@ void conv3x3_prelu_rows16_scalar(const float* __restrict x, int in_channels, int
   constexpr int kBlock = 2;
   const int plane = height * kW;
   float padded[kMaxPaddedRows][kW + 2];
+  static_assert(sizeof padded <= kConv3x3PreluScratchBytes, "declared scratch");
   pad_rows16(x, in_channels * height, padded);
   for (int co = 0; co < out_channels; co += kBlock) {
     const int count = min_int(kBlock, out_channels - co);
@@ -212,6 +212,7 @@ void conv3x3_prelu_any(const float* __restrict x, int in_channels, int height, i
                        const float* __restrict b, int out_channels, float slope, bool residual, float* __restrict y) {
   const int plane = height * width;
   float acc[kMaxRowLength];
+  static_assert(sizeof acc <= kConv3x3PreluScratchBytes, "declared scratch");
   for (int co = 0; co < out_channels; ++co) {
     for (int r = 0; r < height; ++r) {
       for (int c = 0; c < width; ++c) acc[c] = 0.0f;
@@ -270,7 +271,6 @@ inline void linear_block_sums(const float* const (&xr)[kRows], int in, const flo
   }
 }
 
-constexpr int kMaxNarrowIn = 32;
 #if defined(TRAJMICRO_FLOAT_SIMD)
 constexpr bool kNarrowPath = true;
 #else
@@ -283,6 +283,7 @@ void linear_narrow(const float* __restrict x, int rows, int in, int x_row_stride
   constexpr int kRows = 4;
   float w_padded[kMaxNarrowIn][kWidth];
   float b_padded[kWidth];
+  static_assert(sizeof w_padded + sizeof b_padded + sizeof(float) * kWidth <= kLinearScratchBytes, "declared scratch");
   for (int k = 0; k < in; ++k) {
     for (int o = 0; o < kWidth; ++o) w_padded[k][o] = o < out ? w_io[k * out + o] : 0.0f;
   }
@@ -413,13 +414,13 @@ void linear_prelu(const float* x, int rows, int in, const float* w_io, const flo
 // lanes, 4 x 2 with 8); then the softmax of each row as in the reference.
 #if defined(TRAJMICRO_FLOAT_SIMD)
 void attention_scores(const float* q, const float* k, int len, int heads, int head_dim, float scale, float* scores) {
-  constexpr int kKeys = 16;
+  constexpr int kKeys = kAttentionKeyBlock;
   constexpr int kVec = kKeys / kLanes;
   constexpr int kQueries = 8 / kVec;
-  constexpr int kMaxHeadDim = 64;
   const int width = heads * head_dim;
   const VF scale_v = splat<VF>(scale);
   float kt[kMaxHeadDim * kKeys];
+  static_assert(sizeof kt + sizeof(float) * kKeys <= kAttentionScoresScratchBytes, "declared scratch");
   for (int h = 0; h < heads; ++h) {
     for (int j0 = 0; j0 < len; j0 += kKeys) {
       const int nj = min_int(kKeys, len - j0);
@@ -454,11 +455,11 @@ void attention_scores(const float* q, const float* k, int len, int heads, int he
 #else
 // Scalar targets: one query at a time, its 16 sums in registers.
 void attention_scores(const float* q, const float* k, int len, int heads, int head_dim, float scale, float* scores) {
-  constexpr int kBlock = 16;
-  constexpr int kMaxHeadDim = 64;
+  constexpr int kBlock = kAttentionKeyBlock;
   const int width = heads * head_dim;
   float kt[kMaxHeadDim * kBlock];
   float acc[kBlock];
+  static_assert(sizeof kt + sizeof acc <= kAttentionScoresScratchBytes, "declared scratch");
   for (int h = 0; h < heads; ++h) {
     for (int j0 = 0; j0 < len; j0 += kBlock) {
       const int nj = min_int(kBlock, len - j0);
@@ -484,8 +485,9 @@ void attention_scores(const float* q, const float* k, int len, int heads, int he
 // Reference: for co, p: sum over ci. Here: for co, chunks of 64 positions: for ci: for p.
 void conv1x1(const float* x, int in_channels, int x_channel_stride, int plane, const float* w, const float* b,
              int out_channels, int y_channel_stride, float* y) {
-  constexpr int kChunk = 64;
+  constexpr int kChunk = kConv1x1Chunk;
   float acc[kChunk];
+  static_assert(sizeof acc <= kConv1x1ScratchBytes, "declared scratch");
   for (int co = 0; co < out_channels; ++co) {
     for (int p0 = 0; p0 < plane; p0 += kChunk) {
       const int np = min_int(kChunk, plane - p0);
@@ -542,7 +544,6 @@ void fusion_channel(const float* x, int channels, int x_channel_stride, int plan
 // the sum unchanged like the TCN's (see conv3x3_prelu_rows16).
 namespace {
 
-constexpr int kMaskChannels = 4;
 constexpr int kMaxBlockColumns = 32;
 alignas(32) constexpr float kZeroRow[kMaxBlockColumns] = {};
 
@@ -678,6 +679,7 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
   }
   const int plane = height * width;
   float padded[kC][kMaxRowLength + 2];
+  static_assert(sizeof padded <= kAsymmetricConvScratchBytes, "declared scratch");
   for (int r = 0; r < height; ++r) {
     for (int ci = 0; ci < kC; ++ci) {
       padded[ci][0] = 0.0f;

@@ -8,7 +8,9 @@
 
 #include "../support/golden.hpp"
 #include "trajmicro/codegen/graph.hpp"
-#include "trajmicro/codegen/sgcn.hpp"
+#include "trajmicro/codegen/emit.hpp"
+#include "trajmicro/codegen/kernels.hpp"
+#include "trajmicro/models/sgcn/graph.hpp"
 
 namespace trajmicro {
 namespace {
@@ -45,7 +47,7 @@ TEST(ArenaPlanner, RandomGraphsNeverShareLiveBytes) {
       g.ops.push_back(op);
     }
     // Every tensor must be used: let a last op write the untouched ones.
-    codegen::Op last{"last", {}, {}, "", {}};
+    codegen::Op last{"last", {}, {}, {}};
     for (const auto& t : g.tensors) {
       if (!written.count(t.name)) last.writes.push_back(t.name);
     }
@@ -60,7 +62,7 @@ TEST(ArenaPlanner, RandomGraphsNeverShareLiveBytes) {
 TEST(ArenaPlanner, ReusesDeadTensorsAndRefusesBrokenGraphs) {
   Graph g;
   g.tensors = {{"a", 100, ""}, {"b", 100, ""}, {"c", 100, ""}};
-  g.ops = {{"make a", {}, {"a"}, "", {}}, {"a to b", {"a"}, {"b"}, "", {}}, {"b to c", {"b"}, {"c"}, "", {}}};
+  g.ops = {{"make a", {}, {"a"}, {}}, {"a to b", {"a"}, {"b"}, {}}, {"b to c", {"b"}, {"c"}, {}}};
   const auto plan = codegen::plan_arena(g, 4);
   EXPECT_EQ(plan.arena_floats, 200u);  // a and c share bytes: a is dead when c is born
   EXPECT_EQ(plan.offset.at("a"), plan.offset.at("c"));
@@ -92,16 +94,19 @@ class Emitter : public ::testing::Test {
     o.weights_label = "sgcn_eth.safetensors";
     return o;
   }
+  codegen::GeneratedFiles emit(const host::SgcnWeights& weights, const codegen::EmitOptions& o) const {
+    return codegen::emit_model(*codegen::sgcn_source(spec_, weights), o);
+  }
   host::SgcnSpec spec_;
   host::SgcnWeights weights_;
 };
 
 TEST_F(Emitter, SameInputsGiveByteIdenticalFiles) {
-  const auto a = codegen::emit_sgcn(spec_, weights_, options(16));
-  const auto b = codegen::emit_sgcn(spec_, weights_, options(16));
+  const auto a = emit(weights_, options(16));
+  const auto b = emit(weights_, options(16));
   EXPECT_EQ(a.header, b.header);
   EXPECT_EQ(a.source, b.source);
-  const auto c = codegen::emit_sgcn(spec_, weights_, options(32));
+  const auto c = emit(weights_, options(32));
   EXPECT_NE(a.source, c.source);
   EXPECT_NE(a.header.find("kMaxAgents = 16"), std::string::npos);
   // Every weight value is in the source exactly once, as a hex float; no absolute path leaks in.
@@ -110,38 +115,42 @@ TEST_F(Emitter, SameInputsGiveByteIdenticalFiles) {
 }
 
 TEST_F(Emitter, ArenaGrowsWithCapacityAndFlopsWithAgents) {
-  const auto g16 = codegen::build_sgcn_graph(spec_, 16, true);
-  const auto g64 = codegen::build_sgcn_graph(spec_, 64, true);
-  EXPECT_LT(codegen::plan_arena(g16, 4).arena_floats, codegen::plan_arena(g64, 4).arena_floats);
-  const auto flops = g64.total_flops();
+  const auto source = codegen::sgcn_source(spec_, weights_);
+  const auto m16 = source->build(16, true);
+  const auto m64 = source->build(64, true);
+  EXPECT_LT(codegen::plan_arena(m16.graph, 4).arena_floats, codegen::plan_arena(m64.graph, 4).arena_floats);
+  codegen::Size flops;
+  for (const auto& op : m64.graph.ops) flops += codegen::count_flops(m64.kernels, op.body);
+  auto at = [&](double n) { return flops.at({{"n", n}}); };
   // About 5 MFLOP at n = 4 and 53 at n = 32 (issue 4); n = 2 at most 1/8 of n = 32.
-  EXPECT_GT(flops.at(4), 4.0e6);
-  EXPECT_LT(flops.at(4), 6.5e6);
-  EXPECT_GT(flops.at(32), 45.0e6);
-  EXPECT_LT(flops.at(32), 65.0e6);
-  EXPECT_LE(flops.at(2) * 8, flops.at(32));
+  EXPECT_GT(at(4), 4.0e6);
+  EXPECT_LT(at(4), 6.5e6);
+  EXPECT_GT(at(32), 45.0e6);
+  EXPECT_LT(at(32), 65.0e6);
+  EXPECT_LE(at(2) * 8, at(32));
+  EXPECT_EQ(flops.symbols(), std::vector<std::string>{"n"});
 }
 
 TEST_F(Emitter, RefusesBadOptionsAndWeights) {
   auto o = options(16);
   o.max_agents = 0;
-  EXPECT_THROW(codegen::emit_sgcn(spec_, weights_, o), CodegenError);
+  EXPECT_THROW(emit(weights_, o), CodegenError);
   o.max_agents = codegen::kMaxMaxAgents + 1;
-  EXPECT_THROW(codegen::emit_sgcn(spec_, weights_, o), CodegenError);
+  EXPECT_THROW(emit(weights_, o), CodegenError);
   o = options(16);
   o.name = "9lives";
-  EXPECT_THROW(codegen::emit_sgcn(spec_, weights_, o), CodegenError);
+  EXPECT_THROW(emit(weights_, o), CodegenError);
   o.name = "has-dash";
-  EXPECT_THROW(codegen::emit_sgcn(spec_, weights_, o), CodegenError);
+  EXPECT_THROW(emit(weights_, o), CodegenError);
   o = options(16);
   o.kernels = "simd";
-  EXPECT_THROW(codegen::emit_sgcn(spec_, weights_, o), CodegenError);
+  EXPECT_THROW(emit(weights_, o), CodegenError);
   auto poisoned = weights_;
   poisoned.tensors["tcn.2.conv.weight"][7] = __builtin_nanf("");
-  EXPECT_THROW(codegen::emit_sgcn(spec_, poisoned, options(16)), CodegenError);
+  EXPECT_THROW(emit(poisoned, options(16)), CodegenError);
   poisoned = weights_;
   poisoned.tensors["output.bias"][0] = __builtin_inff();
-  EXPECT_THROW(codegen::emit_sgcn(spec_, poisoned, options(16)), CodegenError);
+  EXPECT_THROW(emit(poisoned, options(16)), CodegenError);
 }
 
 }  // namespace

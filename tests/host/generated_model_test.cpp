@@ -21,7 +21,7 @@
 #include "sgcn_eth_16_c.h"
 #include "sgcn_eth_16_ref.hpp"
 #include "sgcn_eth_64.hpp"
-#include "trajmicro/host/sgcn_reference.hpp"
+#include "trajmicro/models/sgcn/reference.hpp"
 #include "trajmicro/sampling.hpp"
 #include "trained_model_headers.inc"  // the other trained models' headers (tests/CMakeLists.txt)
 #ifdef TRAJMICRO_HAVE_OFFICIAL_MODEL

@@ -15,7 +15,7 @@
 
 #include "../support/golden.hpp"
 #include "trajmicro/host/safetensors.hpp"
-#include "trajmicro/host/sgcn_spec.hpp"
+#include "trajmicro/models/sgcn/spec.hpp"
 
 namespace trajmicro {
 namespace {

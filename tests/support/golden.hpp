@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "trajmicro/host/safetensors.hpp"
-#include "trajmicro/host/sgcn_spec.hpp"
+#include "trajmicro/models/sgcn/spec.hpp"
 
 namespace trajmicro::test {
 

@@ -15,6 +15,10 @@ namespace trajmicro {
 using StepGaussian = ::trajmicro_step_gaussian;
 static_assert(kPredLen == TRAJMICRO_PRED_LEN, "c_api.h and scene.hpp disagree");
 
+// A head entry from a model's 5 output numbers (mean_dx, mean_dy, log_sx, log_sy, rho_raw) as
+// consecutive floats: how generated forward passes store their output.
+inline StepGaussian step_gaussian(const float* v) { return StepGaussian{v[0], v[1], v[2], v[3], v[4]}; }
+
 template <int MaxAgents, int MaxSamples>
 struct Prediction {
   static_assert(MaxSamples >= 1, "Prediction needs room for at least one sample");

@@ -1,10 +1,13 @@
 // The code generator's op graph and arena planner.
 //
 // A Graph is a straight-line list of ops over named float tensors. Each tensor has a maximum size
-// (at the model's MaxAgents); each op is a block of emitted C++ that reads and writes some
-// tensors. A tensor lives from the first op that touches it to the last; two tensors whose
-// lifetimes overlap never share arena bytes, all others may. In-place updates are expressed by the
-// graph itself (an op that rewrites a tensor it reads, where the builder has proved that legal).
+// (at the model's MaxAgents); each op is a list of statements: kernel calls (a kernel id from the
+// kernel table, kernels.hpp, and typed arguments) and loops around them. The emitter prints the
+// calls; the planner reads which tensors each op reads and writes from the kernels' parameter
+// kinds; FLOPs and scratch come from the kernels' own declarations. A tensor lives from the first
+// op that touches it to the last; two tensors whose lifetimes overlap never share arena bytes, all
+// others may. In-place updates are expressed by the graph itself (an op that rewrites a tensor it
+// reads, where the builder has proved that legal).
 #pragma once
 
 #include <cstddef>
@@ -12,6 +15,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "trajmicro/codegen/size.hpp"
 
 namespace trajmicro::codegen {
 
@@ -26,32 +31,77 @@ struct Tensor {
   std::string shape;  // for the emitted comment, e.g. "(8, 4, n, n)"
 };
 
-// Floating-point operations of an op as a polynomial in the live agent count n.
-struct Flops {
-  double c0 = 0, c1 = 0, c2 = 0;
-  double at(double n) const { return c0 + c1 * n + c2 * n * n; }
-  Flops& operator+=(const Flops& o) {
-    c0 += o.c0;
-    c1 += o.c1;
-    c2 += o.c2;
-    return *this;
-  }
+// One argument of a kernel call. Which kinds a parameter takes is the kernel's declaration.
+struct Arg {
+  enum class Kind {
+    kTensor,       // arena tensor `name` + offset (floats)
+    kWeight,       // weight tensor `name` (spec name) + offset
+    kNull,         // nullptr (an optional pointer, e.g. no bias)
+    kSize,         // an int expression
+    kReal,         // a float literal
+    kWeightValue,  // one float of weight tensor `name`, at index `value`
+    kBool,
+    kScene,        // the validated input scene
+    kHeadSlot,     // head[value][agent]: one step and agent of the output
+  };
+  Kind kind = Kind::kNull;
+  std::string name;
+  Size value;  // offset, size, index or step
+  Size agent;  // kHeadSlot only
+  float real = 0.0f;
+  bool flag = false;
 };
+
+Arg tensor(const std::string& name, const Size& offset = 0);
+Arg weight(const std::string& name, const Size& offset = 0);
+Arg null();
+Arg size(const Size& value);
+Arg real(float value);
+Arg weight_value(const std::string& name, const Size& index = 0);
+Arg flag(bool value);
+Arg scene();
+Arg head_slot(const Size& step, const Size& agent);
+
+struct Call {
+  std::string kernel;  // an id of the kernel table
+  std::vector<Arg> args;
+};
+
+struct Stmt;
+// for (int index = 0; index < extent; ++index) { body }
+struct Loop {
+  std::string index;
+  Size extent;
+  std::vector<Stmt> body;
+};
+struct Stmt {
+  Stmt(Call c) : is_loop(false), call(std::move(c)) {}  // NOLINT: a call is a statement
+  Stmt(Loop l) : is_loop(true), loop(std::move(l)) {}   // NOLINT: so is a loop
+  bool is_loop;
+  Call call;
+  Loop loop;
+};
+
+Call call(const std::string& kernel, std::vector<Arg> args);
+Loop loop(const std::string& index, const Size& extent, std::vector<Stmt> body);
 
 struct Op {
   std::string title;               // one line, becomes the comment above the block
-  std::vector<std::string> reads;  // tensor names
+  std::vector<std::string> reads;  // tensor names (derived from the body by make_op)
   std::vector<std::string> writes;
-  std::string code;                // the block, indented by two spaces, using the tensor names
-  Flops flops;
+  std::vector<Stmt> body;
 };
+
+class KernelTable;
+// An op whose reads and writes are those of its calls' tensor arguments, by parameter kind; checks
+// every call against its kernel's declaration (throws CodegenError).
+Op make_op(const KernelTable& kernels, std::string title, std::vector<Stmt> body);
 
 struct Graph {
   std::vector<Tensor> tensors;
   std::vector<Op> ops;
 
   const Tensor& tensor(const std::string& name) const;
-  Flops total_flops() const;
 };
 
 struct Lifetime {

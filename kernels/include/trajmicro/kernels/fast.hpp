@@ -18,11 +18,30 @@
 // kMaxRowLength.
 #pragma once
 
+#include <cstddef>
+
 #include "trajmicro/kernels/reference.hpp"
 
 namespace trajmicro::kernels::fast {
 
 inline constexpr int kMaxRowLength = 256;  // widest image row / agent set (MaxAgents <= 256)
+inline constexpr int kMaxPaddedRows = 64;  // conv3x3_prelu on rows of 16: in_channels * height
+inline constexpr int kTcnWidth = 16;       // the row width conv3x3_prelu's fast path takes
+inline constexpr int kMaxNarrowIn = 32;    // linear with out < 16 (the output head): inputs
+inline constexpr int kMaxHeadDim = 64;     // attention_scores
+inline constexpr int kAttentionKeyBlock = 16;
+inline constexpr int kMaskChannels = 4;    // asymmetric_conv's fast path
+inline constexpr int kConv1x1Chunk = 64;
+
+// Stack scratch of each hand-tuned kernel: the bytes of its local blocks in its largest variant
+// (CMSIS-NN's *_get_buffer_size habit; fast.cpp static_asserts each block against it). Register
+// blocks of a few vectors are not counted: the painted-stack measurement covers them. The code
+// generator reports the largest over a model's calls (kKernelScratchBytes).
+inline constexpr std::size_t kConv3x3PreluScratchBytes = sizeof(float) * kMaxPaddedRows * (kTcnWidth + 2);
+inline constexpr std::size_t kLinearScratchBytes = sizeof(float) * (kMaxNarrowIn + 2) * 16;
+inline constexpr std::size_t kAttentionScoresScratchBytes = sizeof(float) * (kMaxHeadDim + 1) * kAttentionKeyBlock;
+inline constexpr std::size_t kConv1x1ScratchBytes = sizeof(float) * kConv1x1Chunk;
+inline constexpr std::size_t kAsymmetricConvScratchBytes = sizeof(float) * kMaskChannels * (kMaxRowLength + 2);
 
 // y[r][o] = (sum over k ascending of x[r][k] * w_io[k][o]) + b[o]; w_io is (in, out).
 void linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y);

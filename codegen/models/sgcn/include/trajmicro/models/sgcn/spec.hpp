@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "trajmicro/host/safetensors.hpp"
+#include "trajmicro/models/sgcn/features.hpp"
 
 namespace trajmicro::host {
 
@@ -44,19 +45,21 @@ struct SgcnSpec {
   float coordinate_divisor = 1.0f;  // model units = scene units / divisor
   std::filesystem::path weights;    // resolved against the spec's folder
   std::string sha256;               // of the weights file, lowercase hex
-  std::vector<std::pair<std::string, std::vector<std::int64_t>>> tensors;  // spec order
+  // Every parameter with its shape, sorted by name (nlohmann::json keeps an object's keys sorted,
+  // so this is not the file's order); the generated code emits the weights in this order.
+  std::vector<std::pair<std::string, std::vector<std::int64_t>>> tensors;
   std::map<std::string, std::string> stored_names;
   std::vector<std::string> unused_tensors;
 
-  int input_features() const { return class_features ? 9 : 3; }  // (t + 1, dx, dy[, one-hot 6])
+  int input_features() const { return sgcn_input_features(class_features); }  // (t + 1, dx, dy[, one-hot 6])
   const std::string& stored_name(const std::string& name) const;
 
   // Reads and validates; throws SpecError naming the file and the field.
   static SgcnSpec load(const std::filesystem::path& path);
 };
 
-// Parameter names and shapes the forward pass needs, in a fixed order (the generator emits the
-// weights in this order).
+// Parameter names and shapes the forward pass needs (the spec's tensors must be exactly these), in
+// the order of MODELS.md's layers.
 std::vector<std::pair<std::string, std::vector<std::int64_t>>> sgcn_parameters(bool class_features);
 
 // The model's parameters by our names, float32, checked against the spec and the architecture.

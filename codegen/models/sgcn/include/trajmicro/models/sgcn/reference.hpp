@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "trajmicro/host/sgcn_spec.hpp"
+#include "trajmicro/models/sgcn/spec.hpp"
 #include "trajmicro/scene.hpp"
-#include "trajmicro/sgcn_features.hpp"
+#include "trajmicro/models/sgcn/features.hpp"
 
 namespace trajmicro::host {
 
@@ -24,7 +24,7 @@ class SgcnReference {
  public:
   explicit SgcnReference(SgcnWeights weights) : w_(std::move(weights)) {}
 
-  int input_features() const { return w_.class_features ? 9 : 3; }
+  int input_features() const { return sgcn_input_features(w_.class_features); }
   const SgcnWeights& weights() const { return w_; }
 
   // v: (8, n, input_features()) -> (12, n, 5). With a trace, every named stage is stored in it.

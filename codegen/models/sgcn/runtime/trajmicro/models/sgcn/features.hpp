@@ -11,6 +11,12 @@ namespace trajmicro {
 
 inline constexpr int sgcn_input_features(bool class_features) { return class_features ? 3 + kNumAgentClasses : 3; }
 
+// FLOPs of build_sgcn_input (the two subtractions per step and agent), as the kernels declare theirs.
+template <class N>
+constexpr N build_sgcn_input_flops(N n) {
+  return 2 * kObsLen * n;
+}
+
 template <int MaxAgents>
 void build_sgcn_input(const Scene<MaxAgents>& scene, bool class_features, float* v) {
   const int n = scene.live_agents();

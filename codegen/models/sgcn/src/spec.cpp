@@ -1,4 +1,4 @@
-#include "trajmicro/host/sgcn_spec.hpp"
+#include "trajmicro/models/sgcn/spec.hpp"
 
 #include <nlohmann/json.hpp>
 

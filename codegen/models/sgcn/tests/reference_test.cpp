@@ -1,6 +1,6 @@
 // The C++ float reference against the PyTorch goldens, every named stage of every golden scene,
 // from the golden input (the rule of tests/golden/index.json: |cpp - torch| <= 1e-5 |torch| + 1e-6).
-#include "trajmicro/host/sgcn_reference.hpp"
+#include "trajmicro/models/sgcn/reference.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <memory>
 #include <filesystem>
 
-#include "../support/golden.hpp"
+#include "support/golden.hpp"
 #ifdef TRAJMICRO_HAVE_SHA256
 #include "trajmicro/host/sha256.hpp"
 #endif

@@ -1,5 +1,5 @@
 // The SGCN-family forward pass, step by step as MODELS.md numbers it, from reference kernels only.
-#include "trajmicro/host/sgcn_reference.hpp"
+#include "trajmicro/models/sgcn/reference.hpp"
 
 #include <algorithm>
 

@@ -1,0 +1,38 @@
+# trajmicro_model_family(<family> [RUNTIME <dir>] [HOST_SOURCES <src>...] [CODEGEN_SOURCES <src>...]
+#                        [TESTS <src>...])
+#
+# Called once by each codegen/models/<family>/CMakeLists.txt; the shared build then takes the family
+# with no edit elsewhere (docs/architecture.md):
+#   RUNTIME          firmware-safe headers the generated code includes (C++17, no heap): on
+#                    trajmicro::core's include path and installed with it;
+#   HOST_SOURCES     the family's spec reader and float reference: library trajmicro_<family>_host
+#                    (C++20, public headers in <family>/include), linked into trajmicro::models_host;
+#   CODEGEN_SOURCES  its graph builder, compiled into trajmicro-codegen, which finds it through the
+#                    generated registry (one TRAJMICRO_FAMILY(<family>) line; the function
+#                    `const Family& <family>_family()`);
+#   TESTS            GoogleTest sources added to trajmicro_tests.
+function(trajmicro_model_family family)
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "RUNTIME" "HOST_SOURCES;CODEGEN_SOURCES;TESTS")
+  if(ARG_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "trajmicro_model_family(${family}): unknown arguments ${ARG_UNPARSED_ARGUMENTS}")
+  endif()
+  if(ARG_RUNTIME)
+    target_include_directories(trajmicro_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${ARG_RUNTIME}>)
+    install(DIRECTORY ${ARG_RUNTIME}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
+  if(TARGET trajmicro_host AND ARG_HOST_SOURCES)
+    add_library(trajmicro_${family}_host STATIC ${ARG_HOST_SOURCES})
+    target_include_directories(trajmicro_${family}_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(trajmicro_${family}_host PUBLIC trajmicro_host)
+    target_compile_features(trajmicro_${family}_host PUBLIC cxx_std_20)
+    target_link_libraries(trajmicro_models_host INTERFACE trajmicro_${family}_host)
+  endif()
+  foreach(kind CODEGEN TESTS)
+    set(absolute)
+    foreach(src ${ARG_${kind}_SOURCES} ${ARG_${kind}})
+      list(APPEND absolute ${CMAKE_CURRENT_SOURCE_DIR}/${src})
+    endforeach()
+    set_property(GLOBAL APPEND PROPERTY TRAJMICRO_FAMILY_${kind}_SOURCES ${absolute})
+  endforeach()
+  set_property(GLOBAL APPEND PROPERTY TRAJMICRO_FAMILIES ${family})
+endfunction()

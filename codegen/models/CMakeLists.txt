@@ -1,0 +1,15 @@
+# Every model family: one folder each (docs/architecture.md), taken in name order.
+include(${PROJECT_SOURCE_DIR}/cmake/ModelFamilies.cmake)
+include(GNUInstallDirs)
+if(TARGET trajmicro_host)
+  # Every family's host library (spec reader, float reference), for tests, benchmarks and tools.
+  add_library(trajmicro_models_host INTERFACE)
+  add_library(trajmicro::models_host ALIAS trajmicro_models_host)
+endif()
+file(GLOB family_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT family_dirs)
+foreach(dir ${family_dirs})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
