@@ -16,6 +16,7 @@
 
 #include "trajmicro/codegen/emit.hpp"
 #include "trajmicro/codegen/family.hpp"
+#include "trajmicro/host/model_spec.hpp"
 #include "trajmicro/host/sha256.hpp"
 
 namespace fs = std::filesystem;
@@ -55,7 +56,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     // The family is the one that reads the spec's "model"; the weights must be the spec's.
-    const codegen::SpecHeader header = codegen::read_spec_header(spec_path);
+    const host::ModelSpec header = host::ModelSpec::load(spec_path);
     const codegen::Family& family = codegen::family_for_model(header.model);
     const fs::path weights_file = weights_path.empty() ? header.weights : fs::path(weights_path);
     const std::string digest = host::sha256_of_file(weights_file);

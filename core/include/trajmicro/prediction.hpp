@@ -15,6 +15,8 @@ namespace trajmicro {
 using StepGaussian = ::trajmicro_step_gaussian;
 static_assert(kPredLen == TRAJMICRO_PRED_LEN, "c_api.h and scene.hpp disagree");
 
+inline constexpr int kStepGaussianFloats = 5;  // the numbers of one head entry
+
 // A head entry from a model's 5 output numbers (mean_dx, mean_dy, log_sx, log_sy, rho_raw) as
 // consecutive floats: how generated forward passes store their output.
 inline StepGaussian step_gaussian(const float* v) { return StepGaussian{v[0], v[1], v[2], v[3], v[4]}; }

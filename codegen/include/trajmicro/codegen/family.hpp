@@ -6,7 +6,8 @@
 // the facts the generated header and banner state. Everything after that — arena plan, FLOPs,
 // weights as hex floats, the C++ and C interfaces, the banner, the report — is the shared emitter's
 // (emit.hpp), the same for every family. The generator picks the family by the spec's "model"
-// field; the registry is written by CMake from the family folders (cmake/ModelFamilies.cmake).
+// field (host::ModelSpec, the fields every spec shares); the registry is written by CMake from the
+// family folders (cmake/ModelFamilies.cmake).
 #pragma once
 
 #include <cstdint>
@@ -64,13 +65,5 @@ struct Family {
 // Every family of this build (generated from codegen/models/*), and the one that reads `model`.
 const std::vector<Family>& families();
 const Family& family_for_model(const std::string& model);  // throws CodegenError if none
-
-// The fields every spec has, whatever its family: format, version, model, weights, sha256.
-struct SpecHeader {
-  std::string model;
-  std::filesystem::path weights;  // resolved against the spec's folder
-  std::string sha256;             // of the weights file, lowercase hex
-};
-SpecHeader read_spec_header(const std::filesystem::path& spec);  // throws CodegenError
 
 }  // namespace trajmicro::codegen

@@ -7,6 +7,7 @@
 #include "trajmicro/models/sgcn/graph.hpp"
 
 #include "trajmicro/models/sgcn/features.hpp"
+#include "trajmicro/prediction.hpp"
 
 namespace trajmicro::codegen {
 namespace {
@@ -123,8 +124,8 @@ class SgcnSource : public ModelSource {
         {"tcn_image", kT * kHeads * kGcn, "(8, 4, 16)"},
         {"tcn_a", kP * kHeads * kGcn, "(12, 4, 16)"},
         {"tcn_b", kP * kHeads * kGcn, "(12, 4, 16)"},
-        {"head_tile", kP * kHeads * 5, "(12, 4, 5)"},
-        {"head_mean", 5, "(5)"},
+        {"head_tile", kP * kHeads * kStepGaussianFloats, "(12, 4, 5)"},
+        {"head_mean", kStepGaussianFloats, "(5)"},
     };
     const Size map = n * n;          // one head's (n, n) map
     const Size tmap = kT * kT;       // one head's (8, 8) map
@@ -237,9 +238,10 @@ class SgcnSource : public ModelSource {
       in = out;
     }
     agent.push_back(call("linear", {tensor(in), size(kP * kHeads), size(kGcn), size(kGcn), weight("output.weight"),
-                                    weight("output.bias"), size(5), tensor("head_tile")}));
+                                    weight("output.bias"), size(kStepGaussianFloats), tensor("head_tile")}));
     agent.push_back(loop("p", kP,
-                         {call("mean_of", {tensor("head_tile", p * kHeads * 5), size(kHeads), size(5), size(5), tensor("head_mean")}),
+                         {call("mean_of", {tensor("head_tile", p * kHeads * kStepGaussianFloats), size(kHeads), size(kStepGaussianFloats),
+                                           size(kStepGaussianFloats), tensor("head_mean")}),
                           call("step_gaussian", {tensor("head_mean"), head_slot(p, i)})}));
     g.ops.push_back(make_op(kernels,
                             "MODELS.md steps 8-9: TCN on (8 channels, 4 x 16) per agent, output head, mean over heads -> head",

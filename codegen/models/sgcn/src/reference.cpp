@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "trajmicro/kernels/reference.hpp"
+#include "trajmicro/prediction.hpp"
 
 namespace trajmicro::host {
 namespace {
@@ -210,12 +211,13 @@ void SgcnReference::tcn_stage(const SgcnTrace& in, int n, SgcnTrace& out) const 
 // 9. Output head per (agent, step, head), then the mean over the heads.
 void SgcnReference::head_stage(const SgcnTrace& in, int n, SgcnTrace& out) const {
   const Buffer& tcn = in.at("tcn_output");
-  Buffer per_head = zeros(n * kP * kH * 5);
-  ref::linear(tcn.data(), n * kP * kH, kG, kG, w_.data("output.weight"), w_.data("output.bias"), 5, per_head.data());
-  Buffer result = zeros(kP * n * 5);
+  constexpr int kO = kStepGaussianFloats;
+  Buffer per_head = zeros(n * kP * kH * kO);
+  ref::linear(tcn.data(), n * kP * kH, kG, kG, w_.data("output.weight"), w_.data("output.bias"), kO, per_head.data());
+  Buffer result = zeros(kP * n * kO);
   for (int i = 0; i < n; ++i) {
     for (int p = 0; p < kP; ++p) {
-      ref::mean_of(per_head.data() + (i * kP + p) * kH * 5, kH, 5, 5, result.data() + (p * n + i) * 5);
+      ref::mean_of(per_head.data() + (i * kP + p) * kH * kO, kH, kO, kO, result.data() + (p * n + i) * kO);
     }
   }
   out["head_per_head"] = std::move(per_head);
