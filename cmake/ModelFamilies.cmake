@@ -1,5 +1,6 @@
 # trajmicro_model_family(<family> [RUNTIME <dir>] [HOST_SOURCES <src>...] [CODEGEN_SOURCES <src>...]
-#                        [TESTS <src>...])
+#                        [TESTS <src>...] [MODEL_TESTS <src>...]
+#                        [TEST_MODELS <target> <spec> <max agents> [<target> <spec> <max agents> ...]])
 #
 # Called once by each codegen/models/<family>/CMakeLists.txt; the shared build then takes the family
 # with no edit elsewhere (docs/architecture.md):
@@ -10,9 +11,12 @@
 #   CODEGEN_SOURCES  its graph builder, compiled into trajmicro-codegen, which finds it through the
 #                    generated registry (one TRAJMICRO_FAMILY(<family>) line; the function
 #                    `const Family& <family>_family()`);
-#   TESTS            GoogleTest sources added to trajmicro_tests.
+#   TESTS            GoogleTest sources added to trajmicro_tests;
+#   TEST_MODELS      models the tests generate (trajmicro_add_model, fast kernels) and link, where the
+#                    generator is native; the tests include "<target>.hpp";
+#   MODEL_TESTS      GoogleTest sources that use them (added where they are generated).
 function(trajmicro_model_family family)
-  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "RUNTIME" "HOST_SOURCES;CODEGEN_SOURCES;TESTS")
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "RUNTIME" "HOST_SOURCES;CODEGEN_SOURCES;TESTS;MODEL_TESTS;TEST_MODELS")
   if(ARG_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "trajmicro_model_family(${family}): unknown arguments ${ARG_UNPARSED_ARGUMENTS}")
   endif()
@@ -27,7 +31,18 @@ function(trajmicro_model_family family)
     target_compile_features(trajmicro_${family}_host PUBLIC cxx_std_20)
     target_link_libraries(trajmicro_models_host INTERFACE trajmicro_${family}_host)
   endif()
-  foreach(kind CODEGEN TESTS)
+  list(LENGTH ARG_TEST_MODELS count)
+  math(EXPR remainder "${count} % 3")
+  if(NOT remainder EQUAL 0)
+    message(FATAL_ERROR "trajmicro_model_family(${family}): TEST_MODELS takes <target> <spec> <max agents> triples")
+  endif()
+  set(rest ${ARG_TEST_MODELS})
+  while(rest)
+    list(POP_FRONT rest model_target model_spec model_agents)
+    set_property(GLOBAL APPEND PROPERTY TRAJMICRO_FAMILY_TEST_MODELS
+                 "${model_target}|${CMAKE_CURRENT_SOURCE_DIR}/${model_spec}|${model_agents}")
+  endwhile()
+  foreach(kind CODEGEN TESTS MODEL_TESTS)
     set(absolute)
     foreach(src ${ARG_${kind}_SOURCES} ${ARG_${kind}})
       list(APPEND absolute ${CMAKE_CURRENT_SOURCE_DIR}/${src})
