@@ -1,9 +1,10 @@
-// FNV-1a digest of a predictor's raw head (the five numbers per step and agent, as bits), for the
+// FNV-1a digest (fnv1a.hpp) of a predictor's raw head (the five numbers per step and agent, as bits), for the
 // bit-exactness checks that compare builds, targets and installed packages. Firmware-safe.
 #pragma once
 
 #include <cstdint>
 
+#include "fnv1a.hpp"
 #include "trajmicro/prediction.hpp"
 
 namespace trajmicro::test {
@@ -15,26 +16,18 @@ class OutputDigest {
     for (int p = 0; p < kPredLen; ++p) {
       for (int i = 0; i < n; ++i) {
         const StepGaussian& g = head[p][i];
-        add_float(g.mean_dx);
-        add_float(g.mean_dy);
-        add_float(g.log_sx);
-        add_float(g.log_sy);
-        add_float(g.rho_raw);
+        hash_.add_float(g.mean_dx);
+        hash_.add_float(g.mean_dy);
+        hash_.add_float(g.log_sx);
+        hash_.add_float(g.log_sy);
+        hash_.add_float(g.rho_raw);
       }
     }
   }
-  std::uint32_t value() const { return hash_; }
+  std::uint32_t value() const { return hash_.value(); }
 
  private:
-  void add_float(float v) {
-    std::uint32_t b;
-    __builtin_memcpy(&b, &v, sizeof b);
-    for (int byte = 0; byte < 4; ++byte) {
-      hash_ ^= (b >> (8 * byte)) & 0xffu;
-      hash_ *= 16777619u;
-    }
-  }
-  std::uint32_t hash_ = 2166136261u;
+  Fnv1a hash_;
 };
 
 }  // namespace trajmicro::test

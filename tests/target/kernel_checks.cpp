@@ -1,11 +1,13 @@
 #include "kernel_checks.hpp"
 
-#include "fnv1a.hpp"
+#include "../support/fnv1a.hpp"
 #include "trajmicro/kernels/fast.hpp"
 #include "trajmicro/kernels/reference.hpp"
 
 namespace trajmicro::target {
 namespace {
+
+using test::Fnv1a;
 
 namespace fast = kernels::fast;
 namespace ref = kernels::ref;

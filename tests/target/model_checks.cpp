@@ -3,7 +3,7 @@
 // sampler, digested. Only the models this build generated are compiled in (see CMakeLists.txt).
 #include "model_checks.hpp"
 
-#include "fnv1a.hpp"
+#include "../support/fnv1a.hpp"
 
 #include "../support/scene_builders.hpp"
 #include "trajmicro/prediction.hpp"
@@ -18,6 +18,8 @@
 
 namespace trajmicro::target {
 namespace {
+
+using test::Fnv1a;
 
 constexpr int kCap = 16;
 constexpr int kSamples = 20;

@@ -3,7 +3,7 @@
 #include <cstring>
 
 #include "../support/scene_builders.hpp"
-#include "fnv1a.hpp"
+#include "../support/fnv1a.hpp"
 #include "kernel_checks.hpp"
 #include "model_checks.hpp"
 #include "trajmicro/constant_velocity.hpp"
@@ -15,6 +15,8 @@
 
 namespace trajmicro::target {
 namespace {
+
+using test::Fnv1a;
 
 // Committed digests. If an arithmetic change is deliberate, update the value here together with
 // docs/results.md; every target must then agree on the new value.

@@ -28,7 +28,8 @@ class Size {
   bool uses(const std::string& symbol) const;  // does any monomial contain it?
   std::vector<std::string> symbols() const;    // sorted, each once
 
-  // A C++ expression of type int (symbols as identifiers), highest degree first: "4 * n * t + 1".
+  // A C++ expression of type int (symbols as identifiers), factored by the most shared symbol:
+  // "(4 * t + h) * n * n", "9 * t * n + 1".
   std::string cxx() const;
   // The polynomial in `symbol` alone as coefficients c[d] of symbol^d; throws CodegenError if any
   // other symbol occurs.

@@ -36,7 +36,7 @@ Buffer attention(const SgcnWeights& w, const std::string& branch, const float* x
   Buffer q = zeros(len * kW), k = zeros(len * kW), scores = zeros(kH * len * len);
   ref::linear(e.data(), len, kW, kW, w.data(branch + ".query.weight"), w.data(branch + ".query.bias"), kW, q.data());
   ref::linear(e.data(), len, kW, kW, w.data(branch + ".key.weight"), w.data(branch + ".key.bias"), kW, k.data());
-  ref::attention_scores(q.data(), k.data(), len, kH, kG, 8.0f, scores.data());  // sqrt(model width)
+  ref::attention_scores(q.data(), k.data(), len, kH, kW / kH, 8.0f, scores.data());  // scale sqrt(model width)
   return scores;
 }
 

@@ -1,10 +1,11 @@
-// FNV-1a over exact float bits, shared by the target checks (firmware-safe: no heap, no I/O).
+// FNV-1a over exact float bits, shared by the target checks and the output digests (firmware-safe:
+// no heap, no I/O).
 #pragma once
 
 #include <cstdint>
 #include <cstring>
 
-namespace trajmicro::target {
+namespace trajmicro::test {
 
 class Fnv1a {
  public:
@@ -27,4 +28,4 @@ class Fnv1a {
   std::uint32_t hash_ = 2166136261u;
 };
 
-}  // namespace trajmicro::target
+}  // namespace trajmicro::test
