@@ -14,6 +14,7 @@ Size::Size(long long constant) {
 Size Size::symbol(const std::string& name) {
   Size s;
   s.terms_[{name}] = 1;
+  s.text_ = name;
   return s;
 }
 
@@ -23,10 +24,37 @@ Size operator+(const Size& a, const Size& b) {
     const long long v = (sum.terms_[monomial] += c);
     if (v == 0) sum.terms_.erase(monomial);
   }
+  if (sum.is_constant() || a == Size(0) || b == Size(0)) {
+    sum.text_ = sum.is_constant() ? "" : (a == Size(0) ? b.text_ : a.text_);
+    sum.sum_ = !sum.is_constant() && (a == Size(0) ? b.sum_ : a.sum_);
+  } else {
+    sum.text_ = a.cxx() + " + " + b.cxx();
+    sum.sum_ = true;
+  }
   return sum;
 }
 
 Size operator*(const Size& a, const Size& b) {
+  Size product = Size::product_terms(a, b);
+  if (!product.is_constant()) {
+    if (a == Size(1) || b == Size(1)) {
+      product.text_ = a == Size(1) ? b.text_ : a.text_;
+      product.sum_ = a == Size(1) ? b.sum_ : a.sum_;
+    } else {
+      auto operand = [](const Size& s) {
+        if (!s.sum_) return s.cxx();
+        std::string wrapped(1, '(');  // appended piecewise: GCC 12's -Wrestrict misfires on "(" + std::string
+        wrapped += s.cxx();
+        wrapped += ')';
+        return wrapped;
+      };
+      product.text_ = operand(a) + " * " + operand(b);
+    }
+  }
+  return product;
+}
+
+Size Size::product_terms(const Size& a, const Size& b) {
   Size product;
   for (const auto& [ma, ca] : a.terms_) {
     for (const auto& [mb, cb] : b.terms_) {
@@ -60,70 +88,7 @@ std::vector<std::string> Size::symbols() const {
   return {all.begin(), all.end()};
 }
 
-namespace {
-
-using Terms = std::map<std::vector<std::string>, long long>;
-
-// Factored form: the symbol in the most terms (ties: the first by name) is taken out of them,
-// P = Q * s + R, recursively, so (4 t + h) n n prints as "(4 * t + h) * n * n" and costs the
-// multiplications its structure needs, not one per monomial.
-std::string factored(const Terms& terms, bool* is_sum) {
-  if (terms.empty()) {
-    *is_sum = false;
-    return "0";
-  }
-  std::map<std::string, int> count;
-  for (const auto& [m, c] : terms) {
-    for (const auto& s : std::set<std::string>(m.begin(), m.end())) ++count[s];
-  }
-  std::string pick;
-  int best = 0;
-  for (const auto& [s, k] : count) {
-    if (k > best) pick = s, best = k;
-  }
-  if (best <= 1) {  // no shared symbol: a plain sum of monomials, highest degree first
-    std::vector<std::pair<std::vector<std::string>, long long>> order(terms.begin(), terms.end());
-    std::stable_sort(order.begin(), order.end(), [](const auto& x, const auto& y) { return x.first.size() > y.first.size(); });
-    std::string text;
-    for (const auto& [m, c] : order) {
-      const long long magnitude = c < 0 ? -c : c;
-      text += text.empty() ? (c < 0 ? "-" : "") : (c < 0 ? " - " : " + ");
-      std::string term = (magnitude != 1 || m.empty()) ? std::to_string(magnitude) : "";
-      for (const auto& s : m) term += (term.empty() ? "" : " * ") + s;
-      text += term;
-    }
-    *is_sum = terms.size() > 1;
-    return text;
-  }
-  Terms with, without;
-  for (const auto& [m, c] : terms) {
-    const auto at = std::find(m.begin(), m.end(), pick);
-    if (at == m.end()) {
-      without[m] = c;
-    } else {
-      std::vector<std::string> rest = m;
-      rest.erase(rest.begin() + (at - m.begin()));
-      with[rest] = c;
-    }
-  }
-  bool inner_sum = false;
-  const std::string q = factored(with, &inner_sum);
-  std::string text = q == "1" ? pick : (inner_sum ? "(" + q + ")" : q) + " * " + pick;
-  if (!without.empty()) {
-    bool rest_sum = false;
-    const std::string r = factored(without, &rest_sum);
-    text += r[0] == '-' ? " - " + r.substr(1) : " + " + r;
-  }
-  *is_sum = !without.empty();
-  return text;
-}
-
-}  // namespace
-
-std::string Size::cxx() const {
-  bool is_sum = false;
-  return factored(terms_, &is_sum);
-}
+std::string Size::cxx() const { return is_constant() ? std::to_string(constant()) : text_; }
 
 std::vector<long long> Size::coefficients(const std::string& symbol) const {
   std::vector<long long> c(1, 0);

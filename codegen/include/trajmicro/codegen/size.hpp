@@ -28,8 +28,8 @@ class Size {
   bool uses(const std::string& symbol) const;  // does any monomial contain it?
   std::vector<std::string> symbols() const;    // sorted, each once
 
-  // A C++ expression of type int (symbols as identifiers), factored by the most shared symbol:
-  // "(4 * t + h) * n * n", "9 * t * n + 1".
+  // A C++ expression of type int (symbols as identifiers): the expression as built, with its
+  // constant parts folded ("(t * 4 + h) * n * n").
   std::string cxx() const;
   // The polynomial in `symbol` alone as coefficients c[d] of symbol^d; throws CodegenError if any
   // other symbol occurs.
@@ -37,7 +37,10 @@ class Size {
   double at(const std::map<std::string, double>& values) const;
 
  private:
+  static Size product_terms(const Size& a, const Size& b);
   std::map<std::vector<std::string>, long long> terms_;  // monomial -> coefficient
+  std::string text_;     // the source expression (unused for a constant)
+  bool sum_ = false;     // text_ is a sum at its top level (needs parentheses in a product)
 };
 
 }  // namespace trajmicro::codegen
