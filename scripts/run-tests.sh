@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the dependencies, then builds and runs every test in each build flavour:
+# Installs the dependencies, checks the C/C++ formatting (scripts/check-format.sh), then builds and
+# runs every test in each build flavour:
 #   release (g++ -O3), debug (g++ -O0), asan (ASan + UBSan), clang-release (clang++ -O3),
 #   release-v3 (g++ -O3 -march=x86-64-v3, the 8-lane AVX2 kernels; skipped on a CPU without AVX2),
 #   the full GoogleTest suite each;
@@ -14,6 +15,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
+scripts/check-format.sh
 source scripts/lib/presets.sh
 presets=("$@")
 [ "${#presets[@]}" -gt 0 ] || presets=("${all_presets[@]}")

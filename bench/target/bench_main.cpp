@@ -66,8 +66,8 @@ void make_scene(int n) {
   g_scene.num_agents = n;
   for (int i = 0; i < n; ++i) {
     for (int t = 0; t < kObsLen; ++t) {
-      g_scene.positions[i][t] = Point{0.3f * static_cast<float>(i) + 0.4f * static_cast<float>(t),
-                                      1.0f - 0.1f * static_cast<float>(i * t)};
+      g_scene.positions[i][t] =
+          Point{0.3f * static_cast<float>(i) + 0.4f * static_cast<float>(t), 1.0f - 0.1f * static_cast<float>(i * t)};
     }
     g_scene.observed_mask[i] = Scene<kCap>::kAllObserved;
     g_scene.agent_ids[i] = i;
@@ -116,24 +116,24 @@ int main() {
   auto report_kernel = [loop](const char* name, double per_call, double flops) {
     std::printf("%-28s %10.0f  (%.2f instr/FLOP)\n", name, per_call - loop, (per_call - loop) / flops);
   };
-  report_kernel("linear 32x64->64", instructions_per_call(4, [](int) {
-                  k::linear(g_x, 32, 64, 64, g_w, g_b, 64, g_y);
-                }), 2.0 * 32 * 64 * 64);
-  report_kernel("linear 48x16->5", instructions_per_call(16, [](int) {
-                  k::linear(g_x, 48, 16, 16, g_w, g_b, 5, g_y);
-                }), 2.0 * 48 * 16 * 5);
-  report_kernel("attention_scores n=32", instructions_per_call(4, [](int) {
-                  k::attention_scores(g_x, g_x + 2048, 32, 4, 16, 8.0f, g_y);
-                }), 2.0 * 4 * 32 * 32 * 16);
-  report_kernel("asymmetric_conv 4x32x32", instructions_per_call(4, [](int) {
-                  k::asymmetric_conv(g_x, 4, 32, 32, g_w, g_w + 48, g_b, 0.25f, g_y);
-                }), 4.0 * 32 * 32 * 4 * 2 * 6);
-  report_kernel("aggregate 32x32, 8 features", instructions_per_call(16, [](int) {
-                  k::aggregate(g_z, 32, 32, g_x, 9, 8, g_y);
-                }), 2.0 * 32 * 32 * 8);
-  report_kernel("conv3x3_prelu 12x4x16->12", instructions_per_call(16, [](int) {
-                  k::conv3x3_prelu(g_x, 12, 4, 16, g_w, g_b, 12, 0.25f, true, g_y);
-                }), 2.0 * 12 * 64 * 12 * 9);
+  report_kernel("linear 32x64->64",
+                instructions_per_call(4, [](int) { k::linear(g_x, 32, 64, 64, g_w, g_b, 64, g_y); }),
+                2.0 * 32 * 64 * 64);
+  report_kernel("linear 48x16->5", instructions_per_call(16, [](int) { k::linear(g_x, 48, 16, 16, g_w, g_b, 5, g_y); }),
+                2.0 * 48 * 16 * 5);
+  report_kernel("attention_scores n=32",
+                instructions_per_call(4, [](int) { k::attention_scores(g_x, g_x + 2048, 32, 4, 16, 8.0f, g_y); }),
+                2.0 * 4 * 32 * 32 * 16);
+  report_kernel(
+      "asymmetric_conv 4x32x32",
+      instructions_per_call(4, [](int) { k::asymmetric_conv(g_x, 4, 32, 32, g_w, g_w + 48, g_b, 0.25f, g_y); }),
+      4.0 * 32 * 32 * 4 * 2 * 6);
+  report_kernel("aggregate 32x32, 8 features",
+                instructions_per_call(16, [](int) { k::aggregate(g_z, 32, 32, g_x, 9, 8, g_y); }), 2.0 * 32 * 32 * 8);
+  report_kernel(
+      "conv3x3_prelu 12x4x16->12",
+      instructions_per_call(16, [](int) { k::conv3x3_prelu(g_x, 12, 4, 16, g_w, g_b, 12, 0.25f, true, g_y); }),
+      2.0 * 12 * 64 * 12 * 9);
   report_kernel("sigmoid 4096", instructions_per_call(4, [](int) { k::sigmoid(g_y, 4096); }), 4096.0);
   float log_sigma[kPredLen];
   for (float& v : log_sigma) v = -1.0f;
@@ -160,9 +160,8 @@ int main() {
     char name[40];
     std::snprintf(name, sizeof name, "mcsgcn forward n=%d", n);
     Status status = Status::kOk;
-    const double per_call = instructions_per_call(1, [&status](int) {
-      status = mcsgcn::predict(g_scene, g_prediction, g_mcsgcn_workspace);
-    });
+    const double per_call = instructions_per_call(
+        1, [&status](int) { status = mcsgcn::predict(g_scene, g_prediction, g_mcsgcn_workspace); });
     if (status != Status::kOk) return 3;
     std::printf("%-28s %10.0f  (%.2f MFLOP, %.2f instr/FLOP)\n", name, per_call - loop, mcsgcn::forward_flops(n) / 1e6,
                 (per_call - loop) / mcsgcn::forward_flops(n));

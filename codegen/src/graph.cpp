@@ -115,7 +115,8 @@ void collect_uses(const KernelTable& kernels, const std::vector<Stmt>& body, con
       const Arg& a = s.call.args[i];
       const Param p = k.params[i].second;
       if (!accepts(p, a.kind)) {
-        throw CodegenError("op '" + title + "': argument '" + k.params[i].first + "' of " + s.call.kernel + " has the wrong kind");
+        throw CodegenError("op '" + title + "': argument '" + k.params[i].first + "' of " + s.call.kernel +
+                           " has the wrong kind");
       }
       if (a.kind != Arg::Kind::kTensor) continue;
       const bool written_before = std::find(writes.begin(), writes.end(), a.name) != writes.end();
@@ -123,7 +124,8 @@ void collect_uses(const KernelTable& kernels, const std::vector<Stmt>& body, con
     }
     for (std::size_t i = 0; i < k.params.size(); ++i) {
       const Param p = k.params[i].second;
-      if (s.call.args[i].kind == Arg::Kind::kTensor && (p == Param::kOut || p == Param::kInOut)) note(writes, s.call.args[i].name);
+      if (s.call.args[i].kind == Arg::Kind::kTensor && (p == Param::kOut || p == Param::kInOut))
+        note(writes, s.call.args[i].name);
     }
   }
 }
@@ -195,7 +197,8 @@ MemoryPlan plan_arena(const Graph& graph, std::size_t align_floats) {
     // Busy intervals of the placed tensors that are alive at the same time, by start offset.
     std::vector<std::pair<std::size_t, std::size_t>> busy;
     for (const Tensor* p : placed) {
-      if (overlaps(life, plan.lifetime[p->name])) busy.emplace_back(plan.offset[p->name], plan.offset[p->name] + p->floats);
+      if (overlaps(life, plan.lifetime[p->name]))
+        busy.emplace_back(plan.offset[p->name], plan.offset[p->name] + p->floats);
     }
     std::sort(busy.begin(), busy.end());
     std::size_t at = 0;
@@ -223,7 +226,8 @@ MemoryPlan plan_arena(const Graph& graph, std::size_t align_floats) {
     if (live > peak) {
       peak = live;
       plan.peak_op = graph.ops[static_cast<std::size_t>(i)].title;
-      std::stable_sort(here.begin(), here.end(), [](const Tensor* a, const Tensor* b) { return a->floats > b->floats; });
+      std::stable_sort(here.begin(), here.end(),
+                       [](const Tensor* a, const Tensor* b) { return a->floats > b->floats; });
       plan.peak_tensors.clear();
       for (const Tensor* t : here) plan.peak_tensors.push_back(t->name);
     }

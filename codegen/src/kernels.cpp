@@ -39,7 +39,8 @@ CallArgs::CallArgs(const std::vector<std::pair<std::string, Param>>& params, con
 
 Size CallArgs::size(const std::string& param) const {
   const auto it = by_name_.find(param);
-  if (it == by_name_.end() || it->second->kind != Arg::Kind::kSize) throw CodegenError("no size argument '" + param + "'");
+  if (it == by_name_.end() || it->second->kind != Arg::Kind::kSize)
+    throw CodegenError("no size argument '" + param + "'");
   return it->second->value;
 }
 
@@ -51,7 +52,8 @@ bool CallArgs::present(const std::string& param) const {
 
 bool CallArgs::flag(const std::string& param) const {
   const auto it = by_name_.find(param);
-  if (it == by_name_.end() || it->second->kind != Arg::Kind::kBool) throw CodegenError("no bool argument '" + param + "'");
+  if (it == by_name_.end() || it->second->kind != Arg::Kind::kBool)
+    throw CodegenError("no bool argument '" + param + "'");
   return it->second->flag;
 }
 
@@ -68,36 +70,73 @@ const KernelDecl& KernelTable::at(const std::string& id) const {
 KernelTable shared_kernels() {
   KernelTable t;
   t.add("linear", {"k::linear",
-                   {{"x", P::kIn}, {"rows", P::kSize}, {"in", P::kSize}, {"x_row_stride", P::kSize}, {"w", P::kLinearWeight},
-                    {"b", P::kIn}, {"out", P::kSize}, {"y", P::kOut}},
-                   [](const CallArgs& a) { return ref::linear_flops(a.size("rows"), a.size("in"), a.size("out"), a.present("b")); },
+                   {{"x", P::kIn},
+                    {"rows", P::kSize},
+                    {"in", P::kSize},
+                    {"x_row_stride", P::kSize},
+                    {"w", P::kLinearWeight},
+                    {"b", P::kIn},
+                    {"out", P::kSize},
+                    {"y", P::kOut}},
+                   [](const CallArgs& a) {
+                     return ref::linear_flops(a.size("rows"), a.size("in"), a.size("out"), a.present("b"));
+                   },
                    fast::kLinearScratchBytes});
-  t.add("linear_prelu",
-        {"k::linear_prelu",
-         {{"x", P::kIn}, {"rows", P::kSize}, {"in", P::kSize}, {"w", P::kLinearWeight}, {"b", P::kIn}, {"out", P::kSize},
-          {"slope", P::kFloat}, {"y", P::kOut}},
-         [](const CallArgs& a) { return ref::linear_prelu_flops(a.size("rows"), a.size("in"), a.size("out"), a.present("b")); },
-         fast::kLinearScratchBytes});
-  t.add("attention_scores",
-        {"k::attention_scores",
-         {{"q", P::kIn}, {"k", P::kIn}, {"len", P::kSize}, {"heads", P::kSize}, {"head_dim", P::kSize}, {"scale", P::kFloat},
-          {"scores", P::kOut}},
-         [](const CallArgs& a) { return ref::attention_scores_flops(a.size("len"), a.size("heads"), a.size("head_dim")); },
-         fast::kAttentionScoresScratchBytes});
+  t.add("linear_prelu", {"k::linear_prelu",
+                         {{"x", P::kIn},
+                          {"rows", P::kSize},
+                          {"in", P::kSize},
+                          {"w", P::kLinearWeight},
+                          {"b", P::kIn},
+                          {"out", P::kSize},
+                          {"slope", P::kFloat},
+                          {"y", P::kOut}},
+                         [](const CallArgs& a) {
+                           return ref::linear_prelu_flops(a.size("rows"), a.size("in"), a.size("out"), a.present("b"));
+                         },
+                         fast::kLinearScratchBytes});
+  t.add("attention_scores", {"k::attention_scores",
+                             {{"q", P::kIn},
+                              {"k", P::kIn},
+                              {"len", P::kSize},
+                              {"heads", P::kSize},
+                              {"head_dim", P::kSize},
+                              {"scale", P::kFloat},
+                              {"scores", P::kOut}},
+                             [](const CallArgs& a) {
+                               return ref::attention_scores_flops(a.size("len"), a.size("heads"), a.size("head_dim"));
+                             },
+                             fast::kAttentionScoresScratchBytes});
   t.add("fusion_channel",
         {"k::fusion_channel",
-         {{"x", P::kIn}, {"channels", P::kSize}, {"x_channel_stride", P::kSize}, {"plane", P::kSize}, {"w", P::kIn},
-          {"b", P::kIn}, {"slope", P::kFloat}, {"c", P::kSize}, {"y", P::kOut}},
+         {{"x", P::kIn},
+          {"channels", P::kSize},
+          {"x_channel_stride", P::kSize},
+          {"plane", P::kSize},
+          {"w", P::kIn},
+          {"b", P::kIn},
+          {"slope", P::kFloat},
+          {"c", P::kSize},
+          {"y", P::kOut}},
          [](const CallArgs& a) { return ref::fusion_channel_flops(a.size("channels"), a.size("plane")); },
          fast::kConv1x1ScratchBytes});
-  t.add("asymmetric_conv",
-        {"k::asymmetric_conv",
-         {{"x", P::kIn}, {"channels", P::kSize}, {"height", P::kSize}, {"width", P::kSize}, {"w31", P::kIn}, {"w13", P::kIn},
-          {"b13", P::kIn}, {"slope", P::kFloat}, {"y", P::kOut}},
-         [](const CallArgs& a) { return ref::asymmetric_conv_flops(a.size("channels"), a.size("height"), a.size("width")); },
-         fast::kAsymmetricConvScratchBytes});
-  t.add("sigmoid", {"k::sigmoid", {{"v", P::kInOut}, {"count", P::kSize}},
-                    [](const CallArgs& a) { return ref::sigmoid_flops(a.size("count")); }});
+  t.add("asymmetric_conv", {"k::asymmetric_conv",
+                            {{"x", P::kIn},
+                             {"channels", P::kSize},
+                             {"height", P::kSize},
+                             {"width", P::kSize},
+                             {"w31", P::kIn},
+                             {"w13", P::kIn},
+                             {"b13", P::kIn},
+                             {"slope", P::kFloat},
+                             {"y", P::kOut}},
+                            [](const CallArgs& a) {
+                              return ref::asymmetric_conv_flops(a.size("channels"), a.size("height"), a.size("width"));
+                            },
+                            fast::kAsymmetricConvScratchBytes});
+  t.add("sigmoid", {"k::sigmoid", {{"v", P::kInOut}, {"count", P::kSize}}, [](const CallArgs& a) {
+                      return ref::sigmoid_flops(a.size("count"));
+                    }});
   for (const char* kind : {"fixed", "adaptive"}) {
     const std::string id = std::string("mask_") + kind;
     const bool fixed = id == "mask_fixed";
@@ -113,33 +152,52 @@ KernelTable shared_kernels() {
                          [](const CallArgs& a) { return ref::zero_softmax_flops(a.size("rows"), a.size("len")); }});
   t.add("aggregate",
         {"k::aggregate",
-         {{"z", P::kIn}, {"rows", P::kSize}, {"len", P::kSize}, {"x", P::kIn}, {"x_row_stride", P::kSize},
-          {"features", P::kSize}, {"y", P::kOut}},
+         {{"z", P::kIn},
+          {"rows", P::kSize},
+          {"len", P::kSize},
+          {"x", P::kIn},
+          {"x_row_stride", P::kSize},
+          {"features", P::kSize},
+          {"y", P::kOut}},
          [](const CallArgs& a) { return ref::aggregate_flops(a.size("rows"), a.size("len"), a.size("features")); }});
-  t.add("copy_rows",
-        {"k::copy_rows",
-         {{"x", P::kIn}, {"rows", P::kSize}, {"cols", P::kSize}, {"x_row_stride", P::kSize}, {"y", P::kOut},
-          {"y_row_stride", P::kSize}},
-         [](const CallArgs& a) { return ref::copy_rows_flops(a.size("rows"), a.size("cols")); }});
-  t.add("add", {"k::add", {{"y", P::kInOut}, {"x", P::kIn}, {"count", P::kSize}},
-                [](const CallArgs& a) { return ref::add_flops(a.size("count")); }});
-  t.add("axpy", {"k::axpy", {{"y", P::kInOut}, {"a", P::kFloat}, {"x", P::kIn}, {"count", P::kSize}},
+  t.add("copy_rows", {"k::copy_rows",
+                      {{"x", P::kIn},
+                       {"rows", P::kSize},
+                       {"cols", P::kSize},
+                       {"x_row_stride", P::kSize},
+                       {"y", P::kOut},
+                       {"y_row_stride", P::kSize}},
+                      [](const CallArgs& a) { return ref::copy_rows_flops(a.size("rows"), a.size("cols")); }});
+  t.add("add", {"k::add", {{"y", P::kInOut}, {"x", P::kIn}, {"count", P::kSize}}, [](const CallArgs& a) {
+                  return ref::add_flops(a.size("count"));
+                }});
+  t.add("axpy", {"k::axpy",
+                 {{"y", P::kInOut}, {"a", P::kFloat}, {"x", P::kIn}, {"count", P::kSize}},
                  [](const CallArgs& a) { return ref::axpy_flops(a.size("count")); }});
-  t.add("zero", {"k::zero", {{"y", P::kOut}, {"count", P::kSize}},
-                 [](const CallArgs& a) { return ref::zero_flops(a.size("count")); }});
-  t.add("conv3x3_prelu",
-        {"k::conv3x3_prelu",
-         {{"x", P::kIn}, {"in_channels", P::kSize}, {"height", P::kSize}, {"width", P::kSize}, {"w", P::kIn}, {"b", P::kIn},
-          {"out_channels", P::kSize}, {"slope", P::kFloat}, {"residual", P::kBool}, {"y", P::kOut}},
-         [](const CallArgs& a) {
-           return ref::conv3x3_prelu_flops(a.size("in_channels"), a.size("height"), a.size("width"), a.size("out_channels"),
-                                           a.flag("residual"));
-         },
-         fast::kConv3x3PreluScratchBytes});
+  t.add("zero", {"k::zero", {{"y", P::kOut}, {"count", P::kSize}}, [](const CallArgs& a) {
+                   return ref::zero_flops(a.size("count"));
+                 }});
+  t.add("conv3x3_prelu", {"k::conv3x3_prelu",
+                          {{"x", P::kIn},
+                           {"in_channels", P::kSize},
+                           {"height", P::kSize},
+                           {"width", P::kSize},
+                           {"w", P::kIn},
+                           {"b", P::kIn},
+                           {"out_channels", P::kSize},
+                           {"slope", P::kFloat},
+                           {"residual", P::kBool},
+                           {"y", P::kOut}},
+                          [](const CallArgs& a) {
+                            return ref::conv3x3_prelu_flops(a.size("in_channels"), a.size("height"), a.size("width"),
+                                                            a.size("out_channels"), a.flag("residual"));
+                          },
+                          fast::kConv3x3PreluScratchBytes});
   t.add("mean_of", {"k::mean_of",
                     {{"v", P::kIn}, {"count", P::kSize}, {"stride", P::kSize}, {"len", P::kSize}, {"y", P::kOut}},
                     [](const CallArgs& a) { return ref::mean_of_flops(a.size("count"), a.size("len")); }});
-  KernelDecl store{"::trajmicro::step_gaussian", {{"v", P::kIn}, {"slot", P::kHeadSlot}}, [](const CallArgs&) { return Size(0); }};
+  KernelDecl store{
+      "::trajmicro::step_gaussian", {{"v", P::kIn}, {"slot", P::kHeadSlot}}, [](const CallArgs&) { return Size(0); }};
   store.returns_head_entry = true;
   t.add("step_gaussian", store);
   return t;
@@ -154,7 +212,8 @@ Size count_flops(const KernelTable& kernels, const std::vector<Stmt>& body) {
 std::size_t max_scratch_bytes(const KernelTable& kernels, const std::vector<Stmt>& body) {
   std::size_t most = 0;
   for (const Stmt& s : body) {
-    most = std::max(most, s.is_loop ? max_scratch_bytes(kernels, s.loop.body) : kernels.at(s.call.kernel).scratch_bytes);
+    most =
+        std::max(most, s.is_loop ? max_scratch_bytes(kernels, s.loop.body) : kernels.at(s.call.kernel).scratch_bytes);
   }
   return most;
 }

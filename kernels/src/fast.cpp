@@ -551,8 +551,8 @@ alignas(32) constexpr float kZeroRow[kMaxBlockColumns] = {};
 // in the reference's order, then prelu((c13 + b) + c31) + x lane by lane.
 template <typename V, int kVec, int kCo>
 inline void asymmetric_conv_block(const float* __restrict x, int height, int width, int r, int c0,
-                                  const float* __restrict w31, const float* __restrict w13,
-                                  const float* __restrict b13, float slope, float* __restrict y) {
+                                  const float* __restrict w31, const float* __restrict w13, const float* __restrict b13,
+                                  float slope, float* __restrict y) {
   constexpr int kC = kMaskChannels;
   constexpr int kL = static_cast<int>(sizeof(V) / sizeof(float));
   constexpr int kCols = kL * kVec;
@@ -619,7 +619,8 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
     for (; c0 + 2 * kLanes <= width; c0 += 2 * kLanes) {
       asymmetric_conv_block<VF, 2, 2>(x, height, width, r, c0, w31, w13, b13, slope, y);
     }
-    for (; c0 + kLanes <= width; c0 += kLanes) asymmetric_conv_block<VF, 1, 4>(x, height, width, r, c0, w31, w13, b13, slope, y);
+    for (; c0 + kLanes <= width; c0 += kLanes)
+      asymmetric_conv_block<VF, 1, 4>(x, height, width, r, c0, w31, w13, b13, slope, y);
     if (kLanes > 4 && c0 + 4 <= width) {
       asymmetric_conv_block<V4, 1, 4>(x, height, width, r, c0, w31, w13, b13, slope, y);
       c0 += 4;
@@ -687,8 +688,10 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
       padded[ci][width + 1] = 0.0f;
     }
     int c0 = 0;
-    for (; c0 + 8 <= width; c0 += 8) asymmetric_conv_columns<8>(x, padded, height, width, r, c0, w31, w13, b13, slope, y);
-    for (; c0 + 4 <= width; c0 += 4) asymmetric_conv_columns<4>(x, padded, height, width, r, c0, w31, w13, b13, slope, y);
+    for (; c0 + 8 <= width; c0 += 8)
+      asymmetric_conv_columns<8>(x, padded, height, width, r, c0, w31, w13, b13, slope, y);
+    for (; c0 + 4 <= width; c0 += 4)
+      asymmetric_conv_columns<4>(x, padded, height, width, r, c0, w31, w13, b13, slope, y);
     for (int co = 0; co < kC; ++co) {
       for (int c = c0; c < width; ++c) {
         y[co * plane + r * width + c] = ref::asymmetric_conv_at(x, kC, height, width, w31, w13, b13, slope, co, r, c);

@@ -15,8 +15,7 @@ void linear(const float* x, int rows, int in, int x_row_stride, const float* w, 
   }
 }
 
-void linear_prelu(const float* x, int rows, int in, const float* w, const float* b, int out, float slope,
-                  float* y) {
+void linear_prelu(const float* x, int rows, int in, const float* w, const float* b, int out, float slope, float* y) {
   linear(x, rows, in, in, w, b, out, y);
   for (int i = 0; i < rows * out; ++i) y[i] = prelu(y[i], slope);
 }
@@ -64,9 +63,10 @@ void fusion_channel(const float* x, int channels, int x_channel_stride, int plan
   for (int p = 0; p < plane; ++p) y[p] = prelu(y[p], slope) + x[c * x_channel_stride + p];
 }
 
-void fusion(const float* x, int channels, int x_channel_stride, int plane, const float* w, const float* b,
-            float slope, int y_channel_stride, float* y) {
-  for (int c = 0; c < channels; ++c) fusion_channel(x, channels, x_channel_stride, plane, w, b, slope, c, y + c * y_channel_stride);
+void fusion(const float* x, int channels, int x_channel_stride, int plane, const float* w, const float* b, float slope,
+            int y_channel_stride, float* y) {
+  for (int c = 0; c < channels; ++c)
+    fusion_channel(x, channels, x_channel_stride, plane, w, b, slope, c, y + c * y_channel_stride);
 }
 
 float asymmetric_conv_at(const float* x, int channels, int height, int width, const float* w31, const float* w13,
@@ -95,7 +95,8 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
   for (int co = 0; co < channels; ++co) {
     for (int r = 0; r < height; ++r) {
       for (int c = 0; c < width; ++c) {
-        y[(co * height + r) * width + c] = asymmetric_conv_at(x, channels, height, width, w31, w13, b13, slope, co, r, c);
+        y[(co * height + r) * width + c] =
+            asymmetric_conv_at(x, channels, height, width, w31, w13, b13, slope, co, r, c);
       }
     }
   }
@@ -186,7 +187,8 @@ void conv3x3_prelu(const float* x, int in_channels, int height, int width, const
             if (rr < 0 || rr >= height) continue;
             for (int kc = 0; kc < 3; ++kc) {
               const int cc = c + kc - 1;
-              if (cc >= 0 && cc < width) acc += w[((co * in_channels + ci) * 3 + kr) * 3 + kc] * x[ci * plane + rr * width + cc];
+              if (cc >= 0 && cc < width)
+                acc += w[((co * in_channels + ci) * 3 + kr) * 3 + kc] * x[ci * plane + rr * width + cc];
             }
           }
         }

@@ -7,8 +7,8 @@
 #include <set>
 
 #include "../support/golden.hpp"
-#include "trajmicro/codegen/graph.hpp"
 #include "trajmicro/codegen/emit.hpp"
+#include "trajmicro/codegen/graph.hpp"
 #include "trajmicro/codegen/kernels.hpp"
 #include "trajmicro/models/sgcn/graph.hpp"
 

@@ -21,9 +21,9 @@
 #include "sgcn_eth_16_c.h"
 #include "sgcn_eth_16_ref.hpp"
 #include "sgcn_eth_64.hpp"
+#include "trained_model_headers.inc"  // the other trained models' headers (tests/CMakeLists.txt)
 #include "trajmicro/models/sgcn/reference.hpp"
 #include "trajmicro/sampling.hpp"
-#include "trained_model_headers.inc"  // the other trained models' headers (tests/CMakeLists.txt)
 #ifdef TRAJMICRO_HAVE_OFFICIAL_MODEL
 #include "mcsgcn_official_16.hpp"
 #include "mcsgcn_official_64.hpp"
@@ -39,17 +39,19 @@ using host::SgcnReference;
 #endif
 
 // A generated model's entry points, so one test body serves every model.
-#define TRAJMICRO_MODEL_API(api, ns, spec_file)                                                                \
-  struct api {                                                                                                  \
-    static constexpr int kMaxAgents = models::ns::kMaxAgents;                                                   \
-    using Workspace = models::ns::Workspace;                                                                    \
-    using Output = models::ns::Output;                                                                          \
-    [[maybe_unused]] static constexpr const char* kSpec = spec_file;                                            \
-    static Status forward(const Scene<kMaxAgents>& s, Output& o, Workspace& w) { return models::ns::forward(s, o, w); } \
-    template <int S>                                                                                            \
-    static Status predict(const Scene<kMaxAgents>& s, Prediction<kMaxAgents, S>& p, Workspace& w) {             \
-      return models::ns::predict(s, p, w);                                                                      \
-    }                                                                                                           \
+#define TRAJMICRO_MODEL_API(api, ns, spec_file)                                                     \
+  struct api {                                                                                      \
+    static constexpr int kMaxAgents = models::ns::kMaxAgents;                                       \
+    using Workspace = models::ns::Workspace;                                                        \
+    using Output = models::ns::Output;                                                              \
+    [[maybe_unused]] static constexpr const char* kSpec = spec_file;                                \
+    static Status forward(const Scene<kMaxAgents>& s, Output& o, Workspace& w) {                    \
+      return models::ns::forward(s, o, w);                                                          \
+    }                                                                                               \
+    template <int S>                                                                                \
+    static Status predict(const Scene<kMaxAgents>& s, Prediction<kMaxAgents, S>& p, Workspace& w) { \
+      return models::ns::predict(s, p, w);                                                          \
+    }                                                                                               \
   }
 
 TRAJMICRO_MODEL_API(SgcnEth16, sgcn_eth_16, "weights/sgcn_eth.json");
@@ -173,8 +175,12 @@ void check_goldens_and_random_scenes(const char* set_name) {
 // one model API and one check_random_scenes test per file; empty where they are not built).
 #include "trained_model_tests.inc"
 
-TEST(GeneratedModel, SgcnEth16BitExactWithFloatReference) { check_goldens_and_random_scenes<SgcnEth16>("sgcn_eth-ours"); }
-TEST(GeneratedModel, SgcnEth64BitExactWithFloatReference) { check_goldens_and_random_scenes<SgcnEth64>("sgcn_eth-ours"); }
+TEST(GeneratedModel, SgcnEth16BitExactWithFloatReference) {
+  check_goldens_and_random_scenes<SgcnEth16>("sgcn_eth-ours");
+}
+TEST(GeneratedModel, SgcnEth64BitExactWithFloatReference) {
+  check_goldens_and_random_scenes<SgcnEth64>("sgcn_eth-ours");
+}
 #ifdef TRAJMICRO_HAVE_OFFICIAL_MODEL
 TEST(GeneratedModel, McsgcnOfficial16BitExactWithFloatReference) {
   check_goldens_and_random_scenes<McsgcnOfficial16>("mcsgcn-sdd-official");
@@ -313,13 +319,16 @@ TEST(GeneratedModelCApi, SameBitsAsCxx) {
     std::memcpy(c_scene->agent_ids, scene.agent_ids, sizeof scene.agent_ids);
     std::memcpy(c_scene->class_ids, scene.class_ids, sizeof scene.class_ids);
     ASSERT_EQ(sgcn_eth_16_predict(c_scene.get(), c_prediction.get(), c_workspace.get()), TRAJMICRO_OK);
-    ASSERT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), kSamples, 5u, static_cast<std::uint32_t>(n)), TRAJMICRO_OK);
+    ASSERT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), kSamples, 5u, static_cast<std::uint32_t>(n)),
+              TRAJMICRO_OK);
     ASSERT_EQ(SgcnEth16::predict(scene, *cxx_prediction, *cxx_workspace), Status::kOk);
-    ASSERT_EQ(sample_futures(scene, *cxx_prediction, kSamples, SampleKey{5u, static_cast<std::uint32_t>(n)}), Status::kOk);
+    ASSERT_EQ(sample_futures(scene, *cxx_prediction, kSamples, SampleKey{5u, static_cast<std::uint32_t>(n)}),
+              Status::kOk);
     EXPECT_EQ(c_prediction->num_agents, n);
     EXPECT_EQ(c_prediction->num_samples, kSamples);
     EXPECT_EQ(std::memcmp(c_prediction->head, cxx_prediction->head, sizeof c_prediction->head), 0) << "n = " << n;
-    EXPECT_EQ(std::memcmp(c_prediction->samples, cxx_prediction->samples, sizeof c_prediction->samples), 0) << "n = " << n;
+    EXPECT_EQ(std::memcmp(c_prediction->samples, cxx_prediction->samples, sizeof c_prediction->samples), 0)
+        << "n = " << n;
   }
 }
 

@@ -194,7 +194,8 @@ TEST_F(SpecFiles, RefusesWeightsThatDoNotFit) {
       host::load_sgcn_weights(spec, edited);
       ADD_FAILURE() << "accepted weights that do not fit";
     } catch (const SpecError& e) {
-      EXPECT_NE(std::string(e.what()).find(extra ? "neither maps nor lists" : "not F32"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(extra ? "neither maps nor lists" : "not F32"), std::string::npos)
+          << e.what();
     }
   }
 }

@@ -141,11 +141,13 @@ TEST(DetMath, SinCosTurnsAccuracy) {
 }
 
 // exp_n against exp, bit for bit: every kStride-th float bit pattern, every 31st one with
-// 0.5 <= |x| <= 88 (where the reduction and scaling do their work), every float near the edges of exp_n's four-lane range (-87, 88) and of exp's own thresholds, and the special values,
-// shuffled so vectors mix lanes inside and outside the range; odd counts leave a scalar tail.
+// 0.5 <= |x| <= 88 (where the reduction and scaling do their work), every float near the edges of exp_n's four-lane
+// range (-87, 88) and of exp's own thresholds, and the special values, shuffled so vectors mix lanes inside and outside
+// the range; odd counts leave a scalar tail.
 TEST(DetMath, ExpNIsExp) {
   std::vector<float> x;
-  for (std::uint64_t bits = 0; bits <= 0xffffffffu; bits += kStride) x.push_back(from_bits(static_cast<std::uint32_t>(bits)));
+  for (std::uint64_t bits = 0; bits <= 0xffffffffu; bits += kStride)
+    x.push_back(from_bits(static_cast<std::uint32_t>(bits)));
   for (std::uint32_t bits = to_bits(0.5f); bits <= to_bits(88.0f); bits += 31) {
     x.push_back(from_bits(bits));
     x.push_back(-from_bits(bits));

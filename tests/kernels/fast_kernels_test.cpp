@@ -27,10 +27,14 @@ class Values {
     std::uniform_real_distribution<double> pick(0.0, 1.0);
     for (float& x : v) {
       const double p = pick(rng_);
-      if (p < zero_fraction / 2) x = 0.0f;
-      else if (p < zero_fraction) x = -0.0f;
-      else if (p < zero_fraction + 0.05) x = u(rng_) * 1.0e4f;
-      else x = u(rng_);
+      if (p < zero_fraction / 2)
+        x = 0.0f;
+      else if (p < zero_fraction)
+        x = -0.0f;
+      else if (p < zero_fraction + 0.05)
+        x = u(rng_) * 1.0e4f;
+      else
+        x = u(rng_);
     }
     return v;
   }
@@ -204,7 +208,7 @@ TEST(FastKernels, MaskAdaptive) {
     const int heads = trial % 5 == 0 ? v.size(1, 6) : 4, rows = v.size(1, 40), cols = v.size(1, 40);
     auto m = v.make(heads * rows * cols);
     for (std::size_t i = 0; i < m.size(); i += 3) m[i] = m[i] * m[i] / (1.0f + m[i] * m[i]);  // sigmoid-like, in [0, 1)
-    if (trial % 7 == 0) {  // ties with the mean
+    if (trial % 7 == 0) {                                                                     // ties with the mean
       for (int p = 0; p < rows * cols; p += 2) {
         for (int h = 0; h < heads; ++h) m[static_cast<std::size_t>(h * rows * cols + p)] = 0.5f;
       }

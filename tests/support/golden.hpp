@@ -26,8 +26,8 @@ struct GoldenScene {
 
 struct GoldenSet {
   std::string name;
-  std::filesystem::path spec;     // the model spec whose weights the set was generated with
-  std::string weights_sha256;     // of the safetensors file the goldens were computed from
+  std::filesystem::path spec;  // the model spec whose weights the set was generated with
+  std::string weights_sha256;  // of the safetensors file the goldens were computed from
   std::vector<GoldenScene> scenes;
 };
 
@@ -57,7 +57,8 @@ inline GoldenIndex load_golden_index() {
       set.weights_sha256 = w["sha256"].get<std::string>();
     }
     for (const auto& c : s["scenes"]) {
-      set.scenes.push_back({c["name"].get<std::string>(), c["num_agents"].get<int>(), dir / c["file"].get<std::string>()});
+      set.scenes.push_back(
+          {c["name"].get<std::string>(), c["num_agents"].get<int>(), dir / c["file"].get<std::string>()});
     }
     index.sets.push_back(std::move(set));
   }

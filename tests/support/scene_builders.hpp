@@ -46,7 +46,7 @@ Scene<MaxAgents> make_pseudo_random_scene(int n, std::uint32_t* state) {
   Scene<MaxAgents> s{};
   s.num_agents = n;
   for (int i = 0; i < n && i < MaxAgents; ++i) {
-    float x = xorshift_value(state, 3840u), y = xorshift_value(state, 3840u);  // +-15
+    float x = xorshift_value(state, 3840u), y = xorshift_value(state, 3840u);        // +-15
     const float vx = xorshift_value(state, 204u), vy = xorshift_value(state, 204u);  // +-0.8 per step
     for (int t = 0; t < kObsLen; ++t) {
       s.positions[i][t] = Point{x, y};

@@ -25,8 +25,8 @@ int main() {
   const std::uint32_t after = trajmicro_stack_high_water_bytes();
   // printf itself needs ~2 KiB of stack; allow 4 KiB above the probe for it and the frames.
   const bool ok = after >= kProbeBytes && after <= kProbeBytes + 4096 && before < kProbeBytes;
-  std::printf("stack high-water before %u, after a %u-byte frame %u (checksum %u): %s\n",
-              static_cast<unsigned>(before), static_cast<unsigned>(kProbeBytes), static_cast<unsigned>(after),
-              static_cast<unsigned>(sum), ok ? "ok" : "FAIL");
+  std::printf("stack high-water before %u, after a %u-byte frame %u (checksum %u): %s\n", static_cast<unsigned>(before),
+              static_cast<unsigned>(kProbeBytes), static_cast<unsigned>(after), static_cast<unsigned>(sum),
+              ok ? "ok" : "FAIL");
   return ok ? 0 : 1;
 }

@@ -12,8 +12,8 @@ using test::Fnv1a;
 namespace fast = kernels::fast;
 namespace ref = kernels::ref;
 
-constexpr int kMaxSide = 33;                          // images and agent sets up to 33
-constexpr int kMaxItems = 4 * kMaxSide * kMaxSide;    // (4, 33, 33)
+constexpr int kMaxSide = 33;                        // images and agent sets up to 33
+constexpr int kMaxItems = 4 * kMaxSide * kMaxSide;  // (4, 33, 33)
 constexpr int kMaxMatrix = 64 * 64;
 
 // Static: far too large for a firmware stack.

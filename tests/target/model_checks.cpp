@@ -70,7 +70,8 @@ std::uint32_t digest_scene_set(Workspace& workspace, Predict predict) {
     Prediction<kCap, kSamples>& p = g_model_prediction;
     p = Prediction<kCap, kSamples>{};
     Status status = predict(scene, p, workspace);
-    if (status == Status::kOk) status = sample_futures(scene, p, kSamples, SampleKey{7u, static_cast<std::uint32_t>(n)});
+    if (status == Status::kOk)
+      status = sample_futures(scene, p, kSamples, SampleKey{7u, static_cast<std::uint32_t>(n)});
     h.add_u32(static_cast<std::uint32_t>(status));
     if (status == Status::kOk) h.add(p);
   }
@@ -96,9 +97,10 @@ std::uint32_t sgcn_eth_model_digest() {
 
 #ifdef TRAJMICRO_TARGET_MODEL_MCSGCN_OFFICIAL
 std::uint32_t mcsgcn_official_model_digest() {
-  return digest_scene_set(g_mcsgcn_official_workspace, [](const Scene<kCap>& s, Prediction<kCap, kSamples>& p, auto& w) {
-    return models::target_mcsgcn_official_16::predict(s, p, w);
-  });
+  return digest_scene_set(g_mcsgcn_official_workspace,
+                          [](const Scene<kCap>& s, Prediction<kCap, kSamples>& p, auto& w) {
+                            return models::target_mcsgcn_official_16::predict(s, p, w);
+                          });
 }
 #endif
 

@@ -2,8 +2,8 @@
 
 #include <cstring>
 
-#include "../support/scene_builders.hpp"
 #include "../support/fnv1a.hpp"
+#include "../support/scene_builders.hpp"
 #include "kernel_checks.hpp"
 #include "model_checks.hpp"
 #include "trajmicro/constant_velocity.hpp"
@@ -57,7 +57,8 @@ Prediction<kCap, kSamples> g_prediction;
 std::uint32_t det_math_digest() {
   Fnv1a h;
   constexpr std::uint32_t kStride = 4093;  // prime: every significand residue class is visited
-  for (std::uint64_t bits = 0; bits <= 0xffffffffu; bits += kStride) add_det_math(h, from_bits(static_cast<std::uint32_t>(bits)));
+  for (std::uint64_t bits = 0; bits <= 0xffffffffu; bits += kStride)
+    add_det_math(h, from_bits(static_cast<std::uint32_t>(bits)));
   const std::uint32_t specials[] = {0x00000000u, 0x80000000u, 0x00000001u, 0x80000001u, 0x007fffffu, 0x00800000u,
                                     0x7f7fffffu, 0xff7fffffu, 0x7f800000u, 0xff800000u, 0x7fc00000u, 0x3f800000u,
                                     0x42b17218u, 0x42b17217u, 0xc2cff1b5u, 0xc2ce8ed0u, 0x3e800000u, 0x3f000000u};

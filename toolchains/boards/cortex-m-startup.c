@@ -7,8 +7,7 @@
 
 #include "cortex-m-board.h"
 
-extern uint32_t __data_load[], __data_start[], __data_end[], __bss_start[], __bss_end[], __stack_top[],
-    __stack_limit[];
+extern uint32_t __data_load[], __data_start[], __data_end[], __bss_start[], __bss_end[], __stack_top[], __stack_limit[];
 extern int main(void);
 extern void __libc_init_array(void);
 extern void initialise_monitor_handles(void);

@@ -46,13 +46,13 @@ class GeneratedPredictor final : public host::HostPredictor {
   std::unique_ptr<Output> output_;
 };
 
-
-#define TRAJMICRO_GENERATED(ns, model_name, split_name, source_text)                                                  \
-  GeneratedModel {                                                                                                     \
-    model_name, split_name, models::ns::kCoordinateDivisor, source_text, [] {                                          \
-      return std::unique_ptr<host::HostPredictor>(                                                                     \
-          new GeneratedPredictor<models::ns::kMaxAgents, models::ns::Workspace, models::ns::Output, &models::ns::forward>()); \
-    }                                                                                                                  \
+#define TRAJMICRO_GENERATED(ns, model_name, split_name, source_text)                                \
+  GeneratedModel {                                                                                  \
+    model_name, split_name, models::ns::kCoordinateDivisor, source_text, [] {                       \
+      return std::unique_ptr<host::HostPredictor>(                                                  \
+          new GeneratedPredictor<models::ns::kMaxAgents, models::ns::Workspace, models::ns::Output, \
+                                 &models::ns::forward>());                                          \
+    }                                                                                               \
   }
 
 std::vector<GeneratedModel> build_list() {

@@ -13,10 +13,10 @@
 namespace trajmicro::tool {
 
 struct GeneratedModel {
-  std::string name;        // the --model value
-  std::string split;       // the split whose training data made it ("" if any split may use it)
+  std::string name;          // the --model value
+  std::string split;         // the split whose training data made it ("" if any split may use it)
   float coordinate_divisor;  // model units = data units / this (must match the data's protocol)
-  std::string source;      // spec file and weights, for the output
+  std::string source;        // spec file and weights, for the output
   std::function<std::unique_ptr<host::HostPredictor>()> make;
 };
 

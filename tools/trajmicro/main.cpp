@@ -18,11 +18,11 @@
 #include <string>
 #include <vector>
 
+#include "generated_models.hpp"
+#include "plot.hpp"
 #include "trajmicro/constant_velocity.hpp"
 #include "trajmicro/host/dataset.hpp"
 #include "trajmicro/host/evaluate.hpp"
-#include "generated_models.hpp"
-#include "plot.hpp"
 
 namespace fs = std::filesystem;
 using namespace trajmicro;
@@ -195,8 +195,9 @@ const tool::GeneratedModel* find_generated(const std::string& name, const std::s
 // any split; its coordinate divisor must match the data's), cv, or cv-gauss (its spread fitted on
 // the split's train/ windows). nullptr and *error on failure; *source describes what was built
 // (generated: spec and weights; cv-gauss: the fitted log sigmas as JSON).
-std::unique_ptr<HostPredictor> make_predictor(const std::string& model, const SplitSource& src, const WindowOptions& wopt,
-                                              MalformedPolicy policy, std::string* error, std::string* source) {
+std::unique_ptr<HostPredictor> make_predictor(const std::string& model, const SplitSource& src,
+                                              const WindowOptions& wopt, MalformedPolicy policy, std::string* error,
+                                              std::string* source) {
   if (model == "cv") return std::make_unique<PredictorAdapter<ConstantVelocity>>(ConstantVelocity());
   if (model == "cv-gauss") {
     const SplitData train = load_split(src.dir / "train", src.name, src.format, wopt, policy);
@@ -277,7 +278,8 @@ int run_eval(const CommonArgs& args, const std::string& model, int samples, std:
       std::fprintf(stderr, "eval: %s\n", error.c_str());
       return 2;
     }
-    if (!source.empty()) fitted[src.name] = model == "cv-gauss" ? nlohmann::json::parse(source) : nlohmann::json(source);
+    if (!source.empty())
+      fitted[src.name] = model == "cv-gauss" ? nlohmann::json::parse(source) : nlohmann::json(source);
     for (int k = 0; k < num_seeds; ++k) {
       ProgressBar bar(show_progress, num_seeds > 1 ? src.name + "#" + std::to_string(k) : src.name);
       EvalOptions eopt;

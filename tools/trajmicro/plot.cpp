@@ -101,8 +101,9 @@ std::string plot_scene(const host::HostScene& scene, const host::HostTruth& trut
   const std::filesystem::path out(request.out_path);
   const bool svg = out.extension() == ".svg";
   if (!svg && out.extension() != ".png") return "--out must end in .png or .svg";
-  cairo_surface_t* surface = svg ? cairo_svg_surface_create(request.out_path.c_str(), size, size)
-                                 : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(size), static_cast<int>(size));
+  cairo_surface_t* surface =
+      svg ? cairo_svg_surface_create(request.out_path.c_str(), size, size)
+          : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(size), static_cast<int>(size));
   cairo_t* cr = cairo_create(surface);
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
@@ -152,7 +153,8 @@ std::string plot_scene(const host::HostScene& scene, const host::HostTruth& trut
     cairo_set_source_rgb(cr, c.r * 0.7, c.g * 0.7, c.b * 0.7);
     cairo_set_line_width(cr, 2.0);
     cairo_move_to(cr, view.px(scene.positions[i][kObsLen - 1].x * u), view.py(scene.positions[i][kObsLen - 1].y * u));
-    for (int t = 0; t < kPredLen; ++t) cairo_line_to(cr, view.px(truth.future[i][t].x * u), view.py(truth.future[i][t].y * u));
+    for (int t = 0; t < kPredLen; ++t)
+      cairo_line_to(cr, view.px(truth.future[i][t].x * u), view.py(truth.future[i][t].y * u));
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0);
     // Observed track, solid, with a dot per observed step.
@@ -187,9 +189,10 @@ std::string plot_scene(const host::HostScene& scene, const host::HostTruth& trut
   cairo_set_font_size(cr, 12);
   cairo_move_to(cr, margin, margin / 2 + 18);
   char legend[160];
-  std::snprintf(legend, sizeof legend,
-                "observed (solid, dots), truth (dashed), mean prediction with 1-sigma position ellipses, %d samples (thin)",
-                prediction->num_samples);
+  std::snprintf(
+      legend, sizeof legend,
+      "observed (solid, dots), truth (dashed), mean prediction with 1-sigma position ellipses, %d samples (thin)",
+      prediction->num_samples);
   cairo_show_text(cr, legend);
 
   cairo_destroy(cr);
@@ -198,7 +201,8 @@ std::string plot_scene(const host::HostScene& scene, const host::HostTruth& trut
     error = "cannot write " + request.out_path;
   }
   cairo_surface_finish(surface);
-  if (error.empty() && cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) error = "cairo failed writing " + request.out_path;
+  if (error.empty() && cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS)
+    error = "cairo failed writing " + request.out_path;
   cairo_surface_destroy(surface);
   // Release cairo's and fontconfig's process-wide caches (one picture per run), so leak checkers
   // see a clean exit.

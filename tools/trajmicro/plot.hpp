@@ -12,10 +12,10 @@
 namespace trajmicro::tool {
 
 struct PlotRequest {
-  std::string out_path;       // .png or .svg
-  std::string title;          // model, split, window
-  std::string unit;           // "m" or "px"
-  float unit_scale = 1.0f;    // model units -> drawn units (10 for SDD pixels)
+  std::string out_path;     // .png or .svg
+  std::string title;        // model, split, window
+  std::string unit;         // "m" or "px"
+  float unit_scale = 1.0f;  // model units -> drawn units (10 for SDD pixels)
   int samples = 20;
   std::uint64_t seed = 0;
   std::uint32_t window_index = 0;  // the sampler key's window (as in eval)

@@ -31,7 +31,8 @@ ModelSpec ModelSpec::load(const std::filesystem::path& path) {
     spec.fail(std::string("not valid JSON: ") + e.what());
   }
   auto need = [&](const char* key, auto check, const char* kind) -> const nlohmann::json& {
-    if (!j.is_object() || !j.contains(key) || !check(j[key])) spec.fail(std::string("needs ") + kind + " '" + key + "'");
+    if (!j.is_object() || !j.contains(key) || !check(j[key]))
+      spec.fail(std::string("needs ") + kind + " '" + key + "'");
     return j[key];
   };
   const auto is_string = [](const nlohmann::json& v) { return v.is_string(); };
@@ -81,7 +82,8 @@ void ModelSpec::expect_tensors(const TensorShapes& expected) const {
   for (const auto& [name, shape] : expected) {
     const auto it = declared.find(name);
     if (it == declared.end()) fail("tensors lacks '" + name + "'");
-    if (it->second != shape) fail("tensors." + name + " is " + shape_text(it->second) + ", expected " + shape_text(shape));
+    if (it->second != shape)
+      fail("tensors." + name + " is " + shape_text(it->second) + ", expected " + shape_text(shape));
   }
   for (const auto& entry : declared) {
     const std::string& name = entry.first;
@@ -130,7 +132,8 @@ ModelWeights load_weights(const ModelSpec& spec, const SafetensorsFile& file) {
     const TensorInfo& info = file.info(stored);
     if (info.dtype != "F32") spec.fail("'" + stored + "' is " + info.dtype + ", not F32");
     if (info.shape != shape) {
-      spec.fail("'" + stored + "' is " + shape_text(info.shape) + " in " + file.source() + ", spec says " + shape_text(shape));
+      spec.fail("'" + stored + "' is " + shape_text(info.shape) + " in " + file.source() + ", spec says " +
+                shape_text(shape));
     }
     w.tensors[name] = file.f32(stored);
     used.insert(stored);
@@ -141,7 +144,8 @@ ModelWeights load_weights(const ModelSpec& spec, const SafetensorsFile& file) {
   }
   for (const auto& [stored, info] : file.tensors()) {
     if (!used.count(stored) && !unused.count(stored)) {
-      spec.fail("weights file " + file.source() + " holds '" + stored + "', which the spec neither maps nor lists as unused");
+      spec.fail("weights file " + file.source() + " holds '" + stored +
+                "', which the spec neither maps nor lists as unused");
     }
   }
   return w;

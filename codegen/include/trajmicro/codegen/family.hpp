@@ -32,9 +32,9 @@ struct WeightTensor {
 
 // What the generated header states about the model, beyond its sizes.
 struct ModelFacts {
-  std::string model;              // the spec's "model" field, e.g. "multiclass-sgcn"
-  std::string description;        // one line for the banner, e.g. "class features, adaptive head-mean mask"
-  bool class_features = false;    // does the forward read Scene::class_ids?
+  std::string model;                // the spec's "model" field, e.g. "multiclass-sgcn"
+  std::string description;          // one line for the banner, e.g. "class features, adaptive head-mean mask"
+  bool class_features = false;      // does the forward read Scene::class_ids?
   float coordinate_divisor = 1.0f;  // model units = source units / divisor (10 for SDD pixels)
 };
 

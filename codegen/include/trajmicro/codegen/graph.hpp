@@ -26,9 +26,9 @@ class CodegenError : public std::runtime_error {
 };
 
 struct Tensor {
-  std::string name;   // a C++ identifier: the emitted pointer's name
-  std::size_t floats; // capacity at MaxAgents
-  std::string shape;  // for the emitted comment, e.g. "(8, 4, n, n)"
+  std::string name;    // a C++ identifier: the emitted pointer's name
+  std::size_t floats;  // capacity at MaxAgents
+  std::string shape;   // for the emitted comment, e.g. "(8, 4, n, n)"
 };
 
 // One argument of a kernel call. Which kinds a parameter takes is the kernel's declaration.
@@ -41,8 +41,8 @@ struct Arg {
     kReal,         // a float literal
     kWeightValue,  // one float of weight tensor `name`, at index `value`
     kBool,
-    kScene,        // the validated input scene
-    kHeadSlot,     // head[value][agent]: one step and agent of the output
+    kScene,     // the validated input scene
+    kHeadSlot,  // head[value][agent]: one step and agent of the output
   };
   Kind kind = Kind::kNull;
   std::string name;
@@ -112,10 +112,10 @@ struct MemoryPlan {
   std::size_t align_floats = 4;
   std::map<std::string, std::size_t> offset;  // in floats, multiples of align_floats
   std::map<std::string, Lifetime> lifetime;
-  std::size_t arena_floats = 0;               // the planned arena
-  std::size_t unshared_floats = 0;            // sum of all tensors (no reuse), for the report
-  std::string peak_op;                        // the op at which the live tensors are largest
-  std::vector<std::string> peak_tensors;      // live there, largest first
+  std::size_t arena_floats = 0;           // the planned arena
+  std::size_t unshared_floats = 0;        // sum of all tensors (no reuse), for the report
+  std::string peak_op;                    // the op at which the live tensors are largest
+  std::vector<std::string> peak_tensors;  // live there, largest first
 };
 
 // Lifetimes from the op list; throws CodegenError for an unknown or unused tensor, or one that is

@@ -24,8 +24,8 @@ enum class Param {
   kSize,          // int
   kFloat,         // float: a literal or one weight value
   kBool,
-  kScene,         // the input scene (const Scene<MaxAgents>&)
-  kHeadSlot,      // StepGaussian&: one entry of the output head
+  kScene,     // the input scene (const Scene<MaxAgents>&)
+  kHeadSlot,  // StepGaussian&: one entry of the output head
 };
 
 // The arguments of one call by parameter name, for the FLOP formulas.
@@ -44,7 +44,7 @@ struct KernelDecl {
   std::string callee;  // what the emitted code calls, e.g. "k::linear"
   std::vector<std::pair<std::string, Param>> params;
   std::function<Size(const CallArgs&)> flops;
-  std::size_t scratch_bytes = 0;  // stack blocks of the hand-tuned variant
+  std::size_t scratch_bytes = 0;    // stack blocks of the hand-tuned variant
   bool returns_head_entry = false;  // emitted as `<the kHeadSlot arg> = callee(other args);`
 };
 

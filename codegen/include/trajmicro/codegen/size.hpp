@@ -39,8 +39,8 @@ class Size {
  private:
   static Size product_terms(const Size& a, const Size& b);
   std::map<std::vector<std::string>, long long> terms_;  // monomial -> coefficient
-  std::string text_;     // the source expression (unused for a constant)
-  bool sum_ = false;     // text_ is a sum at its top level (needs parentheses in a product)
+  std::string text_;                                     // the source expression (unused for a constant)
+  bool sum_ = false;  // text_ is a sum at its top level (needs parentheses in a product)
 };
 
 }  // namespace trajmicro::codegen

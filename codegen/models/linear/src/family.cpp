@@ -12,7 +12,8 @@ constexpr int kOutputs = kPredLen * kStepGaussianFloats;
 
 class LinearSource : public ModelSource {
  public:
-  LinearSource(host::ModelSpec spec, host::ModelWeights weights) : spec_(std::move(spec)), weights_(std::move(weights)) {}
+  LinearSource(host::ModelSpec spec, host::ModelWeights weights)
+      : spec_(std::move(spec)), weights_(std::move(weights)) {}
 
   BuiltModel build(int max_agents, bool) const override {
     const Size n = Size::symbol("n"), i = Size::symbol("i"), p = Size::symbol("p");
@@ -31,14 +32,16 @@ class LinearSource : public ModelSource {
     g.tensors = {{"input", m * kLinearInputs, "(n, 16)"}, {"output", m * kOutputs, "(n, 12, 5)"}};
     g.ops.push_back(make_op(model.kernels, "input rows: the 8 observed displacements per agent",
                             {call("linear.build_input", {scene(), tensor("input")})}));
-    g.ops.push_back(make_op(model.kernels, "head.weight, head.bias: (n, 16) -> (n, 60)",
-                            {call("linear", {tensor("input"), size(n), size(kLinearInputs), size(kLinearInputs),
-                                             weight("head.weight"), weight("head.bias"), size(kOutputs), tensor("output")})}));
-    g.ops.push_back(make_op(model.kernels, "the head: agent i's outputs as (12 steps, 5)",
-                            {loop("i", n,
-                                  {loop("p", kPredLen,
-                                        {call("step_gaussian", {tensor("output", i * kOutputs + p * kStepGaussianFloats),
-                                                                head_slot(p, i)})})})}));
+    g.ops.push_back(
+        make_op(model.kernels, "head.weight, head.bias: (n, 16) -> (n, 60)",
+                {call("linear", {tensor("input"), size(n), size(kLinearInputs), size(kLinearInputs),
+                                 weight("head.weight"), weight("head.bias"), size(kOutputs), tensor("output")})}));
+    g.ops.push_back(
+        make_op(model.kernels, "the head: agent i's outputs as (12 steps, 5)",
+                {loop("i", n,
+                      {loop("p", kPredLen,
+                            {call("step_gaussian",
+                                  {tensor("output", i * kOutputs + p * kStepGaussianFloats), head_slot(p, i)})})})}));
     return model;
   }
 
@@ -47,7 +50,8 @@ class LinearSource : public ModelSource {
   host::ModelWeights weights_;
 };
 
-std::unique_ptr<ModelSource> load_linear(const std::filesystem::path& spec_path, const std::filesystem::path& weights_path) {
+std::unique_ptr<ModelSource> load_linear(const std::filesystem::path& spec_path,
+                                         const std::filesystem::path& weights_path) {
   host::ModelSpec spec = host::load_linear_spec(spec_path);
   host::ModelWeights weights = host::load_weights(spec, host::SafetensorsFile::load(weights_path));
   return std::make_unique<LinearSource>(std::move(spec), std::move(weights));

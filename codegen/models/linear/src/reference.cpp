@@ -8,8 +8,8 @@ namespace trajmicro::host {
 std::vector<float> linear_reference(const ModelWeights& weights, const std::vector<float>& x, int n) {
   constexpr int kOutputs = kPredLen * kStepGaussianFloats;
   std::vector<float> y(static_cast<std::size_t>(n * kOutputs));
-  kernels::ref::linear(x.data(), n, kLinearInputs, kLinearInputs, weights.data("head.weight"), weights.data("head.bias"),
-                       kOutputs, y.data());
+  kernels::ref::linear(x.data(), n, kLinearInputs, kLinearInputs, weights.data("head.weight"),
+                       weights.data("head.bias"), kOutputs, y.data());
   std::vector<float> out(y.size());
   for (int i = 0; i < n; ++i) {
     for (int p = 0; p < kPredLen; ++p) {

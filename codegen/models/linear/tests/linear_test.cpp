@@ -62,7 +62,8 @@ TEST_F(LinearFamily, GeneratedIsBitExactWithTheFloatReference) {
 
 TEST_F(LinearFamily, EqualsConstantVelocity) {
   float log_sigma[kPredLen];
-  for (int p = 0; p < kPredLen; ++p) log_sigma[p] = weights_["head.bias"][static_cast<std::size_t>(p * kStepGaussianFloats + 2)];
+  for (int p = 0; p < kPredLen; ++p)
+    log_sigma[p] = weights_["head.bias"][static_cast<std::size_t>(p * kStepGaussianFloats + 2)];
   EXPECT_FLOAT_EQ(log_sigma[3], std::log(0.4f));
   const ConstantVelocity cv(log_sigma);
   std::uint32_t state = 99;

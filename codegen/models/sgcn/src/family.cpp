@@ -28,24 +28,26 @@ const Size o = Size::symbol("o");
 const Size p = Size::symbol("p");
 
 Stmt linear_call(const std::string& layer, Arg x, const Size& rows, int in, const Size& stride, Arg y) {
-  return call("linear", {std::move(x), size(rows), size(in), size(stride), weight(layer + ".weight"), weight(layer + ".bias"),
-                         size(kWidth), std::move(y)});
+  return call("linear", {std::move(x), size(rows), size(in), size(stride), weight(layer + ".weight"),
+                         weight(layer + ".bias"), size(kWidth), std::move(y)});
 }
 
 // e = motion_embed(x[0..motion)) [+ class_embed(x[motion..motion+6))], Q = query(e), K = key(e),
 // scores (4, len, len). The class embedding goes through the Q buffer (free until Q is computed).
-std::vector<Stmt> attention_calls(const std::string& branch, const std::string& scratch, const Size& x_offset, const Size& len,
-                                  const Size& stride, int motion, bool classes, const Arg& out) {
+std::vector<Stmt> attention_calls(const std::string& branch, const std::string& scratch, const Size& x_offset,
+                                  const Size& len, const Size& stride, int motion, bool classes, const Arg& out) {
   const std::string e = scratch + "_e", q = scratch + "_q", k = scratch + "_k";
   std::vector<Stmt> s;
   s.push_back(linear_call(branch + ".motion_embed", tensor("input", x_offset), len, motion, stride, tensor(e)));
   if (classes) {
-    s.push_back(linear_call(branch + ".class_embed", tensor("input", x_offset + motion), len, kNumAgentClasses, stride, tensor(q)));
+    s.push_back(linear_call(branch + ".class_embed", tensor("input", x_offset + motion), len, kNumAgentClasses, stride,
+                            tensor(q)));
     s.push_back(call("add", {tensor(e), tensor(q), size(len * kWidth)}));
   }
   s.push_back(linear_call(branch + ".query", tensor(e), len, kWidth, kWidth, tensor(q)));
   s.push_back(linear_call(branch + ".key", tensor(e), len, kWidth, kWidth, tensor(k)));
-  s.push_back(call("attention_scores", {tensor(q), tensor(k), size(len), size(kHeads), size(kHeadDim), real(kAttentionScale), out}));
+  s.push_back(call("attention_scores",
+                   {tensor(q), tensor(k), size(len), size(kHeads), size(kHeadDim), real(kAttentionScale), out}));
   return s;
 }
 
@@ -72,6 +74,151 @@ Stmt graph_conv(const std::string& layer, const Arg& x, const Size& rows, int in
                                weight_value(layer + ".prelu.weight"), y});
 }
 
+// What every op of one model needs: its kernel table and its switches.
+struct Context {
+  const KernelTable& kernels;
+  bool classes;             // class features (Multiclass-SGCN)
+  int f;                    // input features per (step, agent)
+  int xf;                   // graph-convolution input: (dx, dy[, one-hot])
+  std::string mask_kernel;  // mask_fixed (SGCN) or mask_adaptive (Multiclass-SGCN)
+};
+
+const Size map = n * n;               // one head's (n, n) map
+const Size tmap = kT * kT;            // one head's (8, 8) map
+const Size step_maps = kHeads * map;  // one step's (4, n, n) maps
+const Size row = kT * kGcn;           // one (agent, head)'s (8, 16) block of H
+
+Op input_op(const Context& c) {
+  return make_op(c.kernels, "MODELS.md input: V = (t + 1, dx, dy[, class one-hot]) per step and agent",
+                 {call("sgcn.build_input", {scene(), flag(c.classes), tensor("input")})});
+}
+
+Op spatial_attention_op(const Context& c) {
+  return make_op(c.kernels, "MODELS.md step 1: spatial attention per step over agents -> spatial_maps (8, 4, n, n)",
+                 {loop("t", kT,
+                       attention_calls("spatial_attn", "spatial", t * n * c.f + 1, n, c.f, 2, c.classes,
+                                       tensor("spatial_maps", t * step_maps)))});
+}
+
+Op spatial_mask_op(const Context& c) {
+  // Step t's fused maps go into its adjacency slot (free until ZeroSoftmax fills it); the seven
+  // mask layers ping-pong between that slot and one tile, an odd count, so the mask ends in the
+  // tile and ZeroSoftmax writes the slot.
+  static_assert(host::kSgcnMaskLayers % 2 == 1, "the spatial mask must end in the tile");
+  const Arg slot = tensor("spatial_adjacency", t * step_maps);
+  std::vector<Stmt> step;
+  step.push_back(loop("h", kHeads,
+                      {call("fusion_channel", {tensor("spatial_maps", h * map), size(kT), size(step_maps), size(map),
+                                               weight("fusion_conv.weight"), weight("fusion_conv.bias"),
+                                               weight_value("fusion_prelu.weight"), size(t),
+                                               tensor("spatial_adjacency", t * step_maps + h * map)})}));
+  const Arg mask = mask_layers("spatial_mask_layers", slot, tensor("mask_tile"), slot, n, step);
+  step.push_back(call("sigmoid", {mask, size(step_maps)}));
+  step.push_back(call(c.mask_kernel, {mask, size(kHeads), size(n), size(n)}));
+  step.push_back(call("zero_softmax", {tensor("spatial_maps", t * step_maps), mask, size(kHeads * n), size(n), slot}));
+  return make_op(c.kernels,
+                 "MODELS.md steps 3-6: spatial fusion, interaction mask and ZeroSoftmax adjacency, one step at "
+                 "a time in its adjacency slot and one tile",
+                 {loop("t", kT, std::move(step))});
+}
+
+Op temporal_attention_op(const Context& c) {
+  return make_op(c.kernels, "MODELS.md step 2: temporal attention per agent over steps -> temporal_maps (n, 4, 8, 8)",
+                 {loop("i", n,
+                       attention_calls("temporal_attn", "temporal", i * c.f, kT, n * c.f, 3, c.classes,
+                                       tensor("temporal_maps", i * kHeads * tmap)))});
+}
+
+Op temporal_mask_op(const Context& c) {
+  const Arg maps = tensor("temporal_maps", i * kHeads * tmap);
+  std::vector<Stmt> agent;
+  const Arg mask = mask_layers("temporal_mask_layers", maps, tensor("tmask_tile_a"), tensor("tmask_tile_b"), kT, agent);
+  agent.push_back(call("sigmoid", {mask, size(kHeads * tmap)}));
+  agent.push_back(call(c.mask_kernel, {mask, size(kHeads), size(kT), size(kT)}));
+  agent.push_back(call("zero_softmax", {maps, mask, size(kHeads * kT), size(kT), maps}));
+  return make_op(c.kernels,
+                 "MODELS.md steps 4-6: temporal interaction mask and adjacency per agent; the adjacency "
+                 "replaces the maps in place",
+                 {loop("i", n, std::move(agent))});
+}
+
+Op st_branch_op(const Context& c) {
+  // Step 7, the two graph-convolution branches, one head at a time, so only one head's
+  // (8 x n x 16) maps are live besides H. The ST pass accumulates H = head_mix(ST) over the input
+  // heads in ascending order (conv1x1's own sum order, term by term); the TS pass adds TS head
+  // by head.
+  return make_op(
+      c.kernels,
+      "MODELS.md step 7: ST branch per head (spatial, then temporal in place), H[.][h'] += head_mix[h'][h] ST_h",
+      {call("zero", {tensor("hidden"), size(n * kHeads * row)}),
+       loop("h", kHeads,
+            {loop("t", kT,
+                  {call("aggregate", {tensor("spatial_adjacency", (t * kHeads + h) * map), size(n), size(n),
+                                      tensor("input", t * n * c.f + 1), size(c.f), size(c.xf), tensor("gcn_agg")}),
+                   graph_conv("gcn_st_spatial", tensor("gcn_agg"), n, c.xf, tensor("branch_tile", t * n * kGcn))}),
+             loop("i", n,
+                  {call("aggregate", {tensor("temporal_maps", (i * kHeads + h) * tmap), size(kT), size(kT),
+                                      tensor("branch_tile", i * kGcn), size(n * kGcn), size(kGcn), tensor("gcn_agg")}),
+                   graph_conv("gcn_st_temporal", tensor("gcn_agg"), kT, kGcn, tensor("gcn_rows")),
+                   call("copy_rows", {tensor("gcn_rows"), size(kT), size(kGcn), size(kGcn),
+                                      tensor("branch_tile", i * kGcn), size(n * kGcn)})}),
+             loop("i", n,
+                  {loop("o", kHeads,
+                        {loop("t", kT,
+                              {call("axpy", {tensor("hidden", ((i * kHeads + o) * kT + t) * kGcn),
+                                             weight_value("head_mix.weight", o * kHeads + h),
+                                             tensor("branch_tile", (t * n + i) * kGcn), size(kGcn)})})})})})});
+}
+
+Op ts_branch_op(const Context& c) {
+  return make_op(
+      c.kernels, "MODELS.md step 7: TS branch per head (temporal, then spatial in place), H[.][h] += TS_h",
+      {loop("h", kHeads,
+            {loop("i", n,
+                  {call("aggregate", {tensor("temporal_maps", (i * kHeads + h) * tmap), size(kT), size(kT),
+                                      tensor("input", i * c.f + 1), size(n * c.f), size(c.xf), tensor("gcn_agg")}),
+                   graph_conv("gcn_ts_temporal", tensor("gcn_agg"), kT, c.xf, tensor("branch_tile", i * row))}),
+             loop("t", kT,
+                  {call("aggregate", {tensor("spatial_adjacency", (t * kHeads + h) * map), size(n), size(n),
+                                      tensor("branch_tile", t * kGcn), size(row), size(kGcn), tensor("gcn_agg")}),
+                   graph_conv("gcn_ts_spatial", tensor("gcn_agg"), n, kGcn, tensor("gcn_rows")),
+                   call("copy_rows", {tensor("gcn_rows"), size(n), size(kGcn), size(kGcn),
+                                      tensor("branch_tile", t * kGcn), size(row)})}),
+             loop("i", n,
+                  {call("add",
+                        {tensor("hidden", (i * kHeads + h) * row), tensor("branch_tile", i * row), size(row)})})})});
+}
+
+Op tcn_head_op(const Context& c) {
+  // Steps 8-9 per agent: H viewed as (8 channels, 4 x 16), the TCN, the output head, the mean
+  // over the heads.
+  std::vector<Stmt> agent;
+  agent.push_back(loop("h", kHeads,
+                       {call("copy_rows", {tensor("hidden", (i * kHeads + h) * row), size(kT), size(kGcn), size(kGcn),
+                                           tensor("tcn_image", h * kGcn), size(kHeads * kGcn)})}));
+  agent.push_back(call("conv3x3_prelu", {tensor("tcn_image"), size(kT), size(kHeads), size(kGcn),
+                                         weight("tcn.0.conv.weight"), weight("tcn.0.conv.bias"), size(kP),
+                                         weight_value("tcn.0.prelu.weight"), flag(false), tensor("tcn_a")}));
+  std::string in = "tcn_a";
+  for (int l = 1; l < host::kSgcnTcnLayers; ++l) {
+    const std::string out = in == "tcn_a" ? "tcn_b" : "tcn_a";
+    const std::string layer = "tcn." + std::to_string(l);
+    agent.push_back(call("conv3x3_prelu", {tensor(in), size(kP), size(kHeads), size(kGcn),
+                                           weight(layer + ".conv.weight"), weight(layer + ".conv.bias"), size(kP),
+                                           weight_value(layer + ".prelu.weight"), flag(true), tensor(out)}));
+    in = out;
+  }
+  agent.push_back(call("linear", {tensor(in), size(kP * kHeads), size(kGcn), size(kGcn), weight("output.weight"),
+                                  weight("output.bias"), size(kStepGaussianFloats), tensor("head_tile")}));
+  agent.push_back(loop("p", kP,
+                       {call("mean_of", {tensor("head_tile", p * kHeads * kStepGaussianFloats), size(kHeads),
+                                         size(kStepGaussianFloats), size(kStepGaussianFloats), tensor("head_mean")}),
+                        call("step_gaussian", {tensor("head_mean"), head_slot(p, i)})}));
+  return make_op(c.kernels,
+                 "MODELS.md steps 8-9: TCN on (8 channels, 4 x 16) per agent, output head, mean over heads -> head",
+                 {loop("i", n, std::move(agent))});
+}
+
 class SgcnSource : public ModelSource {
  public:
   SgcnSource(host::SgcnSpec spec, host::SgcnWeights weights) : spec_(std::move(spec)), weights_(std::move(weights)) {}
@@ -79,9 +226,10 @@ class SgcnSource : public ModelSource {
   BuiltModel build(int max_agents, bool) const override {
     BuiltModel model;
     model.kernels = shared_kernels();
-    model.kernels.add("sgcn.build_input", {"::trajmicro::build_sgcn_input",
-                                           {{"scene", Param::kScene}, {"class_features", Param::kBool}, {"v", Param::kOut}},
-                                           [](const CallArgs&) { return build_sgcn_input_flops(n); }});
+    model.kernels.add("sgcn.build_input",
+                      {"::trajmicro::build_sgcn_input",
+                       {{"scene", Param::kScene}, {"class_features", Param::kBool}, {"v", Param::kOut}},
+                       [](const CallArgs&) { return build_sgcn_input_flops(n); }});
     model.includes = {"trajmicro/models/sgcn/features.hpp"};
     model.facts.model = spec_.model;
     model.facts.description = std::string(spec_.class_features ? "class features" : "no class features") + ", " +
@@ -97,10 +245,7 @@ class SgcnSource : public ModelSource {
   Graph graph(int max_agents, const KernelTable& kernels) const {
     const std::size_t m = static_cast<std::size_t>(max_agents);
     const std::size_t rows = std::max<std::size_t>(m, kT);  // longest row set: agents or steps
-    const bool classes = spec_.class_features;
-    const int f = sgcn_input_features(classes);
-    const int xf = f - 1;  // graph-convolution input: (dx, dy[, one-hot])
-    const std::string mask_kernel = spec_.mask == host::MaskKind::kFixed ? "mask_fixed" : "mask_adaptive";
+    const int f = sgcn_input_features(spec_.class_features);
     const std::string fs = std::to_string(f);
     Graph g;
     g.tensors = {
@@ -127,125 +272,12 @@ class SgcnSource : public ModelSource {
         {"head_tile", kP * kHeads * kStepGaussianFloats, "(12, 4, 5)"},
         {"head_mean", kStepGaussianFloats, "(5)"},
     };
-    const Size map = n * n;          // one head's (n, n) map
-    const Size tmap = kT * kT;       // one head's (8, 8) map
-    const Size step_maps = kHeads * map;
-
-    g.ops.push_back(make_op(kernels, "MODELS.md input: V = (t + 1, dx, dy[, class one-hot]) per step and agent",
-                            {call("sgcn.build_input", {scene(), flag(classes), tensor("input")})}));
-
-    g.ops.push_back(make_op(kernels, "MODELS.md step 1: spatial attention per step over agents -> spatial_maps (8, 4, n, n)",
-                            {loop("t", kT, attention_calls("spatial_attn", "spatial", t * n * f + 1, n, f, 2, classes,
-                                                           tensor("spatial_maps", t * step_maps)))}));
-
-    // Step t's fused maps go into its adjacency slot (free until ZeroSoftmax fills it); the seven
-    // mask layers ping-pong between that slot and one tile, an odd count, so the mask ends in the
-    // tile and ZeroSoftmax writes the slot.
-    static_assert(host::kSgcnMaskLayers % 2 == 1, "the spatial mask must end in the tile");
-    {
-      const Arg slot = tensor("spatial_adjacency", t * step_maps);
-      std::vector<Stmt> step;
-      step.push_back(loop("h", kHeads,
-                          {call("fusion_channel", {tensor("spatial_maps", h * map), size(kT), size(step_maps), size(map),
-                                                   weight("fusion_conv.weight"), weight("fusion_conv.bias"),
-                                                   weight_value("fusion_prelu.weight"), size(t),
-                                                   tensor("spatial_adjacency", t * step_maps + h * map)})}));
-      const Arg mask = mask_layers("spatial_mask_layers", slot, tensor("mask_tile"), slot, n, step);
-      step.push_back(call("sigmoid", {mask, size(step_maps)}));
-      step.push_back(call(mask_kernel, {mask, size(kHeads), size(n), size(n)}));
-      step.push_back(call("zero_softmax", {tensor("spatial_maps", t * step_maps), mask, size(kHeads * n), size(n), slot}));
-      g.ops.push_back(make_op(kernels,
-                              "MODELS.md steps 3-6: spatial fusion, interaction mask and ZeroSoftmax adjacency, one step at "
-                              "a time in its adjacency slot and one tile",
-                              {loop("t", kT, std::move(step))}));
-    }
-
-    g.ops.push_back(make_op(kernels, "MODELS.md step 2: temporal attention per agent over steps -> temporal_maps (n, 4, 8, 8)",
-                            {loop("i", n, attention_calls("temporal_attn", "temporal", i * f, kT, n * f, 3, classes,
-                                                          tensor("temporal_maps", i * kHeads * tmap)))}));
-
-    {
-      const Arg maps = tensor("temporal_maps", i * kHeads * tmap);
-      std::vector<Stmt> agent;
-      const Arg mask = mask_layers("temporal_mask_layers", maps, tensor("tmask_tile_a"), tensor("tmask_tile_b"), kT, agent);
-      agent.push_back(call("sigmoid", {mask, size(kHeads * tmap)}));
-      agent.push_back(call(mask_kernel, {mask, size(kHeads), size(kT), size(kT)}));
-      agent.push_back(call("zero_softmax", {maps, mask, size(kHeads * kT), size(kT), maps}));
-      g.ops.push_back(make_op(kernels,
-                              "MODELS.md steps 4-6: temporal interaction mask and adjacency per agent; the adjacency "
-                              "replaces the maps in place",
-                              {loop("i", n, std::move(agent))}));
-    }
-
-    // Step 7, the two graph-convolution branches, one head at a time, so only one head's
-    // (8 x n x 16) maps are live besides H. The ST pass accumulates H = head_mix(ST) over the input
-    // heads in ascending order (conv1x1's own sum order, term by term); the TS pass adds TS head
-    // by head.
-    const Size row = kT * kGcn;  // one (agent, head)'s (8, 16) block of H
-    g.ops.push_back(make_op(
-        kernels, "MODELS.md step 7: ST branch per head (spatial, then temporal in place), H[.][h'] += head_mix[h'][h] ST_h",
-        {call("zero", {tensor("hidden"), size(n * kHeads * row)}),
-         loop("h", kHeads,
-              {loop("t", kT,
-                    {call("aggregate", {tensor("spatial_adjacency", (t * kHeads + h) * map), size(n), size(n),
-                                        tensor("input", t * n * f + 1), size(f), size(xf), tensor("gcn_agg")}),
-                     graph_conv("gcn_st_spatial", tensor("gcn_agg"), n, xf, tensor("branch_tile", t * n * kGcn))}),
-               loop("i", n,
-                    {call("aggregate", {tensor("temporal_maps", (i * kHeads + h) * tmap), size(kT), size(kT),
-                                        tensor("branch_tile", i * kGcn), size(n * kGcn), size(kGcn), tensor("gcn_agg")}),
-                     graph_conv("gcn_st_temporal", tensor("gcn_agg"), kT, kGcn, tensor("gcn_rows")),
-                     call("copy_rows", {tensor("gcn_rows"), size(kT), size(kGcn), size(kGcn), tensor("branch_tile", i * kGcn),
-                                        size(n * kGcn)})}),
-               loop("i", n,
-                    {loop("o", kHeads,
-                          {loop("t", kT,
-                                {call("axpy", {tensor("hidden", ((i * kHeads + o) * kT + t) * kGcn),
-                                               weight_value("head_mix.weight", o * kHeads + h),
-                                               tensor("branch_tile", (t * n + i) * kGcn), size(kGcn)})})})})})}));
-
-    g.ops.push_back(make_op(
-        kernels, "MODELS.md step 7: TS branch per head (temporal, then spatial in place), H[.][h] += TS_h",
-        {loop("h", kHeads,
-              {loop("i", n,
-                    {call("aggregate", {tensor("temporal_maps", (i * kHeads + h) * tmap), size(kT), size(kT),
-                                        tensor("input", i * f + 1), size(n * f), size(xf), tensor("gcn_agg")}),
-                     graph_conv("gcn_ts_temporal", tensor("gcn_agg"), kT, xf, tensor("branch_tile", i * row))}),
-               loop("t", kT,
-                    {call("aggregate", {tensor("spatial_adjacency", (t * kHeads + h) * map), size(n), size(n),
-                                        tensor("branch_tile", t * kGcn), size(row), size(kGcn), tensor("gcn_agg")}),
-                     graph_conv("gcn_ts_spatial", tensor("gcn_agg"), n, kGcn, tensor("gcn_rows")),
-                     call("copy_rows", {tensor("gcn_rows"), size(n), size(kGcn), size(kGcn), tensor("branch_tile", t * kGcn),
-                                        size(row)})}),
-               loop("i", n,
-                    {call("add", {tensor("hidden", (i * kHeads + h) * row), tensor("branch_tile", i * row), size(row)})})})}));
-
-    // Steps 8-9 per agent: H viewed as (8 channels, 4 x 16), the TCN, the output head, the mean
-    // over the heads.
-    std::vector<Stmt> agent;
-    agent.push_back(loop("h", kHeads,
-                         {call("copy_rows", {tensor("hidden", (i * kHeads + h) * row), size(kT), size(kGcn), size(kGcn),
-                                             tensor("tcn_image", h * kGcn), size(kHeads * kGcn)})}));
-    agent.push_back(call("conv3x3_prelu", {tensor("tcn_image"), size(kT), size(kHeads), size(kGcn), weight("tcn.0.conv.weight"),
-                                           weight("tcn.0.conv.bias"), size(kP), weight_value("tcn.0.prelu.weight"), flag(false),
-                                           tensor("tcn_a")}));
-    std::string in = "tcn_a";
-    for (int l = 1; l < host::kSgcnTcnLayers; ++l) {
-      const std::string out = in == "tcn_a" ? "tcn_b" : "tcn_a";
-      const std::string layer = "tcn." + std::to_string(l);
-      agent.push_back(call("conv3x3_prelu", {tensor(in), size(kP), size(kHeads), size(kGcn), weight(layer + ".conv.weight"),
-                                             weight(layer + ".conv.bias"), size(kP), weight_value(layer + ".prelu.weight"),
-                                             flag(true), tensor(out)}));
-      in = out;
-    }
-    agent.push_back(call("linear", {tensor(in), size(kP * kHeads), size(kGcn), size(kGcn), weight("output.weight"),
-                                    weight("output.bias"), size(kStepGaussianFloats), tensor("head_tile")}));
-    agent.push_back(loop("p", kP,
-                         {call("mean_of", {tensor("head_tile", p * kHeads * kStepGaussianFloats), size(kHeads), size(kStepGaussianFloats),
-                                           size(kStepGaussianFloats), tensor("head_mean")}),
-                          call("step_gaussian", {tensor("head_mean"), head_slot(p, i)})}));
-    g.ops.push_back(make_op(kernels,
-                            "MODELS.md steps 8-9: TCN on (8 channels, 4 x 16) per agent, output head, mean over heads -> head",
-                            {loop("i", n, std::move(agent))}));
+    const Context c{kernels, spec_.class_features, f, f - 1,
+                    spec_.mask == host::MaskKind::kFixed ? "mask_fixed" : "mask_adaptive"};
+    // Spatial before temporal attention: the spatial mask pipeline needs only the spatial maps, so
+    // the temporal maps are born after the spatial attention's scratch has died.
+    g.ops = {input_op(c),         spatial_attention_op(c), spatial_mask_op(c), temporal_attention_op(c),
+             temporal_mask_op(c), st_branch_op(c),         ts_branch_op(c),    tcn_head_op(c)};
     return g;
   }
 
@@ -253,7 +285,8 @@ class SgcnSource : public ModelSource {
   host::SgcnWeights weights_;
 };
 
-std::unique_ptr<ModelSource> load_sgcn(const std::filesystem::path& spec_path, const std::filesystem::path& weights_path) {
+std::unique_ptr<ModelSource> load_sgcn(const std::filesystem::path& spec_path,
+                                       const std::filesystem::path& weights_path) {
   host::SgcnSpec spec = host::SgcnSpec::load(spec_path);
   host::SgcnWeights weights = host::load_sgcn_weights(spec, host::SafetensorsFile::load(weights_path));
   return sgcn_source(std::move(spec), std::move(weights));

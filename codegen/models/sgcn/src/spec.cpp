@@ -54,17 +54,20 @@ TensorShapes sgcn_parameters(bool class_features) {
 SgcnSpec SgcnSpec::load(const std::filesystem::path& path) {
   SgcnSpec spec;
   static_cast<ModelSpec&>(spec) = ModelSpec::load(path);
-  if (spec.model != "sgcn" && spec.model != "multiclass-sgcn") spec.fail("model '" + spec.model + "' is not sgcn or multiclass-sgcn");
+  if (spec.model != "sgcn" && spec.model != "multiclass-sgcn")
+    spec.fail("model '" + spec.model + "' is not sgcn or multiclass-sgcn");
   spec.class_features = spec.config_bool("class_features");
   const std::string mask = spec.config_string("mask");
   if (mask != "fixed" && mask != "adaptive") spec.fail("config.mask '" + mask + "' is not fixed or adaptive");
   spec.mask = mask == "fixed" ? MaskKind::kFixed : MaskKind::kAdaptive;
-  const std::pair<const char*, int> fixed[] = {{"obs_len", kObsLen},      {"pred_len", kPredLen},  {"heads", kSgcnHeads},
-                                               {"width", kSgcnWidth},     {"gcn_width", kSgcnGcnWidth},
-                                               {"mask_layers", kSgcnMaskLayers}, {"tcn_layers", kSgcnTcnLayers}};
+  const std::pair<const char*, int> fixed[] = {{"obs_len", kObsLen},          {"pred_len", kPredLen},
+                                               {"heads", kSgcnHeads},         {"width", kSgcnWidth},
+                                               {"gcn_width", kSgcnGcnWidth},  {"mask_layers", kSgcnMaskLayers},
+                                               {"tcn_layers", kSgcnTcnLayers}};
   for (const auto& [key, value] : fixed) {
     if (spec.config_int(key) != value) {
-      spec.fail(std::string("config.") + key + " must be " + std::to_string(value) + " (the architecture the kernels implement)");
+      spec.fail(std::string("config.") + key + " must be " + std::to_string(value) +
+                " (the architecture the kernels implement)");
     }
   }
   spec.expect_tensors(sgcn_parameters(spec.class_features));

@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <memory>
 #include <filesystem>
+#include <memory>
 
 #include "support/golden.hpp"
 #ifdef TRAJMICRO_HAVE_SHA256
@@ -49,13 +49,20 @@ host::SgcnTrace run_stage_alone(const SgcnReference& model, const Stage& stage, 
   host::SgcnTrace in, out;
   for (const char* name : stage.inputs) in[name] = golden.f32(name);
   const std::string s = stage.name;
-  if (s.rfind("attention_", 0) == 0) model.attention_stage(input, n, out);
-  else if (s == "fused_spatial") model.fusion_stage(in, n, out);
-  else if (s.rfind("mask_", 0) == 0) model.mask_stage(in, n, out);
-  else if (s.rfind("adjacency_", 0) == 0) model.adjacency_stage(in, n, out);
-  else if (s.rfind("gcn_", 0) == 0) model.gcn_stage(input, in, n, out);
-  else if (s == "tcn_output") model.tcn_stage(in, n, out);
-  else model.head_stage(in, n, out);
+  if (s.rfind("attention_", 0) == 0)
+    model.attention_stage(input, n, out);
+  else if (s == "fused_spatial")
+    model.fusion_stage(in, n, out);
+  else if (s.rfind("mask_", 0) == 0)
+    model.mask_stage(in, n, out);
+  else if (s.rfind("adjacency_", 0) == 0)
+    model.adjacency_stage(in, n, out);
+  else if (s.rfind("gcn_", 0) == 0)
+    model.gcn_stage(input, in, n, out);
+  else if (s == "tcn_output")
+    model.tcn_stage(in, n, out);
+  else
+    model.head_stage(in, n, out);
   return out;
 }
 
@@ -130,7 +137,8 @@ TEST(SgcnReference, DeviceFeaturesMatchGoldenInput) {
           scene->positions[i][t] = Point{x, y};
           largest = std::max({largest, std::fabs(x), std::fabs(y)});
         }
-        scene->class_ids[i] = classes_of.empty() ? kNoClass : static_cast<std::int8_t>(classes_of[static_cast<std::size_t>(i)]);
+        scene->class_ids[i] =
+            classes_of.empty() ? kNoClass : static_cast<std::int8_t>(classes_of[static_cast<std::size_t>(i)]);
       }
       const auto got = host::sgcn_input(*scene, classes);
       ASSERT_EQ(got.size(), want.size()) << g.name;

@@ -30,7 +30,7 @@ inline constexpr int kTcnWidth = 16;       // the row width conv3x3_prelu's fast
 inline constexpr int kMaxNarrowIn = 32;    // linear with out < 16 (the output head): inputs
 inline constexpr int kMaxHeadDim = 64;     // attention_scores
 inline constexpr int kAttentionKeyBlock = 16;
-inline constexpr int kMaskChannels = 4;    // asymmetric_conv's fast path
+inline constexpr int kMaskChannels = 4;  // asymmetric_conv's fast path
 inline constexpr int kConv1x1Chunk = 64;
 
 // Stack scratch of each hand-tuned kernel: the bytes of its local blocks in its largest variant

@@ -27,14 +27,17 @@ inline float prelu(float v, float slope) { return v > 0.0f ? v : slope * v; }
 // bias), y: rows x out.
 void linear(const float* x, int rows, int in, int x_row_stride, const float* w, const float* b, int out, float* y);
 template <class N>
-constexpr N linear_flops(N rows, N in, N out, bool bias) { return rows * out * (2 * in + (bias ? 1 : 0)); }
+constexpr N linear_flops(N rows, N in, N out, bool bias) {
+  return rows * out * (2 * in + (bias ? 1 : 0));
+}
 
 // The same sum on contiguous rows (x_row_stride == in), then PReLU: the graph-convolution
 // feature transform (no bias in SGCN).
-void linear_prelu(const float* x, int rows, int in, const float* w, const float* b, int out, float slope,
-                  float* y);
+void linear_prelu(const float* x, int rows, int in, const float* w, const float* b, int out, float slope, float* y);
 template <class N>
-constexpr N linear_prelu_flops(N rows, N in, N out, bool bias) { return linear_flops(rows, in, out, bias) + rows * out; }
+constexpr N linear_prelu_flops(N rows, N in, N out, bool bias) {
+  return linear_flops(rows, in, out, bias) + rows * out;
+}
 
 // Multi-head attention scores over a set of `len` items:
 // scores[h][i][j] = softmax over j of (dot_h(i, j) / scale), with
@@ -43,13 +46,17 @@ constexpr N linear_prelu_flops(N rows, N in, N out, bool bias) { return linear_f
 void attention_scores(const float* q, const float* k, int len, int heads, int head_dim, float scale, float* scores);
 // Per score: the dot product, the division by scale, then softmax_row's four operations.
 template <class N>
-constexpr N attention_scores_flops(N len, N heads, N head_dim) { return heads * len * len * (2 * head_dim + 5); }
+constexpr N attention_scores_flops(N len, N heads, N head_dim) {
+  return heads * len * len * (2 * head_dim + 5);
+}
 
 // In-place softmax of one row of `len` values: m = max (ascending scan), e_j = exp(x_j - m),
 // s = sum of e_j ascending, x_j = e_j / s. NaN propagates.
 void softmax_row(float* x, int len);
 template <class N>
-constexpr N softmax_row_flops(N len) { return 4 * len; }
+constexpr N softmax_row_flops(N len) {
+  return 4 * len;
+}
 
 // 1x1 convolution across channels of `plane`-sized images:
 // y[co][p] = (sum over ci ascending of w[co][ci] * x[ci][p]) + b[co] (b may be nullptr).
@@ -63,15 +70,17 @@ constexpr N conv1x1_flops(N in_channels, N plane, N out_channels, bool bias) {
 
 // Spatial-temporal fusion on one head's T maps (T channels of `plane` values, strided as in
 // conv1x1): y = PReLU(conv1x1(x) + b) + x, computed channel by channel with fusion_channel.
-void fusion(const float* x, int channels, int x_channel_stride, int plane, const float* w, const float* b,
-            float slope, int y_channel_stride, float* y);
+void fusion(const float* x, int channels, int x_channel_stride, int plane, const float* w, const float* b, float slope,
+            int y_channel_stride, float* y);
 // One output channel c of the fusion: y[p] = PReLU(conv1x1 channel c + b[c]) + x[c][p], so a
 // caller can produce one step's fused maps at a time.
 void fusion_channel(const float* x, int channels, int x_channel_stride, int plane, const float* w, const float* b,
                     float slope, int c, float* y);
 // One channel: the 1x1 sum, its bias, the PReLU and the residual add per position.
 template <class N>
-constexpr N fusion_channel_flops(N channels, N plane) { return plane * (2 * channels + 3); }
+constexpr N fusion_channel_flops(N channels, N plane) {
+  return plane * (2 * channels + 3);
+}
 
 // One asymmetric-convolution layer of the interaction mask on a (channels, height, width) image:
 // y = PReLU(c13 + c31) + x with
@@ -86,31 +95,43 @@ float asymmetric_conv_at(const float* x, int channels, int height, int width, co
                          const float* b13, float slope, int co, int r, int c);
 // Per output: 3 + 3 taps per input channel, the bias, the sum of both, the PReLU, the residual.
 template <class N>
-constexpr N asymmetric_conv_flops(N channels, N height, N width) { return channels * height * width * (12 * channels + 4); }
+constexpr N asymmetric_conv_flops(N channels, N height, N width) {
+  return channels * height * width * (12 * channels + 4);
+}
 
 // Copies a rows x cols block: y[r * y_row_stride + c] = x[r * x_row_stride + c] (layout changes).
 void copy_rows(const float* x, int rows, int cols, int x_row_stride, float* y, int y_row_stride);
 template <class N>
-constexpr N copy_rows_flops(N, N) { return 0; }
+constexpr N copy_rows_flops(N, N) {
+  return 0;
+}
 
 // In place: y[i] = y[i] + x[i].
 void add(float* y, const float* x, int count);
 template <class N>
-constexpr N add_flops(N count) { return count; }
+constexpr N add_flops(N count) {
+  return count;
+}
 // In place: y[i] = y[i] + a * x[i]. Starting from zero and applied for ci ascending, this is
 // conv1x1's sum term by term (0 + w0 x0 gives w0 x0's bits, +0 for a -0 product, as acc does).
 void axpy(float* y, float a, const float* x, int count);
 template <class N>
-constexpr N axpy_flops(N count) { return 2 * count; }
+constexpr N axpy_flops(N count) {
+  return 2 * count;
+}
 // y[i] = +0.
 void zero(float* y, int count);
 template <class N>
-constexpr N zero_flops(N) { return 0; }
+constexpr N zero_flops(N) {
+  return 0;
+}
 
 // In place: v = det::sigmoid(v).
 void sigmoid(float* v, int count);
 template <class N>
-constexpr N sigmoid_flops(N count) { return count; }
+constexpr N sigmoid_flops(N count) {
+  return count;
+}
 
 // Interaction mask on `heads` maps of rows x cols sigmoid values (heads outer, map stride
 // rows * cols), in place, then the identity: keep m where m > threshold, else 0, and add 1 on the
@@ -121,9 +142,13 @@ void mask_adaptive(float* m, int heads, int rows, int cols);
 // Fixed: a threshold per entry and the diagonal's adds; adaptive adds the head mean (heads - 1
 // adds and a division per position).
 template <class N>
-constexpr N mask_fixed_flops(N heads, N rows, N cols) { return heads * rows * cols + heads * rows; }
+constexpr N mask_fixed_flops(N heads, N rows, N cols) {
+  return heads * rows * cols + heads * rows;
+}
 template <class N>
-constexpr N mask_adaptive_flops(N heads, N rows, N cols) { return rows * cols * heads + mask_fixed_flops(heads, rows, cols); }
+constexpr N mask_adaptive_flops(N heads, N rows, N cols) {
+  return rows * cols * heads + mask_fixed_flops(heads, rows, cols);
+}
 
 // Z = ZeroSoftmax(a * m) per row of `len`: t_j = exp(a_j * m_j) - 1, y_j = t_j * t_j,
 // s = sum of y_j ascending, z_j = y_j / (s + 1e-5). Entries with a_j * m_j == 0 give exact 0.
@@ -131,7 +156,9 @@ constexpr N mask_adaptive_flops(N heads, N rows, N cols) { return rows * cols * 
 void zero_softmax(const float* a, const float* m, int rows, int len, float* z);
 // Per entry: a * m, exp, - 1, the square, the sum and the division; per row the + 1e-5.
 template <class N>
-constexpr N zero_softmax_flops(N rows, N len) { return rows * len * 6 + rows; }
+constexpr N zero_softmax_flops(N rows, N len) {
+  return rows * len * 6 + rows;
+}
 
 // Graph aggregation y = Z X: y[i][f] = sum over j = 0..len-1 ascending of z[i][j] * x[j][f], with
 // z: rows x len, x[j][f] at x[j * x_row_stride + f], y: rows x features. A term with z[i][j] == 0
@@ -139,7 +166,9 @@ constexpr N zero_softmax_flops(N rows, N len) { return rows * len * 6 + rows; }
 // never becomes -0, hence acc + (+-0) == acc bit for bit.
 void aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y);
 template <class N>
-constexpr N aggregate_flops(N rows, N len, N features) { return rows * features * len * 2; }
+constexpr N aggregate_flops(N rows, N len, N features) {
+  return rows * features * len * 2;
+}
 
 // 3x3 convolution, padding 1, on (in_channels, height, width) -> (out_channels, height, width):
 // y[co][r][c] = (sum over ci, kr, kc ascending (ci outermost) of w[co][ci][kr][kc] * x[ci][r+kr-1][c+kc-1]) + b[co],
@@ -155,6 +184,8 @@ constexpr N conv3x3_prelu_flops(N in_channels, N height, N width, N out_channels
 // v_k[l] at v[k * stride + l].
 void mean_of(const float* v, int count, int stride, int len, float* y);
 template <class N>
-constexpr N mean_of_flops(N count, N len) { return len * count; }
+constexpr N mean_of_flops(N count, N len) {
+  return len * count;
+}
 
 }  // namespace trajmicro::kernels::ref

@@ -32,7 +32,7 @@ using Shape = std::vector<std::int64_t>;
 using TensorShapes = std::vector<std::pair<std::string, Shape>>;
 
 struct ModelSpec {
-  std::filesystem::path path;       // the spec file
+  std::filesystem::path path;  // the spec file
   std::string model;
   nlohmann::json config;            // the family's own switches (an object)
   float coordinate_divisor = 1.0f;  // model units = scene units / divisor

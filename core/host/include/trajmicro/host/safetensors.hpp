@@ -23,9 +23,9 @@ class SafetensorsError : public std::runtime_error {
 };
 
 struct TensorInfo {
-  std::string dtype;                 // "F32", "I32", ...
-  std::vector<std::int64_t> shape;   // outer to inner
-  std::size_t begin = 0, end = 0;    // byte range in the data section
+  std::string dtype;                // "F32", "I32", ...
+  std::vector<std::int64_t> shape;  // outer to inner
+  std::size_t begin = 0, end = 0;   // byte range in the data section
   std::int64_t elements() const;
 };
 

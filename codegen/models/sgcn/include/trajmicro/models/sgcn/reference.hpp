@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "trajmicro/models/sgcn/features.hpp"
 #include "trajmicro/models/sgcn/spec.hpp"
 #include "trajmicro/scene.hpp"
-#include "trajmicro/models/sgcn/features.hpp"
 
 namespace trajmicro::host {
 
@@ -34,7 +34,7 @@ class SgcnReference {
   // PyTorch values of its inputs and measure that stage alone. Each writes its named outputs
   // into `out` (the trace names above).
   void attention_stage(const std::vector<float>& v, int n, SgcnTrace& out) const;  // attention_*
-  void fusion_stage(const SgcnTrace& in, int n, SgcnTrace& out) const;  // attention_spatial -> fused_spatial
+  void fusion_stage(const SgcnTrace& in, int n, SgcnTrace& out) const;             // attention_spatial -> fused_spatial
   // fused_spatial, attention_temporal -> mask_logits_*, mask_*
   void mask_stage(const SgcnTrace& in, int n, SgcnTrace& out) const;
   void adjacency_stage(const SgcnTrace& in, int n, SgcnTrace& out) const;  // attention_*, mask_* -> adjacency_*
