@@ -65,6 +65,7 @@ endif()
 # Every model family (codegen/models/<family>): its firmware headers for the generated code, its
 # spec reader and float reference on hosts, its graph builder for the generator.
 add_subdirectory(codegen/models)
+include(cmake/models.cmake)  # the model registry: what the CLI, tests, benchmarks and target images generate
 if(TRAJMICRO_BUILD_HOST AND NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(codegen)
 endif()

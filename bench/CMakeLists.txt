@@ -8,8 +8,8 @@ target_compile_features(trajmicro_bench_kernels PRIVATE cxx_std_20)
 
 # Generated Multiclass-SGCN from the authors' SDD checkpoint (read from ../shared/checkpoints at
 # build time): fast kernels at MaxAgents 16, 32 and 64, reference kernels at 64.
-set(official_spec ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json)
-if(TARGET trajmicro-codegen AND EXISTS ${PROJECT_SOURCE_DIR}/../shared/checkpoints/multiclass-sgcn-sdd/val_best.safetensors)
+trajmicro_model_field(official_spec mcsgcn_sdd_official SPEC)  # the model registry, cmake/models.cmake
+if(TARGET trajmicro-codegen AND official_spec)
   foreach(m 16 32 64)
     trajmicro_add_model(bench_mcsgcn_${m} SPEC ${official_spec} MAX_AGENTS ${m})
   endforeach()

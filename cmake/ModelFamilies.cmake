@@ -1,9 +1,11 @@
-# trajmicro_model_family(<family> [RUNTIME <dir>] [HOST_SOURCES <src>...] [CODEGEN_SOURCES <src>...]
+# trajmicro_model_family(<family> MODELS <spec model>... [RUNTIME <dir>] [HOST_SOURCES <src>...] [CODEGEN_SOURCES <src>...]
 #                        [TESTS <src>...] [MODEL_TESTS <src>...]
 #                        [TEST_MODELS <target> <spec> <max agents> [<target> <spec> <max agents> ...]])
 #
 # Called once by each codegen/models/<family>/CMakeLists.txt; the shared build then takes the family
 # with no edit elsewhere (docs/architecture.md):
+#   MODELS           the spec "model" values the family reads (the model registry, cmake/models.cmake,
+#                    maps each spec to its family by them);
 #   RUNTIME          firmware-safe headers the generated code includes (C++17, no heap): on
 #                    trajmicro::core's include path and installed with it;
 #   HOST_SOURCES     the family's spec reader and float reference: library trajmicro_<family>_host
@@ -16,7 +18,13 @@
 #                    generator is native; the tests include "<target>.hpp";
 #   MODEL_TESTS      GoogleTest sources that use them (added where they are generated).
 function(trajmicro_model_family family)
-  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "RUNTIME" "HOST_SOURCES;CODEGEN_SOURCES;TESTS;MODEL_TESTS;TEST_MODELS")
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "RUNTIME" "MODELS;HOST_SOURCES;CODEGEN_SOURCES;TESTS;MODEL_TESTS;TEST_MODELS")
+  if(NOT ARG_MODELS)
+    message(FATAL_ERROR "trajmicro_model_family(${family}): MODELS names the spec models it reads")
+  endif()
+  foreach(model ${ARG_MODELS})
+    set_property(GLOBAL PROPERTY TRAJMICRO_FAMILY_OF_${model} ${family})
+  endforeach()
   if(ARG_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "trajmicro_model_family(${family}): unknown arguments ${ARG_UNPARSED_ARGUMENTS}")
   endif()

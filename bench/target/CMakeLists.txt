@@ -8,9 +8,11 @@ add_test(NAME target.instruction_counter
          COMMAND ${TRAJMICRO_BOARD_EMULATOR} -icount shift=0 -kernel $<TARGET_FILE:trajmicro_target_bench>)
 set_tests_properties(target.instruction_counter PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "calibration ok.*done")
 
-# The generated Multiclass-SGCN (authors' SDD checkpoint, MaxAgents 32) when ../shared has it.
-if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/checkpoints/multiclass-sgcn-sdd/val_best.safetensors)
-  trajmicro_add_model(target_bench_mcsgcn_32 SPEC ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json MAX_AGENTS 32)
+# The generated Multiclass-SGCN (authors' SDD checkpoint, MaxAgents 32) when ../shared has it
+# (the model registry, cmake/models.cmake).
+trajmicro_model_field(official_spec mcsgcn_sdd_official SPEC)
+if(official_spec)
+  trajmicro_add_model(target_bench_mcsgcn_32 SPEC ${official_spec} MAX_AGENTS 32)
   target_link_libraries(trajmicro_target_bench PRIVATE target_bench_mcsgcn_32)
   target_compile_definitions(trajmicro_target_bench PRIVATE TRAJMICRO_BENCH_MCSGCN=1)
 endif()

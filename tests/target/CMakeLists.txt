@@ -5,13 +5,14 @@ target_include_directories(trajmicro_target_checks PUBLIC ${CMAKE_CURRENT_SOURCE
 target_link_libraries(trajmicro_target_checks PUBLIC trajmicro_core PRIVATE trajmicro_firmware_flags)
 
 # The generated models whose output bits every target must reproduce, at MaxAgents 16: our SGCN
-# (weights/) always, Multiclass-SGCN from the authors' checkpoint when ../shared has it.
+# (weights/) always, Multiclass-SGCN from the authors' checkpoint when ../shared has it (the model
+# registry, cmake/models.cmake).
+trajmicro_model_field(official_spec mcsgcn_sdd_official SPEC)
 trajmicro_add_model(target_sgcn_eth_16 SPEC ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json MAX_AGENTS 16)
 target_link_libraries(trajmicro_target_checks PRIVATE target_sgcn_eth_16)
 target_compile_definitions(trajmicro_target_checks PRIVATE TRAJMICRO_TARGET_MODEL_SGCN_ETH=1)
-if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/checkpoints/multiclass-sgcn-sdd/val_best.safetensors)
-  trajmicro_add_model(target_mcsgcn_official_16 SPEC ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json
-                      MAX_AGENTS 16)
+if(official_spec)
+  trajmicro_add_model(target_mcsgcn_official_16 SPEC ${official_spec} MAX_AGENTS 16)
   target_link_libraries(trajmicro_target_checks PRIVATE target_mcsgcn_official_16)
   target_compile_definitions(trajmicro_target_checks PRIVATE TRAJMICRO_TARGET_MODEL_MCSGCN_OFFICIAL=1)
 endif()
@@ -73,9 +74,9 @@ if(TRAJMICRO_BOARD STREQUAL "mps2-an500")
   find_program(TRAJMICRO_SIZE_TOOL ${TRAJMICRO_CROSS_PREFIX}-size REQUIRED)
   set(footprint_models sgcn_eth)
   set(footprint_spec_sgcn_eth ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/checkpoints/multiclass-sgcn-sdd/val_best.safetensors)
+  if(official_spec)
     list(APPEND footprint_models mcsgcn_official)
-    set(footprint_spec_mcsgcn_official ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json)
+    set(footprint_spec_mcsgcn_official ${official_spec})
   endif()
   foreach(model ${footprint_models})
     foreach(m 8 16 32 64)

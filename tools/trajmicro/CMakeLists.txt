@@ -8,11 +8,11 @@ if(TARGET PkgConfig::Cairo)
 endif()
 target_compile_features(trajmicro PRIVATE cxx_std_20)
 
-# Generated models for `trajmicro eval` (MaxAgents 64): the authors' Multiclass-SGCN SDD checkpoint
-# (read from ../shared/checkpoints) and every model this project trained (weights/<model>_<split>.json,
-# e.g. sgcn_eth, mcsgcn_sdd; the glob re-runs when a new one is exported). Native builds only: the
-# generator is a host tool. The registry generated_models.cpp compiles is written from the same
-# list (eval_model_headers.inc, eval_model_entries.inc), so a new weights file needs no code.
+# Generated models for `trajmicro eval` (MaxAgents 64): every model of the registry
+# (cmake/models.cmake: the authors' checkpoints that ../shared has, every model this project
+# trained). Native builds only: the generator is a host tool. The list generated_models.cpp
+# compiles is written from it (eval_model_headers.inc, eval_model_entries.inc), so a new weights
+# file needs no code.
 set(eval_model_headers "")
 set(eval_model_entries "")
 function(trajmicro_add_eval_model target model split source spec)
@@ -24,18 +24,12 @@ function(trajmicro_add_eval_model target model split source spec)
       PARENT_SCOPE)
 endfunction()
 if(TARGET trajmicro-codegen)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/checkpoints/multiclass-sgcn-sdd/val_best.safetensors)
-    trajmicro_add_eval_model(eval_mcsgcn_sdd_official mcsgcn-sdd-official "" "codegen/specs/mcsgcn_sdd_official.json + the authors' SDD checkpoint"
-                             ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json)
-  endif()
-  file(GLOB trained_specs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/weights/*_*.json)
-  foreach(spec ${trained_specs})
-    get_filename_component(stem ${spec} NAME_WE)
-    string(FIND ${stem} "_" cut)
-    string(SUBSTRING ${stem} 0 ${cut} model)
-    math(EXPR split_begin "${cut} + 1")
-    string(SUBSTRING ${stem} ${split_begin} -1 split)
-    trajmicro_add_eval_model(eval_${stem} ${model} ${split} "weights/${stem}.json" ${spec})
+  trajmicro_models(eval_models)
+  foreach(id ${eval_models})
+    foreach(field SPEC CLI_NAME SPLIT SOURCE)
+      trajmicro_model_field(${field} ${id} ${field})
+    endforeach()
+    trajmicro_add_eval_model(eval_${id} ${CLI_NAME} "${SPLIT}" "${SOURCE}" ${SPEC})
   endforeach()
 endif()
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/eval_model_headers.inc CONTENT "${eval_model_headers}")

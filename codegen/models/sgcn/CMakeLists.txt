@@ -1,5 +1,6 @@
 # SGCN and Multiclass-SGCN (MODELS.md "SGCN and Multiclass-SGCN"): one graph, two switches.
 trajmicro_model_family(sgcn
+  MODELS sgcn multiclass-sgcn
   RUNTIME runtime                                 # features.hpp: the model input V of a scene
   HOST_SOURCES src/spec.cpp src/reference.cpp     # spec and weights reader, float reference
   CODEGEN_SOURCES src/family.cpp                  # the op graph
