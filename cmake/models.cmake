@@ -64,6 +64,11 @@ endfunction()
 trajmicro_register_model(mcsgcn_sdd_official SPEC ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json
                          CLI_NAME mcsgcn-sdd-official KIND official
                          SOURCE "codegen/specs/mcsgcn_sdd_official.json + the authors' SDD checkpoint")
+foreach(split eth hotel univ zara1 zara2)
+  trajmicro_register_model(sgcn_${split}_official SPEC ${PROJECT_SOURCE_DIR}/codegen/specs/sgcn_${split}_official.json
+                           CLI_NAME sgcn-official KIND official SPLIT ${split}
+                           SOURCE "codegen/specs/sgcn_${split}_official.json + the SGCN authors' ${split} checkpoint")
+endforeach()
 
 # The models this project trained (weights/, each with a manifest line in weights/MANIFEST.md).
 file(GLOB trajmicro_trained_specs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/weights/*.json)

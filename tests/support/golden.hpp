@@ -28,6 +28,7 @@ struct GoldenSet {
   std::string name;
   std::filesystem::path spec;  // the model spec whose weights the set was generated with
   std::string weights_sha256;  // of the safetensors file the goldens were computed from
+  std::string not_asserted;    // why the C++-vs-PyTorch rule is printed, not asserted ("" : asserted)
   std::vector<GoldenScene> scenes;
 };
 
@@ -36,8 +37,8 @@ struct GoldenIndex {
   std::vector<GoldenSet> sets;
 };
 
-// Our trained sets use weights/<stem>.json next to their weights; the official checkpoint's spec
-// (with its name map) is codegen/specs/mcsgcn_sdd_official.json.
+// Each set names the spec its weights belong to (weights/<stem>.json for ours, codegen/specs/ for the
+// authors' checkpoints, whose specs carry the name map) and the sha256 of the weights it was made from.
 inline GoldenIndex load_golden_index() {
   const auto dir = source_dir() / "tests" / "golden";
   std::ifstream in(dir / "index.json");
@@ -48,14 +49,10 @@ inline GoldenIndex load_golden_index() {
   for (const auto& s : j["sets"]) {
     GoldenSet set;
     set.name = s["name"].get<std::string>();
+    set.spec = source_dir() / s["spec"].get<std::string>();
+    set.not_asserted = s.value("cpp_rule_not_asserted", std::string());
     const auto& w = s["weights"];
-    if (w.contains("safetensors_path")) {
-      set.spec = source_dir() / "codegen" / "specs" / "mcsgcn_sdd_official.json";
-      set.weights_sha256 = w["safetensors_sha256"].get<std::string>();
-    } else {
-      set.spec = (source_dir() / w["path"].get<std::string>()).replace_extension(".json");
-      set.weights_sha256 = w["sha256"].get<std::string>();
-    }
+    set.weights_sha256 = (w.contains("safetensors_sha256") ? w["safetensors_sha256"] : w["sha256"]).get<std::string>();
     for (const auto& c : s["scenes"]) {
       set.scenes.push_back(
           {c["name"].get<std::string>(), c["num_agents"].get<int>(), dir / c["file"].get<std::string>()});

@@ -9,6 +9,8 @@ Nothing here looks at the future before predicting, so this is also the deployab
 
     /usr/bin/python3 -m trajmicro_train.evaluate --official ../shared/checkpoints/multiclass-sgcn-sdd/val_best.pth \
         --data ../shared/data/sdd --seeds 5
+    /usr/bin/python3 -m trajmicro_train.evaluate --official ../../shared/checkpoints/sgcn-eth/val_best.pth \
+        --data ../../shared/data/eth-ucy/eth      # the released SGCN of one ETH/UCY split
     /usr/bin/python3 -m trajmicro_train.evaluate --run checkpoints/sgcn_eth --data ../../shared/data/eth-ucy/eth \
         [--part val]                          # one of our runs (its best.pt), finished or not
 """
@@ -26,7 +28,7 @@ import numpy as np
 import torch
 
 from . import data as tdata
-from .model import MODELS, SGCN, features_from_window, load_official
+from .model import MODELS, SGCN, features_from_window, official_model
 
 
 def window_tensors(window: tdata.Window):
@@ -112,7 +114,7 @@ def load_run(run_dir: str) -> SGCN:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     source = parser.add_mutually_exclusive_group(required=True)
-    source.add_argument("--official", help="released Multiclass-SGCN state dict (.pth)")
+    source.add_argument("--official", help="released Multiclass-SGCN or SGCN state dict (.pth)")
     source.add_argument("--run", help="one of our training runs (config.json + best.pt, finished or not)")
     parser.add_argument("--data", required=True, help="dataset folder holding test/ (e.g. ../shared/data/sdd)")
     parser.add_argument("--part", default="test", choices=("test", "val"), help="which part of the split")
@@ -126,8 +128,7 @@ def main(argv=None) -> int:
 
     torch.set_num_threads(args.threads)
     if args.official:
-        model = SGCN(class_features=True, mask="adaptive")
-        unused = load_official(model, torch.load(args.official, map_location="cpu"))
+        model, unused = official_model(torch.load(args.official, map_location="cpu"))
     else:
         model = load_run(args.run)
         unused = []

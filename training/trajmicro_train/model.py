@@ -237,8 +237,17 @@ _OFFICIAL_LEAVES = (("conv1.", "conv3x1."), ("conv2.", "conv1x3."), ("activation
                     ("embedding.", "linear."))
 
 
-def official_name(key: str) -> Optional[str]:
-    for prefix, target in _OFFICIAL_PREFIXES:
+# The released SGCN (shuaishiliu/SGCN) stores the same modules under the same names, except that its
+# attention has one embedding, the motion embedding, which the forward uses.
+_SGCN_OFFICIAL_PREFIXES: Tuple[Tuple[str, Optional[str]], ...] = tuple(
+    (prefix, "spatial_attn.motion_embed." if prefix.endswith("spatial_attention.embedding.")
+     else "temporal_attn.motion_embed." if prefix.endswith("temporal_attention.embedding.") else target)
+    for prefix, target in _OFFICIAL_PREFIXES if not prefix.endswith(("embedding1.", "embedding2.")))
+
+
+def official_name(key: str, class_features: bool = True) -> Optional[str]:
+    """Our name of a released checkpoint's tensor: Multiclass-SGCN's (class_features) or SGCN's."""
+    for prefix, target in (_OFFICIAL_PREFIXES if class_features else _SGCN_OFFICIAL_PREFIXES):
         if key.startswith(prefix):
             if target is None:
                 return None
@@ -254,14 +263,15 @@ def official_name(key: str) -> Optional[str]:
 
 
 def load_official(model: SGCN, state: Dict[str, torch.Tensor]):
-    """Loads a released Multiclass-SGCN state dict. Returns the stored names the forward does not use.
+    """Loads a released Multiclass-SGCN or SGCN state dict (by model.class_features). Returns the
+    stored names the forward does not use.
 
     Strict: every module parameter must be filled and every stored tensor must be mapped or listed.
     """
     mapped = {}
     unused = []
     for key, value in state.items():
-        name = official_name(key)
+        name = official_name(key, model.class_features)
         if name is None:
             unused.append(key)
         else:
@@ -270,3 +280,11 @@ def load_official(model: SGCN, state: Dict[str, torch.Tensor]):
     if missing or unexpected:
         raise KeyError(f"checkpoint does not fit the module: missing {missing}, unexpected {unexpected}")
     return sorted(unused)
+
+
+def official_model(state: Dict[str, torch.Tensor]):
+    """A module for a released checkpoint, loaded: Multiclass-SGCN (class embeddings, adaptive
+    mask) when it stores class embeddings, else SGCN (fixed 0.5 mask). Returns (model, unused)."""
+    multiclass = any(".embedding2." in key for key in state)
+    model = SGCN(class_features=multiclass, mask="adaptive" if multiclass else "fixed")
+    return model, load_official(model, state)

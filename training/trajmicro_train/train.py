@@ -117,7 +117,7 @@ def run(args) -> int:
 
     torch.manual_seed(args.seed)
     model = SGCN(class_features, mask)
-    optimizer = torch.optim.Adam(model.parameters(), lr=args.lr)
+    optimizer = torch.optim.Adam(model.parameters(), lr=args.lr, weight_decay=args.weight_decay)
     scheduler = torch.optim.lr_scheduler.MultiStepLR(optimizer, milestones=args.milestones, gamma=0.5)
     history: List[Dict[str, float]] = []
     best = {"epoch": -1, "val_loss": float("inf")}
@@ -193,6 +193,7 @@ def main(argv=None) -> int:
     parser.add_argument("--lr", type=float, default=1e-4)
     parser.add_argument("--batch-windows", type=int, default=256)
     parser.add_argument("--clip-grad", type=float, default=10.0)
+    parser.add_argument("--weight-decay", type=float, default=0.0, help="Adam's L2 weight decay")
     parser.add_argument("--milestones", type=int, nargs="*", default=[50, 100])
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--threads", type=int, default=1)

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -103,6 +104,7 @@ void check_set(const std::string& set_name) {
       const test::Agreement c = test::compare(chained, want, index.relative, index.absolute_floor);
       std::printf("[golden] %-19s %-27s %-20s alone %.3f  chained %.3f (of the tolerance)\n", set_name.c_str(),
                   scene.name.c_str(), stage.name, a.worst_ratio, c.worst_ratio);
+      if (!set->not_asserted.empty()) continue;  // printed only (the index says why)
       EXPECT_LE(a.worst_ratio, 1.0) << set_name << " " << scene.name << " " << stage.name << " alone, element "
                                     << a.worst_index << ": C++ " << a.got << " vs PyTorch " << a.want;
       if (std::string(stage.name) == "output") {
@@ -111,6 +113,7 @@ void check_set(const std::string& set_name) {
       }
     }
   }
+  if (!set->not_asserted.empty()) GTEST_SKIP() << set_name << ": printed, not asserted: " << set->not_asserted;
 }
 
 // The model input built on the device (build_sgcn_input: float positions, float differences)
@@ -152,8 +155,20 @@ TEST(SgcnReference, DeviceFeaturesMatchGoldenInput) {
   EXPECT_GE(scenes, 14);
 }
 
-TEST(SgcnReference, MatchesOfficialMulticlassSgcnGoldens) { check_set("mcsgcn-sdd-official"); }
-TEST(SgcnReference, MatchesOurSgcnEthGoldens) { check_set("sgcn_eth-ours"); }
+// Every set of tests/golden/index.json, one test each (a new set needs no code here).
+class GoldenSets : public ::testing::TestWithParam<std::string> {};
+TEST_P(GoldenSets, FloatReferenceMatchesPyTorch) { check_set(GetParam()); }
+std::vector<std::string> golden_set_names() {
+  std::vector<std::string> names;
+  for (const auto& s : test::load_golden_index().sets) names.push_back(s.name);
+  return names;
+}
+INSTANTIATE_TEST_SUITE_P(SgcnReference, GoldenSets, ::testing::ValuesIn(golden_set_names()),
+                         [](const ::testing::TestParamInfo<std::string>& param) {
+                           std::string name = param.param;
+                           for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace trajmicro
