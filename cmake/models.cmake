@@ -9,7 +9,10 @@
 #     ../shared/checkpoints, so that path is written once, in the spec). An entry whose weights
 #     file is absent is not registered: the builds that use it skip it.
 #   trajmicro_models(<out> [KIND trained|official])          the registered ids, in registry order
-#   trajmicro_model_field(<out> <id> <FIELD>)                 SPEC, MODEL, FAMILY, SPLIT, CLI_NAME, KIND, SOURCE
+#   trajmicro_model_field(<out> <id> <FIELD>)                 SPEC, MODEL, FAMILY, SPLIT, CLI_NAME, KIND, SOURCE,
+#                                                             TARGET_DIGEST
+#   trajmicro_model_target_digest(<id> <0x........>)          every target must reproduce this digest of the
+#                                                             model's outputs (tests/target/model_checks.cpp)
 #
 # Our trained models are registered from weights/<stem>.json: the split is the folder name of the
 # spec's "dataset" and the CLI name the stem without "_<split>" (weights/bp_sgcn_eth.json is
@@ -40,6 +43,10 @@ function(trajmicro_register_model id)
   endforeach()
   set_property(GLOBAL PROPERTY TRAJMICRO_MODEL_${id}_MODEL ${model})
   set_property(GLOBAL PROPERTY TRAJMICRO_MODEL_${id}_FAMILY ${family})
+endfunction()
+
+function(trajmicro_model_target_digest id digest)
+  set_property(GLOBAL PROPERTY TRAJMICRO_MODEL_${id}_TARGET_DIGEST ${digest})
 endfunction()
 
 function(trajmicro_model_field out id field)
@@ -83,3 +90,10 @@ foreach(spec ${trajmicro_trained_specs})
   endif()
   trajmicro_register_model(${stem} SPEC ${spec} CLI_NAME ${cli_name} KIND trained SPLIT ${split})
 endforeach()
+
+# The committed output digests every preset reproduces (MaxAgents 16, a fixed pseudo-random scene
+# set through the forward pass and the sampler; tests/target/model_checks.cpp). After a deliberate
+# arithmetic change, update the value here together with docs/results.md.
+trajmicro_model_target_digest(sgcn_eth 0x4bf8c1a9)
+trajmicro_model_target_digest(mcsgcn_sdd_official 0xfb304b59)
+trajmicro_model_target_digest(sgcn_eth_official 0xffd2bb36)

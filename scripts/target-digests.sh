@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 source scripts/lib/presets.sh
 presets=("$@")
 [ "${#presets[@]}" -gt 0 ] || presets=("${all_presets[@]}")
-printf '%-14s %-12s %-10s %-10s %s\n' preset check digest committed verdict
+printf '%-14s %-20s %-10s %-10s %s\n' preset check digest committed verdict
 for preset in "${presets[@]}"; do
   if [ ! -d "build/${preset}" ]; then
     printf '%-14s (not built)\n' "${preset}"
@@ -18,6 +18,6 @@ for preset in "${presets[@]}"; do
   { ctest --preset "${preset}" -R '^target\.checks$' -V 2>/dev/null || true; } |
     sed -nE 's/^[0-9]+: (ok  |FAIL) ([a-z_]+) +(0x[0-9a-f]+) \(expected (0x[0-9a-f]+)\)$/\1 \2 \3 \4/p' |
     while read -r verdict check digest expected; do
-      printf '%-14s %-12s %-10s %s %s\n' "${preset}" "${check}" "${digest}" "${expected}" "${verdict}"
+      printf '%-14s %-20s %-10s %s %s\n' "${preset}" "${check}" "${digest}" "${expected}" "${verdict}"
     done
 done

@@ -4,18 +4,27 @@ add_library(trajmicro_target_checks STATIC target_checks.cpp model_checks.cpp ke
 target_include_directories(trajmicro_target_checks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(trajmicro_target_checks PUBLIC trajmicro_core PRIVATE trajmicro_firmware_flags)
 
-# The generated models whose output bits every target must reproduce, at MaxAgents 16: our SGCN
-# (weights/) always, Multiclass-SGCN from the authors' checkpoint when ../shared has it (the model
-# registry, cmake/models.cmake).
+# The generated models whose output bits every target must reproduce, at MaxAgents 16: every model of
+# the registry with a committed target digest (cmake/models.cmake) whose weights this build has.
+# model_checks.cpp and target_checks.cpp include the lists written here.
 trajmicro_model_field(official_spec mcsgcn_sdd_official SPEC)
-trajmicro_add_model(target_sgcn_eth_16 SPEC ${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json MAX_AGENTS 16)
-target_link_libraries(trajmicro_target_checks PRIVATE target_sgcn_eth_16)
-target_compile_definitions(trajmicro_target_checks PRIVATE TRAJMICRO_TARGET_MODEL_SGCN_ETH=1)
-if(official_spec)
-  trajmicro_add_model(target_mcsgcn_official_16 SPEC ${official_spec} MAX_AGENTS 16)
-  target_link_libraries(trajmicro_target_checks PRIVATE target_mcsgcn_official_16)
-  target_compile_definitions(trajmicro_target_checks PRIVATE TRAJMICRO_TARGET_MODEL_MCSGCN_OFFICIAL=1)
-endif()
+trajmicro_models(registered_models)
+set(target_model_headers "")
+set(target_model_lines "")
+foreach(id ${registered_models})
+  trajmicro_model_field(digest ${id} TARGET_DIGEST)
+  if(NOT digest)
+    continue()
+  endif()
+  trajmicro_model_field(spec ${id} SPEC)
+  trajmicro_add_model(target_${id}_16 SPEC ${spec} MAX_AGENTS 16)
+  target_link_libraries(trajmicro_target_checks PRIVATE target_${id}_16)
+  string(APPEND target_model_headers "#include \"target_${id}_16.hpp\"\n")
+  string(APPEND target_model_lines "TRAJMICRO_TARGET_MODEL(target_${id}_16, \"${id}\", ${digest}u)\n")
+endforeach()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/target_model_headers.inc CONTENT "${target_model_headers}")
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/target_models.inc CONTENT "${target_model_lines}")
+target_include_directories(trajmicro_target_checks PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 set_target_properties(trajmicro_target_checks PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
 
 # The runner prints every digest and exits with the number of mismatches. ctest runs it natively,

@@ -1,6 +1,6 @@
 // The generated models' output bits on every target: a fixed set of pseudo-random scenes (every
 // live count 1..16, built bit for bit alike everywhere), each run through the forward pass and the
-// sampler, digested. Only the models this build generated are compiled in (see CMakeLists.txt).
+// sampler, digested. Only the models this build generated are compiled in (target_models.inc).
 #include "model_checks.hpp"
 
 #include "../support/fnv1a.hpp"
@@ -9,12 +9,7 @@
 #include "trajmicro/prediction.hpp"
 #include "trajmicro/sampling.hpp"
 
-#ifdef TRAJMICRO_TARGET_MODEL_SGCN_ETH
-#include "target_sgcn_eth_16.hpp"
-#endif
-#ifdef TRAJMICRO_TARGET_MODEL_MCSGCN_OFFICIAL
-#include "target_mcsgcn_official_16.hpp"
-#endif
+#include "target_model_headers.inc"  // the generated models (tests/target/CMakeLists.txt)
 
 namespace trajmicro::target {
 namespace {
@@ -78,30 +73,20 @@ std::uint32_t digest_scene_set(Workspace& workspace, Predict predict) {
   return h.value();
 }
 
-#ifdef TRAJMICRO_TARGET_MODEL_SGCN_ETH
-models::target_sgcn_eth_16::Workspace g_sgcn_eth_workspace;
-#endif
-#ifdef TRAJMICRO_TARGET_MODEL_MCSGCN_OFFICIAL
-models::target_mcsgcn_official_16::Workspace g_mcsgcn_official_workspace;
-#endif
+// Static: each arena is ~100 KiB.
+#define TRAJMICRO_TARGET_MODEL(ns, label, digest) models::ns::Workspace g_##ns##_workspace;
+#include "target_models.inc"
+#undef TRAJMICRO_TARGET_MODEL
 
 }  // namespace
 
-#ifdef TRAJMICRO_TARGET_MODEL_SGCN_ETH
-std::uint32_t sgcn_eth_model_digest() {
-  return digest_scene_set(g_sgcn_eth_workspace, [](const Scene<kCap>& s, Prediction<kCap, kSamples>& p, auto& w) {
-    return models::target_sgcn_eth_16::predict(s, p, w);
-  });
-}
-#endif
-
-#ifdef TRAJMICRO_TARGET_MODEL_MCSGCN_OFFICIAL
-std::uint32_t mcsgcn_official_model_digest() {
-  return digest_scene_set(g_mcsgcn_official_workspace,
-                          [](const Scene<kCap>& s, Prediction<kCap, kSamples>& p, auto& w) {
-                            return models::target_mcsgcn_official_16::predict(s, p, w);
-                          });
-}
-#endif
+#define TRAJMICRO_TARGET_MODEL(ns, label, digest)                                                                  \
+  std::uint32_t ns##_digest() {                                                                                    \
+    return digest_scene_set(g_##ns##_workspace, [](const Scene<kCap>& s, Prediction<kCap, kSamples>& p, auto& w) { \
+      return models::ns::predict(s, p, w);                                                                         \
+    });                                                                                                            \
+  }
+#include "target_models.inc"
+#undef TRAJMICRO_TARGET_MODEL
 
 }  // namespace trajmicro::target

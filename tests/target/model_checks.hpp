@@ -1,13 +1,15 @@
 // Output digests of the generated models over a fixed scene set (model_checks.cpp). Firmware-safe.
+// The models are the registry's with a committed target digest (cmake/models.cmake), one
+// TRAJMICRO_TARGET_MODEL(<generated namespace>, "<registry id>", <digest>) line each in the
+// target_models.inc that tests/target/CMakeLists.txt writes.
 #pragma once
 
 #include <cstdint>
 
 namespace trajmicro::target {
 
-// Our SGCN trained on ETH (weights/sgcn_eth.*), generated at MaxAgents 16.
-std::uint32_t sgcn_eth_model_digest();
-// Multiclass-SGCN from the authors' SDD checkpoint (../shared/checkpoints), MaxAgents 16.
-std::uint32_t mcsgcn_official_model_digest();
+#define TRAJMICRO_TARGET_MODEL(ns, label, digest) std::uint32_t ns##_digest();
+#include "target_models.inc"
+#undef TRAJMICRO_TARGET_MODEL
 
 }  // namespace trajmicro::target

@@ -18,14 +18,13 @@ namespace {
 
 using test::Fnv1a;
 
-// Committed digests. If an arithmetic change is deliberate, update the value here together with
-// docs/results.md; every target must then agree on the new value.
+// Committed digests (the generated models' are in the model registry, cmake/models.cmake). If an
+// arithmetic change is deliberate, update the value together with docs/results.md; every target
+// must then agree on the new value.
 constexpr std::uint32_t kDetMathDigest = 0x4e854fbcu;
 constexpr std::uint32_t kSamplingDigest = 0x86deeefbu;
 constexpr std::uint32_t kValidationDigest = 0x43eeb066u;
 constexpr std::uint32_t kFastKernelsDigest = 0xf47a5782u;
-constexpr std::uint32_t kSgcnEthModelDigest = 0x4bf8c1a9u;
-constexpr std::uint32_t kMcsgcnOfficialModelDigest = 0xfb304b59u;
 
 float from_bits(std::uint32_t b) {
   float f;
@@ -125,12 +124,9 @@ const Check* all_checks(int* count) {
       {"sampling", sampling_digest, kSamplingDigest},
       {"validation", validation_digest, kValidationDigest},
       {"fast_kernels", fast_kernels_digest, kFastKernelsDigest},
-#ifdef TRAJMICRO_TARGET_MODEL_SGCN_ETH
-      {"sgcn_eth", sgcn_eth_model_digest, kSgcnEthModelDigest},
-#endif
-#ifdef TRAJMICRO_TARGET_MODEL_MCSGCN_OFFICIAL
-      {"mcsgcn_sdd", mcsgcn_official_model_digest, kMcsgcnOfficialModelDigest},
-#endif
+#define TRAJMICRO_TARGET_MODEL(ns, label, digest) {label, ns##_digest, digest},
+#include "target_models.inc"
+#undef TRAJMICRO_TARGET_MODEL
   };
   *count = static_cast<int>(sizeof kChecks / sizeof kChecks[0]);
   return kChecks;

@@ -16,7 +16,7 @@ int main() {
     const unsigned got = checks[i].digest();
     const bool ok = got == checks[i].expected;
     failures += ok ? 0 : 1;
-    std::printf("%s %-12s 0x%08x (expected 0x%08x)\n", ok ? "ok  " : "FAIL", checks[i].name, got,
+    std::printf("%s %-20s 0x%08x (expected 0x%08x)\n", ok ? "ok  " : "FAIL", checks[i].name, got,
                 static_cast<unsigned>(checks[i].expected));
   }
 #ifdef TRAJMICRO_CORTEX_M
