@@ -44,15 +44,15 @@ void set_counters(benchmark::State& state, int n) {
   state.counters["FLOP/s"] = benchmark::Counter(flops, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-template <typename Workspace, typename Output, Status (*Forward)(const Scene<64>&, Output&, Workspace&)>
+template <typename Workspace, Status (*Predict)(const Scene<64>&, Prediction<64, 1>&, Workspace&)>
 void generated(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const auto scene = std::make_unique<Scene<64>>(scene_of<64>(n));
   auto ws = std::make_unique<Workspace>();
-  auto out = std::make_unique<Output>();
+  auto out = std::make_unique<Prediction<64, 1>>();
   const unsigned long long tsc_begin = __rdtsc();
   for (auto _ : state) {
-    const Status s = Forward(*scene, *out, *ws);
+    const Status s = Predict(*scene, *out, *ws);
     benchmark::DoNotOptimize(s);
     benchmark::DoNotOptimize(out->head[0][0]);
   }
@@ -62,12 +62,8 @@ void generated(benchmark::State& state) {
   set_counters(state, n);
 }
 
-void BM_GeneratedFast(benchmark::State& state) {
-  generated<fast64::Workspace, fast64::Output, &fast64::forward>(state);
-}
-void BM_GeneratedReferenceKernels(benchmark::State& state) {
-  generated<ref64::Workspace, ref64::Output, &ref64::forward>(state);
-}
+void BM_GeneratedFast(benchmark::State& state) { generated<fast64::Workspace, &fast64::predict<1>>(state); }
+void BM_GeneratedReferenceKernels(benchmark::State& state) { generated<ref64::Workspace, &ref64::predict<1>>(state); }
 
 void BM_FloatReference(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));

@@ -12,10 +12,10 @@ int main() {
   using namespace trajmicro;
   namespace model = trajmicro::models::consumer_model;
   static model::Input scene{};
-  static model::Output out{};
+  static Prediction<model::kMaxAgents, 1> out{};
   static model::Workspace workspace;
   scene = test::make_linear_scene<model::kMaxAgents>(3);
-  if (model::forward(scene, out, workspace) != Status::kOk) return 1;
+  if (model::predict(scene, out, workspace) != Status::kOk) return 1;
   test::OutputDigest digest;
   digest.add(out.head, 3);
   constexpr std::uint32_t kExpected = EXPECTED_DIGEST;

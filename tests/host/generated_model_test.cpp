@@ -43,10 +43,10 @@ using host::SgcnReference;
   struct api {                                                                                      \
     static constexpr int kMaxAgents = models::ns::kMaxAgents;                                       \
     using Workspace = models::ns::Workspace;                                                        \
-    using Output = models::ns::Output;                                                              \
+    using Output = Prediction<kMaxAgents, 1>; /* the head; no samples */                            \
     [[maybe_unused]] static constexpr const char* kSpec = spec_file;                                \
     static Status forward(const Scene<kMaxAgents>& s, Output& o, Workspace& w) {                    \
-      return models::ns::forward(s, o, w);                                                          \
+      return models::ns::predict(s, o, w);                                                          \
     }                                                                                               \
     template <int S>                                                                                \
     static Status predict(const Scene<kMaxAgents>& s, Prediction<kMaxAgents, S>& p, Workspace& w) { \

@@ -8,7 +8,8 @@ if(TARGET PkgConfig::Cairo)
 endif()
 target_compile_features(trajmicro PRIVATE cxx_std_20)
 
-# Generated models for `trajmicro eval` (MaxAgents 64): every model of the registry
+# Generated models for `trajmicro eval` at the host harness's capacity (MaxAgents 128 =
+# kHostMaxAgents, so scenes go in without a copy): every model of the registry
 # (cmake/models.cmake: the authors' checkpoints that ../shared has, every model this project
 # trained). Native builds only: the generator is a host tool. The list generated_models.cpp
 # compiles is written from it (eval_model_headers.inc, eval_model_entries.inc), so a new weights
@@ -16,7 +17,7 @@ target_compile_features(trajmicro PRIVATE cxx_std_20)
 set(eval_model_headers "")
 set(eval_model_entries "")
 function(trajmicro_add_eval_model target model split source spec)
-  trajmicro_add_model(${target} SPEC ${spec} MAX_AGENTS 64)
+  trajmicro_add_model(${target} SPEC ${spec} MAX_AGENTS 128)
   target_link_libraries(trajmicro PRIVATE ${target})
   set(eval_model_headers "${eval_model_headers}#include \"${target}.hpp\"\n" PARENT_SCOPE)
   set(eval_model_entries

@@ -1,6 +1,6 @@
 #include "generated_models.hpp"
 
-#include <algorithm>
+#include <memory>
 
 // One #include per model built into the tool (written by CMakeLists.txt).
 #include "eval_model_headers.inc"
@@ -8,51 +8,28 @@
 namespace trajmicro::tool {
 namespace {
 
-// Runs a generated model on a host scene: copies it into the model's capacity (windows above it
-// are rejected with kTooManyAgents, counted by the harness) and the head back out.
-template <int MaxAgents, typename Workspace, typename Output,
-          Status (*Forward)(const Scene<MaxAgents>&, Output&, Workspace&)>
-class GeneratedPredictor final : public host::HostPredictor {
+// A generated model as a firmware-style predictor for PredictorAdapter (the one adapter every
+// model of the tool goes through). The tool generates every model at kHostMaxAgents, so the
+// harness's scene and prediction are the model's own Input and Prediction: nothing is copied.
+template <typename Workspace, Status (*Predict)(const host::HostScene&, host::HostPrediction&, Workspace&)>
+class GeneratedPredictor {
  public:
-  GeneratedPredictor()
-      : scene_(std::make_unique<Scene<MaxAgents>>()),
-        workspace_(std::make_unique<Workspace>()),
-        output_(std::make_unique<Output>()) {}
-
-  Status predict(const host::HostScene& scene, host::HostPrediction& prediction) override {
-    if (scene.num_agents > MaxAgents) return Status::kTooManyAgents;
-    const int n = scene.live_agents();
-    Scene<MaxAgents>& s = *scene_;
-    s.num_agents = scene.num_agents;
-    for (int i = 0; i < n; ++i) {
-      std::copy(std::begin(scene.positions[i]), std::end(scene.positions[i]), std::begin(s.positions[i]));
-      s.observed_mask[i] = scene.observed_mask[i];
-      s.agent_ids[i] = scene.agent_ids[i];
-      s.class_ids[i] = scene.class_ids[i];
-    }
-    const Status status = Forward(s, *output_, *workspace_);
-    if (status != Status::kOk) return status;
-    for (int p = 0; p < kPredLen; ++p) {
-      for (int i = 0; i < n; ++i) prediction.head[p][i] = output_->head[p][i];
-    }
-    prediction.num_agents = scene.num_agents;
-    prediction.num_samples = 0;
-    return Status::kOk;
+  Status predict(const host::HostScene& scene, host::HostPrediction& prediction) const {
+    return Predict(scene, prediction, *workspace_);
   }
 
  private:
-  std::unique_ptr<Scene<MaxAgents>> scene_;
-  std::unique_ptr<Workspace> workspace_;
-  std::unique_ptr<Output> output_;
+  std::unique_ptr<Workspace> workspace_ = std::make_unique<Workspace>();  // the arena: megabytes at 128 agents
 };
 
-#define TRAJMICRO_GENERATED(ns, model_name, split_name, source_text)                                \
-  GeneratedModel {                                                                                  \
-    model_name, split_name, models::ns::kCoordinateDivisor, source_text, [] {                       \
-      return std::unique_ptr<host::HostPredictor>(                                                  \
-          new GeneratedPredictor<models::ns::kMaxAgents, models::ns::Workspace, models::ns::Output, \
-                                 &models::ns::forward>());                                          \
-    }                                                                                               \
+#define TRAJMICRO_GENERATED(ns, model_name, split_name, source_text)                                                  \
+  GeneratedModel {                                                                                                    \
+    model_name, split_name, models::ns::kCoordinateDivisor, source_text, models::ns::kProtocol, models::ns::kSampler, \
+        [] {                                                                                                          \
+          static_assert(models::ns::kMaxAgents == host::kHostMaxAgents, "the tool's models take host scenes");        \
+          using Model = GeneratedPredictor<models::ns::Workspace, &models::ns::predict<host::kHostMaxSamples>>;       \
+          return std::unique_ptr<host::HostPredictor>(new host::PredictorAdapter<Model>(Model()));                    \
+        }                                                                                                             \
   }
 
 std::vector<GeneratedModel> build_list() {

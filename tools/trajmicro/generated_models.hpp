@@ -1,6 +1,6 @@
 // The generated models the trajmicro tool can evaluate: each is a trajmicro-codegen forward pass
-// built into the tool (tools/trajmicro/CMakeLists.txt) at MaxAgents 64, which covers every test
-// window of ETH/UCY (at most 57 agents) and SDD (26).
+// built into the tool (tools/trajmicro/CMakeLists.txt) at the host harness's capacity,
+// kHostMaxAgents = 128, which covers every test window of ETH/UCY (at most 57 agents) and SDD (26).
 #pragma once
 
 #include <functional>
@@ -17,6 +17,8 @@ struct GeneratedModel {
   std::string split;         // the split whose training data made it ("" if any split may use it)
   float coordinate_divisor;  // model units = data units / this (must match the data's protocol)
   std::string source;        // spec file and weights, for the output
+  std::string protocol;      // the generated model's kProtocol
+  std::string sampler;       // its kSampler
   std::function<std::unique_ptr<host::HostPredictor>()> make;
 };
 

@@ -23,6 +23,7 @@
 #include "trajmicro/constant_velocity.hpp"
 #include "trajmicro/host/dataset.hpp"
 #include "trajmicro/host/evaluate.hpp"
+#include "trajmicro/sampling.hpp"
 
 namespace fs = std::filesystem;
 using namespace trajmicro;
@@ -191,41 +192,155 @@ const tool::GeneratedModel* find_generated(const std::string& name, const std::s
   return any;
 }
 
+// One split's predictor and what the output says about it.
+struct SplitPredictor {
+  std::unique_ptr<HostPredictor> predictor;  // nullptr on failure (error says why)
+  std::string error;
+  nlohmann::json source;  // generated: spec and weights; cv-gauss: the fitted log sigmas
+  std::string protocol;   // which evaluation protocol it satisfies
+  std::string sampler;    // how its futures are drawn
+};
+
+// The readable part of a split (train/ or test/), its malformed lines reported.
+SplitData load_part(const SplitSource& src, const char* part, const WindowOptions& wopt, MalformedPolicy policy) {
+  SplitData data = load_split(src.dir / part, src.name, src.format, wopt, policy);
+  print_diagnostics(data.diagnostics, src.name + "/" + part);
+  return data;
+}
+
 // The predictor `model` for one split: a generated model (the split's own weights, else one for
 // any split; its coordinate divisor must match the data's), cv, or cv-gauss (its spread fitted on
-// the split's train/ windows). nullptr and *error on failure; *source describes what was built
-// (generated: spec and weights; cv-gauss: the fitted log sigmas as JSON).
-std::unique_ptr<HostPredictor> make_predictor(const std::string& model, const SplitSource& src,
-                                              const WindowOptions& wopt, MalformedPolicy policy, std::string* error,
-                                              std::string* source) {
-  if (model == "cv") return std::make_unique<PredictorAdapter<ConstantVelocity>>(ConstantVelocity());
-  if (model == "cv-gauss") {
-    const SplitData train = load_split(src.dir / "train", src.name, src.format, wopt, policy);
-    print_diagnostics(train.diagnostics, src.name + "/train");
+// the split's train/ windows).
+SplitPredictor make_predictor(const std::string& model, const SplitSource& src, const WindowOptions& wopt,
+                              MalformedPolicy policy) {
+  SplitPredictor p;
+  if (model == "cv" || model == "cv-gauss") {
+    p.protocol = "deployable = published: constant velocity reads only the observed tracks";
+    p.sampler = kSampleFuturesSampler;
+    if (model == "cv") {
+      p.predictor = std::make_unique<PredictorAdapter<ConstantVelocity>>(ConstantVelocity());
+      return p;
+    }
+    const SplitData train = load_part(src, "train", wopt, policy);
     if (!train.ok) {
-      *error = "cv-gauss needs " + (src.dir / "train").string() + " to fit its spread";
-      return nullptr;
+      p.error = "cv-gauss needs " + (src.dir / "train").string() + " to fit its spread";
+      return p;
     }
     const auto log_sigma = fit_cv_log_sigma(train.windows);
     float ls[kPredLen];
     for (int t = 0; t < kPredLen; ++t) ls[t] = log_sigma[static_cast<std::size_t>(t)];
-    *source = nlohmann::json(log_sigma).dump();
-    return std::make_unique<PredictorAdapter<ConstantVelocity>>(ConstantVelocity(ls));
+    p.source = log_sigma;
+    p.predictor = std::make_unique<PredictorAdapter<ConstantVelocity>>(ConstantVelocity(ls));
+    return p;
   }
   const tool::GeneratedModel* m = find_generated(model, src.name);
   if (m == nullptr) {
-    *error = "model '" + model + "' has no weights for split " + src.name + " (available: " + available_models() + ")";
-    return nullptr;
+    p.error = "model '" + model + "' has no weights for split " + src.name + " (available: " + available_models() + ")";
+    return p;
   }
   if (m->coordinate_divisor != static_cast<float>(wopt.coordinate_divisor)) {
     char text[200];
     std::snprintf(text, sizeof text, "model '%s' expects coordinates divided by %g, split %s is read divided by %g",
                   model.c_str(), static_cast<double>(m->coordinate_divisor), src.name.c_str(), wopt.coordinate_divisor);
-    *error = text;
-    return nullptr;
+    p.error = text;
+    return p;
   }
-  *source = m->source;
-  return m->make();
+  p.source = m->source;
+  p.protocol = m->protocol;
+  p.sampler = m->sampler;
+  p.predictor = m->make();
+  return p;
+}
+
+// What `eval` computed: runs[s][split] is the evaluation with seed + s.
+struct EvalRuns {
+  std::vector<std::vector<SplitMetrics>> runs;
+  std::vector<const char*> units;  // per split
+  nlohmann::ordered_json sources;  // per split: model source or fitted spread
+  std::string protocol, sampler;
+};
+
+// Evaluates `model` on every selected split for each seed; returns the exit code (0: ok).
+int evaluate_splits(const CommonArgs& args, const DataSelection& sel, const std::string& model, int samples,
+                    std::uint64_t seed, int num_seeds, bool show_progress, EvalRuns& r) {
+  const MalformedPolicy policy = args.strict ? MalformedPolicy::kFail : MalformedPolicy::kSkipAndReport;
+  r.runs.assign(static_cast<std::size_t>(num_seeds), {});
+  for (const auto& src : sel.splits) {
+    const WindowOptions wopt = window_options_for(src.format, args.sdd_divisor);
+    const SplitData test = load_part(src, "test", wopt, policy);
+    if (!test.ok) {
+      std::fprintf(stderr, "eval: cannot read %s\n", (src.dir / "test").string().c_str());
+      return 1;
+    }
+    SplitPredictor p = make_predictor(model, src, wopt, policy);
+    if (!p.predictor) {
+      std::fprintf(stderr, "eval: %s\n", p.error.c_str());
+      return 2;
+    }
+    if (!p.source.is_null()) r.sources[src.name] = p.source;
+    r.protocol = p.protocol;
+    r.sampler = p.sampler;
+    for (int k = 0; k < num_seeds; ++k) {
+      ProgressBar bar(show_progress, num_seeds > 1 ? src.name + "#" + std::to_string(k) : src.name);
+      EvalOptions eopt;
+      eopt.samples = samples;
+      eopt.seed = seed + static_cast<std::uint64_t>(k);
+      eopt.metric_scale = static_cast<float>(wopt.coordinate_divisor);
+      eopt.progress = [&bar](std::size_t done, std::size_t total) { bar.update(done, total); };
+      SplitMetrics m = evaluate_split(*p.predictor, test, eopt);
+      if (k == 0) {
+        for (const auto& [status, count] : m.rejected_by_status) {
+          std::fprintf(stderr, "%s: %zu window(s) rejected: %s\n", src.name.c_str(), count, status.c_str());
+        }
+      }
+      r.runs[static_cast<std::size_t>(k)].push_back(m);
+    }
+    r.units.push_back(src.format == DatasetFormat::kSdd ? "px" : "m");
+  }
+  return 0;
+}
+
+// Mean +- std over seeds per split, and of the per-seed ETH/UCY averages.
+struct EvalSummary {
+  std::vector<SeedSummary> splits;
+  SeedSummary average;
+};
+
+EvalSummary summarize(const DataSelection& sel, const EvalRuns& r) {
+  EvalSummary out;
+  std::vector<SplitMetrics> averages;
+  for (const auto& per_seed : r.runs) {
+    std::vector<SplitMetrics> eth_ucy;
+    for (std::size_t i = 0; i < sel.splits.size(); ++i) {
+      if (sel.splits[i].format == DatasetFormat::kEthUcy) eth_ucy.push_back(per_seed[i]);
+    }
+    averages.push_back(average_of_splits(eth_ucy, "avg"));
+  }
+  for (std::size_t i = 0; i < sel.splits.size(); ++i) {
+    std::vector<SplitMetrics> over_seeds;
+    for (const auto& per_seed : r.runs) over_seeds.push_back(per_seed[i]);
+    out.splits.push_back(summarize_seeds(over_seeds));
+  }
+  out.average = summarize_seeds(averages);
+  return out;
+}
+
+void print_eval_table(const std::string& model, int samples, std::uint64_t seed, int num_seeds, const EvalRuns& r,
+                      const EvalSummary& summary, bool with_average) {
+  std::printf("model %s | K = %d samples | seed %llu", model.c_str(), samples, static_cast<unsigned long long>(seed));
+  if (num_seeds > 1) {
+    std::printf("..%llu (mean, then +-std over %d seeds)", static_cast<unsigned long long>(seed) + num_seeds - 1,
+                num_seeds);
+  }
+  std::printf(" | %s\n", r.protocol.c_str());
+  std::printf("%-8s %8s %8s %9s %9s %9s %9s %9s %9s  %-4s %8s\n", "split", "windows", "agents", "minADE", "minFDE",
+              "avgADE", "avgFDE", "trajADE", "trajFDE", "unit", "wall_s");
+  for (std::size_t i = 0; i < summary.splits.size(); ++i)
+    print_metrics_rows(summary.splits[i], r.units[i], num_seeds > 1);
+  if (with_average) print_metrics_rows(summary.average, "m", num_seeds > 1);
+  std::printf(
+      "minADE/minFDE: best-of-K (min taken separately); avgADE/avgFDE: mean over K; "
+      "traj: predicted mean trajectory (seed free)\n");
 }
 
 int run_eval(const CommonArgs& args, const std::string& model, int samples, std::uint64_t seed, int num_seeds,
@@ -249,96 +364,28 @@ int run_eval(const CommonArgs& args, const std::string& model, int samples, std:
     std::fprintf(stderr, "eval: %s\n", sel.error.c_str());
     return 2;
   }
-  const MalformedPolicy policy = args.strict ? MalformedPolicy::kFail : MalformedPolicy::kSkipAndReport;
-  const bool show_progress = progress && isatty(2) != 0;
-
-  // runs[s][split]: the evaluation with seed + s.
-  std::vector<std::vector<SplitMetrics>> runs(static_cast<std::size_t>(num_seeds));
-  std::vector<const char*> units;
+  EvalRuns r;
+  if (const int code = evaluate_splits(args, sel, model, samples, seed, num_seeds, progress && isatty(2) != 0, r)) {
+    return code;
+  }
+  const EvalSummary summary = summarize(sel, r);
+  if (!args.json) {
+    print_eval_table(model, samples, seed, num_seeds, r, summary, sel.eth_ucy_average);
+    return 0;
+  }
   nlohmann::ordered_json out;
   out["model"] = model;
   out["samples"] = samples;
   out["seed"] = seed;
   out["seeds"] = num_seeds;
-  out["sampler"] = "per-step iid bivariate normal, Philox4x32-10 keyed by (seed, window, agent, step, sample)";
-  out["protocol"] = "deployable (no future ground truth used); identical to published for this model";
-  nlohmann::ordered_json fitted;
-
-  for (const auto& src : sel.splits) {
-    const WindowOptions wopt = window_options_for(src.format, args.sdd_divisor);
-    const SplitData test = load_split(src.dir / "test", src.name, src.format, wopt, policy);
-    print_diagnostics(test.diagnostics, src.name + "/test");
-    if (!test.ok) {
-      std::fprintf(stderr, "eval: cannot read %s\n", (src.dir / "test").string().c_str());
-      return 1;
-    }
-    std::string error, source;
-    const std::unique_ptr<HostPredictor> predictor = make_predictor(model, src, wopt, policy, &error, &source);
-    if (!predictor) {
-      std::fprintf(stderr, "eval: %s\n", error.c_str());
-      return 2;
-    }
-    if (!source.empty())
-      fitted[src.name] = model == "cv-gauss" ? nlohmann::json::parse(source) : nlohmann::json(source);
-    for (int k = 0; k < num_seeds; ++k) {
-      ProgressBar bar(show_progress, num_seeds > 1 ? src.name + "#" + std::to_string(k) : src.name);
-      EvalOptions eopt;
-      eopt.samples = samples;
-      eopt.seed = seed + static_cast<std::uint64_t>(k);
-      eopt.metric_scale = static_cast<float>(wopt.coordinate_divisor);
-      eopt.progress = [&bar](std::size_t done, std::size_t total) { bar.update(done, total); };
-      SplitMetrics m = evaluate_split(*predictor, test, eopt);
-      if (k == 0) {
-        for (const auto& [status, count] : m.rejected_by_status) {
-          std::fprintf(stderr, "%s: %zu window(s) rejected: %s\n", src.name.c_str(), count, status.c_str());
-        }
-      }
-      runs[static_cast<std::size_t>(k)].push_back(m);
-    }
-    units.push_back(src.format == DatasetFormat::kSdd ? "px" : "m");
-  }
-
-  // Per seed: the ETH/UCY average of that seed's splits; then mean +- std over seeds.
-  const std::size_t num_splits = sel.splits.size();
-  const bool with_average = sel.eth_ucy_average;
-  std::vector<SplitMetrics> averages;
-  for (const auto& per_seed : runs) {
-    std::vector<SplitMetrics> eth_ucy;
-    for (std::size_t i = 0; i < num_splits; ++i) {
-      if (sel.splits[i].format == DatasetFormat::kEthUcy) eth_ucy.push_back(per_seed[i]);
-    }
-    averages.push_back(average_of_splits(eth_ucy, "avg"));
-  }
-  std::vector<SeedSummary> summaries;
-  for (std::size_t i = 0; i < num_splits; ++i) {
-    std::vector<SplitMetrics> over_seeds;
-    for (const auto& per_seed : runs) over_seeds.push_back(per_seed[i]);
-    summaries.push_back(summarize_seeds(over_seeds));
-  }
-  const SeedSummary average = summarize_seeds(averages);
-
-  if (args.json) {
-    nlohmann::ordered_json splits;
-    for (const auto& s : summaries) splits[s.mean.split] = metrics_json(s, num_seeds > 1);
-    out["splits"] = splits;
-    if (with_average) out["eth_ucy_average"] = metrics_json(average, num_seeds > 1);
-    if (!fitted.empty()) out[generated ? "model_source" : "fitted_log_sigma"] = fitted;
-    std::printf("%s\n", out.dump(2).c_str());
-    return 0;
-  }
-  std::printf("model %s | K = %d samples | seed %llu", model.c_str(), samples, static_cast<unsigned long long>(seed));
-  if (num_seeds > 1) {
-    std::printf("..%llu (mean, then +-std over %d seeds)", static_cast<unsigned long long>(seed) + num_seeds - 1,
-                num_seeds);
-  }
-  std::printf(" | %s\n", out["protocol"].get<std::string>().c_str());
-  std::printf("%-8s %8s %8s %9s %9s %9s %9s %9s %9s  %-4s %8s\n", "split", "windows", "agents", "minADE", "minFDE",
-              "avgADE", "avgFDE", "trajADE", "trajFDE", "unit", "wall_s");
-  for (std::size_t i = 0; i < num_splits; ++i) print_metrics_rows(summaries[i], units[i], num_seeds > 1);
-  if (with_average) print_metrics_rows(average, "m", num_seeds > 1);
-  std::printf(
-      "minADE/minFDE: best-of-K (min taken separately); avgADE/avgFDE: mean over K; "
-      "traj: predicted mean trajectory (seed free)\n");
+  out["sampler"] = r.sampler;
+  out["protocol"] = r.protocol;
+  nlohmann::ordered_json splits;
+  for (const auto& s : summary.splits) splits[s.mean.split] = metrics_json(s, num_seeds > 1);
+  out["splits"] = splits;
+  if (sel.eth_ucy_average) out["eth_ucy_average"] = metrics_json(summary.average, num_seeds > 1);
+  if (!r.sources.empty()) out[generated ? "model_source" : "fitted_log_sigma"] = r.sources;
+  std::printf("%s\n", out.dump(2).c_str());
   return 0;
 }
 
@@ -357,18 +404,16 @@ int run_plot(const CommonArgs& args, const std::string& model, long index, const
   const MalformedPolicy policy = args.strict ? MalformedPolicy::kFail : MalformedPolicy::kSkipAndReport;
   const SplitSource& src = sel.splits.front();
   const WindowOptions wopt = window_options_for(src.format, args.sdd_divisor);
-  const SplitData test = load_split(src.dir / "test", src.name, src.format, wopt, policy);
-  print_diagnostics(test.diagnostics, src.name + "/test");
+  const SplitData test = load_part(src, "test", wopt, policy);
   if (!test.ok) return 1;
   if (index < 0 || static_cast<std::size_t>(index) >= test.windows.size()) {
     std::fprintf(stderr, "plot: --window %ld out of range (%zu test windows in %s)\n", index, test.windows.size(),
                  src.name.c_str());
     return 2;
   }
-  std::string error, source;
-  const std::unique_ptr<HostPredictor> predictor = make_predictor(model, src, wopt, policy, &error, &source);
-  if (!predictor) {
-    std::fprintf(stderr, "plot: %s\n", error.c_str());
+  const SplitPredictor p = make_predictor(model, src, wopt, policy);
+  if (!p.predictor) {
+    std::fprintf(stderr, "plot: %s\n", p.error.c_str());
     return 2;
   }
   auto scene = std::make_unique<HostScene>();
@@ -390,9 +435,9 @@ int run_plot(const CommonArgs& args, const std::string& model, long index, const
                   std::to_string(w.num_agents()) + " agents) | K = " + std::to_string(samples) + ", seed " +
                   std::to_string(seed);
 #ifdef TRAJMICRO_HAVE_PLOT
-  error = tool::plot_scene(*scene, *truth, *predictor, request);
+  const std::string error = tool::plot_scene(*scene, *truth, *p.predictor, request);
 #else
-  error = "this build has no cairo (plot is built natively with libcairo2-dev)";
+  const std::string error = "this build has no cairo (plot is built natively with libcairo2-dev)";
 #endif
   if (!error.empty()) {
     std::fprintf(stderr, "plot: %s\n", error.c_str());
@@ -404,9 +449,7 @@ int run_plot(const CommonArgs& args, const std::string& model, long index, const
 
 // One window of the first selected split's test part as JSON (for cross-checks with training/).
 int dump_window(const SplitSource& src, const CommonArgs& args, MalformedPolicy policy, long index) {
-  const SplitData d =
-      load_split(src.dir / "test", src.name, src.format, window_options_for(src.format, args.sdd_divisor), policy);
-  print_diagnostics(d.diagnostics, src.name + "/test");
+  const SplitData d = load_part(src, "test", window_options_for(src.format, args.sdd_divisor), policy);
   if (!d.ok) return 1;
   if (index < 0 || static_cast<std::size_t>(index) >= d.windows.size()) {
     std::fprintf(stderr, "windows: --dump %ld out of range (%zu windows)\n", index, d.windows.size());
@@ -450,9 +493,7 @@ int run_windows(const CommonArgs& args, long dump_index) {
     for (const char* part : {"train", "val", "test"}) {
       std::error_code ec;
       if (!fs::is_directory(src.dir / part, ec)) continue;
-      const SplitData d =
-          load_split(src.dir / part, src.name, src.format, window_options_for(src.format, args.sdd_divisor), policy);
-      print_diagnostics(d.diagnostics, src.name + "/" + part);
+      const SplitData d = load_part(src, part, window_options_for(src.format, args.sdd_divisor), policy);
       if (!d.ok) return 1;
       const WindowStats& s = d.stats;
       if (args.json) {

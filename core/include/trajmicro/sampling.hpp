@@ -21,6 +21,10 @@
 
 namespace trajmicro {
 
+// What sample_futures draws, in one line (generated models state it as kSampler; tools print it).
+inline constexpr char kSampleFuturesSampler[] =
+    "per-step i.i.d. bivariate normal of the head, Philox4x32-10 keyed by (seed, window, agent, step, sample)";
+
 struct SampleKey {
   std::uint64_t seed = 0;
   std::uint32_t window = 0;  // index of the scene in its evaluation set (or a frame counter)

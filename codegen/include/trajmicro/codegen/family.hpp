@@ -33,6 +33,9 @@ struct WeightTensor {
 // What the generated header states about the model, beyond its sizes.
 struct ModelFacts {
   std::string model;                // the spec's "model" field, e.g. "multiclass-sgcn"
+  std::string family;               // the family's folder name, e.g. "sgcn"
+  std::string protocol;             // which evaluation protocol the forward satisfies, one line
+  std::string sampler;              // how sample() draws futures, one line
   std::string description;          // one line for the banner, e.g. "class features, adaptive head-mean mask"
   bool class_features = false;      // does the forward read Scene::class_ids?
   float coordinate_divisor = 1.0f;  // model units = source units / divisor (10 for SDD pixels)

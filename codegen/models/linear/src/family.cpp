@@ -4,6 +4,7 @@
 #include "trajmicro/models/linear/features.hpp"
 #include "trajmicro/models/linear/spec.hpp"
 #include "trajmicro/prediction.hpp"
+#include "trajmicro/sampling.hpp"
 
 namespace trajmicro::codegen {
 namespace {
@@ -24,6 +25,9 @@ class LinearSource : public ModelSource {
                                              [n](const CallArgs&) { return build_displacement_rows_flops(n); }});
     model.includes = {"trajmicro/models/linear/features.hpp"};
     model.facts.model = spec_.model;
+    model.facts.family = "linear";
+    model.facts.protocol = "deployable = published: the forward reads only the observed tracks";
+    model.facts.sampler = kSampleFuturesSampler;
     model.facts.description = "one Linear layer on the observed displacements";
     model.facts.coordinate_divisor = spec_.coordinate_divisor;
     for (const auto& [name, shape] : spec_.tensors) model.weights.push_back({name, shape, weights_[name]});

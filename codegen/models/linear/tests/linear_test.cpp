@@ -35,7 +35,7 @@ class LinearFamily : public ::testing::Test {
   host::ModelSpec spec_;
   host::ModelWeights weights_;
   model::Workspace workspace_;
-  model::Output out_;
+  Prediction<model::kMaxAgents, 1> out_;
 };
 
 TEST_F(LinearFamily, GeneratedIsBitExactWithTheFloatReference) {
@@ -44,7 +44,7 @@ TEST_F(LinearFamily, GeneratedIsBitExactWithTheFloatReference) {
     for (int n = 1; n <= model::kMaxAgents; ++n) {
       const Scene<model::kMaxAgents> scene = test::make_pseudo_random_scene<model::kMaxAgents>(n, &state);
       std::memset(workspace_.arena, 0xA5, sizeof workspace_.arena);
-      ASSERT_EQ(model::forward(scene, out_, workspace_), Status::kOk);
+      ASSERT_EQ(model::predict(scene, out_, workspace_), Status::kOk);
       const std::vector<float> expected = host::linear_reference(weights_, host::linear_input(scene), n);
       for (int p = 0; p < kPredLen; ++p) {
         for (int i = 0; i < n; ++i) {
@@ -70,7 +70,7 @@ TEST_F(LinearFamily, EqualsConstantVelocity) {
   const Scene<model::kMaxAgents> scene = test::make_pseudo_random_scene<model::kMaxAgents>(model::kMaxAgents, &state);
   Prediction<model::kMaxAgents, 1> expected;
   ASSERT_EQ(cv.predict(scene, expected), Status::kOk);
-  ASSERT_EQ(model::forward(scene, out_, workspace_), Status::kOk);
+  ASSERT_EQ(model::predict(scene, out_, workspace_), Status::kOk);
   for (int p = 0; p < kPredLen; ++p) {
     for (int i = 0; i < model::kMaxAgents; ++i) {
       EXPECT_EQ(out_.head[p][i].mean_dx, expected.head[p][i].mean_dx);
@@ -90,16 +90,31 @@ TEST_F(LinearFamily, HeaderFactsComeFromTheOpList) {
   EXPECT_FALSE(model::kClassFeatures);
 }
 
+// The second caller entry point: sample() draws the futures kSampler names (sample_futures).
+TEST_F(LinearFamily, SampleDrawsTheSamplersFutures) {
+  const Scene<model::kMaxAgents> scene = test::make_linear_scene<model::kMaxAgents>(4);
+  Prediction<model::kMaxAgents, 3> got, want;
+  ASSERT_EQ(model::predict(scene, got, workspace_), Status::kOk);
+  want = got;
+  ASSERT_EQ(model::sample(scene, got, 3, SampleKey{11u, 2u}), Status::kOk);
+  ASSERT_EQ(sample_futures(scene, want, 3, SampleKey{11u, 2u}), Status::kOk);
+  EXPECT_EQ(got.num_samples, 3);
+  EXPECT_EQ(std::memcmp(got.samples, want.samples, sizeof got.samples), 0);
+  EXPECT_EQ(model::sample(scene, got, 4, SampleKey{11u, 2u}), Status::kInvalidArgument);  // above MaxSamples
+  EXPECT_STREQ(model::kSampler, kSampleFuturesSampler);
+  EXPECT_STREQ(model::kFamily, "linear");
+}
+
 TEST_F(LinearFamily, RefusesBadInputAndLeavesTheOutputAlone) {
   Scene<model::kMaxAgents> scene = test::make_linear_scene<model::kMaxAgents>(3);
   out_.num_agents = -7;
   scene.num_agents = model::kMaxAgents + 1;
-  EXPECT_EQ(model::forward(scene, out_, workspace_), Status::kTooManyAgents);
+  EXPECT_EQ(model::predict(scene, out_, workspace_), Status::kTooManyAgents);
   scene.num_agents = 0;
-  EXPECT_EQ(model::forward(scene, out_, workspace_), Status::kNoAgents);
+  EXPECT_EQ(model::predict(scene, out_, workspace_), Status::kNoAgents);
   scene = test::make_linear_scene<model::kMaxAgents>(3);
   scene.positions[1][4].x = __builtin_nanf("");
-  EXPECT_EQ(model::forward(scene, out_, workspace_), Status::kNonFiniteInput);
+  EXPECT_EQ(model::predict(scene, out_, workspace_), Status::kNonFiniteInput);
   EXPECT_EQ(out_.num_agents, -7);
 }
 

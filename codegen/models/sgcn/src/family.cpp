@@ -8,6 +8,7 @@
 
 #include "trajmicro/models/sgcn/features.hpp"
 #include "trajmicro/prediction.hpp"
+#include "trajmicro/sampling.hpp"
 
 namespace trajmicro::codegen {
 namespace {
@@ -232,6 +233,9 @@ class SgcnSource : public ModelSource {
                        [](const CallArgs&) { return build_sgcn_input_flops(n); }});
     model.includes = {"trajmicro/models/sgcn/features.hpp"};
     model.facts.model = spec_.model;
+    model.facts.family = "sgcn";
+    model.facts.protocol = "deployable = published: the forward reads only the observed tracks";
+    model.facts.sampler = kSampleFuturesSampler;
     model.facts.description = std::string(spec_.class_features ? "class features" : "no class features") + ", " +
                               (spec_.mask == host::MaskKind::kFixed ? "fixed 0.5 mask" : "adaptive head-mean mask");
     model.facts.class_features = spec_.class_features;

@@ -38,7 +38,8 @@ inline constexpr int kConv1x1Chunk = 64;
 // blocks of a few vectors are not counted: the painted-stack measurement covers them. The code
 // generator reports the largest over a model's calls (kKernelScratchBytes).
 inline constexpr std::size_t kConv3x3PreluScratchBytes = sizeof(float) * kMaxPaddedRows * (kTcnWidth + 2);
-inline constexpr std::size_t kLinearScratchBytes = sizeof(float) * (kMaxNarrowIn + 2) * 16;
+// linear_narrow's padded weight rows: up to 4 vectors of 8 lanes (AVX2) per row.
+inline constexpr std::size_t kLinearScratchBytes = sizeof(float) * (kMaxNarrowIn + 2) * 32;
 inline constexpr std::size_t kAttentionScoresScratchBytes = sizeof(float) * (kMaxHeadDim + 1) * kAttentionKeyBlock;
 inline constexpr std::size_t kConv1x1ScratchBytes = sizeof(float) * kConv1x1Chunk;
 inline constexpr std::size_t kAsymmetricConvScratchBytes = sizeof(float) * kMaskChannels * (kMaxRowLength + 2);
