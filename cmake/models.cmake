@@ -11,6 +11,7 @@
 #   trajmicro_models(<out> [KIND trained|official])          the registered ids, in registry order
 #   trajmicro_model_field(<out> <id> <FIELD>)                 SPEC, MODEL, FAMILY, SPLIT, CLI_NAME, KIND, SOURCE,
 #                                                             TARGET_DIGEST
+#   trajmicro_add_registered_model(<target> <id> <max agents> <headers var>)   generate one, note its header
 #   trajmicro_model_target_digest(<id> <0x........>)          every target must reproduce this digest of the
 #                                                             model's outputs (tests/target/model_checks.cpp)
 #
@@ -52,6 +53,14 @@ endfunction()
 function(trajmicro_model_field out id field)
   get_property(value GLOBAL PROPERTY TRAJMICRO_MODEL_${id}_${field})
   set(${out} "${value}" PARENT_SCOPE)
+endfunction()
+
+# Generates registry model <id> as library <target> (trajmicro_add_model) and appends
+# '#include "<target>.hpp"' to the variable named <headers_var>.
+function(trajmicro_add_registered_model target id max_agents headers_var)
+  trajmicro_model_field(spec ${id} SPEC)
+  trajmicro_add_model(${target} SPEC ${spec} MAX_AGENTS ${max_agents})
+  set(${headers_var} "${${headers_var}}#include \"${target}.hpp\"\n" PARENT_SCOPE)
 endfunction()
 
 function(trajmicro_models out)

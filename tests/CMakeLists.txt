@@ -64,10 +64,8 @@ if(TARGET trajmicro-codegen)
       if(stem STREQUAL "sgcn_eth")
         continue()
       endif()
-      trajmicro_model_field(spec ${stem} SPEC)
-      trajmicro_add_model(trained_${stem}_16 SPEC ${spec} MAX_AGENTS 16)
+      trajmicro_add_registered_model(trained_${stem}_16 ${stem} 16 trained_model_headers)
       list(APPEND generated_models trained_${stem}_16)
-      string(APPEND trained_model_headers "#include \"trained_${stem}_16.hpp\"\n")
       string(APPEND trained_model_tests
              "TRAJMICRO_MODEL_API(Trained_${stem}_16, trained_${stem}_16, \"weights/${stem}.json\");\n"
              "TEST(GeneratedTrainedModel, ${stem}_16_BitExactWithFloatReference) { check_random_scenes<Trained_${stem}_16>(200); }\n")

@@ -235,6 +235,7 @@ Emission analyse(const ModelSource& source, const EmitOptions& options) {
   std::size_t scratch_bytes = 0;
   std::set<std::string> linear, plain;
   for (const Op& op : model.graph.ops) {
+    if (e.fast) check_fast_limits(model.kernels, op.body, options.max_agents);
     flops += count_flops(model.kernels, op.body);
     scratch_bytes = std::max(scratch_bytes, max_scratch_bytes(model.kernels, op.body));
     collect_weight_uses(model.kernels, op.body, linear, plain);

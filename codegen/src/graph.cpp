@@ -13,59 +13,39 @@ bool overlaps(const Lifetime& a, const Lifetime& b) { return a.first <= b.last &
 
 }  // namespace
 
-Arg tensor(const std::string& name, const Size& offset) {
+namespace {
+
+Arg arg_of(Arg::Kind kind, const std::string& name = {}, const Size& value = 0) {
   Arg a;
-  a.kind = Arg::Kind::kTensor;
+  a.kind = kind;
   a.name = name;
-  a.value = offset;
-  return a;
-}
-
-Arg weight(const std::string& name, const Size& offset) {
-  Arg a = tensor(name, offset);
-  a.kind = Arg::Kind::kWeight;
-  return a;
-}
-
-Arg null() { return Arg{}; }
-
-Arg size(const Size& value) {
-  Arg a;
-  a.kind = Arg::Kind::kSize;
   a.value = value;
   return a;
 }
 
+}  // namespace
+
+Arg tensor(const std::string& name, const Size& offset) { return arg_of(Arg::Kind::kTensor, name, offset); }
+Arg weight(const std::string& name, const Size& offset) { return arg_of(Arg::Kind::kWeight, name, offset); }
+Arg null() { return arg_of(Arg::Kind::kNull); }
+Arg size(const Size& value) { return arg_of(Arg::Kind::kSize, {}, value); }
+Arg weight_value(const std::string& name, const Size& index) { return arg_of(Arg::Kind::kWeightValue, name, index); }
+Arg scene() { return arg_of(Arg::Kind::kScene); }
+
 Arg real(float value) {
-  Arg a;
-  a.kind = Arg::Kind::kReal;
+  Arg a = arg_of(Arg::Kind::kReal);
   a.real = value;
   return a;
 }
 
-Arg weight_value(const std::string& name, const Size& index) {
-  Arg a = tensor(name, index);
-  a.kind = Arg::Kind::kWeightValue;
-  return a;
-}
-
 Arg flag(bool value) {
-  Arg a;
-  a.kind = Arg::Kind::kBool;
+  Arg a = arg_of(Arg::Kind::kBool);
   a.flag = value;
   return a;
 }
 
-Arg scene() {
-  Arg a;
-  a.kind = Arg::Kind::kScene;
-  return a;
-}
-
 Arg head_slot(const Size& step, const Size& agent) {
-  Arg a;
-  a.kind = Arg::Kind::kHeadSlot;
-  a.value = step;
+  Arg a = arg_of(Arg::Kind::kHeadSlot, {}, step);
   a.agent = agent;
   return a;
 }

@@ -106,7 +106,9 @@ KernelTable shared_kernels() {
                              [](const CallArgs& a) {
                                return ref::attention_scores_flops(a.size("len"), a.size("heads"), a.size("head_dim"));
                              },
-                             fast::kAttentionScoresScratchBytes});
+                             fast::kAttentionScoresScratchBytes,
+                             false,
+                             {{"head_dim", fast::kMaxHeadDim}}});
   t.add("fusion_channel",
         {"k::fusion_channel",
          {{"x", P::kIn},
@@ -192,7 +194,9 @@ KernelTable shared_kernels() {
                             return ref::conv3x3_prelu_flops(a.size("in_channels"), a.size("height"), a.size("width"),
                                                             a.size("out_channels"), a.flag("residual"));
                           },
-                          fast::kConv3x3PreluScratchBytes});
+                          fast::kConv3x3PreluScratchBytes,
+                          false,
+                          {{"width", fast::kMaxRowLength}}});
   t.add("mean_of", {"k::mean_of",
                     {{"v", P::kIn}, {"count", P::kSize}, {"stride", P::kSize}, {"len", P::kSize}, {"y", P::kOut}},
                     [](const CallArgs& a) { return ref::mean_of_flops(a.size("count"), a.size("len")); }});
@@ -207,6 +211,25 @@ Size count_flops(const KernelTable& kernels, const std::vector<Stmt>& body) {
   Size total;
   collect_flops(kernels, body, {}, 1, total);
   return total;
+}
+
+void check_fast_limits(const KernelTable& kernels, const std::vector<Stmt>& body, int max_agents) {
+  for (const Stmt& s : body) {
+    if (s.is_loop) {
+      check_fast_limits(kernels, s.loop.body, max_agents);
+      continue;
+    }
+    const KernelDecl& k = kernels.at(s.call.kernel);
+    const CallArgs args(k.params, s.call.args);
+    for (const auto& [param, limit] : k.fast_limits) {
+      const double value = args.size(param).at({{"n", static_cast<double>(max_agents)}});
+      if (value > limit) {
+        throw CodegenError("a " + s.call.kernel + " call has " + param + " " +
+                           std::to_string(static_cast<long long>(value)) + " at MaxAgents " +
+                           std::to_string(max_agents) + ", above the fast kernel's " + std::to_string(limit));
+      }
+    }
+  }
 }
 
 std::size_t max_scratch_bytes(const KernelTable& kernels, const std::vector<Stmt>& body) {

@@ -10,6 +10,7 @@
 #include "trajmicro/codegen/emit.hpp"
 #include "trajmicro/codegen/graph.hpp"
 #include "trajmicro/codegen/kernels.hpp"
+#include "trajmicro/kernels/fast.hpp"
 #include "trajmicro/models/sgcn/graph.hpp"
 
 namespace trajmicro {
@@ -129,6 +130,18 @@ TEST_F(Emitter, ArenaGrowsWithCapacityAndFlopsWithAgents) {
   EXPECT_LT(at(32), 65.0e6);
   EXPECT_LE(at(2) * 8, at(32));
   EXPECT_EQ(flops.symbols(), std::vector<std::string>{"n"});
+}
+
+// The hand-tuned kernels' fixed blocks bound some sizes (fast.hpp); a call past them is refused.
+TEST(KernelTable, RefusesCallsPastTheFastKernelsLimits) {
+  const codegen::KernelTable kernels = codegen::shared_kernels();
+  auto attention = [](int head_dim) {
+    return std::vector<codegen::Stmt>{codegen::call(
+        "attention_scores", {codegen::tensor("q"), codegen::tensor("k"), codegen::size(codegen::Size::symbol("n")),
+                             codegen::size(4), codegen::size(head_dim), codegen::real(8.0f), codegen::tensor("s")})};
+  };
+  EXPECT_NO_THROW(codegen::check_fast_limits(kernels, attention(kernels::fast::kMaxHeadDim), 16));
+  EXPECT_THROW(codegen::check_fast_limits(kernels, attention(kernels::fast::kMaxHeadDim + 1), 16), CodegenError);
 }
 
 TEST_F(Emitter, RefusesBadOptionsAndWeights) {

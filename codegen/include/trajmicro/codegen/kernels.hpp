@@ -46,6 +46,9 @@ struct KernelDecl {
   std::function<Size(const CallArgs&)> flops;
   std::size_t scratch_bytes = 0;    // stack blocks of the hand-tuned variant
   bool returns_head_entry = false;  // emitted as `<the kHeadSlot arg> = callee(other args);`
+  // The hand-tuned variant's preconditions (fast.hpp): the largest value each size argument may
+  // take, at n = MaxAgents; empty when it takes any.
+  std::vector<std::pair<std::string, int>> fast_limits = {};
 };
 
 class KernelTable {
@@ -65,5 +68,8 @@ KernelTable shared_kernels();
 Size count_flops(const KernelTable& kernels, const std::vector<Stmt>& body);
 // The largest scratch_bytes of any call in the body.
 std::size_t max_scratch_bytes(const KernelTable& kernels, const std::vector<Stmt>& body);
+// Throws CodegenError for a call whose size argument, at n = max_agents, exceeds its kernel's
+// fast_limits (the hand-tuned kernels' fixed blocks would overflow).
+void check_fast_limits(const KernelTable& kernels, const std::vector<Stmt>& body, int max_agents);
 
 }  // namespace trajmicro::codegen

@@ -14,8 +14,11 @@
 // lanes at a time. Kernels without a tuned version are the reference ones (the using-declarations
 // at the end).
 //
-// Stack use: at most a few KiB per call (fixed-size blocks), no heap. Row lengths up to
-// kMaxRowLength.
+// Stack use: at most a few KiB per call (fixed-size blocks, declared below), no heap.
+// Preconditions (not checked here, to keep firmware code small; trajmicro-codegen refuses a model
+// whose calls break them, kernel table in codegen/src/kernels.cpp): attention_scores head_dim <=
+// kMaxHeadDim; conv3x3_prelu width <= kMaxRowLength. The other fixed blocks fall back to a
+// general path when a shape does not fit them.
 #pragma once
 
 #include <cstddef>
