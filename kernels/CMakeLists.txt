@@ -1,5 +1,11 @@
-# Numeric building blocks: scalar references, their hand-tuned twins, deterministic math.
-add_library(trajmicro_kernels STATIC src/det_math.cpp src/reference.cpp src/fast.cpp)
+# Numeric building blocks: scalar references (src/reference/<op family>.cpp), their hand-tuned
+# twins (src/fast/<op family>.cpp, sharing the vector helpers of src/simd.hpp), deterministic math.
+set(kernel_families linear attention convolution softmax mask aggregate)
+set(kernel_sources src/det_math.cpp src/reference/elementwise.cpp)
+foreach(family ${kernel_families})
+  list(APPEND kernel_sources src/reference/${family}.cpp src/fast/${family}.cpp)
+endforeach()
+add_library(trajmicro_kernels STATIC ${kernel_sources})
 add_library(trajmicro::kernels ALIAS trajmicro_kernels)
 target_include_directories(trajmicro_kernels PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                  $<INSTALL_INTERFACE:include>)

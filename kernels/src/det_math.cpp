@@ -5,6 +5,8 @@
 
 #include <cstdint>
 
+#include "simd.hpp"
+
 namespace trajmicro::det {
 namespace {
 
@@ -36,17 +38,11 @@ constexpr float kLn2Hi = 0.693145751953125f;      // 0x3f317200
 constexpr float kLn2Lo = 1.428606765330187e-06f;  // ln 2 - kLn2Hi
 constexpr float kLog2e = 1.44269502162933349609375f;
 
-// Float vectors (GCC/Clang vector extensions): lane-wise IEEE operations, so each lane computes
-// what the scalar code computes; exp_n runs exp's common path on them, 8 lanes when the build
+// exp_n runs exp's common path on the kernels' float vectors (simd.hpp), 8 lanes when the build
 // enables AVX2 (x86-64-v3), else 4 (SSE2, NEON, or plain scalar code on Cortex-M).
-#if defined(__AVX2__)
-typedef float VF __attribute__((vector_size(32)));
-typedef int VFi __attribute__((vector_size(32)));
-#else
-typedef float VF __attribute__((vector_size(16)));
-typedef int VFi __attribute__((vector_size(16)));
-#endif
-constexpr int kLanes = static_cast<int>(sizeof(VF) / sizeof(float));
+using kernels::simd::kLanes;
+using kernels::simd::VF;
+using kernels::simd::VFi;
 template <typename T>
 T constant(float c) {
   T v;
@@ -58,8 +54,7 @@ float constant<float>(float c) {
   return c;
 }
 
-#if defined(__SSE2__) || defined(__ARM_NEON)
-#define TRAJMICRO_EXP_SIMD 1
+#if defined(TRAJMICRO_FLOAT_SIMD)
 #define TRAJMICRO_EXP_INLINE __attribute__((always_inline)) inline  // two chains interleave in exp_n
 #else
 #define TRAJMICRO_EXP_INLINE  // a vector is scalar registers: one copy of the code
@@ -86,13 +81,7 @@ TRAJMICRO_EXP_INLINE T exp_reduced(T r) {
 TRAJMICRO_EXP_INLINE VF exp_normal_range(VF x) {
   const VF kf = x * constant<VF>(kLog2e);
   const VFi positive = kf >= constant<VF>(0.0f);
-  VFi half_bits, minus_half_bits;
-  const VF half = constant<VF>(0.5f), minus_half = constant<VF>(-0.5f);
-  __builtin_memcpy(&half_bits, &half, sizeof half);
-  __builtin_memcpy(&minus_half_bits, &minus_half, sizeof minus_half);
-  const VFi rounding_bits = (positive & half_bits) | (~positive & minus_half_bits);
-  VF rounding;
-  __builtin_memcpy(&rounding, &rounding_bits, sizeof rounding);
+  const VF rounding = kernels::simd::select(positive, constant<VF>(0.5f), constant<VF>(-0.5f));
   const VFi k = __builtin_convertvector(kf + rounding, VFi);
   const VF kk = __builtin_convertvector(k, VF);
   const VF r = (x - kk * constant<VF>(kLn2Hi)) - kk * constant<VF>(kLn2Lo);
@@ -150,7 +139,7 @@ inline bool all_lanes(VFi m) {
   const VFi a = m & __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3);
   const VFi b = a & __builtin_shufflevector(a, a, 2, 3, 0, 1, 2, 3, 0, 1);
   return (b & __builtin_shufflevector(b, b, 1, 0, 3, 2, 1, 0, 3, 2))[0] != 0;
-#elif defined(TRAJMICRO_EXP_SIMD)
+#elif defined(TRAJMICRO_FLOAT_SIMD)
   const VFi b = m & __builtin_shufflevector(m, m, 2, 3, 0, 1);
   return (b & __builtin_shufflevector(b, b, 1, 0, 3, 2))[0] != 0;
 #else
@@ -182,7 +171,7 @@ inline void exp_vector(const float* x, float* y, int i) {
 // then one at a time.
 void exp_n(const float* x, float* y, int count) {
   int i = 0;
-#if defined(TRAJMICRO_EXP_SIMD)
+#if defined(TRAJMICRO_FLOAT_SIMD)
   for (; i + 2 * kLanes <= count; i += 2 * kLanes) {
     VF v0, v1;
     __builtin_memcpy(&v0, x + i, sizeof v0);

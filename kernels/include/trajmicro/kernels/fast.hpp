@@ -37,7 +37,7 @@ inline constexpr int kMaskChannels = 4;  // asymmetric_conv's fast path
 inline constexpr int kConv1x1Chunk = 64;
 
 // Stack scratch of each hand-tuned kernel: the bytes of its local blocks in its largest variant
-// (CMSIS-NN's *_get_buffer_size habit; fast.cpp static_asserts each block against it). Register
+// (CMSIS-NN's *_get_buffer_size habit; src/fast/*.cpp static_assert each block against it). Register
 // blocks of a few vectors are not counted: the painted-stack measurement covers them. The code
 // generator reports the largest over a model's calls (kKernelScratchBytes).
 inline constexpr std::size_t kConv3x3PreluScratchBytes = sizeof(float) * kMaxPaddedRows * (kTcnWidth + 2);

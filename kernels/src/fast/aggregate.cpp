@@ -1,0 +1,95 @@
+// Hand-tuned graph aggregation (fast.hpp): exact-zero adjacency entries skipped, sums in the
+// reference's order.
+#include "trajmicro/kernels/fast.hpp"
+
+#include "../simd.hpp"
+
+namespace trajmicro::kernels::fast {
+
+using namespace ::trajmicro::kernels::simd;  // NOLINT: the vector helpers every fast kernel uses
+
+// Reference: for i, f: sum over j. Here, when features is 1, 2 or 4 vectors: 4 rows at a time,
+// for j: for the rows: for the feature vectors (4 x kVecF independent vector sums); a column j
+// whose four z are all exact zeros is skipped, and a zero z inside a column that is not skipped
+// adds 0 * x = +-0 (both leave the sum's bits unchanged: reference.hpp, aggregate). Otherwise for i: for j with
+// z != 0: for f.
+namespace {
+template <int kVecF>
+void aggregate_rows4(const float* __restrict z, int rows, int len, const float* __restrict x, int x_row_stride,
+                     float* __restrict y) {
+  constexpr int kRows = 4;
+  constexpr int kFeatures = kVecF * kLanes;
+  for (int i0 = 0; i0 < rows; i0 += kRows) {
+    const int ni = min_int(kRows, rows - i0);
+    const float* zr[kRows];  // rows past the end repeat the last one; their sums are not stored
+    for (int t = 0; t < kRows; ++t) zr[t] = z + (i0 + min_int(t, ni - 1)) * len;
+    VF acc[kRows][kVecF] = {};
+    for (int j = 0; j < len; ++j) {
+      const float z0 = zr[0][j], z1 = zr[1][j], z2 = zr[2][j], z3 = zr[3][j];
+      if (z0 == 0.0f && z1 == 0.0f && z2 == 0.0f && z3 == 0.0f) continue;
+      const float* xj = x + j * x_row_stride;
+      VF xv[kVecF];
+      for (int v = 0; v < kVecF; ++v) xv[v] = load<VF>(xj + kLanes * v);
+      const float zs[kRows] = {z0, z1, z2, z3};
+      for (int t = 0; t < kRows; ++t) {
+        const VF s = splat<VF>(zs[t]);
+        for (int v = 0; v < kVecF; ++v) acc[t][v] = acc[t][v] + s * xv[v];
+      }
+    }
+    for (int t = 0; t < ni; ++t) {
+      for (int v = 0; v < kVecF; ++v) store(y + (i0 + t) * kFeatures + kLanes * v, acc[t][v]);
+    }
+  }
+}
+
+#if !defined(TRAJMICRO_FLOAT_SIMD)
+// Scalar targets: 2 rows x 8 features of sums in registers (the vector blocks' 4 rows x 8 or 16
+// features spill), a column skipped when both z are exact zeros.
+void aggregate_rows2_scalar(const float* __restrict z, int rows, int len, const float* __restrict x, int x_row_stride,
+                            int features, float* __restrict y) {
+  constexpr int kF = 8;
+  for (int i = 0; i < rows; i += 2) {
+    const bool pair = i + 1 < rows;
+    const float* z0 = z + i * len;
+    const float* z1 = pair ? z0 + len : z0;  // a lone last row runs twice, stored once
+    for (int f0 = 0; f0 < features; f0 += kF) {
+      float acc0[kF] = {}, acc1[kF] = {};
+      for (int j = 0; j < len; ++j) {
+        const float a = z0[j], c = z1[j];
+        if (a == 0.0f && c == 0.0f) continue;
+        const float* xj = x + j * x_row_stride + f0;
+        for (int f = 0; f < kF; ++f) {
+          acc0[f] += a * xj[f];
+          acc1[f] += c * xj[f];
+        }
+      }
+      for (int f = 0; f < kF; ++f) {
+        y[i * features + f0 + f] = acc0[f];
+        if (pair) y[(i + 1) * features + f0 + f] = acc1[f];
+      }
+    }
+  }
+}
+#endif
+}  // namespace
+
+void aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y) {
+#if !defined(TRAJMICRO_FLOAT_SIMD)
+  if (features % 8 == 0) return aggregate_rows2_scalar(z, rows, len, x, x_row_stride, features, y);
+#endif
+  if (features == kLanes) return aggregate_rows4<1>(z, rows, len, x, x_row_stride, y);
+  if (features == 2 * kLanes) return aggregate_rows4<2>(z, rows, len, x, x_row_stride, y);
+  if (features == 4 * kLanes) return aggregate_rows4<4>(z, rows, len, x, x_row_stride, y);
+  for (int i = 0; i < rows; ++i) {
+    float* __restrict acc = y + i * features;
+    for (int f = 0; f < features; ++f) acc[f] = 0.0f;
+    for (int j = 0; j < len; ++j) {
+      const float zv = z[i * len + j];
+      if (zv == 0.0f) continue;  // exact zero of the sparse mask: adds nothing (see reference.hpp)
+      const float* __restrict xj = x + j * x_row_stride;
+      for (int f = 0; f < features; ++f) acc[f] += zv * xj[f];
+    }
+  }
+}
+
+}  // namespace trajmicro::kernels::fast

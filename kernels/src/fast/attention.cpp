@@ -1,0 +1,85 @@
+// Hand-tuned attention scores (fast.hpp): blocks of keys transposed into a tile, several queries
+// at a time, each dot product in the reference's order, then the softmax of each row.
+#include "trajmicro/kernels/fast.hpp"
+
+#include "../simd.hpp"
+
+namespace trajmicro::kernels::fast {
+
+using namespace ::trajmicro::kernels::simd;  // NOLINT: the vector helpers every fast kernel uses
+
+// Reference: for h, i, j: dot over c. Here: for h, blocks of 16 keys (transposed into a 4 KiB
+// tile, so a key block's c-th components are one run of 16 floats), kQueries queries at a time:
+// for c: for the block's vectors (8 vector sums side by side: 2 queries x 4 vectors with 4
+// lanes, 4 x 2 with 8); then the softmax of each row as in the reference.
+#if defined(TRAJMICRO_FLOAT_SIMD)
+void attention_scores(const float* q, const float* k, int len, int heads, int head_dim, float scale, float* scores) {
+  constexpr int kKeys = kAttentionKeyBlock;
+  constexpr int kVec = kKeys / kLanes;
+  constexpr int kQueries = 8 / kVec;
+  const int width = heads * head_dim;
+  const VF scale_v = splat<VF>(scale);
+  float kt[kMaxHeadDim * kKeys];
+  static_assert(sizeof kt + sizeof(float) * kKeys <= kAttentionScoresScratchBytes, "declared scratch");
+  for (int h = 0; h < heads; ++h) {
+    for (int j0 = 0; j0 < len; j0 += kKeys) {
+      const int nj = min_int(kKeys, len - j0);
+      for (int jj = 0; jj < kKeys; ++jj) {
+        const int j = j0 + min_int(jj, nj - 1);  // lanes past the last key repeat it, never stored
+        for (int c = 0; c < head_dim; ++c) kt[c * kKeys + jj] = k[j * width + h * head_dim + c];
+      }
+      for (int i0 = 0; i0 < len; i0 += kQueries) {
+        const int ni = min_int(kQueries, len - i0);
+        const float* qi[kQueries];
+        for (int t = 0; t < kQueries; ++t) qi[t] = q + (i0 + min_int(t, ni - 1)) * width + h * head_dim;
+        VF acc[kQueries][kVec] = {};
+        for (int c = 0; c < head_dim; ++c) {
+          VF kv[kVec];
+          for (int v = 0; v < kVec; ++v) kv[v] = load<VF>(kt + c * kKeys + kLanes * v);
+          for (int t = 0; t < kQueries; ++t) {
+            const VF s = splat<VF>(qi[t][c]);
+            for (int v = 0; v < kVec; ++v) acc[t][v] = acc[t][v] + s * kv[v];
+          }
+        }
+        for (int t = 0; t < ni; ++t) {
+          float dots[kKeys];
+          for (int v = 0; v < kVec; ++v) store(dots + kLanes * v, acc[t][v] / scale_v);
+          float* row = scores + (h * len + i0 + t) * len + j0;
+          for (int jj = 0; jj < nj; ++jj) row[jj] = dots[jj];
+        }
+      }
+    }
+    softmax_rows(scores + h * len * len, len, len);
+  }
+}
+#else
+// Scalar targets: one query at a time, its 16 sums in registers.
+void attention_scores(const float* q, const float* k, int len, int heads, int head_dim, float scale, float* scores) {
+  constexpr int kBlock = kAttentionKeyBlock;
+  const int width = heads * head_dim;
+  float kt[kMaxHeadDim * kBlock];
+  float acc[kBlock];
+  static_assert(sizeof kt + sizeof acc <= kAttentionScoresScratchBytes, "declared scratch");
+  for (int h = 0; h < heads; ++h) {
+    for (int j0 = 0; j0 < len; j0 += kBlock) {
+      const int nj = min_int(kBlock, len - j0);
+      for (int jj = 0; jj < nj; ++jj) {
+        for (int c = 0; c < head_dim; ++c) kt[c * kBlock + jj] = k[(j0 + jj) * width + h * head_dim + c];
+      }
+      for (int i = 0; i < len; ++i) {
+        for (int jj = 0; jj < kBlock; ++jj) acc[jj] = 0.0f;
+        const float* qi = q + i * width + h * head_dim;
+        for (int c = 0; c < head_dim; ++c) {
+          const float qv = qi[c];
+          for (int jj = 0; jj < kBlock; ++jj) acc[jj] += qv * kt[c * kBlock + jj];
+        }
+        float* row = scores + (h * len + i) * len + j0;
+        for (int jj = 0; jj < nj; ++jj) row[jj] = acc[jj] / scale;
+      }
+    }
+    for (int i = 0; i < len; ++i) ref::softmax_row(scores + (h * len + i) * len, len);
+  }
+}
+#endif
+
+}  // namespace trajmicro::kernels::fast

@@ -1,0 +1,407 @@
+// Hand-tuned convolutions (fast.hpp): the TCN's 3x3 (rows of 16, any width), the 1x1 and the
+// fusion channel, the interaction mask's asymmetric convolution. Every loop nest is the
+// reference's with the reduction loop moved outside the loop over independent outputs, so no
+// sum's order changes; the comments name the reference loop each one reorders.
+#include "trajmicro/kernels/fast.hpp"
+
+#include "../simd.hpp"
+
+namespace trajmicro::kernels::fast {
+
+using namespace ::trajmicro::kernels::simd;  // NOLINT: the vector helpers every fast kernel uses
+
+namespace {
+
+// 3x3 convolution on rows of 16, a block of output channels at a time with 12 vector accumulators
+// (3 channels x 4 vectors with 4 lanes, 6 x 2 with 8): each input vector feeds every channel of
+// the block, each broadcast weight every vector of the row. The input is first copied into
+// zero-bordered rows of 18 (at most kMaxPaddedRows of them, 4.6 KiB of stack), so all three column
+// taps run over the full row: a border tap adds w * 0 = +-0, which leaves the sum unchanged (it
+// starts at +0 and never becomes -0; the weights are finite), exactly like the reference's skipped
+// tap.
+// The `rows` rows of 16 of x, each between two zeros.
+inline void pad_rows16(const float* __restrict x, int rows, float (*__restrict padded)[kTcnWidth + 2]) {
+  for (int row = 0; row < rows; ++row) {
+    padded[row][0] = 0.0f;
+    __builtin_memcpy(&padded[row][1], x + row * kTcnWidth, kTcnWidth * sizeof(float));
+    padded[row][kTcnWidth + 1] = 0.0f;
+  }
+}
+#if defined(TRAJMICRO_FLOAT_SIMD)
+void conv3x3_prelu_rows16(const float* __restrict x, int in_channels, int height, const float* __restrict w,
+                          const float* __restrict b, int out_channels, float slope, bool residual,
+                          float* __restrict y) {
+  constexpr int kW = kTcnWidth;
+  constexpr int kVecPerRow = kW / kLanes;
+  constexpr int kBlock = 12 / kVecPerRow;
+  const int plane = height * kW;
+  float padded[kMaxPaddedRows][kW + 2];
+  static_assert(sizeof padded <= kConv3x3PreluScratchBytes, "declared scratch");
+  pad_rows16(x, in_channels * height, padded);
+  const VF slope_v = splat<VF>(slope);
+  for (int co = 0; co < out_channels; co += kBlock) {
+    const int count = min_int(kBlock, out_channels - co);
+    const float* wc[kBlock];
+    for (int k = 0; k < kBlock; ++k) wc[k] = w + (co + min_int(k, count - 1)) * in_channels * 9;
+    for (int r = 0; r < height; ++r) {
+      VF acc[kBlock][kVecPerRow] = {};
+      for (int ci = 0; ci < in_channels; ++ci) {
+        for (int kr = 0; kr < 3; ++kr) {
+          const int rr = r + kr - 1;
+          if (rr < 0 || rr >= height) continue;
+          const float* row = padded[ci * height + rr];
+          const int tap = (ci * 3 + kr) * 3;
+          for (int kc = 0; kc < 3; ++kc) {
+            if (kLanes == 4) {  // 3 broadcasts, then each input vector feeds the block's 3 sums
+              VF s[kBlock];
+              for (int k = 0; k < kBlock; ++k) s[k] = splat<VF>(wc[k][tap + kc]);
+              for (int j = 0; j < kVecPerRow; ++j) {
+                const VF xv = load<VF>(row + kc + kLanes * j);
+                for (int k = 0; k < kBlock; ++k) acc[k][j] = acc[k][j] + s[k] * xv;
+              }
+            } else {  // 8 lanes: the row's 2 input vectors, then each broadcast feeds both
+              VF xv[kVecPerRow];
+              for (int j = 0; j < kVecPerRow; ++j) xv[j] = load<VF>(row + kc + kLanes * j);
+              for (int k = 0; k < kBlock; ++k) {
+                const VF s = splat<VF>(wc[k][tap + kc]);
+                for (int j = 0; j < kVecPerRow; ++j) acc[k][j] = acc[k][j] + s * xv[j];
+              }
+            }
+          }
+        }
+      }
+      for (int k = 0; k < count; ++k) {
+        const int channel = co + k;
+        float* out = y + channel * plane + r * kW;
+        const float* skip = x + channel * plane + r * kW;
+        const VF bias = splat<VF>(b[channel]);
+        for (int j = 0; j < kVecPerRow; ++j) {
+          const VF v = prelu_lanes(acc[k][j] + bias, slope_v);
+          store(out + kLanes * j, residual ? v + load<VF>(skip + kLanes * j) : v);
+        }
+      }
+    }
+  }
+}
+
+#else
+// Scalar targets (32 single-precision registers, no float SIMD): the vector blocks above need 48
+// accumulator floats and spill; here 2 output channels x 8 columns of sums stay in registers, and
+// the 10 inputs a row of 8 columns needs are loaded once per (ci, kr) for all three column taps
+// of both channels. Same zero-bordered rows, same sum order (ci, kr, kc).
+void conv3x3_prelu_rows16_scalar(const float* __restrict x, int in_channels, int height, const float* __restrict w,
+                                 const float* __restrict b, int out_channels, float slope, bool residual,
+                                 float* __restrict y) {
+  constexpr int kW = kTcnWidth;
+  constexpr int kCols = 8;
+  constexpr int kBlock = 2;
+  const int plane = height * kW;
+  float padded[kMaxPaddedRows][kW + 2];
+  static_assert(sizeof padded <= kConv3x3PreluScratchBytes, "declared scratch");
+  pad_rows16(x, in_channels * height, padded);
+  for (int co = 0; co < out_channels; co += kBlock) {
+    const int count = min_int(kBlock, out_channels - co);
+    const float* w0 = w + co * in_channels * 9;
+    const float* w1 = w + (co + count - 1) * in_channels * 9;  // repeats the last channel when alone
+    for (int r = 0; r < height; ++r) {
+      for (int c0 = 0; c0 < kW; c0 += kCols) {
+        float acc0[kCols] = {}, acc1[kCols] = {};
+        for (int ci = 0; ci < in_channels; ++ci) {
+          for (int kr = 0; kr < 3; ++kr) {
+            const int rr = r + kr - 1;
+            if (rr < 0 || rr >= height) continue;
+            const float* row = &padded[ci * height + rr][c0];
+            float xv[kCols + 2];
+            for (int q = 0; q < kCols + 2; ++q) xv[q] = row[q];
+            const int tap = (ci * 3 + kr) * 3;
+            for (int kc = 0; kc < 3; ++kc) {
+              const float a = w0[tap + kc], c = w1[tap + kc];
+              for (int j = 0; j < kCols; ++j) {
+                acc0[j] += a * xv[j + kc];
+                acc1[j] += c * xv[j + kc];
+              }
+            }
+          }
+        }
+        for (int k = 0; k < count; ++k) {
+          const int channel = co + k;
+          const float* acc = k == 0 ? acc0 : acc1;
+          float* out = y + channel * plane + r * kW + c0;
+          const float* skip = x + channel * plane + r * kW + c0;
+          for (int j = 0; j < kCols; ++j) {
+            const float v = prelu(acc[j] + b[channel], slope);
+            out[j] = residual ? v + skip[j] : v;
+          }
+        }
+      }
+    }
+  }
+}
+#endif
+
+// Any width: the reference's loop nest with the columns innermost and the border taps skipped.
+void conv3x3_prelu_any(const float* __restrict x, int in_channels, int height, int width, const float* __restrict w,
+                       const float* __restrict b, int out_channels, float slope, bool residual, float* __restrict y) {
+  const int plane = height * width;
+  float acc[kMaxRowLength];
+  static_assert(sizeof acc <= kConv3x3PreluScratchBytes, "declared scratch");
+  for (int co = 0; co < out_channels; ++co) {
+    for (int r = 0; r < height; ++r) {
+      for (int c = 0; c < width; ++c) acc[c] = 0.0f;
+      for (int ci = 0; ci < in_channels; ++ci) {
+        for (int kr = 0; kr < 3; ++kr) {
+          const int rr = r + kr - 1;
+          if (rr < 0 || rr >= height) continue;
+          const float* row = x + ci * plane + rr * width;
+          for (int kc = 0; kc < 3; ++kc) {
+            const float wv = w[((co * in_channels + ci) * 3 + kr) * 3 + kc];
+            const int lo = max_int(0, 1 - kc), hi = min_int(width, width + 1 - kc);
+            for (int c = lo; c < hi; ++c) acc[c] += wv * row[c + kc - 1];
+          }
+        }
+      }
+      float* out = y + co * plane + r * width;
+      const float* skip = x + co * plane + r * width;
+      for (int c = 0; c < width; ++c) {
+        const float v = prelu(acc[c] + b[co], slope);
+        out[c] = residual ? v + skip[c] : v;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+// Reference: for co, p: sum over ci. Here: for co, chunks of 64 positions: for ci: for p.
+void conv1x1(const float* x, int in_channels, int x_channel_stride, int plane, const float* w, const float* b,
+             int out_channels, int y_channel_stride, float* y) {
+  constexpr int kChunk = kConv1x1Chunk;
+  float acc[kChunk];
+  static_assert(sizeof acc <= kConv1x1ScratchBytes, "declared scratch");
+  for (int co = 0; co < out_channels; ++co) {
+    for (int p0 = 0; p0 < plane; p0 += kChunk) {
+      const int np = min_int(kChunk, plane - p0);
+      for (int p = 0; p < kChunk; ++p) acc[p] = 0.0f;
+      for (int ci = 0; ci < in_channels; ++ci) {
+        const float wv = w[co * in_channels + ci];
+        const float* xs = x + ci * x_channel_stride + p0;
+        for (int p = 0; p < np; ++p) acc[p] += wv * xs[p];
+      }
+      float* out = y + co * y_channel_stride + p0;
+      if (b != nullptr) {
+        for (int p = 0; p < np; ++p) out[p] = acc[p] + b[co];
+      } else {
+        for (int p = 0; p < np; ++p) out[p] = acc[p];
+      }
+    }
+  }
+}
+
+// With SIMD: blocks of 4 vectors of positions, their sums over the input channels in registers,
+// then prelu(sum + b) + own as the reference; the last positions through conv1x1.
+void fusion_channel(const float* x, int channels, int x_channel_stride, int plane, const float* w, const float* b,
+                    float slope, int c, float* y) {
+  const float* wc = w + c * channels;
+  const float* own = x + c * x_channel_stride;
+  int p0 = 0;
+#if defined(TRAJMICRO_FLOAT_SIMD)
+  constexpr int kVec = 4;
+  const VF bias = splat<VF>(b[c]), slope_v = splat<VF>(slope);
+  for (; p0 + kVec * kLanes <= plane; p0 += kVec * kLanes) {
+    VF acc[kVec] = {};
+    for (int ci = 0; ci < channels; ++ci) {
+      const VF s = splat<VF>(wc[ci]);
+      const float* xs = x + ci * x_channel_stride + p0;
+      for (int j = 0; j < kVec; ++j) acc[j] = acc[j] + s * load<VF>(xs + kLanes * j);
+    }
+    for (int j = 0; j < kVec; ++j) {
+      store(y + p0 + kLanes * j, prelu_lanes(acc[j] + bias, slope_v) + load<VF>(own + p0 + kLanes * j));
+    }
+  }
+#endif
+  if (p0 == plane) return;
+  conv1x1(x + p0, channels, x_channel_stride, plane - p0, wc, b + c, 1, plane - p0, y + p0);
+  for (int p = p0; p < plane; ++p) y[p] = prelu(y[p], slope) + own[p];
+}
+
+// Reference: for co, r, c: the 1x3 sum over (ci, kc), the 3x1 sum over (ci, kr). Here, for the
+// 4-channel interaction-mask images: per row, blocks of columns for a group of output channels,
+// the two sums of every (channel, vector) pair advancing together over ci so eight independent
+// chains are in flight (blocks of 4 vectors x 1 channel, then 2 x 2, then single vectors x 4
+// channels, then the reference's per-position path for the last columns). Each block's input columns are first
+// copied into zero-bordered strips (a column outside the image reads 0), and a row outside the
+// image is read from a zero row, so every tap runs: a border tap adds w * 0 = +-0, which leaves
+// the sum unchanged like the TCN's (see conv3x3_prelu_rows16).
+namespace {
+
+constexpr int kMaxBlockColumns = 32;
+alignas(32) constexpr float kZeroRow[kMaxBlockColumns] = {};
+
+// Output row r, columns [c0, c0 + kVec lanes(V)), every output channel in groups of kCo: the sums
+// in the reference's order, then prelu((c13 + b) + c31) + x lane by lane.
+template <typename V, int kVec, int kCo>
+inline void asymmetric_conv_block(const float* __restrict x, int height, int width, int r, int c0,
+                                  const float* __restrict w31, const float* __restrict w13, const float* __restrict b13,
+                                  float slope, float* __restrict y) {
+  constexpr int kC = kMaskChannels;
+  constexpr int kL = static_cast<int>(sizeof(V) / sizeof(float));
+  constexpr int kCols = kL * kVec;
+  static_assert(kCols <= kMaxBlockColumns, "the zero row covers one block");
+  const int plane = height * width;
+  float strip[kC][kCols + 2];  // columns c0 - 1 .. c0 + kCols of row r
+  const float* taps[kC][3];    // rows r - 1, r, r + 1 from column c0 (or the zero row)
+  for (int ci = 0; ci < kC; ++ci) {
+    const float* row = x + ci * plane + r * width;
+    strip[ci][0] = c0 > 0 ? row[c0 - 1] : 0.0f;
+    __builtin_memcpy(&strip[ci][1], row + c0, kCols * sizeof(float));
+    strip[ci][kCols + 1] = c0 + kCols < width ? row[c0 + kCols] : 0.0f;
+    for (int kr = 0; kr < 3; ++kr) {
+      const int rr = r + kr - 1;
+      taps[ci][kr] = rr >= 0 && rr < height ? x + ci * plane + rr * width + c0 : kZeroRow;
+    }
+  }
+  const V slope_v = splat<V>(slope);
+  for (int co0 = 0; co0 < kC; co0 += kCo) {
+    V h[kCo][kVec] = {}, v[kCo][kVec] = {};
+    for (int ci = 0; ci < kC; ++ci) {
+      for (int k = 0; k < 3; ++k) {  // the k-th 1x3 tap and the k-th 3x1 tap of every sum
+        V across[kVec], down[kVec];
+        for (int j = 0; j < kVec; ++j) {
+          across[j] = load<V>(&strip[ci][k + kL * j]);
+          down[j] = load<V>(taps[ci][k] + kL * j);
+        }
+        for (int g = 0; g < kCo; ++g) {
+          const V s13 = splat<V>(w13[((co0 + g) * kC + ci) * 3 + k]);
+          for (int j = 0; j < kVec; ++j) h[g][j] = h[g][j] + s13 * across[j];
+          const V s31 = splat<V>(w31[((co0 + g) * kC + ci) * 3 + k]);
+          for (int j = 0; j < kVec; ++j) v[g][j] = v[g][j] + s31 * down[j];
+        }
+      }
+    }
+    for (int g = 0; g < kCo; ++g) {
+      const int co = co0 + g;
+      const V bias = splat<V>(b13[co]);
+      const float* own = x + co * plane + r * width + c0;
+      float* out = y + co * plane + r * width + c0;
+      for (int j = 0; j < kVec; ++j) {
+        store(out + kL * j, prelu_lanes((h[g][j] + bias) + v[g][j], slope_v) + load<V>(own + kL * j));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+#if defined(TRAJMICRO_FLOAT_SIMD)
+void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
+                     const float* b13, float slope, float* y) {
+  constexpr int kC = kMaskChannels;
+  if (channels != kC) {
+    ref::asymmetric_conv(x, channels, height, width, w31, w13, b13, slope, y);  // any channel count
+    return;
+  }
+  const int plane = height * width;
+  for (int r = 0; r < height; ++r) {
+    int c0 = 0;
+    for (; c0 + 4 * kLanes <= width; c0 += 4 * kLanes) {
+      asymmetric_conv_block<VF, 4, 1>(x, height, width, r, c0, w31, w13, b13, slope, y);
+    }
+    for (; c0 + 2 * kLanes <= width; c0 += 2 * kLanes) {
+      asymmetric_conv_block<VF, 2, 2>(x, height, width, r, c0, w31, w13, b13, slope, y);
+    }
+    for (; c0 + kLanes <= width; c0 += kLanes)
+      asymmetric_conv_block<VF, 1, 4>(x, height, width, r, c0, w31, w13, b13, slope, y);
+    if (kLanes > 4 && c0 + 4 <= width) {
+      asymmetric_conv_block<V4, 1, 4>(x, height, width, r, c0, w31, w13, b13, slope, y);
+      c0 += 4;
+    }
+    for (int co = 0; co < kC; ++co) {
+      for (int c = c0; c < width; ++c) {
+        y[co * plane + r * width + c] = ref::asymmetric_conv_at(x, kC, height, width, w31, w13, b13, slope, co, r, c);
+      }
+    }
+  }
+}
+#else
+// Scalar targets (32 single-precision registers): one output channel and kCols columns at a time,
+// its two sums (2 x kCols floats) in registers; the zero-bordered row's kCols + 2 inputs are
+// loaded once per input channel for all three column taps. Blocks of 8 columns, then 4, then the
+// reference's per-position path.
+namespace {
+template <int kCols>
+inline void asymmetric_conv_columns(const float* __restrict x, const float (*__restrict padded)[kMaxRowLength + 2],
+                                    int height, int width, int r, int c0, const float* __restrict w31,
+                                    const float* __restrict w13, const float* __restrict b13, float slope,
+                                    float* __restrict y) {
+  constexpr int kC = kMaskChannels;
+  const int plane = height * width;
+  for (int co = 0; co < kC; ++co) {
+    float h[kCols] = {}, v[kCols] = {};
+    for (int ci = 0; ci < kC; ++ci) {
+      float xv[kCols + 2];
+      for (int q = 0; q < kCols + 2; ++q) xv[q] = padded[ci][c0 + q];
+      for (int kc = 0; kc < 3; ++kc) {
+        const float wv = w13[(co * kC + ci) * 3 + kc];
+        for (int j = 0; j < kCols; ++j) h[j] += wv * xv[j + kc];
+      }
+    }
+    for (int ci = 0; ci < kC; ++ci) {
+      for (int kr = 0; kr < 3; ++kr) {
+        const int rr = r + kr - 1;
+        if (rr < 0 || rr >= height) continue;
+        const float wv = w31[(co * kC + ci) * 3 + kr];
+        const float* row = x + ci * plane + rr * width + c0;
+        for (int j = 0; j < kCols; ++j) v[j] += wv * row[j];
+      }
+    }
+    const float* own = x + co * plane + r * width + c0;
+    float* out = y + co * plane + r * width + c0;
+    for (int j = 0; j < kCols; ++j) out[j] = prelu((h[j] + b13[co]) + v[j], slope) + own[j];
+  }
+}
+}  // namespace
+
+void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
+                     const float* b13, float slope, float* y) {
+  constexpr int kC = kMaskChannels;
+  if (channels != kC || width > kMaxRowLength) {
+    ref::asymmetric_conv(x, channels, height, width, w31, w13, b13, slope, y);  // any channel count
+    return;
+  }
+  const int plane = height * width;
+  float padded[kC][kMaxRowLength + 2];
+  static_assert(sizeof padded <= kAsymmetricConvScratchBytes, "declared scratch");
+  for (int r = 0; r < height; ++r) {
+    for (int ci = 0; ci < kC; ++ci) {
+      padded[ci][0] = 0.0f;
+      __builtin_memcpy(&padded[ci][1], x + ci * plane + r * width, static_cast<unsigned>(width) * sizeof(float));
+      padded[ci][width + 1] = 0.0f;
+    }
+    int c0 = 0;
+    for (; c0 + 8 <= width; c0 += 8)
+      asymmetric_conv_columns<8>(x, padded, height, width, r, c0, w31, w13, b13, slope, y);
+    for (; c0 + 4 <= width; c0 += 4)
+      asymmetric_conv_columns<4>(x, padded, height, width, r, c0, w31, w13, b13, slope, y);
+    for (int co = 0; co < kC; ++co) {
+      for (int c = c0; c < width; ++c) {
+        y[co * plane + r * width + c] = ref::asymmetric_conv_at(x, kC, height, width, w31, w13, b13, slope, co, r, c);
+      }
+    }
+  }
+}
+#endif
+
+void conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
+                   int out_channels, float slope, bool residual, float* y) {
+  if (width == 16 && in_channels * height <= kMaxPaddedRows) {
+#if defined(TRAJMICRO_FLOAT_SIMD)
+    conv3x3_prelu_rows16(x, in_channels, height, w, b, out_channels, slope, residual, y);
+#else
+    conv3x3_prelu_rows16_scalar(x, in_channels, height, w, b, out_channels, slope, residual, y);
+#endif
+  } else {
+    conv3x3_prelu_any(x, in_channels, height, width, w, b, out_channels, slope, residual, y);
+  }
+}
+
+}  // namespace trajmicro::kernels::fast

@@ -1,0 +1,179 @@
+// Hand-tuned Linear layers (fast.hpp): weights packed (in, out), blocks of outputs for several
+// rows at a time, every sum in the reference's order.
+#include "trajmicro/kernels/fast.hpp"
+
+#include "../simd.hpp"
+
+namespace trajmicro::kernels::fast {
+
+using namespace ::trajmicro::kernels::simd;  // NOLINT: the vector helpers every fast kernel uses
+
+// linear for out < 16 (the 5-number output head): the weights are first copied into rows padded
+// to kVecOut vectors (zero lanes past out, whose sums are never stored), then 4 rows at a time:
+// for k: for the rows: for the vectors, every sum in a register.
+namespace {
+// The sums of a linear block: acc[q][j] = sum over k ascending of xr[q][k] * w[k][kLanes j ..],
+// w's rows w_stride apart. Loop order by lane count: with 4 lanes the rows' broadcasts first, then
+// each weight vector feeds every row; with 8 the weight vectors first, then each row's broadcast
+// feeds them all (the order that keeps both within the registers).
+template <int kRows, int kVec>
+inline void linear_block_sums(const float* const (&xr)[kRows], int in, const float* __restrict w, int w_stride,
+                              VF (&acc)[kRows][kVec]) {
+  for (int k = 0; k < in; ++k) {
+    const float* wk = w + k * w_stride;
+    if (kLanes == 4) {
+      VF s[kRows];
+      for (int q = 0; q < kRows; ++q) s[q] = splat<VF>(xr[q][k]);
+      for (int j = 0; j < kVec; ++j) {
+        const VF wv = load<VF>(wk + kLanes * j);
+        for (int q = 0; q < kRows; ++q) acc[q][j] = acc[q][j] + s[q] * wv;
+      }
+    } else {
+      VF wv[kVec];
+      for (int j = 0; j < kVec; ++j) wv[j] = load<VF>(wk + kLanes * j);
+      for (int q = 0; q < kRows; ++q) {
+        const VF s = splat<VF>(xr[q][k]);
+        for (int j = 0; j < kVec; ++j) acc[q][j] = acc[q][j] + s * wv[j];
+      }
+    }
+  }
+}
+
+#if defined(TRAJMICRO_FLOAT_SIMD)
+constexpr bool kNarrowPath = true;
+#else
+constexpr bool kNarrowPath = false;  // more instructions than the plain loop on scalar targets
+#endif
+template <int kVecOut>
+void linear_narrow(const float* __restrict x, int rows, int in, int x_row_stride, const float* __restrict w_io,
+                   const float* __restrict b, int out, float* __restrict y) {
+  constexpr int kWidth = kVecOut * kLanes;
+  constexpr int kRows = 4;
+  float w_padded[kMaxNarrowIn][kWidth];
+  float b_padded[kWidth];
+  static_assert(sizeof w_padded + sizeof b_padded + sizeof(float) * kWidth <= kLinearScratchBytes, "declared scratch");
+  for (int k = 0; k < in; ++k) {
+    for (int o = 0; o < kWidth; ++o) w_padded[k][o] = o < out ? w_io[k * out + o] : 0.0f;
+  }
+  for (int o = 0; o < kWidth; ++o) b_padded[o] = b != nullptr && o < out ? b[o] : 0.0f;
+  for (int r = 0; r < rows; r += kRows) {
+    const int count = min_int(kRows, rows - r);
+    const float* xr[kRows];  // rows past the end repeat the last one; their sums are not stored
+    for (int q = 0; q < kRows; ++q) xr[q] = x + (r + min_int(q, count - 1)) * x_row_stride;
+    VF acc[kRows][kVecOut] = {};
+    linear_block_sums(xr, in, &w_padded[0][0], kWidth, acc);
+    for (int q = 0; q < count; ++q) {
+      float sums[kWidth];
+      for (int v = 0; v < kVecOut; ++v) {
+        const VF sum = b != nullptr ? acc[q][v] + load<VF>(b_padded + kLanes * v) : acc[q][v];
+        store(sums + kLanes * v, sum);
+      }
+      for (int o = 0; o < out; ++o) y[(r + q) * out + o] = sums[o];
+    }
+  }
+}
+}  // namespace
+
+// Reference: for r, o: sum over k. Here, when out is a multiple of 16: blocks of 16 outputs for
+// kRows rows at a time (8 vector accumulators: 2 rows x 4 vectors with 4 lanes, 4 x 2 with 8), so
+// each packed weight vector feeds every row of the block; out < 16: linear_narrow; otherwise for
+// r: for k: for o (outputs side by side).
+// With SIMD, linear_prelu applies the PReLU as the 16-wide blocks are stored (else a pass over y).
+namespace {
+template <bool kPrelu>
+void linear_blocks(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out,
+                   float slope, float* y) {
+  constexpr int kVec = 16 / kLanes;
+  constexpr int kRows = 8 / kVec;
+  const VF slope_v = splat<VF>(slope);
+  if (out % 16 == 0) {
+    for (int o0 = 0; o0 < out; o0 += 16) {
+      for (int r = 0; r < rows; r += kRows) {
+        const int count = min_int(kRows, rows - r);
+        const float* xr[kRows];  // rows past the end repeat the last one; their sums are not stored
+        for (int q = 0; q < kRows; ++q) xr[q] = x + (r + min_int(q, count - 1)) * x_row_stride;
+        VF acc[kRows][kVec] = {};
+        linear_block_sums(xr, in, w_io + o0, out, acc);
+        for (int q = 0; q < count; ++q) {
+          for (int j = 0; j < kVec; ++j) {
+            const VF sum = b != nullptr ? acc[q][j] + load<VF>(b + o0 + kLanes * j) : acc[q][j];
+            store(y + (r + q) * out + o0 + kLanes * j, kPrelu ? prelu_lanes(sum, slope_v) : sum);
+          }
+        }
+      }
+    }
+    return;
+  }
+  if (kPrelu) {
+    linear(x, rows, in, x_row_stride, w_io, b, out, y);
+    for (int i = 0; i < rows * out; ++i) y[i] = prelu(y[i], slope);
+    return;
+  }
+  if (kNarrowPath && out < 16 && in <= kMaxNarrowIn) {
+    if (out <= kLanes) return linear_narrow<1>(x, rows, in, x_row_stride, w_io, b, out, y);
+    if (out <= 2 * kLanes) return linear_narrow<2>(x, rows, in, x_row_stride, w_io, b, out, y);
+    return linear_narrow<4>(x, rows, in, x_row_stride, w_io, b, out, y);  // 4 lanes, out 9..15
+  }
+  for (int r = 0; r < rows; ++r) {
+    float* __restrict acc = y + r * out;
+    for (int o = 0; o < out; ++o) acc[o] = 0.0f;
+    for (int k = 0; k < in; ++k) {
+      const float xv = x[r * x_row_stride + k];
+      const float* __restrict wk = w_io + k * out;
+      for (int o = 0; o < out; ++o) acc[o] += xv * wk[o];
+    }
+    if (b != nullptr) {
+      for (int o = 0; o < out; ++o) acc[o] = acc[o] + b[o];
+    }
+  }
+}
+}  // namespace
+
+#if !defined(TRAJMICRO_FLOAT_SIMD)
+namespace {
+// Scalar targets, out a multiple of 8: 2 rows x 8 outputs of sums in registers (the vector blocks'
+// 2 x 16 spill 32 single-precision registers); each weight loaded once for both rows.
+void linear_scalar_blocks(const float* __restrict x, int rows, int in, int x_row_stride, const float* __restrict w_io,
+                          const float* __restrict b, int out, float* __restrict y) {
+  constexpr int kOut = 8;
+  for (int o0 = 0; o0 < out; o0 += kOut) {
+    for (int r = 0; r < rows; r += 2) {
+      const bool pair = r + 1 < rows;
+      const float* x0 = x + r * x_row_stride;
+      const float* x1 = pair ? x0 + x_row_stride : x0;  // a lone last row runs twice, stored once
+      float acc0[kOut] = {}, acc1[kOut] = {};
+      for (int k = 0; k < in; ++k) {
+        const float a = x0[k], c = x1[k];
+        const float* wk = w_io + k * out + o0;
+        for (int o = 0; o < kOut; ++o) {
+          acc0[o] += a * wk[o];
+          acc1[o] += c * wk[o];
+        }
+      }
+      for (int o = 0; o < kOut; ++o) {
+        y[r * out + o0 + o] = b != nullptr ? acc0[o] + b[o0 + o] : acc0[o];
+        if (pair) y[(r + 1) * out + o0 + o] = b != nullptr ? acc1[o] + b[o0 + o] : acc1[o];
+      }
+    }
+  }
+}
+}  // namespace
+#endif
+
+void linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y) {
+#if !defined(TRAJMICRO_FLOAT_SIMD)
+  if (out % 8 == 0) return linear_scalar_blocks(x, rows, in, x_row_stride, w_io, b, out, y);
+#endif
+  linear_blocks<false>(x, rows, in, x_row_stride, w_io, b, out, 0.0f, y);
+}
+
+void linear_prelu(const float* x, int rows, int in, const float* w_io, const float* b, int out, float slope, float* y) {
+#if defined(TRAJMICRO_FLOAT_SIMD)
+  linear_blocks<true>(x, rows, in, in, w_io, b, out, slope, y);
+#else  // one copy of the block code on scalar targets (flash), the PReLU as a pass
+  linear(x, rows, in, in, w_io, b, out, y);
+  for (int i = 0; i < rows * out; ++i) y[i] = prelu(y[i], slope);
+#endif
+}
+
+}  // namespace trajmicro::kernels::fast

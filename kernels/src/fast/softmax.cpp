@@ -1,0 +1,116 @@
+// Hand-tuned softmax, sigmoid and ZeroSoftmax (fast.hpp): the exponentials through det::exp_n,
+// four rows' sums side by side, each in the reference's order.
+#include "trajmicro/kernels/fast.hpp"
+
+#include "trajmicro/kernels/det_math.hpp"
+#include "../simd.hpp"
+
+namespace trajmicro::kernels::fast {
+
+using namespace ::trajmicro::kernels::simd;  // NOLINT: the vector helpers every fast kernel uses
+
+// The exponential kernels below run the reference's element-wise steps as separate passes so the
+// exponentials go through det::exp_n (four or eight lanes at a time), and take four rows at a
+// time so the rows' sums, each still over j ascending, run as four independent chains.
+namespace {
+
+constexpr int kSumRows = 4;
+
+// s[q] = sum over j ascending of block[q * len + j] for the block's count <= kSumRows rows; a full
+// block's four sums run side by side.
+inline void block_row_sums(const float* block, int count, int len, float (&s)[kSumRows]) {
+  if (count == kSumRows) {
+    const float *r0 = block, *r1 = block + len, *r2 = block + 2 * len, *r3 = block + 3 * len;
+    float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f, s3 = 0.0f;
+    for (int j = 0; j < len; ++j) {
+      s0 += r0[j];
+      s1 += r1[j];
+      s2 += r2[j];
+      s3 += r3[j];
+    }
+    s[0] = s0;
+    s[1] = s1;
+    s[2] = s2;
+    s[3] = s3;
+    return;
+  }
+  for (int q = 0; q < count; ++q) {
+    s[q] = 0.0f;
+    for (int j = 0; j < len; ++j) s[q] += block[q * len + j];
+  }
+}
+
+// The reference's running maximum (m = x[j] > m ? x[j] : m from m = x[0]). With SIMD each lane
+// keeps its own running maximum from x[0]: the same value (a NaN x[0] stays NaN in every lane,
+// a later NaN is never taken), except that equal +0 and -0 may trade places — harmless to the
+// softmax, whose x - m then differ only in the sign of a zero, and exp(+-0) = 1.
+inline float row_max(const float* x, int len) {
+  float m = x[0];
+  int j = 1;
+#if defined(TRAJMICRO_FLOAT_SIMD)
+  if (len >= kLanes) {
+    VF lanes = splat<VF>(x[0]);
+    for (j = 0; j + kLanes <= len; j += kLanes) {
+      const VF v = load<VF>(x + j);
+      lanes = select(v > lanes, v, lanes);
+    }
+    for (int l = 0; l < kLanes; ++l) m = lanes[l] > m ? lanes[l] : m;
+  }
+#endif
+  for (; j < len; ++j) m = x[j] > m ? x[j] : m;
+  return m;
+}
+
+}  // namespace
+
+void softmax_rows(float* x, int rows, int len) {
+  for (int r0 = 0; r0 < rows; r0 += kSumRows) {
+    const int count = min_int(kSumRows, rows - r0);
+    float* block = x + r0 * len;
+    for (int q = 0; q < count; ++q) {
+      float* row = block + q * len;
+      const float m = row_max(row, len);
+      for (int j = 0; j < len; ++j) row[j] = row[j] - m;
+    }
+    det::exp_n(block, block, count * len);
+    float s[kSumRows];
+    block_row_sums(block, count, len, s);
+    for (int q = 0; q < count; ++q) {
+      float* row = block + q * len;
+      for (int j = 0; j < len; ++j) row[j] = row[j] / s[q];
+    }
+  }
+}
+
+void softmax_row(float* x, int len) { softmax_rows(x, 1, len); }
+
+void sigmoid(float* v, int count) {
+  for (int i = 0; i < count; ++i) v[i] = -v[i];
+  det::exp_n(v, v, count);
+  for (int i = 0; i < count; ++i) v[i] = 1.0f / (1.0f + v[i]);
+}
+
+void zero_softmax(const float* a, const float* m, int rows, int len, float* z) {
+  for (int r0 = 0; r0 < rows; r0 += kSumRows) {
+    const int count = min_int(kSumRows, rows - r0);
+    const int items = count * len;
+    float* zb = z + r0 * len;
+    const float* ab = a + r0 * len;
+    const float* mb = m + r0 * len;
+    for (int i = 0; i < items; ++i) zb[i] = ab[i] * mb[i];  // z may be a: same index
+    det::exp_n(zb, zb, items);
+    for (int i = 0; i < items; ++i) {
+      const float t = zb[i] - 1.0f;
+      zb[i] = t * t;
+    }
+    float s[kSumRows];
+    block_row_sums(zb, count, len, s);
+    for (int q = 0; q < count; ++q) {
+      const float denominator = s[q] + 1e-5f;
+      float* zr = zb + q * len;
+      for (int j = 0; j < len; ++j) zr[j] = zr[j] / denominator;
+    }
+  }
+}
+
+}  // namespace trajmicro::kernels::fast

@@ -1,0 +1,83 @@
+// Float vectors for the hand-tuned kernels and the vector exp (private to kernels/src).
+//
+// GCC/Clang vector extensions: element-wise IEEE operations, so a lane computes exactly what the
+// scalar code computes. V4 has 4 lanes (SSE2 on x86-64, NEON on Arm, plain scalar code where the
+// target has no float SIMD: Cortex-M4F/M7); VF is the widest vector the build enables: 8 lanes
+// when AVX2 is on (x86-64-v3 builds), else V4; VFi is the int vector of VF's width (comparison
+// results). Lane count never changes a result, only how many independent outputs run side by side.
+#pragma once
+
+#include "trajmicro/kernels/reference.hpp"
+
+// Without float SIMD (Cortex-M4F/M7) a vector is four scalar registers, and blocks sized for
+// vector registers spill: there some kernels keep scalar-friendly loop nests (TRAJMICRO_FLOAT_SIMD
+// unset; chosen by bench/target's instruction counts).
+#if defined(__SSE2__) || defined(__ARM_NEON)
+#define TRAJMICRO_FLOAT_SIMD 1
+#endif
+
+namespace trajmicro::kernels::simd {
+
+typedef float V4 __attribute__((vector_size(16)));
+#if defined(__AVX2__)
+typedef float V8 __attribute__((vector_size(32)));
+typedef V8 VF;
+typedef int VFi __attribute__((vector_size(32)));
+#else
+typedef V4 VF;
+typedef int VFi __attribute__((vector_size(16)));
+#endif
+inline constexpr int kLanes = static_cast<int>(sizeof(VF) / sizeof(float));
+
+using ref::prelu;
+inline int max_int(int a, int b) { return a > b ? a : b; }
+inline int min_int(int a, int b) { return a < b ? a : b; }
+
+template <typename V>
+inline V load(const float* p) {
+  V v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+template <typename V>
+inline void store(float* p, V v) {
+  __builtin_memcpy(p, &v, sizeof v);
+}
+// All lanes = s (a broadcast).
+template <typename V>
+inline V splat(float s);
+template <>
+inline V4 splat<V4>(float s) {
+  return V4{s, s, s, s};
+}
+#if defined(__AVX2__)
+template <>
+inline V8 splat<V8>(float s) {
+  return V8{s, s, s, s, s, s, s, s};
+}
+#endif
+// Lane-wise mask ? a : b for a comparison result (all-ones or all-zero lanes): exact, bitwise.
+template <typename V, typename Mask>
+inline V select(Mask mask, V a, V b) {
+  Mask ai, bi;
+  __builtin_memcpy(&ai, &a, sizeof a);
+  __builtin_memcpy(&bi, &b, sizeof b);
+  const Mask bits = (mask & ai) | (~mask & bi);
+  V out;
+  __builtin_memcpy(&out, &bits, sizeof out);
+  return out;
+}
+// prelu(v) = v > 0 ? v : slope * v, lane by lane (a bitwise select on SIMD targets; on scalar
+// ones the bits would have to move through integer registers).
+template <typename V>
+inline V prelu_lanes(V v, V slope) {
+#if defined(TRAJMICRO_FLOAT_SIMD)
+  return select(v > V{}, v, slope * v);
+#else
+  V out;
+  for (int l = 0; l < static_cast<int>(sizeof(V) / sizeof(float)); ++l) out[l] = prelu(v[l], slope[l]);
+  return out;
+#endif
+}
+
+}  // namespace trajmicro::kernels::simd
