@@ -2,9 +2,12 @@
 # twins (src/fast/<op family>.cpp, sharing the vector helpers of src/simd.hpp), deterministic math.
 set(kernel_families linear attention convolution softmax mask aggregate)
 set(kernel_sources src/det_math.cpp src/reference/elementwise.cpp)
+set(fast_sources)
 foreach(family ${kernel_families})
-  list(APPEND kernel_sources src/reference/${family}.cpp src/fast/${family}.cpp)
+  list(APPEND kernel_sources src/reference/${family}.cpp)
+  list(APPEND fast_sources src/fast/${family}.cpp)
 endforeach()
+list(APPEND kernel_sources ${fast_sources})
 add_library(trajmicro_kernels STATIC ${kernel_sources})
 add_library(trajmicro::kernels ALIAS trajmicro_kernels)
 target_include_directories(trajmicro_kernels PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -12,3 +15,14 @@ target_include_directories(trajmicro_kernels PUBLIC $<BUILD_INTERFACE:${CMAKE_CU
 target_link_libraries(trajmicro_kernels PRIVATE trajmicro_firmware_flags)
 target_compile_features(trajmicro_kernels PUBLIC cxx_std_17)
 set_target_properties(trajmicro_kernels PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON EXPORT_NAME kernels)
+
+# The scalar-target (Cortex-M) code paths of the fast kernels, built on every non-board machine as
+# namespace trajmicro::kernels::scalar_blocks so the host tests check them against the reference
+# (tests/kernels/kernel_sweep_*_test.cpp). Never part of a firmware image.
+if(TRAJMICRO_BUILD_TESTS AND NOT TRAJMICRO_BOARD)
+  add_library(trajmicro_kernels_scalar_blocks STATIC ${fast_sources})
+  target_compile_definitions(trajmicro_kernels_scalar_blocks PRIVATE TRAJMICRO_SCALAR_BLOCKS=1
+                                                                      TRAJMICRO_FAST_NAMESPACE=scalar_blocks)
+  target_link_libraries(trajmicro_kernels_scalar_blocks PUBLIC trajmicro_kernels PRIVATE trajmicro_firmware_flags)
+  set_target_properties(trajmicro_kernels_scalar_blocks PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+endif()

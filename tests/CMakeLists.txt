@@ -11,6 +11,8 @@ add_executable(trajmicro_tests
   core/no_allocation_test.cpp
   kernels/det_math_test.cpp
   kernels/fast_kernels_test.cpp
+  kernels/kernel_sweep_fast_test.cpp
+  kernels/kernel_sweep_scalar_blocks_test.cpp
   host/dataset_test.cpp
   host/benchmark_data_test.cpp
   host/evaluate_test.cpp
@@ -20,7 +22,8 @@ add_executable(trajmicro_tests
 get_property(family_tests GLOBAL PROPERTY TRAJMICRO_FAMILY_TESTS_SOURCES)
 target_sources(trajmicro_tests PRIVATE ${family_tests})
 target_include_directories(trajmicro_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(trajmicro_tests PRIVATE trajmicro_host trajmicro_models_host GTest::gtest GTest::gtest_main)
+target_link_libraries(trajmicro_tests PRIVATE trajmicro_host trajmicro_models_host trajmicro_kernels_scalar_blocks GTest::gtest
+                                              GTest::gtest_main)
 target_compile_features(trajmicro_tests PRIVATE cxx_std_20)
 target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET trajmicro-codegen)

@@ -11,15 +11,20 @@
 
 // Without float SIMD (Cortex-M4F/M7) a vector is four scalar registers, and blocks sized for
 // vector registers spill: there some kernels keep scalar-friendly loop nests (TRAJMICRO_FLOAT_SIMD
-// unset; chosen by bench/target's instruction counts).
-#if defined(__SSE2__) || defined(__ARM_NEON)
+// unset; chosen by bench/target's instruction counts). TRAJMICRO_SCALAR_BLOCKS builds those
+// scalar-target paths, with 4-lane vectors, on any machine: the host tests check them there too
+// (kernels/CMakeLists.txt, library trajmicro_kernels_scalar_blocks).
+#if (defined(__SSE2__) || defined(__ARM_NEON)) && !defined(TRAJMICRO_SCALAR_BLOCKS)
 #define TRAJMICRO_FLOAT_SIMD 1
+#endif
+#if defined(__AVX2__) && !defined(TRAJMICRO_SCALAR_BLOCKS)
+#define TRAJMICRO_AVX2_LANES 1
 #endif
 
 namespace trajmicro::kernels::simd {
 
 typedef float V4 __attribute__((vector_size(16)));
-#if defined(__AVX2__)
+#if defined(TRAJMICRO_AVX2_LANES)
 typedef float V8 __attribute__((vector_size(32)));
 typedef V8 VF;
 typedef int VFi __attribute__((vector_size(32)));
@@ -50,7 +55,7 @@ template <>
 inline V4 splat<V4>(float s) {
   return V4{s, s, s, s};
 }
-#if defined(__AVX2__)
+#if defined(TRAJMICRO_AVX2_LANES)
 template <>
 inline V8 splat<V8>(float s) {
   return V8{s, s, s, s, s, s, s, s};

@@ -4,7 +4,7 @@
 
 #include "../simd.hpp"
 
-namespace trajmicro::kernels::fast {
+namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE {
 
 using namespace ::trajmicro::kernels::simd;  // NOLINT: the vector helpers every fast kernel uses
 
@@ -92,4 +92,4 @@ void aggregate(const float* z, int rows, int len, const float* x, int x_row_stri
   }
 }
 
-}  // namespace trajmicro::kernels::fast
+}  // namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE

@@ -4,7 +4,7 @@
 
 #include "../simd.hpp"
 
-namespace trajmicro::kernels::fast {
+namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE {
 
 using namespace ::trajmicro::kernels::simd;  // NOLINT: the vector helpers every fast kernel uses
 
@@ -82,4 +82,4 @@ void attention_scores(const float* q, const float* k, int len, int heads, int he
 }
 #endif
 
-}  // namespace trajmicro::kernels::fast
+}  // namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE

@@ -6,7 +6,7 @@
 
 #include "../simd.hpp"
 
-namespace trajmicro::kernels::fast {
+namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE {
 
 using namespace ::trajmicro::kernels::simd;  // NOLINT: the vector helpers every fast kernel uses
 
@@ -404,4 +404,4 @@ void conv3x3_prelu(const float* x, int in_channels, int height, int width, const
   }
 }
 
-}  // namespace trajmicro::kernels::fast
+}  // namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE

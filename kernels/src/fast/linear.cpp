@@ -4,7 +4,7 @@
 
 #include "../simd.hpp"
 
-namespace trajmicro::kernels::fast {
+namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE {
 
 using namespace ::trajmicro::kernels::simd;  // NOLINT: the vector helpers every fast kernel uses
 
@@ -176,4 +176,4 @@ void linear_prelu(const float* x, int rows, int in, const float* w_io, const flo
 #endif
 }
 
-}  // namespace trajmicro::kernels::fast
+}  // namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE

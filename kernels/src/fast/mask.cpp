@@ -3,7 +3,7 @@
 
 #include "../simd.hpp"
 
-namespace trajmicro::kernels::fast {
+namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE {
 
 using namespace ::trajmicro::kernels::simd;  // NOLINT: the vector helpers every fast kernel uses
 
@@ -43,4 +43,4 @@ void mask_adaptive(float* m, int heads, int rows, int cols) {
   ref::mask_adaptive(m, heads, rows, cols);
 }
 
-}  // namespace trajmicro::kernels::fast
+}  // namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE

@@ -2,10 +2,10 @@
 // four rows' sums side by side, each in the reference's order.
 #include "trajmicro/kernels/fast.hpp"
 
-#include "trajmicro/kernels/det_math.hpp"
 #include "../simd.hpp"
+#include "trajmicro/kernels/det_math.hpp"
 
-namespace trajmicro::kernels::fast {
+namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE {
 
 using namespace ::trajmicro::kernels::simd;  // NOLINT: the vector helpers every fast kernel uses
 
@@ -113,4 +113,4 @@ void zero_softmax(const float* a, const float* m, int rows, int len, float* z) {
   }
 }
 
-}  // namespace trajmicro::kernels::fast
+}  // namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE

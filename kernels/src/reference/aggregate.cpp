@@ -1,7 +1,6 @@
 // Reference graph aggregation: plain loops in exactly the order reference.hpp states.
 #include "trajmicro/kernels/reference.hpp"
 
-
 namespace trajmicro::kernels::ref {
 
 void aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y) {

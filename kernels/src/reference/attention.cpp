@@ -1,7 +1,6 @@
 // Reference attention scores: plain loops in exactly the order reference.hpp states.
 #include "trajmicro/kernels/reference.hpp"
 
-
 namespace trajmicro::kernels::ref {
 
 void attention_scores(const float* q, const float* k, int len, int heads, int head_dim, float scale, float* scores) {

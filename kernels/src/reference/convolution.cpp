@@ -1,7 +1,6 @@
 // Reference convolutions: plain loops in exactly the order reference.hpp states.
 #include "trajmicro/kernels/reference.hpp"
 
-
 namespace trajmicro::kernels::ref {
 
 void conv1x1(const float* x, int in_channels, int x_channel_stride, int plane, const float* w, const float* b,

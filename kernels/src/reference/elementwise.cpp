@@ -2,7 +2,6 @@
 // states.
 #include "trajmicro/kernels/reference.hpp"
 
-
 namespace trajmicro::kernels::ref {
 
 void copy_rows(const float* x, int rows, int cols, int x_row_stride, float* y, int y_row_stride) {

@@ -1,7 +1,6 @@
 // Reference Linear layers: plain loops in exactly the order reference.hpp states.
 #include "trajmicro/kernels/reference.hpp"
 
-
 namespace trajmicro::kernels::ref {
 
 void linear(const float* x, int rows, int in, int x_row_stride, const float* w, const float* b, int out, float* y) {

@@ -1,7 +1,6 @@
 // Reference interaction masks: plain loops in exactly the order reference.hpp states.
 #include "trajmicro/kernels/reference.hpp"
 
-
 namespace trajmicro::kernels::ref {
 
 namespace {

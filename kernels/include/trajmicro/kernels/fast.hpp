@@ -25,7 +25,14 @@
 
 #include "trajmicro/kernels/reference.hpp"
 
-namespace trajmicro::kernels::fast {
+// The namespace is `fast`. The host test build compiles the same sources a second time as
+// `scalar_blocks` with the scalar-target (Cortex-M) code paths (kernels/CMakeLists.txt), so that
+// every variant is checked against the reference on the host.
+#ifndef TRAJMICRO_FAST_NAMESPACE
+#define TRAJMICRO_FAST_NAMESPACE fast
+#endif
+
+namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE {
 
 inline constexpr int kMaxRowLength = 256;  // widest image row / agent set (MaxAgents <= 256)
 inline constexpr int kMaxPaddedRows = 64;  // conv3x3_prelu on rows of 16: in_channels * height
@@ -75,4 +82,4 @@ using ref::mask_fixed;
 using ref::mean_of;
 using ref::zero;
 
-}  // namespace trajmicro::kernels::fast
+}  // namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE
