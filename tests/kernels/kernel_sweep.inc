@@ -42,7 +42,8 @@ std::vector<float> values(std::mt19937& rng, int count, double zero_fraction = 0
     std::memcpy(&b, &got[i], sizeof b);
     if (a != b) {
       char text[160];
-      std::snprintf(text, sizeof text, "first mismatch at index %zu of %zu: reference %.9g (0x%08x), variant %.9g (0x%08x)", i,
+      std::snprintf(text, sizeof text,
+                    "first mismatch at index %zu of %zu: reference %.9g (0x%08x), variant %.9g (0x%08x)", i,
                     want.size(), static_cast<double>(want[i]), a, static_cast<double>(got[i]), b);
       return ::testing::AssertionFailure() << text;
     }
