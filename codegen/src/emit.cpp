@@ -383,28 +383,15 @@ void forward_function(const Emission& e, std::ostringstream& c) {
     c << "\n  // op " << i << ": " << graph.ops[i].title << "\n";
     printer.print(graph.ops[i].body, 2, c);
   }
+  c << "  return Status::kOk;\n"
+    << "}\n\n";
 }
 
-// <name>.cpp: the weights, the forward pass, and the C++ and C entry points.
-std::string source_text(const Emission& e) {
+// The C entry points <name>_predict and <name>_sample over the C structs: the scene copied into the
+// C++ type, then run_forward or the sampler.
+void c_entry_points(const Emission& e, std::ostringstream& c) {
   const EmitOptions& options = e.options;
-  const BuiltModel& model = e.model;
-  std::ostringstream c;
-  c << e.banner << "#include \"" << options.name << ".hpp\"\n\n"
-    << "#include <cstring>\n\n"
-    << (e.fast ? "#include \"trajmicro/kernels/fast.hpp\"\n" : "#include \"trajmicro/kernels/reference.hpp\"\n")
-    << "#include \"trajmicro/sampling.hpp\"\n";
-  for (const auto& include : model.includes) c << "#include \"" << include << "\"\n";
-  c << "#include \"trajmicro/validate.hpp\"\n"
-    << "#include \"" << options.name << "_c.h\"\n\n"
-    << "namespace " << e.ns << " {\n"
-    << "namespace {\n\n"
-    << "namespace k = ::trajmicro::kernels::" << options.kernels << ";\n\n";
-  weight_arrays(e, c);
-  forward_function(e, c);
-  c << "  return Status::kOk;\n"
-    << "}\n\n"
-    << "// The C API's scene, copied into the C++ one (same member types; the copy is the C entry\n"
+  c << "// The C API's scene, copied into the C++ one (same member types; the copy is the C entry\n"
     << "// points' only stack cost beyond the C++ forward's).\n"
     << "void copy_scene(const " << options.name << "_scene& from, Input& to) {\n"
     << "  to.num_agents = from.num_agents;\n"
@@ -454,7 +441,26 @@ std::string source_text(const Emission& e) {
     << "  if (status == Status::kOk) prediction->num_samples = num_samples;\n"
     << "  return static_cast<trajmicro_status>(status);\n"
     << "}\n";
+}
 
+// <name>.cpp: the weights, the forward pass, and the C++ and C entry points.
+std::string source_text(const Emission& e) {
+  const EmitOptions& options = e.options;
+  const BuiltModel& model = e.model;
+  std::ostringstream c;
+  c << e.banner << "#include \"" << options.name << ".hpp\"\n\n"
+    << "#include <cstring>\n\n"
+    << (e.fast ? "#include \"trajmicro/kernels/fast.hpp\"\n" : "#include \"trajmicro/kernels/reference.hpp\"\n")
+    << "#include \"trajmicro/sampling.hpp\"\n";
+  for (const auto& include : model.includes) c << "#include \"" << include << "\"\n";
+  c << "#include \"trajmicro/validate.hpp\"\n"
+    << "#include \"" << options.name << "_c.h\"\n\n"
+    << "namespace " << e.ns << " {\n"
+    << "namespace {\n\n"
+    << "namespace k = ::trajmicro::kernels::" << options.kernels << ";\n\n";
+  weight_arrays(e, c);
+  forward_function(e, c);
+  c_entry_points(e, c);
   return c.str();
 }
 
