@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Each hand-tuned kernel against its scalar reference (bench/bench_kernels.cpp: the shapes of the
-# generated Multiclass-SGCN at n = 32 and the 8 x 8 temporal images), one table per build
+# Each hand-tuned kernel against its scalar reference (bench/bench_kernels.cpp: every kernel of
+# tests/support/kernel_cases.hpp at its hot model shape for n = 8 and 32 agents), one table per build
 # directory given: the fastest of 3 repetitions' times of each, and reference / fast.
 #   scripts/bench-kernels.sh [build dir ...]   (default: build/release, and build/release-v3 when
 #                                              this CPU has AVX2)
@@ -19,17 +19,17 @@ best = {}
 for b in json.load(sys.stdin)["benchmarks"]:
     if b.get("run_type") != "iteration":
         continue
-    m = re.match(r"BM_(\w+)<(true|false)>(?:/(\d+))?", b["run_name"])
-    key = (m.group(1), m.group(3) or "")
-    side = "fast" if m.group(2) == "true" else "ref"
+    kernel, variant, n = b["run_name"].split("/")
+    key = (kernel, n, b.get("label", ""))
+    side = "ref" if variant == "reference" else "fast"  # fast: <namespace>__<isa>
     t = b["real_time"]  # ns
     flops = b.get("FLOP/s", 0.0) * b["cpu_time"] * 1e-9  # the counter is a rate over CPU time
     cur = best.setdefault(key, {})
     if side not in cur or t < cur[side][0]:
         cur[side] = (t, flops / t)
-print("%-18s %4s %12s %9s %10s %12s" % ("kernel", "arg", "reference ns", "fast ns", "ref / fast", "fast GFLOP/s"))
-for (name, arg), v in best.items():
+print("%-48s %12s %9s %10s %12s" % ("kernel, shape", "reference ns", "fast ns", "ref / fast", "fast GFLOP/s"))
+for (name, n, shape), v in best.items():
     r, f = v["ref"][0], v["fast"][0]
-    print("%-18s %4s %12.0f %9.0f %9.2fx %12.2f" % (name, arg, r, f, r / f, v["fast"][1]))
+    print("%-48s %12.0f %9.0f %9.2fx %12.2f" % (shape, r, f, r / f, v["fast"][1]))
 '
 done

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 
+#include "../../tests/support/kernel_cases.hpp"
 #include "instruction_counter.hpp"
 #include "trajmicro/constant_velocity.hpp"
 #include "trajmicro/kernels/det_math.hpp"
@@ -77,19 +78,35 @@ void make_scene(int n) {
 
 float input(int i) { return -4.0f + 0.0078125f * static_cast<float>(i % 1024); }  // [-4, 4)
 
-// Operands of the kernel measurements: pseudo-random values in [-1, 1), a third of the adjacency
-// entries exact zeros (as the sparse masks leave them).
-float g_x[4 * 32 * 32], g_y[4 * 32 * 32], g_w[64 * 64], g_b[64], g_z[32 * 32];
-void fill_kernel_operands() {
-  std::uint32_t state = 12345u;
-  auto next = [&state] {
-    state = state * 1664525u + 1013904223u;
-    return static_cast<float>(state >> 8) * (2.0f / 16777216.0f) - 1.0f;
-  };
-  for (float& v : g_x) v = next();
-  for (float& v : g_w) v = next();
-  for (float& v : g_b) v = next();
-  for (float& v : g_z) v = next() < -0.33f ? 0.0f : next() * 0.5f + 0.5f;
+// Operands of the kernel measurements, filled by the case list's generator for each case.
+// The input holds the fusion's 8 steps of 4 heads of 32 x 32 maps.
+constexpr int kInputFloats = 8 * 4 * kCap * kCap, kOperandFloats = 8192;
+float g_x[kInputFloats], g_x2[kOperandFloats], g_w[kOperandFloats], g_w_packed[kOperandFloats], g_w2[kOperandFloats],
+    g_bias[kOperandFloats], g_y[kOperandFloats];
+TRAJMICRO_TUNED_KERNELS(FastKernels, kernels::fast);
+
+// Instructions per call and per FLOP (multiply and add counted separately) of one case of the
+// list at its hot model shape with n = kCap agents; false if its operands do not fit.
+template <class Case>
+bool report_kernel(double loop) {
+  const Case c = Case::model(kCap, Case::kHotShape);
+  const test::KernelExtents e = c.extents();
+  const int others[] = {e.x2, e.w, e.w2, e.bias, e.y};
+  for (int count : others) {
+    if (count > kOperandFloats) return false;
+  }
+  if (e.x > kInputFloats) return false;
+  const test::KernelOperands operands{g_x, g_x2, g_w, g_w_packed, g_w2, g_bias};
+  test::CaseRng rng;
+  c.fill(rng, operands);
+  const double flops = c.flops();
+  const int reps = flops > 1.0e5 ? 4 : 16;
+  const double per_call =
+      instructions_per_call(reps, [&c, &operands](int) { c.template run<FastKernels>(operands, g_y); });
+  char name[96];
+  c.describe(name, sizeof name);
+  std::printf("%-44s %10.0f  (%.2f instr/FLOP)\n", name, per_call - loop, (per_call - loop) / flops);
+  return true;
 }
 
 }  // namespace
@@ -109,32 +126,14 @@ int main() {
            det::sincos_turns(input(i), &s, &c);
            g_sink = s + c;
          }));
-  // The hand-tuned kernels at the shapes the generated SGCN family runs (MaxAgents 32 scenes):
-  // instructions per call and per FLOP (multiply and add counted separately).
-  fill_kernel_operands();
-  namespace k = kernels::fast;
-  auto report_kernel = [loop](const char* name, double per_call, double flops) {
-    std::printf("%-28s %10.0f  (%.2f instr/FLOP)\n", name, per_call - loop, (per_call - loop) / flops);
-  };
-  report_kernel("linear 32x64->64",
-                instructions_per_call(4, [](int) { k::linear(g_x, 32, 64, 64, g_w, g_b, 64, g_y); }),
-                2.0 * 32 * 64 * 64);
-  report_kernel("linear 48x16->5", instructions_per_call(16, [](int) { k::linear(g_x, 48, 16, 16, g_w, g_b, 5, g_y); }),
-                2.0 * 48 * 16 * 5);
-  report_kernel("attention_scores n=32",
-                instructions_per_call(4, [](int) { k::attention_scores(g_x, g_x + 2048, 32, 4, 16, 8.0f, g_y); }),
-                2.0 * 4 * 32 * 32 * 16);
-  report_kernel(
-      "asymmetric_conv 4x32x32",
-      instructions_per_call(4, [](int) { k::asymmetric_conv(g_x, 4, 32, 32, g_w, g_w + 48, g_b, 0.25f, g_y); }),
-      4.0 * 32 * 32 * 4 * 2 * 6);
-  report_kernel("aggregate 32x32, 8 features",
-                instructions_per_call(16, [](int) { k::aggregate(g_z, 32, 32, g_x, 9, 8, g_y); }), 2.0 * 32 * 32 * 8);
-  report_kernel(
-      "conv3x3_prelu 12x4x16->12",
-      instructions_per_call(16, [](int) { k::conv3x3_prelu(g_x, 12, 4, 16, g_w, g_b, 12, 0.25f, true, g_y); }),
-      2.0 * 12 * 64 * 12 * 9);
-  report_kernel("sigmoid 4096", instructions_per_call(4, [](int) { k::sigmoid(g_y, 4096); }), 4096.0);
+  // Every kernel of the case list (tests/support/kernel_cases.hpp) at the shape the generated
+  // SGCN family spends most time in, MaxAgents 32 scenes.
+  std::printf("kernels: %s\n", kernels::fast::variant_name());
+  bool kernels_fit = true;
+#define TRAJMICRO_REPORT_CASE(Case) kernels_fit = report_kernel<test::Case>(loop) && kernels_fit;
+  TRAJMICRO_KERNEL_CASES(TRAJMICRO_REPORT_CASE)
+#undef TRAJMICRO_REPORT_CASE
+  if (!kernels_fit) return 4;
   float log_sigma[kPredLen];
   for (float& v : log_sigma) v = -1.0f;
   const ConstantVelocity model(log_sigma);

@@ -20,6 +20,16 @@
 #if defined(__AVX2__) && !defined(TRAJMICRO_SCALAR_BLOCKS)
 #define TRAJMICRO_AVX2_LANES 1
 #endif
+// The instruction set the blocks are written for, the `__isa` of the variant names.
+#if defined(TRAJMICRO_AVX2_LANES)
+#define TRAJMICRO_VARIANT_ISA "avx2"
+#elif defined(TRAJMICRO_FLOAT_SIMD) && defined(__SSE2__)
+#define TRAJMICRO_VARIANT_ISA "sse2"
+#elif defined(TRAJMICRO_FLOAT_SIMD)
+#define TRAJMICRO_VARIANT_ISA "neon"
+#else
+#define TRAJMICRO_VARIANT_ISA "scalar"
+#endif
 
 namespace trajmicro::kernels::simd {
 

@@ -5,3 +5,8 @@
 
 #define SWEEP_SUITE KernelSweepScalarBlocks
 #include "kernel_sweep.inc"
+
+// The Cortex-M paths report themselves as such (bench and test output name the variant).
+TEST(KernelSweepScalarBlocks, VariantName) {
+  EXPECT_STREQ(trajmicro::kernels::scalar_blocks::variant_name(), "scalar_blocks__scalar");
+}

@@ -7,8 +7,9 @@
 
 namespace trajmicro::target {
 
-// FNV-1a over the fast kernels' outputs on fixed pseudo-random cases (the model's shapes and
-// random ones), or 0 if any output's bits differ from the reference kernel's.
+// FNV-1a over the fast kernels' outputs on fixed pseudo-random cases (random shapes of every
+// kernel in tests/support/kernel_cases.hpp's list), or 0 if any output's bits differ from the
+// reference kernel's.
 std::uint32_t fast_kernels_digest();
 
 }  // namespace trajmicro::target

@@ -24,7 +24,7 @@ using test::Fnv1a;
 constexpr std::uint32_t kDetMathDigest = 0x4e854fbcu;
 constexpr std::uint32_t kSamplingDigest = 0x86deeefbu;
 constexpr std::uint32_t kValidationDigest = 0x43eeb066u;
-constexpr std::uint32_t kFastKernelsDigest = 0xf47a5782u;
+constexpr std::uint32_t kFastKernelsDigest = 0xb647a649u;  // cases of tests/support/kernel_cases.hpp
 
 float from_bits(std::uint32_t b) {
   float f;

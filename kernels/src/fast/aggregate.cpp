@@ -15,8 +15,8 @@ using namespace ::trajmicro::kernels::simd;  // NOLINT: the vector helpers every
 // z != 0: for f.
 namespace {
 template <int kVecF>
-void aggregate_rows4(const float* __restrict z, int rows, int len, const float* __restrict x, int x_row_stride,
-                     float* __restrict y) {
+void aggregate_4xv_vec(const float* __restrict z, int rows, int len, const float* __restrict x, int x_row_stride,
+                       float* __restrict y) {
   constexpr int kRows = 4;
   constexpr int kFeatures = kVecF * kLanes;
   for (int i0 = 0; i0 < rows; i0 += kRows) {
@@ -45,8 +45,8 @@ void aggregate_rows4(const float* __restrict z, int rows, int len, const float* 
 #if !defined(TRAJMICRO_FLOAT_SIMD)
 // Scalar targets: 2 rows x 8 features of sums in registers (the vector blocks' 4 rows x 8 or 16
 // features spill), a column skipped when both z are exact zeros.
-void aggregate_rows2_scalar(const float* __restrict z, int rows, int len, const float* __restrict x, int x_row_stride,
-                            int features, float* __restrict y) {
+void aggregate_2x8_scalar(const float* __restrict z, int rows, int len, const float* __restrict x, int x_row_stride,
+                          int features, float* __restrict y) {
   constexpr int kF = 8;
   for (int i = 0; i < rows; i += 2) {
     const bool pair = i + 1 < rows;
@@ -75,11 +75,11 @@ void aggregate_rows2_scalar(const float* __restrict z, int rows, int len, const 
 
 void aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y) {
 #if !defined(TRAJMICRO_FLOAT_SIMD)
-  if (features % 8 == 0) return aggregate_rows2_scalar(z, rows, len, x, x_row_stride, features, y);
+  if (features % 8 == 0) return aggregate_2x8_scalar(z, rows, len, x, x_row_stride, features, y);
 #endif
-  if (features == kLanes) return aggregate_rows4<1>(z, rows, len, x, x_row_stride, y);
-  if (features == 2 * kLanes) return aggregate_rows4<2>(z, rows, len, x, x_row_stride, y);
-  if (features == 4 * kLanes) return aggregate_rows4<4>(z, rows, len, x, x_row_stride, y);
+  if (features == kLanes) return aggregate_4xv_vec<1>(z, rows, len, x, x_row_stride, y);
+  if (features == 2 * kLanes) return aggregate_4xv_vec<2>(z, rows, len, x, x_row_stride, y);
+  if (features == 4 * kLanes) return aggregate_4xv_vec<4>(z, rows, len, x, x_row_stride, y);
   for (int i = 0; i < rows; ++i) {
     float* __restrict acc = y + i * features;
     for (int f = 0; f < features; ++f) acc[f] = 0.0f;

@@ -28,9 +28,9 @@ inline void pad_rows16(const float* __restrict x, int rows, float (*__restrict p
   }
 }
 #if defined(TRAJMICRO_FLOAT_SIMD)
-void conv3x3_prelu_rows16(const float* __restrict x, int in_channels, int height, const float* __restrict w,
-                          const float* __restrict b, int out_channels, float slope, bool residual,
-                          float* __restrict y) {
+void conv3x3_prelu_w16_vec(const float* __restrict x, int in_channels, int height, const float* __restrict w,
+                           const float* __restrict b, int out_channels, float slope, bool residual,
+                           float* __restrict y) {
   constexpr int kW = kTcnWidth;
   constexpr int kVecPerRow = kW / kLanes;
   constexpr int kBlock = 12 / kVecPerRow;
@@ -89,9 +89,9 @@ void conv3x3_prelu_rows16(const float* __restrict x, int in_channels, int height
 // accumulator floats and spill; here 2 output channels x 8 columns of sums stay in registers, and
 // the 10 inputs a row of 8 columns needs are loaded once per (ci, kr) for all three column taps
 // of both channels. Same zero-bordered rows, same sum order (ci, kr, kc).
-void conv3x3_prelu_rows16_scalar(const float* __restrict x, int in_channels, int height, const float* __restrict w,
-                                 const float* __restrict b, int out_channels, float slope, bool residual,
-                                 float* __restrict y) {
+void conv3x3_prelu_w16_scalar(const float* __restrict x, int in_channels, int height, const float* __restrict w,
+                              const float* __restrict b, int out_channels, float slope, bool residual,
+                              float* __restrict y) {
   constexpr int kW = kTcnWidth;
   constexpr int kCols = 8;
   constexpr int kBlock = 2;
@@ -140,8 +140,9 @@ void conv3x3_prelu_rows16_scalar(const float* __restrict x, int in_channels, int
 #endif
 
 // Any width: the reference's loop nest with the columns innermost and the border taps skipped.
-void conv3x3_prelu_any(const float* __restrict x, int in_channels, int height, int width, const float* __restrict w,
-                       const float* __restrict b, int out_channels, float slope, bool residual, float* __restrict y) {
+void conv3x3_prelu_any_scalar(const float* __restrict x, int in_channels, int height, int width,
+                              const float* __restrict w, const float* __restrict b, int out_channels, float slope,
+                              bool residual, float* __restrict y) {
   const int plane = height * width;
   float acc[kMaxRowLength];
   static_assert(sizeof acc <= kConv3x3PreluScratchBytes, "declared scratch");
@@ -231,7 +232,7 @@ void fusion_channel(const float* x, int channels, int x_channel_stride, int plan
 // channels, then the reference's per-position path for the last columns). Each block's input columns are first
 // copied into zero-bordered strips (a column outside the image reads 0), and a row outside the
 // image is read from a zero row, so every tap runs: a border tap adds w * 0 = +-0, which leaves
-// the sum unchanged like the TCN's (see conv3x3_prelu_rows16).
+// the sum unchanged like the TCN's (see conv3x3_prelu_w16_vec).
 namespace {
 
 constexpr int kMaxBlockColumns = 32;
@@ -395,12 +396,12 @@ void conv3x3_prelu(const float* x, int in_channels, int height, int width, const
                    int out_channels, float slope, bool residual, float* y) {
   if (width == 16 && in_channels * height <= kMaxPaddedRows) {
 #if defined(TRAJMICRO_FLOAT_SIMD)
-    conv3x3_prelu_rows16(x, in_channels, height, w, b, out_channels, slope, residual, y);
+    conv3x3_prelu_w16_vec(x, in_channels, height, w, b, out_channels, slope, residual, y);
 #else
-    conv3x3_prelu_rows16_scalar(x, in_channels, height, w, b, out_channels, slope, residual, y);
+    conv3x3_prelu_w16_scalar(x, in_channels, height, w, b, out_channels, slope, residual, y);
 #endif
   } else {
-    conv3x3_prelu_any(x, in_channels, height, width, w, b, out_channels, slope, residual, y);
+    conv3x3_prelu_any_scalar(x, in_channels, height, width, w, b, out_channels, slope, residual, y);
   }
 }
 

@@ -45,8 +45,8 @@ constexpr bool kNarrowPath = true;
 constexpr bool kNarrowPath = false;  // more instructions than the plain loop on scalar targets
 #endif
 template <int kVecOut>
-void linear_narrow(const float* __restrict x, int rows, int in, int x_row_stride, const float* __restrict w_io,
-                   const float* __restrict b, int out, float* __restrict y) {
+void linear_4xnarrow_vec(const float* __restrict x, int rows, int in, int x_row_stride, const float* __restrict w_io,
+                         const float* __restrict b, int out, float* __restrict y) {
   constexpr int kWidth = kVecOut * kLanes;
   constexpr int kRows = 4;
   float w_padded[kMaxNarrowIn][kWidth];
@@ -76,13 +76,13 @@ void linear_narrow(const float* __restrict x, int rows, int in, int x_row_stride
 
 // Reference: for r, o: sum over k. Here, when out is a multiple of 16: blocks of 16 outputs for
 // kRows rows at a time (8 vector accumulators: 2 rows x 4 vectors with 4 lanes, 4 x 2 with 8), so
-// each packed weight vector feeds every row of the block; out < 16: linear_narrow; otherwise for
+// each packed weight vector feeds every row of the block; out < 16: linear_4xnarrow_vec; otherwise for
 // r: for k: for o (outputs side by side).
 // With SIMD, linear_prelu applies the PReLU as the 16-wide blocks are stored (else a pass over y).
 namespace {
 template <bool kPrelu>
-void linear_blocks(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out,
-                   float slope, float* y) {
+void linear_x16_vec(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out,
+                    float slope, float* y) {
   constexpr int kVec = 16 / kLanes;
   constexpr int kRows = 8 / kVec;
   const VF slope_v = splat<VF>(slope);
@@ -110,9 +110,9 @@ void linear_blocks(const float* x, int rows, int in, int x_row_stride, const flo
     return;
   }
   if (kNarrowPath && out < 16 && in <= kMaxNarrowIn) {
-    if (out <= kLanes) return linear_narrow<1>(x, rows, in, x_row_stride, w_io, b, out, y);
-    if (out <= 2 * kLanes) return linear_narrow<2>(x, rows, in, x_row_stride, w_io, b, out, y);
-    return linear_narrow<4>(x, rows, in, x_row_stride, w_io, b, out, y);  // 4 lanes, out 9..15
+    if (out <= kLanes) return linear_4xnarrow_vec<1>(x, rows, in, x_row_stride, w_io, b, out, y);
+    if (out <= 2 * kLanes) return linear_4xnarrow_vec<2>(x, rows, in, x_row_stride, w_io, b, out, y);
+    return linear_4xnarrow_vec<4>(x, rows, in, x_row_stride, w_io, b, out, y);  // 4 lanes, out 9..15
   }
   for (int r = 0; r < rows; ++r) {
     float* __restrict acc = y + r * out;
@@ -133,8 +133,8 @@ void linear_blocks(const float* x, int rows, int in, int x_row_stride, const flo
 namespace {
 // Scalar targets, out a multiple of 8: 2 rows x 8 outputs of sums in registers (the vector blocks'
 // 2 x 16 spill 32 single-precision registers); each weight loaded once for both rows.
-void linear_scalar_blocks(const float* __restrict x, int rows, int in, int x_row_stride, const float* __restrict w_io,
-                          const float* __restrict b, int out, float* __restrict y) {
+void linear_2x8_scalar(const float* __restrict x, int rows, int in, int x_row_stride, const float* __restrict w_io,
+                       const float* __restrict b, int out, float* __restrict y) {
   constexpr int kOut = 8;
   for (int o0 = 0; o0 < out; o0 += kOut) {
     for (int r = 0; r < rows; r += 2) {
@@ -162,18 +162,22 @@ void linear_scalar_blocks(const float* __restrict x, int rows, int in, int x_row
 
 void linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y) {
 #if !defined(TRAJMICRO_FLOAT_SIMD)
-  if (out % 8 == 0) return linear_scalar_blocks(x, rows, in, x_row_stride, w_io, b, out, y);
+  if (out % 8 == 0) return linear_2x8_scalar(x, rows, in, x_row_stride, w_io, b, out, y);
 #endif
-  linear_blocks<false>(x, rows, in, x_row_stride, w_io, b, out, 0.0f, y);
+  linear_x16_vec<false>(x, rows, in, x_row_stride, w_io, b, out, 0.0f, y);
 }
 
 void linear_prelu(const float* x, int rows, int in, const float* w_io, const float* b, int out, float slope, float* y) {
 #if defined(TRAJMICRO_FLOAT_SIMD)
-  linear_blocks<true>(x, rows, in, in, w_io, b, out, slope, y);
+  linear_x16_vec<true>(x, rows, in, in, w_io, b, out, slope, y);
 #else  // one copy of the block code on scalar targets (flash), the PReLU as a pass
   linear(x, rows, in, in, w_io, b, out, y);
   for (int i = 0; i < rows * out; ++i) y[i] = prelu(y[i], slope);
 #endif
 }
+
+#define TRAJMICRO_NAME_OF(ns) #ns
+#define TRAJMICRO_NAME(ns) TRAJMICRO_NAME_OF(ns)
+const char* variant_name() { return TRAJMICRO_NAME(TRAJMICRO_FAST_NAMESPACE) "__" TRAJMICRO_VARIANT_ISA; }
 
 }  // namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE

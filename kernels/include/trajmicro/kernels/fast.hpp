@@ -48,11 +48,17 @@ inline constexpr int kConv1x1Chunk = 64;
 // blocks of a few vectors are not counted: the painted-stack measurement covers them. The code
 // generator reports the largest over a model's calls (kKernelScratchBytes).
 inline constexpr std::size_t kConv3x3PreluScratchBytes = sizeof(float) * kMaxPaddedRows * (kTcnWidth + 2);
-// linear_narrow's padded weight rows: up to 4 vectors of 8 lanes (AVX2) per row.
+// linear_4xnarrow_vec's padded weight rows: up to 4 vectors of 8 lanes (AVX2) per row.
 inline constexpr std::size_t kLinearScratchBytes = sizeof(float) * (kMaxNarrowIn + 2) * 32;
 inline constexpr std::size_t kAttentionScoresScratchBytes = sizeof(float) * (kMaxHeadDim + 1) * kAttentionKeyBlock;
 inline constexpr std::size_t kConv1x1ScratchBytes = sizeof(float) * kConv1x1Chunk;
 inline constexpr std::size_t kAsymmetricConvScratchBytes = sizeof(float) * kMaskChannels * (kMaxRowLength + 2);
+
+// This build's variant, `<namespace>__<isa>` (XNNPACK's naming habit): fast__avx2, fast__sse2,
+// fast__neon, fast__scalar (Cortex-M4F/M7), scalar_blocks__scalar (the host's Cortex-M build).
+// Inside, the blocks are named <kernel>_<tile>_<vec|scalar> (linear_2x8_scalar: 2 rows x 8
+// outputs of scalar sums; C++ reserves names with a double underscore).
+const char* variant_name();
 
 // y[r][o] = (sum over k ascending of x[r][k] * w_io[k][o]) + b[o]; w_io is (in, out).
 void linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y);

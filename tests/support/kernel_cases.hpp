@@ -1,0 +1,492 @@
+// The one list of hand-tuned kernels under test: for every kernel in kernels/fast.hpp, a case type
+// that knows its shape, how to fill its operands and how to call any variant of it. The host
+// tests (tests/kernels), the target check (tests/target/kernel_checks.cpp), the host benchmark
+// (bench/bench_kernels.cpp) and the target benchmark (bench/target) all iterate this list with
+// the same generator, so a kernel added here is tested, checked on every target and benchmarked
+// without another edit.
+//
+// Firmware-safe (C++17, no heap, no I/O): the callers own the operand buffers.
+//
+// A case has
+//   kName, kModelShapes, kHotShape         name; number of model shapes; the one the models spend
+//                                          most time in (the benchmarks' shape)
+//   model(n, k)                            the k-th shape the generated SGCN family calls at n agents
+//   random(rng, max_side)                  a random shape, every size at most max_side (or the
+//                                          kernel's own fixed limit)
+//   extents()                              floats per operand, so callers size their buffers
+//   fill(rng, operands)                    pseudo-random operands for this shape
+//   run<Variant>(operands, y)              the variant's output (output_count() floats) into y
+//   flops(), describe(text, size)          reference.hpp's FLOP count; "linear 32x64->64"
+// A variant is a struct of function pointers (ReferenceKernels below; TRAJMICRO_TUNED_KERNELS
+// makes one for a tuned namespace).
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+
+#include "trajmicro/kernels/reference.hpp"
+
+namespace trajmicro::test {
+
+// xorshift32: the same pseudo-random cases on every target and on the host.
+class CaseRng {
+ public:
+  explicit CaseRng(std::uint32_t seed = 0x2545f491u) : state_(seed) {}
+  std::uint32_t next() {
+    state_ ^= state_ << 13;
+    state_ ^= state_ >> 17;
+    state_ ^= state_ << 5;
+    return state_;
+  }
+  int size(int lo, int hi) { return lo + static_cast<int>(next() % static_cast<std::uint32_t>(hi - lo + 1)); }
+  bool coin() { return (next() & 1u) != 0u; }
+  // Values in (-2, 2): `zero_percent` of them exact zeros (half of those -0), `large_percent`
+  // scaled by 1e4 (sums of very different magnitudes; exponentials outside exp's common range).
+  void fill(float* v, int count, int zero_percent = 10, int large_percent = 0) {
+    for (int i = 0; i < count; ++i) {
+      const std::uint32_t r = next();
+      const int pick = static_cast<int>(r % 100u);
+      if (pick < zero_percent) {
+        v[i] = (r & 256u) != 0u ? -0.0f : 0.0f;
+      } else {
+        v[i] = static_cast<float>(static_cast<std::int32_t>(r >> 8) - (1 << 23)) / static_cast<float>(1 << 22);
+        if (pick < zero_percent + large_percent) v[i] *= 1.0e4f;
+      }
+    }
+  }
+
+ private:
+  std::uint32_t state_;
+};
+
+// The buffers a case reads: x (the input, or the in-place buffer's start value), x2 (keys, mask,
+// adjacency), w (weights as stored: PyTorch's layout), w_packed (linear weights packed (in, out)
+// for the tuned kernels), w2 (a second weight tensor), bias.
+struct KernelOperands {
+  float* x;
+  float* x2;
+  float* w;
+  float* w_packed;
+  float* w2;
+  float* bias;
+};
+
+// Floats per operand (0: not read) and of the output.
+struct KernelExtents {
+  int x, x2, w, w2, bias, y;
+};
+
+// The scalar references, in the variant shape the cases call.
+struct ReferenceKernels {
+  static const char* name() { return "reference"; }
+  static constexpr bool kPackedLinearWeights = false;
+  static constexpr auto linear = &kernels::ref::linear;
+  static constexpr auto linear_prelu = &kernels::ref::linear_prelu;
+  static constexpr auto attention_scores = &kernels::ref::attention_scores;
+  static constexpr auto conv1x1 = &kernels::ref::conv1x1;
+  static constexpr auto fusion_channel = &kernels::ref::fusion_channel;
+  static constexpr auto asymmetric_conv = &kernels::ref::asymmetric_conv;
+  static void softmax_rows(float* x, int rows, int len) {
+    for (int r = 0; r < rows; ++r) kernels::ref::softmax_row(x + r * len, len);
+  }
+  static constexpr auto sigmoid = &kernels::ref::sigmoid;
+  static constexpr auto zero_softmax = &kernels::ref::zero_softmax;
+  static constexpr auto mask_adaptive = &kernels::ref::mask_adaptive;
+  static constexpr auto aggregate = &kernels::ref::aggregate;
+  static constexpr auto conv3x3_prelu = &kernels::ref::conv3x3_prelu;
+};
+
+// A variant struct for the tuned kernels of namespace `ns` (fast.hpp included with
+// TRAJMICRO_FAST_NAMESPACE = ns), named by the library (fast.hpp, variant_name).
+#define TRAJMICRO_TUNED_KERNELS(Struct, ns)                         \
+  struct Struct {                                                   \
+    static const char* name() { return ns::variant_name(); }        \
+    static constexpr bool kPackedLinearWeights = true;              \
+    static constexpr auto linear = &ns::linear;                     \
+    static constexpr auto linear_prelu = &ns::linear_prelu;         \
+    static constexpr auto attention_scores = &ns::attention_scores; \
+    static constexpr auto conv1x1 = &ns::conv1x1;                   \
+    static constexpr auto fusion_channel = &ns::fusion_channel;     \
+    static constexpr auto asymmetric_conv = &ns::asymmetric_conv;   \
+    static constexpr auto softmax_rows = &ns::softmax_rows;         \
+    static constexpr auto sigmoid = &ns::sigmoid;                   \
+    static constexpr auto zero_softmax = &ns::zero_softmax;         \
+    static constexpr auto mask_adaptive = &ns::mask_adaptive;       \
+    static constexpr auto aggregate = &ns::aggregate;               \
+    static constexpr auto conv3x3_prelu = &ns::conv3x3_prelu;       \
+  }
+
+namespace kernel_cases {
+
+// PyTorch's (out, in) weights transposed into the tuned kernels' (in, out).
+inline void pack_linear(const float* w, int out, int in, float* w_packed) {
+  for (int o = 0; o < out; ++o) {
+    for (int k = 0; k < in; ++k) w_packed[k * out + o] = w[o * in + k];
+  }
+}
+
+inline void copy(const float* from, int count, float* to) {
+  for (int i = 0; i < count; ++i) to[i] = from[i];
+}
+
+inline int min_int(int a, int b) { return a < b ? a : b; }
+
+// The (in, out) widths of the SGCN family's linear layers: embeddings of 2, 3, 5, 6 and 8
+// features, the 64-wide attention projections, the 16-wide hidden layers and the 16 -> 5 head.
+inline constexpr int kLinearWidths[][2] = {{2, 64}, {6, 64},  {64, 64}, {3, 64}, {8, 16},
+                                           {2, 16}, {16, 16}, {16, 5},  {5, 24}};
+inline constexpr int kLinearShapes = static_cast<int>(sizeof kLinearWidths / sizeof kLinearWidths[0]);
+
+}  // namespace kernel_cases
+
+// y = x W^T + b on `rows` strided rows (the model input's rows are strided).
+struct LinearCase {
+  static constexpr const char* kName = "linear";
+  static constexpr int kModelShapes = kernel_cases::kLinearShapes;
+  static constexpr int kHotShape = 2;  // 64 -> 64: the attention projections
+  int rows, in, stride, out;
+  bool bias;
+  static LinearCase model(int n, int k) {
+    const auto& w = kernel_cases::kLinearWidths[k];
+    return {n, w[0], w[0] + 3, w[1], true};
+  }
+  static LinearCase random(CaseRng& rng, int max_side) {
+    const bool narrow = rng.size(0, 2) == 0;  // out < 16: the padded-weight path (the 16 -> 5 head)
+    const int rows = rng.size(1, max_side), in = narrow ? rng.size(1, 32) : rng.size(1, 64);
+    const int out = narrow ? rng.size(1, 15) : rng.size(1, 64);
+    return {rows, in, in + rng.size(0, 3), out, rng.coin()};
+  }
+  KernelExtents extents() const { return {rows * stride, 0, out * in, 0, out, rows * out}; }
+  int output_count() const { return rows * out; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    rng.fill(o.x, rows * stride, 10, 3);
+    rng.fill(o.w, out * in);
+    rng.fill(o.bias, out);
+    kernel_cases::pack_linear(o.w, out, in, o.w_packed);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    V::linear(o.x, rows, in, stride, V::kPackedLinearWeights ? o.w_packed : o.w, bias ? o.bias : nullptr, out, y);
+  }
+  double flops() const { return kernels::ref::linear_flops<double>(rows, in, out, bias); }
+  void describe(char* text, int size) const { std::snprintf(text, size, "linear %dx%d->%d", rows, in, out); }
+};
+
+// PReLU(x W^T + b) on contiguous rows: the graph convolutions' feature transform.
+struct LinearPreluCase {
+  static constexpr const char* kName = "linear_prelu";
+  static constexpr int kModelShapes = kernel_cases::kLinearShapes;
+  static constexpr int kHotShape = 6;  // 16 -> 16: the hidden graph convolutions
+  int rows, in, out;
+  bool bias;
+  static LinearPreluCase model(int n, int k) {
+    const auto& w = kernel_cases::kLinearWidths[k];
+    return {n, w[0], w[1], false};
+  }
+  static LinearPreluCase random(CaseRng& rng, int max_side) {
+    const bool narrow = rng.size(0, 2) == 0;
+    const int rows = rng.size(1, max_side), in = narrow ? rng.size(1, 32) : rng.size(1, 64);
+    return {rows, in, narrow ? rng.size(1, 15) : rng.size(1, 64), rng.coin()};
+  }
+  KernelExtents extents() const { return {rows * in, 0, out * in, 0, out, rows * out}; }
+  int output_count() const { return rows * out; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    rng.fill(o.x, rows * in, 10, 3);
+    rng.fill(o.w, out * in);
+    rng.fill(o.bias, out);
+    kernel_cases::pack_linear(o.w, out, in, o.w_packed);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    V::linear_prelu(o.x, rows, in, V::kPackedLinearWeights ? o.w_packed : o.w, bias ? o.bias : nullptr, out, -0.25f, y);
+  }
+  double flops() const { return kernels::ref::linear_prelu_flops<double>(rows, in, out, bias); }
+  void describe(char* text, int size) const { std::snprintf(text, size, "linear_prelu %dx%d->%d", rows, in, out); }
+};
+
+// Softmaxed multi-head scores over a set of len agents (heads x len x len).
+struct AttentionScoresCase {
+  static constexpr const char* kName = "attention_scores";
+  static constexpr int kModelShapes = 2;
+  static constexpr int kHotShape = 0;
+  int len, heads, head_dim;
+  static AttentionScoresCase model(int n, int k) {
+    return k == 0 ? AttentionScoresCase{n, 4, 16} : AttentionScoresCase{n, 1, 64};  // 64: the largest head
+  }
+  static AttentionScoresCase random(CaseRng& rng, int max_side) {
+    const int heads = rng.size(1, 4);
+    return {rng.size(1, max_side), heads, rng.size(1, 64 / heads)};
+  }
+  KernelExtents extents() const { return {len * heads * head_dim, len * heads * head_dim, 0, 0, 0, heads * len * len}; }
+  int output_count() const { return heads * len * len; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    rng.fill(o.x, len * heads * head_dim, 0);
+    rng.fill(o.x2, len * heads * head_dim, 0);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    V::attention_scores(o.x, o.x2, len, heads, head_dim, 8.0f, y);
+  }
+  double flops() const { return kernels::ref::attention_scores_flops<double>(len, heads, head_dim); }
+  void describe(char* text, int size) const {
+    std::snprintf(text, size, "attention_scores len %d, %d heads of %d", len, heads, head_dim);
+  }
+};
+
+// A 1x1 convolution across channels of strided planes.
+struct Conv1x1Case {
+  static constexpr const char* kName = "conv1x1";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int in, stride, plane, out;
+  bool bias;
+  static Conv1x1Case model(int n, int) { return {8, n * n, n * n, 8, true}; }  // the 8 steps' maps
+  static Conv1x1Case random(CaseRng& rng, int max_side) {
+    const int plane = rng.size(1, max_side * 4);
+    return {rng.size(1, 8), plane + rng.size(0, 5), plane, rng.size(1, 8), rng.coin()};
+  }
+  KernelExtents extents() const { return {in * stride, 0, out * in, 0, out, out * plane}; }
+  int output_count() const { return out * plane; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    rng.fill(o.x, in * stride);
+    rng.fill(o.w, out * in);
+    rng.fill(o.bias, out);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    V::conv1x1(o.x, in, stride, plane, o.w, bias ? o.bias : nullptr, out, plane, y);
+  }
+  double flops() const { return kernels::ref::conv1x1_flops<double>(in, plane, out, bias); }
+  void describe(char* text, int size) const { std::snprintf(text, size, "conv1x1 %d->%d on %d", in, out, plane); }
+};
+
+// One channel of the spatial-temporal fusion (PReLU(1x1 conv + b) + x).
+struct FusionChannelCase {
+  static constexpr const char* kName = "fusion_channel";
+  static constexpr int kModelShapes = 3;
+  static constexpr int kHotShape = 0;
+  int channels, stride, plane, c;
+  static FusionChannelCase model(int n, int k) {
+    const int channel_of[] = {0, 3, 7};
+    return {8, 4 * n * n, n * n, channel_of[k]};  // 8 steps, maps strided by the 4 heads
+  }
+  static FusionChannelCase random(CaseRng& rng, int max_side) {
+    const int channels = rng.size(1, 8), plane = rng.size(1, max_side * 4);
+    return {channels, plane + rng.size(0, 5), plane, rng.size(0, channels - 1)};
+  }
+  KernelExtents extents() const { return {channels * stride, 0, channels * channels, 0, channels, plane}; }
+  int output_count() const { return plane; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    rng.fill(o.x, channels * stride);
+    rng.fill(o.w, channels * channels);
+    rng.fill(o.bias, channels);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    V::fusion_channel(o.x, channels, stride, plane, o.w, o.bias, -0.3f, c, y);
+  }
+  double flops() const { return kernels::ref::fusion_channel_flops<double>(channels, plane); }
+  void describe(char* text, int size) const {
+    std::snprintf(text, size, "fusion_channel %d of %d on %d", c, channels, plane);
+  }
+};
+
+// One interaction-mask layer on (channels, height, width).
+struct AsymmetricConvCase {
+  static constexpr const char* kName = "asymmetric_conv";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int channels, height, width;
+  static AsymmetricConvCase model(int n, int) { return {4, n, n}; }
+  static AsymmetricConvCase random(CaseRng& rng, int max_side) {
+    const int channels = rng.size(0, 3) == 0 ? rng.size(1, 6) : 4;  // 4: the fast path
+    return {channels, rng.size(1, max_side), rng.size(1, max_side)};
+  }
+  KernelExtents extents() const {
+    const int image = channels * height * width, taps = channels * channels * 3;
+    return {image, 0, taps, taps, channels, image};
+  }
+  int output_count() const { return channels * height * width; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    rng.fill(o.x, channels * height * width);
+    rng.fill(o.w, channels * channels * 3);
+    rng.fill(o.w2, channels * channels * 3);
+    rng.fill(o.bias, channels);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    V::asymmetric_conv(o.x, channels, height, width, o.w, o.w2, o.bias, 0.2f, y);
+  }
+  double flops() const { return kernels::ref::asymmetric_conv_flops<double>(channels, height, width); }
+  void describe(char* text, int size) const {
+    std::snprintf(text, size, "asymmetric_conv %dx%dx%d", channels, height, width);
+  }
+};
+
+// Softmax of each of `rows` rows, in place (the reference one row at a time).
+struct SoftmaxRowsCase {
+  static constexpr const char* kName = "softmax_rows";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int rows, len;
+  static SoftmaxRowsCase model(int n, int) { return {4 * n, n}; }
+  static SoftmaxRowsCase random(CaseRng& rng, int max_side) { return {rng.size(1, 9), rng.size(1, 2 * max_side)}; }
+  KernelExtents extents() const { return {rows * len, 0, 0, 0, 0, rows * len}; }
+  int output_count() const { return rows * len; }
+  void fill(CaseRng& rng, const KernelOperands& o) const { rng.fill(o.x, rows * len, 10, 5); }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    kernel_cases::copy(o.x, rows * len, y);
+    V::softmax_rows(y, rows, len);
+  }
+  double flops() const { return rows * kernels::ref::softmax_row_flops<double>(len); }
+  void describe(char* text, int size) const { std::snprintf(text, size, "softmax_rows %dx%d", rows, len); }
+};
+
+// The logistic function in place (the interaction mask's gate).
+struct SigmoidCase {
+  static constexpr const char* kName = "sigmoid";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int count;
+  static SigmoidCase model(int n, int) { return {4 * n * n}; }
+  static SigmoidCase random(CaseRng& rng, int max_side) { return {rng.size(1, 4 * max_side * max_side)}; }
+  KernelExtents extents() const { return {count, 0, 0, 0, 0, count}; }
+  int output_count() const { return count; }
+  void fill(CaseRng& rng, const KernelOperands& o) const { rng.fill(o.x, count, 10, 5); }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    kernel_cases::copy(o.x, count, y);
+    V::sigmoid(y, count);
+  }
+  double flops() const { return kernels::ref::sigmoid_flops<double>(count); }
+  void describe(char* text, int size) const { std::snprintf(text, size, "sigmoid %d", count); }
+};
+
+// ZeroSoftmax of a * m against a sparse mask, rows of len.
+struct ZeroSoftmaxCase {
+  static constexpr const char* kName = "zero_softmax";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int rows, len;
+  static ZeroSoftmaxCase model(int n, int) { return {4 * n, n}; }
+  static ZeroSoftmaxCase random(CaseRng& rng, int max_side) { return {rng.size(1, 9), rng.size(1, 2 * max_side)}; }
+  KernelExtents extents() const { return {rows * len, rows * len, 0, 0, 0, rows * len}; }
+  int output_count() const { return rows * len; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    rng.fill(o.x, rows * len, 10, 5);
+    rng.fill(o.x2, rows * len, 50);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    V::zero_softmax(o.x, o.x2, rows, len, y);
+  }
+  double flops() const { return kernels::ref::zero_softmax_flops<double>(rows, len); }
+  void describe(char* text, int size) const { std::snprintf(text, size, "zero_softmax %dx%d", rows, len); }
+};
+
+// The adaptive interaction mask in place on `heads` maps of sigmoid values.
+struct MaskAdaptiveCase {
+  static constexpr const char* kName = "mask_adaptive";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int heads, rows, cols;
+  static MaskAdaptiveCase model(int n, int) { return {4, n, n}; }
+  static MaskAdaptiveCase random(CaseRng& rng, int max_side) {
+    return {rng.size(0, 4) == 0 ? rng.size(1, 6) : 4, rng.size(1, max_side), rng.size(1, max_side)};
+  }
+  KernelExtents extents() const { return {heads * rows * cols, 0, 0, 0, 0, heads * rows * cols}; }
+  int output_count() const { return heads * rows * cols; }
+  // Values in [0, 1) as a sigmoid leaves them, every third position 0.5 in all heads (a tie with
+  // the head mean, which the threshold must not keep).
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    const int plane = rows * cols, count = heads * plane;
+    rng.fill(o.x, count);
+    for (int i = 0; i < count; ++i) o.x[i] = o.x[i] * o.x[i] / (4.0f + o.x[i] * o.x[i]);
+    for (int p = 0; p < plane; p += 3) {
+      for (int h = 0; h < heads; ++h) o.x[h * plane + p] = 0.5f;
+    }
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    kernel_cases::copy(o.x, heads * rows * cols, y);
+    V::mask_adaptive(y, heads, rows, cols);
+  }
+  double flops() const { return kernels::ref::mask_adaptive_flops<double>(heads, rows, cols); }
+  void describe(char* text, int size) const { std::snprintf(text, size, "mask_adaptive %dx%dx%d", heads, rows, cols); }
+};
+
+// Graph aggregation Z X over a sparse adjacency (half of it exact zeros).
+struct AggregateCase {
+  static constexpr const char* kName = "aggregate";
+  static constexpr int kModelShapes = 3;
+  static constexpr int kHotShape = 2;
+  int rows, len, stride, features;
+  static AggregateCase model(int n, int k) {
+    const int features_of[] = {2, 8, 16};  // SGCN's and MC-SGCN's inputs, the hidden width
+    return {n, n, features_of[k] + 1, features_of[k]};
+  }
+  static AggregateCase random(CaseRng& rng, int max_side) {
+    const int features = rng.size(1, 16);
+    return {rng.size(1, 2 * max_side), rng.size(1, 2 * max_side), features + rng.size(0, 4), features};
+  }
+  KernelExtents extents() const { return {rows * len, len * stride, 0, 0, 0, rows * features}; }
+  int output_count() const { return rows * features; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    rng.fill(o.x, rows * len, 50);
+    rng.fill(o.x2, len * stride);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    V::aggregate(o.x, rows, len, o.x2, stride, features, y);
+  }
+  double flops() const { return kernels::ref::aggregate_flops<double>(rows, len, features); }
+  void describe(char* text, int size) const {
+    std::snprintf(text, size, "aggregate %dx%d, %d features", rows, len, features);
+  }
+};
+
+// 3x3 convolution with PReLU and the optional residual: the TCN's layers on (4, 16) images, and
+// a small layer whose width follows n (the general path's column edges).
+struct Conv3x3PreluCase {
+  static constexpr const char* kName = "conv3x3_prelu";
+  static constexpr int kModelShapes = 4;
+  static constexpr int kHotShape = 1;
+  int in, height, width, out;
+  bool residual;
+  static Conv3x3PreluCase model(int n, int k) {
+    const Conv3x3PreluCase tcn[] = {{8, 4, 16, 12, false}, {12, 4, 16, 12, true}, {12, 4, 16, 12, false}};
+    return k < 3 ? tcn[k] : Conv3x3PreluCase{3, 5, n, 2, false};
+  }
+  static Conv3x3PreluCase random(CaseRng& rng, int max_side) {
+    if (rng.coin()) return {12, 4, 16, 12, rng.coin()};  // the TCN shape (the fast path)
+    return {rng.size(1, 12), rng.size(1, 9), rng.size(1, max_side), rng.size(1, 12), false};
+  }
+  KernelExtents extents() const { return {in * height * width, 0, out * in * 9, 0, out, out * height * width}; }
+  int output_count() const { return out * height * width; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    rng.fill(o.x, in * height * width);
+    rng.fill(o.w, out * in * 9);
+    rng.fill(o.bias, out);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    V::conv3x3_prelu(o.x, in, height, width, o.w, o.bias, out, 0.1f, residual, y);
+  }
+  double flops() const { return kernels::ref::conv3x3_prelu_flops<double>(in, height, width, out, residual); }
+  void describe(char* text, int size) const {
+    std::snprintf(text, size, "conv3x3_prelu %dx%dx%d->%d%s", in, height, width, out, residual ? " residual" : "");
+  }
+};
+
+// The list: X(Case) for every hand-tuned kernel, in fast.hpp's order.
+#define TRAJMICRO_KERNEL_CASES(X)                                                                                 \
+  X(LinearCase)                                                                                                   \
+  X(LinearPreluCase)                                                                                              \
+  X(AttentionScoresCase)                                                                                          \
+  X(Conv1x1Case)                                                                                                  \
+  X(FusionChannelCase)                                                                                            \
+  X(AsymmetricConvCase) X(SoftmaxRowsCase) X(SigmoidCase) X(ZeroSoftmaxCase) X(MaskAdaptiveCase) X(AggregateCase) \
+      X(Conv3x3PreluCase)
+
+}  // namespace trajmicro::test
