@@ -480,13 +480,20 @@ struct Conv3x3PreluCase {
 };
 
 // The list: X(Case) for every hand-tuned kernel, in fast.hpp's order.
-#define TRAJMICRO_KERNEL_CASES(X)                                                                                 \
-  X(LinearCase)                                                                                                   \
-  X(LinearPreluCase)                                                                                              \
-  X(AttentionScoresCase)                                                                                          \
-  X(Conv1x1Case)                                                                                                  \
-  X(FusionChannelCase)                                                                                            \
-  X(AsymmetricConvCase) X(SoftmaxRowsCase) X(SigmoidCase) X(ZeroSoftmaxCase) X(MaskAdaptiveCase) X(AggregateCase) \
-      X(Conv3x3PreluCase)
+// clang-format off
+#define TRAJMICRO_KERNEL_CASES(X) \
+  X(LinearCase) \
+  X(LinearPreluCase) \
+  X(AttentionScoresCase) \
+  X(Conv1x1Case) \
+  X(FusionChannelCase) \
+  X(AsymmetricConvCase) \
+  X(SoftmaxRowsCase) \
+  X(SigmoidCase) \
+  X(ZeroSoftmaxCase) \
+  X(MaskAdaptiveCase) \
+  X(AggregateCase) \
+  X(Conv3x3PreluCase)
+// clang-format on
 
 }  // namespace trajmicro::test
