@@ -3,10 +3,12 @@
 #include <cstring>
 
 #include "../support/fnv1a.hpp"
+#include "../support/kernel_cases.hpp"
 #include "../support/scene_builders.hpp"
 #include "kernel_checks.hpp"
 #include "model_checks.hpp"
 #include "trajmicro/constant_velocity.hpp"
+#include "trajmicro/goals.hpp"
 #include "trajmicro/kernels/det_math.hpp"
 #include "trajmicro/prediction.hpp"
 #include "trajmicro/sampling.hpp"
@@ -25,6 +27,7 @@ constexpr std::uint32_t kDetMathDigest = 0x4e854fbcu;
 constexpr std::uint32_t kSamplingDigest = 0x86deeefbu;
 constexpr std::uint32_t kValidationDigest = 0x43eeb066u;
 constexpr std::uint32_t kFastKernelsDigest = 0xb647a649u;  // cases of tests/support/kernel_cases.hpp
+constexpr std::uint32_t kGoalMathDigest = 0xeb9bd6dcu;
 
 float from_bits(std::uint32_t b) {
   float f;
@@ -118,12 +121,50 @@ std::uint32_t validation_digest() {
   return h.value();
 }
 
+std::uint32_t goal_math_digest() {
+  test::CaseRng rng(2026u);
+  Fnv1a h;
+  // Soft-DTW divergences between pseudo-random walks of every length pair (1..20) x (1..20 step 3),
+  // at the released gamma and a small one.
+  static Point a[goals::kMaxSequence], b[goals::kMaxSequence];
+  float steps[4 * goals::kMaxSequence];
+  rng.fill(steps, 4 * goals::kMaxSequence, 0);
+  for (int t = 0; t < goals::kMaxSequence; ++t) {
+    a[t] = Point{t == 0 ? steps[0] : a[t - 1].x + 0.5f * steps[4 * t],
+                 t == 0 ? steps[1] : a[t - 1].y + 0.5f * steps[4 * t + 1]};
+    b[t] = Point{t == 0 ? steps[2] : b[t - 1].x + 0.5f * steps[4 * t + 2],
+                 t == 0 ? steps[3] : b[t - 1].y + 0.5f * steps[4 * t + 3]};
+  }
+  for (int la = 1; la <= goals::kMaxSequence; ++la) {
+    for (int lb = 1; lb <= goals::kMaxSequence; lb += 3) {
+      const float gammas[] = {2.0f, 0.25f};
+      for (float gamma : gammas) {
+        float value = 0.0f;
+        if (goals::soft_dtw_divergence(a, la, b, lb, gamma, &value) != Status::kOk) return 0;
+        h.add_float(value);
+      }
+    }
+  }
+  // k-means: 20 centres of kMaxPoints pseudo-random points, centres and assignment.
+  static Point points[goals::kMaxPoints], centres[20];
+  static int owner[goals::kMaxPoints];
+  float xy[2 * goals::kMaxPoints];
+  rng.fill(xy, 2 * goals::kMaxPoints, 0);
+  for (int i = 0; i < goals::kMaxPoints; ++i) points[i] = Point{4.0f * xy[2 * i], 4.0f * xy[2 * i + 1]};
+  if (goals::kmeans(points, goals::kMaxPoints, goals::KMeansOptions{}, centres, owner) != Status::kOk) return 0;
+  for (const Point& c : centres) {
+    h.add_float(c.x);
+    h.add_float(c.y);
+  }
+  for (int o : owner) h.add_u32(static_cast<std::uint32_t>(o));
+  return h.value();
+}
+
 const Check* all_checks(int* count) {
   static const Check kChecks[] = {
-      {"det_math", det_math_digest, kDetMathDigest},
-      {"sampling", sampling_digest, kSamplingDigest},
-      {"validation", validation_digest, kValidationDigest},
-      {"fast_kernels", fast_kernels_digest, kFastKernelsDigest},
+      {"det_math", det_math_digest, kDetMathDigest},        {"sampling", sampling_digest, kSamplingDigest},
+      {"validation", validation_digest, kValidationDigest}, {"fast_kernels", fast_kernels_digest, kFastKernelsDigest},
+      {"goal_math", goal_math_digest, kGoalMathDigest},
 #define TRAJMICRO_TARGET_MODEL(ns, label, digest) {label, ns##_digest, digest},
 #include "target_models.inc"
 #undef TRAJMICRO_TARGET_MODEL

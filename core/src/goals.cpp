@@ -1,0 +1,203 @@
+// Soft-DTW and k-means (goals.hpp). Tables are Eigen matrices of fixed maximum size on the stack:
+// resize() within the maximum never allocates (EIGEN_NO_MALLOC; the allocation trap in
+// tests/core/goals_test.cpp proves it in release builds, where Eigen's own assertion is off).
+#include "trajmicro/goals.hpp"
+
+#include <Eigen/Core>
+
+#include "trajmicro/kernels/det_math.hpp"
+#include "trajmicro/rng.hpp"
+
+namespace trajmicro::goals {
+namespace {
+
+using CostTable =
+    Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxSequence + 1, kMaxSequence + 1>;
+using PointTable = Eigen::Matrix<float, Eigen::Dynamic, 2, Eigen::RowMajor, kMaxPoints, 2>;
+using CentreTable = Eigen::Matrix<float, Eigen::Dynamic, 2, Eigen::RowMajor, kMaxCentres, 2>;
+
+constexpr float kInfinity = __builtin_inff();
+
+bool is_finite(float v) { return v - v == 0.0f; }
+
+// kOk, or why the points cannot be used (validate.hpp's rules for coordinates).
+Status check_points(const Point* p, int count) {
+  for (int i = 0; i < count; ++i) {
+    if (!is_finite(p[i].x) || !is_finite(p[i].y)) return Status::kNonFiniteInput;
+  }
+  for (int i = 0; i < count; ++i) {
+    if (p[i].x > kMaxAbsCoordinate || p[i].x < -kMaxAbsCoordinate || p[i].y > kMaxAbsCoordinate ||
+        p[i].y < -kMaxAbsCoordinate)
+      return Status::kCoordinateOutOfRange;
+  }
+  return Status::kOk;
+}
+
+float squared_distance(float ax, float ay, float bx, float by) {
+  const float dx = ax - bx, dy = ay - by;
+  return dx * dx + dy * dy;
+}
+
+// m - gamma * log(sum of exp((m - r) / gamma)) over the finite r in argument order, m their least.
+float softmin3(float r0, float r1, float r2, float gamma) {
+  const float r[3] = {r0, r1, r2};
+  float m = kInfinity;
+  for (float v : r) m = v < m ? v : m;
+  if (m == kInfinity) return kInfinity;
+  float sum = 0.0f;
+  for (float v : r) {
+    if (v != kInfinity) sum += det::exp((m - v) / gamma);
+  }
+  return m - gamma * det::log(sum);
+}
+
+float soft_dtw_checked(const Point* a, int len_a, const Point* b, int len_b, float gamma) {
+  CostTable r(len_a + 1, len_b + 1);
+  r.row(0).setConstant(kInfinity);
+  r.col(0).setConstant(kInfinity);
+  r(0, 0) = 0.0f;
+  for (int i = 1; i <= len_a; ++i) {
+    for (int j = 1; j <= len_b; ++j) {
+      const float cost = squared_distance(a[i - 1].x, a[i - 1].y, b[j - 1].x, b[j - 1].y);
+      r(i, j) = cost + softmin3(r(i - 1, j - 1), r(i - 1, j), r(i, j - 1), gamma);
+    }
+  }
+  return r(len_a, len_b);
+}
+
+Status check_soft_dtw(const Point* a, int len_a, const Point* b, int len_b, float gamma, const float* value) {
+  if (a == nullptr || b == nullptr || value == nullptr) return Status::kInvalidArgument;
+  if (len_a < 1 || len_a > kMaxSequence || len_b < 1 || len_b > kMaxSequence) return Status::kInvalidArgument;
+  if (!is_finite(gamma) || !(gamma > 0.0f)) return Status::kInvalidArgument;
+  const Status status = check_points(a, len_a);
+  return status != Status::kOk ? status : check_points(b, len_b);
+}
+
+// Index of the centre nearest to point i (ties to the lower index).
+int nearest_centre(const PointTable& points, int i, const CentreTable& centres) {
+  int best = 0;
+  float best_distance = kInfinity;
+  for (int c = 0; c < centres.rows(); ++c) {
+    const float d = squared_distance(points(i, 0), points(i, 1), centres(c, 0), centres(c, 1));
+    if (d < best_distance) {
+      best_distance = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+// Greedy k-means++ (Arthur & Vassilvitskii 2007, with scikit-learn's local trials): centre 0 a
+// uniform draw; for each next centre, 2 + floor(ln k) candidates drawn with probability d^2 / sum
+// of d^2 (d: the distance to the nearest chosen centre; the candidate is the first point whose
+// running sum in index order reaches the draw), and the one leaving the least total d^2 is kept
+// (the first on ties).
+void seed_centres(const PointTable& points, const KMeansOptions& options, CentreTable& centres) {
+  const int count = static_cast<int>(points.rows());
+  int trials = 2;
+  const int ln_thresholds[] = {3, 8, 21, 55};  // e^1..e^4 rounded up: trials = 2 + floor(ln k)
+  for (int threshold : ln_thresholds) trials += options.centres >= threshold ? 1 : 0;
+  float nearest[kMaxPoints], candidate_nearest[kMaxPoints], best_nearest[kMaxPoints];
+  auto draw = [&options](int centre, int trial) {
+    return draw_block(options.seed,
+                      SampleCounter{static_cast<std::uint32_t>(centre), static_cast<std::uint32_t>(trial), 0u, 0u});
+  };
+  const int first =
+      static_cast<int>((static_cast<std::uint64_t>(draw(0, 0).v[0] >> 8) * static_cast<std::uint64_t>(count)) >> 24);
+  centres.row(0) = points.row(first);
+  float total = 0.0f;
+  for (int i = 0; i < count; ++i) {
+    nearest[i] = squared_distance(points(i, 0), points(i, 1), centres(0, 0), centres(0, 1));
+    total += nearest[i];
+  }
+  for (int c = 1; c < options.centres; ++c) {
+    int best = -1;
+    float best_total = kInfinity;
+    for (int trial = 0; trial < trials; ++trial) {
+      const float target = uniform_co(draw(c, trial).v[0]) * total;
+      int candidate = count - 1;
+      float running = 0.0f;
+      for (int i = 0; i < count; ++i) {
+        running += nearest[i];
+        if (running >= target) {
+          candidate = i;
+          break;
+        }
+      }
+      float candidate_total = 0.0f;
+      for (int i = 0; i < count; ++i) {
+        const float d = squared_distance(points(i, 0), points(i, 1), points(candidate, 0), points(candidate, 1));
+        candidate_nearest[i] = d < nearest[i] ? d : nearest[i];
+        candidate_total += candidate_nearest[i];
+      }
+      if (candidate_total < best_total || best < 0) {
+        best = candidate;
+        best_total = candidate_total;
+        for (int i = 0; i < count; ++i) best_nearest[i] = candidate_nearest[i];
+      }
+    }
+    centres.row(c) = points.row(best);
+    for (int i = 0; i < count; ++i) nearest[i] = best_nearest[i];
+    total = best_total;
+  }
+}
+
+}  // namespace
+
+Status soft_dtw(const Point* a, int len_a, const Point* b, int len_b, float gamma, float* value) {
+  const Status status = check_soft_dtw(a, len_a, b, len_b, gamma, value);
+  if (status != Status::kOk) return status;
+  *value = soft_dtw_checked(a, len_a, b, len_b, gamma);
+  return Status::kOk;
+}
+
+Status soft_dtw_divergence(const Point* a, int len_a, const Point* b, int len_b, float gamma, float* value) {
+  const Status status = check_soft_dtw(a, len_a, b, len_b, gamma, value);
+  if (status != Status::kOk) return status;
+  const float ab = soft_dtw_checked(a, len_a, b, len_b, gamma);
+  const float aa = soft_dtw_checked(a, len_a, a, len_a, gamma);
+  const float bb = soft_dtw_checked(b, len_b, b, len_b, gamma);
+  *value = ab - 0.5f * (aa + bb);
+  return Status::kOk;
+}
+
+Status kmeans(const Point* points, int count, const KMeansOptions& options, Point* centres, int* assignment) {
+  if (points == nullptr || centres == nullptr) return Status::kInvalidArgument;
+  if (count < 1 || count > kMaxPoints || options.centres < 1 || options.centres > kMaxCentres ||
+      options.centres > count || options.max_iterations < 1)
+    return Status::kInvalidArgument;
+  const Status status = check_points(points, count);
+  if (status != Status::kOk) return status;
+
+  PointTable p(count, 2);
+  for (int i = 0; i < count; ++i) p.row(i) << points[i].x, points[i].y;
+  CentreTable c(options.centres, 2), sums(options.centres, 2);
+  seed_centres(p, options, c);
+  int owner[kMaxPoints], members[kMaxCentres];
+  for (int i = 0; i < count; ++i) owner[i] = -1;
+  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    bool changed = false;
+    for (int i = 0; i < count; ++i) {
+      const int nearest = nearest_centre(p, i, c);
+      changed = changed || nearest != owner[i];
+      owner[i] = nearest;
+    }
+    if (!changed) break;
+    sums.setZero();
+    for (int k = 0; k < options.centres; ++k) members[k] = 0;
+    for (int i = 0; i < count; ++i) {
+      sums.row(owner[i]) += p.row(i);  // element-wise: the sums run in index order
+      ++members[owner[i]];
+    }
+    for (int k = 0; k < options.centres; ++k) {
+      if (members[k] > 0) c.row(k) = sums.row(k) / static_cast<float>(members[k]);
+    }
+  }
+  for (int k = 0; k < options.centres; ++k) centres[k] = Point{c(k, 0), c(k, 1)};
+  if (assignment != nullptr) {
+    for (int i = 0; i < count; ++i) assignment[i] = nearest_centre(p, i, c);
+  }
+  return Status::kOk;
+}
+
+}  // namespace trajmicro::goals

@@ -1,0 +1,230 @@
+// Goal retrieval's soft-DTW and k-means (core/goals.hpp): values against a double-precision
+// textbook implementation and hand-worked cases, limits, bad input, determinism, and no heap.
+#include "trajmicro/goals.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "../support/alloc_guard.hpp"
+
+namespace trajmicro {
+namespace {
+
+// The same recurrence in double with the library's exp and log.
+double soft_dtw_double(const std::vector<Point>& a, const std::vector<Point>& b, double gamma) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<std::vector<double>> r(a.size() + 1, std::vector<double>(b.size() + 1, inf));
+  r[0][0] = 0.0;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const double dx = double(a[i - 1].x) - b[j - 1].x, dy = double(a[i - 1].y) - b[j - 1].y;
+      const double v[3] = {r[i - 1][j - 1], r[i - 1][j], r[i][j - 1]};
+      const double m = std::min({v[0], v[1], v[2]});
+      double sum = 0.0;
+      for (double x : v) sum += x == inf ? 0.0 : std::exp((m - x) / gamma);
+      r[i][j] = dx * dx + dy * dy + m - gamma * std::log(sum);
+    }
+  }
+  return r[a.size()][b.size()];
+}
+
+double dtw_double(const std::vector<Point>& a, const std::vector<Point>& b) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<std::vector<double>> r(a.size() + 1, std::vector<double>(b.size() + 1, inf));
+  r[0][0] = 0.0;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const double dx = double(a[i - 1].x) - b[j - 1].x, dy = double(a[i - 1].y) - b[j - 1].y;
+      r[i][j] = dx * dx + dy * dy + std::min({r[i - 1][j - 1], r[i - 1][j], r[i][j - 1]});
+    }
+  }
+  return r[a.size()][b.size()];
+}
+
+std::vector<Point> walk(std::mt19937& rng, int len) {
+  std::normal_distribution<float> step(0.0f, 0.5f);
+  std::vector<Point> p(static_cast<std::size_t>(len));
+  float x = step(rng) * 4.0f, y = step(rng) * 4.0f;
+  for (Point& q : p) {
+    x += step(rng);
+    y += step(rng);
+    q = Point{x, y};
+  }
+  return p;
+}
+
+float soft_dtw_of(const std::vector<Point>& a, const std::vector<Point>& b, float gamma) {
+  float value = -1.0f;
+  EXPECT_EQ(goals::soft_dtw(a.data(), static_cast<int>(a.size()), b.data(), static_cast<int>(b.size()), gamma, &value),
+            Status::kOk);
+  return value;
+}
+
+TEST(SoftDtw, HandWorkedValues) {
+  const std::vector<Point> origin = {{0.0f, 0.0f}}, one = {{1.0f, 0.0f}};
+  EXPECT_EQ(soft_dtw_of(origin, one, 2.0f), 1.0f);
+  // R(1,1) = 0, R(1,2) = R(2,1) = 1, R(2,2) = 0 + softmin(0, 1, 1) = -log(1 + 2 / e) with gamma 1.
+  const std::vector<Point> ab = {{0.0f, 0.0f}, {1.0f, 0.0f}};
+  EXPECT_NEAR(soft_dtw_of(ab, ab, 1.0f), -std::log(1.0 + 2.0 / std::exp(1.0)), 1e-6);
+}
+
+TEST(SoftDtw, MatchesDoublePrecisionOnRandomWalks) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int la = 1 + trial % goals::kMaxSequence, lb = 1 + (trial * 7) % goals::kMaxSequence;
+    const auto a = walk(rng, la), b = walk(rng, lb);
+    for (float gamma : {0.1f, 2.0f}) {
+      const double want = soft_dtw_double(a, b, gamma);
+      EXPECT_NEAR(soft_dtw_of(a, b, gamma), want, 1e-5 * (std::abs(want) + 1.0)) << la << " x " << lb;
+    }
+  }
+}
+
+// softmin lies in [min - gamma log 3, min], so soft-DTW is within gamma log 3 per step of DTW.
+TEST(SoftDtw, SmallGammaApproachesDtw) {
+  std::mt19937 rng(12);
+  for (int trial = 0; trial < 50; ++trial) {
+    const auto a = walk(rng, 8), b = walk(rng, 8);
+    const float gamma = 0.01f;
+    const double dtw = dtw_double(a, b), value = soft_dtw_of(a, b, gamma);
+    EXPECT_LE(value, dtw + 1e-4 * (dtw + 1.0));
+    EXPECT_GE(value, dtw - gamma * std::log(3.0) * 15 - 1e-4 * (dtw + 1.0));
+  }
+}
+
+TEST(SoftDtw, DivergenceIsZeroOnItselfAndNonNegative) {
+  std::mt19937 rng(13);
+  for (int trial = 0; trial < 50; ++trial) {
+    const auto a = walk(rng, 8), b = walk(rng, 8);
+    float self = -1.0f, other = -1.0f;
+    ASSERT_EQ(goals::soft_dtw_divergence(a.data(), 8, a.data(), 8, 2.0f, &self), Status::kOk);
+    EXPECT_EQ(self, 0.0f);
+    ASSERT_EQ(goals::soft_dtw_divergence(a.data(), 8, b.data(), 8, 2.0f, &other), Status::kOk);
+    EXPECT_GE(other, -1e-3f);
+  }
+}
+
+TEST(SoftDtw, RefusesBadInputAndLeavesTheValue) {
+  std::vector<Point> a(goals::kMaxSequence + 1, Point{0.0f, 0.0f});
+  float value = 7.0f;
+  const Point* p = a.data();
+  EXPECT_EQ(goals::soft_dtw(nullptr, 1, p, 1, 2.0f, &value), Status::kInvalidArgument);
+  EXPECT_EQ(goals::soft_dtw(p, 1, p, 1, 2.0f, nullptr), Status::kInvalidArgument);
+  EXPECT_EQ(goals::soft_dtw(p, 0, p, 1, 2.0f, &value), Status::kInvalidArgument);
+  EXPECT_EQ(goals::soft_dtw(p, 1, p, goals::kMaxSequence + 1, 2.0f, &value), Status::kInvalidArgument);
+  for (float gamma : {0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()})
+    EXPECT_EQ(goals::soft_dtw(p, 1, p, 1, gamma, &value), Status::kInvalidArgument) << gamma;
+  a[3].y = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(goals::soft_dtw_divergence(p, 4, p, 1, 2.0f, &value), Status::kNonFiniteInput);
+  a[3].y = 2.0e6f;
+  EXPECT_EQ(goals::soft_dtw_divergence(p, 1, p, 4, 2.0f, &value), Status::kCoordinateOutOfRange);
+  EXPECT_EQ(value, 7.0f);
+}
+
+// Three blobs of 40 points around well-separated means.
+std::vector<Point> blobs(std::mt19937& rng, const std::vector<Point>& means) {
+  std::normal_distribution<float> noise(0.0f, 0.3f);
+  std::vector<Point> p;
+  for (int i = 0; i < 40; ++i) {
+    for (const Point& m : means) p.push_back(Point{m.x + noise(rng), m.y + noise(rng)});
+  }
+  return p;
+}
+
+TEST(KMeans, FindsSeparatedClustersForEverySeed) {
+  std::mt19937 rng(14);
+  const std::vector<Point> means = {{-5.0f, 0.0f}, {0.0f, 5.0f}, {6.0f, -1.0f}};
+  const auto p = blobs(rng, means);
+  for (std::uint64_t seed = 0; seed < 8; ++seed) {
+    Point centres[3];
+    std::vector<int> owner(p.size());
+    ASSERT_EQ(goals::kmeans(p.data(), static_cast<int>(p.size()), {3, 100, seed}, centres, owner.data()), Status::kOk);
+    for (const Point& m : means) {
+      double nearest = 1e9;
+      for (const Point& c : centres) nearest = std::min(nearest, std::hypot(double(c.x) - m.x, double(c.y) - m.y));
+      EXPECT_LT(nearest, 0.2) << "seed " << seed;
+    }
+    for (std::size_t i = 3; i < p.size(); ++i) EXPECT_EQ(owner[i], owner[i % 3]) << "seed " << seed;
+  }
+}
+
+TEST(KMeans, DeterministicAndDegenerateCases) {
+  std::mt19937 rng(15);
+  const auto p = blobs(rng, {{0.0f, 0.0f}, {1.0f, 1.0f}, {2.0f, 0.0f}});
+  const int n = static_cast<int>(p.size());
+  Point first[20], second[20];
+  ASSERT_EQ(goals::kmeans(p.data(), n, {}, first, nullptr), Status::kOk);
+  ASSERT_EQ(goals::kmeans(p.data(), n, {}, second, nullptr), Status::kOk);
+  for (int k = 0; k < 20; ++k) {
+    EXPECT_EQ(std::memcmp(&first[k], &second[k], sizeof(Point)), 0) << k;
+  }
+  // As many centres as points: every point is a centre.
+  Point own[5];
+  ASSERT_EQ(goals::kmeans(p.data(), 5, {5, 10, 3}, own, nullptr), Status::kOk);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_TRUE(std::any_of(own, own + 5, [&](const Point& c) { return c.x == p[i].x && c.y == p[i].y; })) << i;
+  }
+  // One distinct point: every centre lands on it.
+  const std::vector<Point> same(10, Point{1.5f, -2.0f});
+  Point centres[3];
+  ASSERT_EQ(goals::kmeans(same.data(), 10, {3, 10, 0}, centres, nullptr), Status::kOk);
+  for (const Point& c : centres) EXPECT_TRUE(c.x == 1.5f && c.y == -2.0f);
+}
+
+TEST(KMeans, RefusesBadInput) {
+  std::vector<Point> p(goals::kMaxPoints + 1, Point{0.0f, 0.0f});
+  Point centres[goals::kMaxCentres + 1];
+  centres[0] = Point{9.0f, 9.0f};
+  EXPECT_EQ(goals::kmeans(nullptr, 4, {}, centres, nullptr), Status::kInvalidArgument);
+  EXPECT_EQ(goals::kmeans(p.data(), 4, {}, nullptr, nullptr), Status::kInvalidArgument);
+  EXPECT_EQ(goals::kmeans(p.data(), 0, {1, 10, 0}, centres, nullptr), Status::kInvalidArgument);
+  EXPECT_EQ(goals::kmeans(p.data(), goals::kMaxPoints + 1, {1, 10, 0}, centres, nullptr), Status::kInvalidArgument);
+  EXPECT_EQ(goals::kmeans(p.data(), 4, {5, 10, 0}, centres, nullptr), Status::kInvalidArgument);  // centres > points
+  EXPECT_EQ(goals::kmeans(p.data(), 100, {0, 10, 0}, centres, nullptr), Status::kInvalidArgument);
+  EXPECT_EQ(goals::kmeans(p.data(), 100, {goals::kMaxCentres + 1, 10, 0}, centres, nullptr), Status::kInvalidArgument);
+  EXPECT_EQ(goals::kmeans(p.data(), 100, {2, 0, 0}, centres, nullptr), Status::kInvalidArgument);
+  p[50].x = std::numeric_limits<float>::infinity();
+  EXPECT_EQ(goals::kmeans(p.data(), 100, {2, 10, 0}, centres, nullptr), Status::kNonFiniteInput);
+  p[50].x = -3.0e6f;
+  EXPECT_EQ(goals::kmeans(p.data(), 100, {2, 10, 0}, centres, nullptr), Status::kCoordinateOutOfRange);
+  EXPECT_EQ(centres[0].x, 9.0f);
+}
+
+// The trap sees Eigen's heap (so a dynamic-size Eigen matrix in the library could not hide), and
+// the goal math at its largest sizes allocates nothing.
+TEST(GoalsNoAllocation, TrapSeesEigenHeapAndGoalMathAllocatesNothing) {
+  {
+    test::NoAllocationScope guard;
+    Eigen::MatrixXf heap(16, 16);
+    heap.setZero();
+    EXPECT_GE(guard.allocations(), 1u);
+  }
+  std::mt19937 rng(16);
+  const auto a = walk(rng, goals::kMaxSequence), b = walk(rng, goals::kMaxSequence);
+  std::vector<Point> points(goals::kMaxPoints);
+  for (Point& q : points) q = walk(rng, 1)[0];
+  std::vector<Point> centres(goals::kMaxCentres);
+  std::vector<int> owner(points.size());
+  float value = 0.0f;
+  Status results[2];
+  std::size_t allocations = 0;
+  {
+    test::NoAllocationScope guard;
+    results[0] = goals::soft_dtw_divergence(a.data(), goals::kMaxSequence, b.data(), goals::kMaxSequence, 2.0f, &value);
+    results[1] =
+        goals::kmeans(points.data(), goals::kMaxPoints, {goals::kMaxCentres, 100, 1}, centres.data(), owner.data());
+    allocations = guard.allocations();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(results[0], Status::kOk);
+  EXPECT_EQ(results[1], Status::kOk);
+}
+
+}  // namespace
+}  // namespace trajmicro
