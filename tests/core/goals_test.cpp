@@ -16,7 +16,7 @@
 namespace trajmicro {
 namespace {
 
-// The same recurrence in double with the library's exp and log.
+// The same recurrence in double with the library's exp and log; gamma == 0 gives DTW (a hard min).
 double soft_dtw_double(const std::vector<Point>& a, const std::vector<Point>& b, double gamma) {
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<std::vector<double>> r(a.size() + 1, std::vector<double>(b.size() + 1, inf));
@@ -27,21 +27,8 @@ double soft_dtw_double(const std::vector<Point>& a, const std::vector<Point>& b,
       const double v[3] = {r[i - 1][j - 1], r[i - 1][j], r[i][j - 1]};
       const double m = std::min({v[0], v[1], v[2]});
       double sum = 0.0;
-      for (double x : v) sum += x == inf ? 0.0 : std::exp((m - x) / gamma);
-      r[i][j] = dx * dx + dy * dy + m - gamma * std::log(sum);
-    }
-  }
-  return r[a.size()][b.size()];
-}
-
-double dtw_double(const std::vector<Point>& a, const std::vector<Point>& b) {
-  const double inf = std::numeric_limits<double>::infinity();
-  std::vector<std::vector<double>> r(a.size() + 1, std::vector<double>(b.size() + 1, inf));
-  r[0][0] = 0.0;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const double dx = double(a[i - 1].x) - b[j - 1].x, dy = double(a[i - 1].y) - b[j - 1].y;
-      r[i][j] = dx * dx + dy * dy + std::min({r[i - 1][j - 1], r[i - 1][j], r[i][j - 1]});
+      for (double x : v) sum += x == inf || gamma == 0.0 ? 0.0 : std::exp((m - x) / gamma);
+      r[i][j] = dx * dx + dy * dy + (gamma == 0.0 ? m : m - gamma * std::log(sum));
     }
   }
   return r[a.size()][b.size()];
@@ -92,7 +79,7 @@ TEST(SoftDtw, SmallGammaApproachesDtw) {
   for (int trial = 0; trial < 50; ++trial) {
     const auto a = walk(rng, 8), b = walk(rng, 8);
     const float gamma = 0.01f;
-    const double dtw = dtw_double(a, b), value = soft_dtw_of(a, b, gamma);
+    const double dtw = soft_dtw_double(a, b, 0.0), value = soft_dtw_of(a, b, gamma);
     EXPECT_LE(value, dtw + 1e-4 * (dtw + 1.0));
     EXPECT_GE(value, dtw - gamma * std::log(3.0) * 15 - 1e-4 * (dtw + 1.0));
   }
