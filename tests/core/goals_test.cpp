@@ -183,15 +183,18 @@ TEST(KMeans, RefusesBadInput) {
   EXPECT_EQ(centres[0].x, 9.0f);
 }
 
-// The trap sees Eigen's heap (so a dynamic-size Eigen matrix in the library could not hide), and
-// the goal math at its largest sizes allocates nothing.
-TEST(GoalsNoAllocation, TrapSeesEigenHeapAndGoalMathAllocatesNothing) {
-  {
-    test::NoAllocationScope guard;
-    Eigen::MatrixXf heap(16, 16);
-    heap.setZero();
-    EXPECT_GE(guard.allocations(), 1u);
-  }
+// The trap sees Eigen's heap (malloc: not under AddressSanitizer, which owns it), so a
+// dynamic-size Eigen matrix in the library could not hide from the test below.
+TEST(GoalsNoAllocation, TrapSeesEigenHeap) {
+  if (!test::malloc_family_trapped()) GTEST_SKIP() << "AddressSanitizer owns malloc in this build";
+  test::NoAllocationScope guard;
+  Eigen::MatrixXf heap(16, 16);
+  heap.setZero();
+  EXPECT_GE(guard.allocations(), 1u);
+}
+
+// The goal math at its largest sizes allocates nothing.
+TEST(GoalsNoAllocation, GoalMathAllocatesNothing) {
   std::mt19937 rng(16);
   const auto a = walk(rng, goals::kMaxSequence), b = walk(rng, goals::kMaxSequence);
   std::vector<Point> points(goals::kMaxPoints);
