@@ -107,6 +107,11 @@ if(TARGET trajmicro-codegen)
   set_tests_properties(codegen.refuses_wrong_weights PROPERTIES PASS_REGULAR_EXPRESSION "not the weights the spec describes")
   set_tests_properties(codegen.refuses_zero_capacity PROPERTIES PASS_REGULAR_EXPRESSION "MaxAgents 0 outside")
   set_tests_properties(codegen.refuses_non_spec PROPERTIES PASS_REGULAR_EXPRESSION "needs a string 'format'")
+  # Its default kernel set is trajmicro_add_model's (fast), and --help says so.
+  add_test(NAME codegen.help_states_default_kernels
+           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:trajmicro-codegen>;--help" -DEXIT_CODE=0
+                   "-DEXPECT=--kernels TEXT:.ref,fast.=fast.*the default, as trajmicro_add_model's"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
   # `trajmicro eval` through the generated code on the ETH test split (70 windows, under a second):
   # our SGCN ETH weights reproduce PyTorch's mean-trajectory error to the printed digits (the
   # forward is bit-exact; the mean trajectory is seed free) and a best-of-20 ADE near its 0.749 m.
@@ -153,9 +158,51 @@ add_test(NAME cli.eval_synthetic_json
          COMMAND trajmicro eval --model cv-gauss --data ${PROJECT_SOURCE_DIR}/tests/data/synthetic --json)
 set_tests_properties(cli.eval_synthetic_json PROPERTIES
   PASS_REGULAR_EXPRESSION "\"best_of_k.ade\".*\"mean_of_k.fde\".*\"mean_traj.ade\"")
-add_test(NAME cli.rejects_unknown_model
-         COMMAND trajmicro eval --model nope --data ${PROJECT_SOURCE_DIR}/tests/data/synthetic)
-set_tests_properties(cli.rejects_unknown_model PROPERTIES WILL_FAIL TRUE)
+
+# What a user sees when something is wrong: a non-zero exit and a message that says what
+# (tests/cli_expect.cmake). cli_<name>: the command line (a ;-list), then the expected and (where
+# a wrong message once followed) the forbidden output.
+set(synthetic ${PROJECT_SOURCE_DIR}/tests/data/synthetic)
+set(cli_unknown_model "$<TARGET_FILE:trajmicro>;eval;--model;nope;--data;${synthetic}")
+set(cli_unknown_model_expect "unknown model 'nope' \\(available: cv, cv-gauss")
+set(cli_missing_data "$<TARGET_FILE:trajmicro>;eval;--model;cv;--data;${synthetic}/absent")
+set(cli_missing_data_expect "synthetic/absent: no such file or folder")
+set(cli_data_not_a_folder "$<TARGET_FILE:trajmicro>;eval;--model;cv;--data;${synthetic}/test/crossing.txt")
+set(cli_data_not_a_folder_expect "crossing.txt: not a folder")
+set(cli_data_without_splits "$<TARGET_FILE:trajmicro>;eval;--model;cv;--data;${PROJECT_SOURCE_DIR}/docs")
+set(cli_data_without_splits_expect "docs: neither a split folder \\(with test/\\) nor a folder of splits")
+set(cli_strict_stops "$<TARGET_FILE:trajmicro>;eval;--model;cv;--data;${PROJECT_SOURCE_DIR}/tests/data/malformed;--strict")
+set(cli_strict_stops_expect "malformed/test: stopped at a malformed line \\(--strict\\):.*crossing.txt:5: column 3")
+set(cli_strict_stops_forbid "skipped|cannot read")
+set(cli_predict_window_range "$<TARGET_FILE:trajmicro>;predict;--model;cv;--data;${synthetic};--window;99999")
+set(cli_predict_window_range_expect "predict: --window 99999 out of range \\([0-9]+ test windows in synthetic\\)")
+set(cli_messages unknown_model missing_data data_not_a_folder data_without_splits strict_stops predict_window_range)
+if(TARGET trajmicro-codegen)  # the CLI has the generated models (tools/trajmicro)
+  # A model without weights for the split lists the splits it has, not the models.
+  set(cli_model_without_split "$<TARGET_FILE:trajmicro>;eval;--model;sgcn;--data;${synthetic}")
+  set(cli_model_without_split_expect "model 'sgcn' has no weights for split synthetic \\(it has weights for: eth, hotel")
+  set(cli_model_without_split_forbid "cv-gauss")
+  list(APPEND cli_messages model_without_split)
+endif()
+foreach(name ${cli_messages})
+  set(forbid "")
+  if(DEFINED cli_${name}_forbid)
+    set(forbid "-DFORBID=${cli_${name}_forbid}")
+  endif()
+  add_test(NAME cli.message_${name}
+           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${cli_${name}}" "-DEXPECT=${cli_${name}_expect}" ${forbid}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
+endforeach()
+# The skipping default reports the bad line and goes on.
+add_test(NAME cli.malformed_line_skipped
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:trajmicro>;eval;--model;cv;--data;${PROJECT_SOURCE_DIR}/tests/data/malformed"
+                 "-DEXPECT=1 malformed line\\(s\\) skipped.*crossing.txt:5:.*malformed +[1-9][0-9]* " -DEXIT_CODE=0
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
+# `predict` prints the raw head, the samples and the status of one window as JSON.
+add_test(NAME cli.predict_json
+         COMMAND trajmicro predict --model cv-gauss --data ${synthetic} --window 3 --samples 4 --json)
+set_tests_properties(cli.predict_json PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"status\":\"ok\".*\"head_fields\":\\[\"mean_dx\",\"mean_dy\",\"log_sx\",\"log_sy\",\"rho_raw\"\\],\"head\":\\[\\[\\[.*\"samples\":\\[\\[\\[\\[")
 
 # Firmware libraries (and the generated models) must not reference heap, libm transcendentals, iostream, exceptions or RTTI.
 # (Sanitizer builds add their own runtime references, so the check runs on plain builds only.)

@@ -1,6 +1,6 @@
 // trajmicro-codegen: model spec + safetensors weights -> static-allocation C++17 forward pass.
 //   trajmicro-codegen --spec S.json [--weights W.safetensors] --max-agents M --name N --out-dir D
-//                     [--kernels ref|fast] [--c-samples K] [--report]
+//                     [--kernels fast|ref] [--c-samples K] [--report]   (fast: the default, as CMake's)
 // Writes D/N.hpp, D/N.cpp and D/N_c.h (the C interface), only when their contents change, so a
 // rebuild stays incremental. The spec's "model" field picks the family (codegen/models/<family>).
 // Refuses, with a message naming the problem, a malformed spec or weights file, weights whose
@@ -40,7 +40,7 @@ void write_if_changed(const fs::path& path, const std::string& text) {
 
 int main(int argc, char** argv) {
   CLI::App app{"trajmicro-codegen: generates a static-allocation C++ forward pass from a model spec and its weights"};
-  std::string spec_path, weights_path, name, out_dir, kernels = "ref";
+  std::string spec_path, weights_path, name, out_dir, kernels = "fast";
   int max_agents = 0;
   int c_samples = 20;
   bool report = false;
@@ -49,7 +49,10 @@ int main(int argc, char** argv) {
   app.add_option("--max-agents", max_agents, "compile-time agent capacity")->required();
   app.add_option("--name", name, "C++ namespace and file stem of the generated model")->required();
   app.add_option("--out-dir", out_dir, "folder for <name>.hpp and <name>.cpp")->required();
-  app.add_option("--kernels", kernels, "kernel set the code calls: ref (scalar reference) or fast (hand-tuned)")
+  app.add_option("--kernels", kernels,
+                 "kernel set the code calls: fast (hand-tuned; the default, as trajmicro_add_model's) or ref "
+                 "(the scalar references)")
+      ->capture_default_str()
       ->check(CLI::IsMember({"ref", "fast"}));
   app.add_option("--c-samples", c_samples, "sample capacity of the C interface's prediction struct (default 20)");
   app.add_flag("--report", report, "print the footprint and FLOP summary");

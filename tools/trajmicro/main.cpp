@@ -4,6 +4,8 @@
 //   trajmicro windows --data <dir> [--split s ...] [--json] [--dump K]
 //   trajmicro plot    --model <name> --data <dir> [--split s] --window K --out scene.png|svg
 //                     [--samples 20] [--seed S]
+//   trajmicro predict --model <name> --data <dir> [--split s] --window K [--samples 20] [--seed S]
+//                     [--json]
 // --data takes the eth-ucy folder (all five leave-one-out splits, or those named by --split), one
 // split folder (with test/), or the sdd folder.
 #include <CLI/CLI.hpp>
@@ -62,6 +64,14 @@ std::optional<DatasetFormat> sniff_format(const fs::path& test_dir) {
 DataSelection select_data(const fs::path& data, const std::vector<std::string>& wanted) {
   DataSelection sel;
   std::error_code ec;
+  if (!fs::exists(data, ec)) {
+    sel.error = data.string() + ": no such file or folder";
+    return sel;
+  }
+  if (!fs::is_directory(data, ec)) {
+    sel.error = data.string() + ": not a folder (--data takes the eth-ucy folder, one split folder or the sdd folder)";
+    return sel;
+  }
   if (fs::is_directory(data / "test", ec)) {
     const auto format = sniff_format(data / "test");
     if (!format) {
@@ -90,7 +100,10 @@ DataSelection select_data(const fs::path& data, const std::vector<std::string>& 
     }
     sel.splits.push_back(SplitSource{name, data / name, *format});
   }
-  if (sel.splits.empty()) sel.error = data.string() + ": no split folders with a test/ folder found";
+  if (sel.splits.empty()) {
+    sel.error =
+        data.string() + ": neither a split folder (with test/) nor a folder of splits (eth/test, hotel/test, ...)";
+  }
   sel.eth_ucy_average = sel.splits.size() == kEthUcySplits.size();
   return sel;
 }
@@ -101,13 +114,22 @@ WindowOptions window_options_for(DatasetFormat format, double sdd_divisor) {
   return o;
 }
 
-void print_diagnostics(const std::vector<Diagnostic>& diagnostics, const std::string& split) {
-  if (diagnostics.empty()) return;
-  std::fprintf(stderr, "%s: %zu malformed line(s) skipped\n", split.c_str(), diagnostics.size());
-  const std::size_t shown = std::min<std::size_t>(diagnostics.size(), 5);
+// What went wrong reading `part` (e.g. "eth/test"): file-level problems (line 0), then malformed
+// lines, which --strict stops at and the default skips.
+void print_diagnostics(const SplitData& data, const std::string& part, MalformedPolicy policy) {
+  std::vector<const Diagnostic*> files, lines;
+  for (const auto& d : data.diagnostics) (d.line == 0 ? files : lines).push_back(&d);
+  for (const Diagnostic* d : files)
+    std::fprintf(stderr, "%s: %s: %s\n", part.c_str(), d->file.c_str(), d->message.c_str());
+  if (lines.empty()) return;
+  if (policy == MalformedPolicy::kFail) {
+    std::fprintf(stderr, "%s: stopped at a malformed line (--strict):\n", part.c_str());
+  } else {
+    std::fprintf(stderr, "%s: %zu malformed line(s) skipped\n", part.c_str(), lines.size());
+  }
+  const std::size_t shown = std::min<std::size_t>(lines.size(), 5);
   for (std::size_t i = 0; i < shown; ++i) {
-    const auto& d = diagnostics[i];
-    std::fprintf(stderr, "  %s:%zu: %s\n", d.file.c_str(), d.line, d.message.c_str());
+    std::fprintf(stderr, "  %s:%zu: %s\n", lines[i]->file.c_str(), lines[i]->line, lines[i]->message.c_str());
   }
 }
 
@@ -181,6 +203,16 @@ std::string available_models() {
   return names;
 }
 
+// The splits generated model `name` has weights for, comma separated.
+std::string splits_of(const std::string& name) {
+  std::string splits;
+  for (const auto& m : tool::generated_models()) {
+    if (m.name != name) continue;
+    splits += (splits.empty() ? "" : ", ") + (m.split.empty() ? std::string("any split") : m.split);
+  }
+  return splits;
+}
+
 // The generated model `name` for a split: one trained on that split, else one for any split.
 const tool::GeneratedModel* find_generated(const std::string& name, const std::string& split) {
   const tool::GeneratedModel* any = nullptr;
@@ -202,9 +234,10 @@ struct SplitPredictor {
 };
 
 // The readable part of a split (train/ or test/), its malformed lines reported.
+// (When it is not ok, the diagnostics printed say why.)
 SplitData load_part(const SplitSource& src, const char* part, const WindowOptions& wopt, MalformedPolicy policy) {
   SplitData data = load_split(src.dir / part, src.name, src.format, wopt, policy);
-  print_diagnostics(data.diagnostics, src.name + "/" + part);
+  print_diagnostics(data, src.name + "/" + part, policy);
   return data;
 }
 
@@ -235,7 +268,8 @@ SplitPredictor make_predictor(const std::string& model, const SplitSource& src, 
   }
   const tool::GeneratedModel* m = find_generated(model, src.name);
   if (m == nullptr) {
-    p.error = "model '" + model + "' has no weights for split " + src.name + " (available: " + available_models() + ")";
+    p.error = "model '" + model + "' has no weights for split " + src.name +
+              " (it has weights for: " + splits_of(model) + ")";
     return p;
   }
   if (m->coordinate_divisor != static_cast<float>(wopt.coordinate_divisor)) {
@@ -268,10 +302,7 @@ int evaluate_splits(const CommonArgs& args, const DataSelection& sel, const std:
   for (const auto& src : sel.splits) {
     const WindowOptions wopt = window_options_for(src.format, args.sdd_divisor);
     const SplitData test = load_part(src, "test", wopt, policy);
-    if (!test.ok) {
-      std::fprintf(stderr, "eval: cannot read %s\n", (src.dir / "test").string().c_str());
-      return 1;
-    }
+    if (!test.ok) return 1;
     SplitPredictor p = make_predictor(model, src, wopt, policy);
     if (!p.predictor) {
       std::fprintf(stderr, "eval: %s\n", p.error.c_str());
@@ -389,53 +420,77 @@ int run_eval(const CommonArgs& args, const std::string& model, int samples, std:
   return 0;
 }
 
-// Draws test window `index` of the first selected split with the model's prediction.
-int run_plot(const CommonArgs& args, const std::string& model, long index, const std::string& out_path, int samples,
-             std::uint64_t seed) {
+// One test window of the first selected split with a model's prediction for it: what `predict`
+// prints and `plot` draws.
+struct WindowPrediction {
+  SplitSource src;
+  WindowOptions wopt;
+  SceneWindow window;
+  SplitPredictor predictor;
+  std::unique_ptr<HostScene> scene = std::make_unique<HostScene>();
+  std::unique_ptr<HostTruth> truth = std::make_unique<HostTruth>();
+  std::unique_ptr<HostPrediction> prediction = std::make_unique<HostPrediction>();
+  Status status = Status::kOk;  // validation of the window's scene, then the forward, then sampling
+};
+
+// Loads window `index`, builds the model's predictor and runs it with `samples` futures (sampler
+// key: seed and the window index, as `eval` draws them). Returns 0, or the exit code after saying
+// why on stderr (`command` names the subcommand).
+int predict_window(const char* command, const CommonArgs& args, const std::string& model, long index, int samples,
+                   std::uint64_t seed, WindowPrediction& out) {
   const DataSelection sel = select_data(args.data, args.splits);
   if (!sel.error.empty()) {
-    std::fprintf(stderr, "plot: %s\n", sel.error.c_str());
+    std::fprintf(stderr, "%s: %s\n", command, sel.error.c_str());
     return 2;
   }
   if (samples < 1 || samples > kHostMaxSamples) {
-    std::fprintf(stderr, "plot: --samples must be in [1, %d]\n", kHostMaxSamples);
+    std::fprintf(stderr, "%s: --samples must be in [1, %d]\n", command, kHostMaxSamples);
     return 2;
   }
   const MalformedPolicy policy = args.strict ? MalformedPolicy::kFail : MalformedPolicy::kSkipAndReport;
-  const SplitSource& src = sel.splits.front();
-  const WindowOptions wopt = window_options_for(src.format, args.sdd_divisor);
-  const SplitData test = load_part(src, "test", wopt, policy);
+  out.src = sel.splits.front();
+  out.wopt = window_options_for(out.src.format, args.sdd_divisor);
+  const SplitData test = load_part(out.src, "test", out.wopt, policy);
   if (!test.ok) return 1;
   if (index < 0 || static_cast<std::size_t>(index) >= test.windows.size()) {
-    std::fprintf(stderr, "plot: --window %ld out of range (%zu test windows in %s)\n", index, test.windows.size(),
-                 src.name.c_str());
+    std::fprintf(stderr, "%s: --window %ld out of range (%zu test windows in %s)\n", command, index,
+                 test.windows.size(), out.src.name.c_str());
     return 2;
   }
-  const SplitPredictor p = make_predictor(model, src, wopt, policy);
-  if (!p.predictor) {
-    std::fprintf(stderr, "plot: %s\n", p.error.c_str());
+  out.predictor = make_predictor(model, out.src, out.wopt, policy);
+  if (!out.predictor.predictor) {
+    std::fprintf(stderr, "%s: %s\n", command, out.predictor.error.c_str());
     return 2;
   }
-  auto scene = std::make_unique<HostScene>();
-  auto truth = std::make_unique<HostTruth>();
-  const SceneWindow& w = test.windows[static_cast<std::size_t>(index)];
-  if (const Status s = window_to_scene(w, *scene, *truth); s != Status::kOk) {
-    std::fprintf(stderr, "plot: window %ld is not a valid scene: %s\n", index, status_name(s));
+  out.window = test.windows[static_cast<std::size_t>(index)];
+  out.status = window_to_scene(out.window, *out.scene, *out.truth);
+  if (out.status == Status::kOk) out.status = out.predictor.predictor->predict(*out.scene, *out.prediction);
+  if (out.status == Status::kOk) {
+    out.status =
+        sample_futures(*out.scene, *out.prediction, samples, SampleKey{seed, static_cast<std::uint32_t>(index)});
+  }
+  return 0;
+}
+
+// Draws test window `index` of the first selected split with the model's prediction.
+int run_plot(const CommonArgs& args, const std::string& model, long index, const std::string& out_path, int samples,
+             std::uint64_t seed) {
+  WindowPrediction w;
+  if (const int code = predict_window("plot", args, model, index, samples, seed, w)) return code;
+  if (w.status != Status::kOk) {
+    std::fprintf(stderr, "plot: window %ld: %s\n", index, status_name(w.status));
     return 1;
   }
   tool::PlotRequest request;
   request.out_path = out_path;
-  const bool sdd = src.format == DatasetFormat::kSdd;
+  const bool sdd = w.src.format == DatasetFormat::kSdd;
   request.unit = sdd ? "px" : "m";
-  request.unit_scale = static_cast<float>(wopt.coordinate_divisor);
-  request.samples = samples;
-  request.seed = seed;
-  request.window_index = static_cast<std::uint32_t>(index);
-  request.title = model + " | " + src.name + " test window " + std::to_string(index) + " (" + w.file + ", " +
-                  std::to_string(w.num_agents()) + " agents) | K = " + std::to_string(samples) + ", seed " +
+  request.unit_scale = static_cast<float>(w.wopt.coordinate_divisor);
+  request.title = model + " | " + w.src.name + " test window " + std::to_string(index) + " (" + w.window.file + ", " +
+                  std::to_string(w.window.num_agents()) + " agents) | K = " + std::to_string(samples) + ", seed " +
                   std::to_string(seed);
 #ifdef TRAJMICRO_HAVE_PLOT
-  const std::string error = tool::plot_scene(*scene, *truth, *p.predictor, request);
+  const std::string error = tool::plot_scene(*w.scene, *w.truth, *w.prediction, request);
 #else
   const std::string error = "this build has no cairo (plot is built natively with libcairo2-dev)";
 #endif
@@ -445,6 +500,86 @@ int run_plot(const CommonArgs& args, const std::string& model, long index, const
   }
   std::printf("wrote %s\n", out_path.c_str());
   return 0;
+}
+
+// A track of points as JSON pairs.
+nlohmann::ordered_json points_json(const Point* p, int count) {
+  nlohmann::ordered_json track = nlohmann::ordered_json::array();
+  for (int t = 0; t < count; ++t) track.push_back({p[t].x, p[t].y});
+  return track;
+}
+
+// The raw head (model units: displacement means, log sigmas, correlation before tanh), the
+// samples and the status of one window; JSON for diffing against a PyTorch run of the same window.
+int run_predict(const CommonArgs& args, const std::string& model, long index, int samples, std::uint64_t seed) {
+  WindowPrediction w;
+  if (const int code = predict_window("predict", args, model, index, samples, seed, w)) return code;
+  const int n = w.window.num_agents();
+  const HostPrediction& p = *w.prediction;
+  const bool ok = w.status == Status::kOk;
+  if (!args.json) {
+    std::printf("model %s | %s test window %ld (%s, frame %lld, %d agents) | %s\n", model.c_str(), w.src.name.c_str(),
+                index, w.window.file.c_str(), static_cast<long long>(w.window.start_frame), n, status_name(w.status));
+    if (!ok) return 1;
+    std::printf("head in model units (coordinates / %g); steps 1 and %d of %d:\n", w.wopt.coordinate_divisor, kPredLen,
+                kPredLen);
+    std::printf("%8s %5s %10s %10s %8s %8s %8s   %10s %10s %8s %8s %8s\n", "agent", "class", "dx_1", "dy_1", "lsx_1",
+                "lsy_1", "rho_1", "dx_12", "dy_12", "lsx_12", "lsy_12", "rho_12");
+    for (int i = 0; i < n; ++i) {
+      const StepGaussian& a = p.head[0][i];
+      const StepGaussian& b = p.head[kPredLen - 1][i];
+      std::printf("%8lld %5d %10.5f %10.5f %8.4f %8.4f %8.4f   %10.5f %10.5f %8.4f %8.4f %8.4f\n",
+                  static_cast<long long>(w.window.agent_ids[static_cast<std::size_t>(i)]),
+                  static_cast<int>(w.window.class_ids[static_cast<std::size_t>(i)]), a.mean_dx, a.mean_dy, a.log_sx,
+                  a.log_sy, a.rho_raw, b.mean_dx, b.mean_dy, b.log_sx, b.log_sy, b.rho_raw);
+    }
+    std::printf("%d samples drawn (seed %llu); --json prints every step and sample\n", p.num_samples,
+                static_cast<unsigned long long>(seed));
+    return 0;
+  }
+  nlohmann::ordered_json j;
+  j["model"] = model;
+  j["split"] = w.src.name;
+  j["window"] = index;
+  j["file"] = w.window.file;
+  j["start_frame"] = w.window.start_frame;
+  j["status"] = status_name(w.status);
+  j["protocol"] = w.predictor.protocol;
+  j["sampler"] = w.predictor.sampler;
+  j["coordinate_divisor"] = w.wopt.coordinate_divisor;
+  j["seed"] = seed;
+  j["agent_ids"] = w.window.agent_ids;
+  std::vector<int> classes(w.window.class_ids.begin(), w.window.class_ids.end());
+  j["class_ids"] = classes;
+  nlohmann::ordered_json observed = nlohmann::ordered_json::array(), truth = nlohmann::ordered_json::array();
+  for (int i = 0; i < n; ++i) {
+    observed.push_back(points_json(w.scene->positions[i], kObsLen));
+    truth.push_back(points_json(w.truth->future[i], kPredLen));
+  }
+  j["observed"] = observed;
+  j["truth"] = truth;
+  if (ok) {
+    j["head_fields"] = {"mean_dx", "mean_dy", "log_sx", "log_sy", "rho_raw"};
+    nlohmann::ordered_json head = nlohmann::ordered_json::array();
+    for (int i = 0; i < n; ++i) {
+      nlohmann::ordered_json steps = nlohmann::ordered_json::array();
+      for (int t = 0; t < kPredLen; ++t) {
+        const StepGaussian& g = p.head[t][i];
+        steps.push_back({g.mean_dx, g.mean_dy, g.log_sx, g.log_sy, g.rho_raw});
+      }
+      head.push_back(steps);
+    }
+    j["head"] = head;  // [agent][step][field]
+    nlohmann::ordered_json drawn = nlohmann::ordered_json::array();
+    for (int k = 0; k < p.num_samples; ++k) {
+      nlohmann::ordered_json agents = nlohmann::ordered_json::array();
+      for (int i = 0; i < n; ++i) agents.push_back(points_json(p.samples[k][i], kPredLen));
+      drawn.push_back(agents);
+    }
+    j["samples"] = drawn;  // [sample][agent][step] positions
+  }
+  std::printf("%s\n", j.dump().c_str());
+  return ok ? 0 : 1;
 }
 
 // One window of the first selected split's test part as JSON (for cross-checks with training/).
@@ -561,7 +696,15 @@ int main(int argc, char** argv) {
   plot->add_option("--samples", samples, "K futures per agent")->capture_default_str();
   plot->add_option("--seed", seed, "sampling seed")->capture_default_str();
 
+  CLI::App* predict = app.add_subcommand("predict", "print a model's raw head, samples and status for one test window");
+  add_common(predict);
+  predict->add_option("--model", model, "one of: " + available_models())->required();
+  predict->add_option("--window", window_index, "test window index (as `windows --dump` counts)")->required();
+  predict->add_option("--samples", samples, "K futures per agent")->capture_default_str();
+  predict->add_option("--seed", seed, "sampling seed")->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
+  if (predict->parsed()) return run_predict(common, model, window_index, samples, seed);
   if (plot->parsed()) return run_plot(common, model, window_index, out_path, samples, seed);
   if (eval->parsed()) return run_eval(common, model, samples, seed, num_seeds, !no_progress && !common.json);
   return run_windows(common, dump_index);

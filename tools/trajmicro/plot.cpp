@@ -47,13 +47,8 @@ struct View {
 
 }  // namespace
 
-std::string plot_scene(const host::HostScene& scene, const host::HostTruth& truth, host::HostPredictor& predictor,
-                       const PlotRequest& request) {
-  auto prediction = std::make_unique<host::HostPrediction>();
-  Status status = predictor.predict(scene, *prediction);
-  if (status != Status::kOk) return std::string("the model rejected the scene: ") + status_name(status);
-  status = sample_futures(scene, *prediction, request.samples, SampleKey{request.seed, request.window_index});
-  if (status != Status::kOk) return std::string("sampling failed: ") + status_name(status);
+std::string plot_scene(const host::HostScene& scene, const host::HostTruth& truth,
+                       const host::HostPrediction& prediction, const PlotRequest& request) {
   const int n = scene.live_agents();
   const double u = request.unit_scale;
 
@@ -66,7 +61,7 @@ std::string plot_scene(const host::HostScene& scene, const host::HostTruth& trut
     double x = scene.positions[i][kObsLen - 1].x, y = scene.positions[i][kObsLen - 1].y;
     double sxx = 0, sxy = 0, syy = 0;
     for (int t = 0; t < kPredLen; ++t) {
-      const StepGaussian& g = prediction->head[t][i];
+      const StepGaussian& g = prediction.head[t][i];
       const double sx = std::exp(g.log_sx), sy = std::exp(g.log_sy), rho = std::tanh(g.rho_raw);
       x += g.mean_dx;
       y += g.mean_dy;
@@ -116,10 +111,10 @@ std::string plot_scene(const host::HostScene& scene, const host::HostTruth& trut
     // Sampled futures.
     cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.18);
     cairo_set_line_width(cr, 1.0);
-    for (int k = 0; k < prediction->num_samples; ++k) {
+    for (int k = 0; k < prediction.num_samples; ++k) {
       cairo_move_to(cr, view.px(scene.positions[i][kObsLen - 1].x * u), view.py(scene.positions[i][kObsLen - 1].y * u));
       for (int t = 0; t < kPredLen; ++t) {
-        cairo_line_to(cr, view.px(prediction->samples[k][i][t].x * u), view.py(prediction->samples[k][i][t].y * u));
+        cairo_line_to(cr, view.px(prediction.samples[k][i][t].x * u), view.py(prediction.samples[k][i][t].y * u));
       }
       cairo_stroke(cr);
     }
@@ -192,7 +187,7 @@ std::string plot_scene(const host::HostScene& scene, const host::HostTruth& trut
   std::snprintf(
       legend, sizeof legend,
       "observed (solid, dots), truth (dashed), mean prediction with 1-sigma position ellipses, %d samples (thin)",
-      prediction->num_samples);
+      prediction.num_samples);
   cairo_show_text(cr, legend);
 
   cairo_destroy(cr);

@@ -16,13 +16,11 @@ struct PlotRequest {
   std::string title;        // model, split, window
   std::string unit;         // "m" or "px"
   float unit_scale = 1.0f;  // model units -> drawn units (10 for SDD pixels)
-  int samples = 20;
-  std::uint64_t seed = 0;
-  std::uint32_t window_index = 0;  // the sampler key's window (as in eval)
 };
 
-// Draws scene + truth + the predictor's output. Returns an empty string on success, else why not.
-std::string plot_scene(const host::HostScene& scene, const host::HostTruth& truth, host::HostPredictor& predictor,
-                       const PlotRequest& request);
+// Draws scene + truth + a prediction with its samples. Returns an empty string on success, else
+// why not.
+std::string plot_scene(const host::HostScene& scene, const host::HostTruth& truth,
+                       const host::HostPrediction& prediction, const PlotRequest& request);
 
 }  // namespace trajmicro::tool

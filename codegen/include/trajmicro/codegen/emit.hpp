@@ -17,9 +17,9 @@ inline constexpr int kMaxCSamples = 1000;  // sample capacity of the C API's pre
 struct EmitOptions {
   std::string name;  // C++ namespace and file stem, e.g. "mcsgcn_sdd_official_16"
   int max_agents = 16;
-  std::string kernels = "ref";  // kernel namespace the code calls: "ref" (scalar reference) or "fast"
-  int c_max_samples = 20;       // sample capacity of <name>_c.h's prediction struct (K = 20: the protocol)
-  std::string spec_label;       // how the header names the spec file (no absolute paths: reproducible)
+  std::string kernels = "fast";  // kernel namespace the code calls: "fast" (hand-tuned) or "ref" (scalar reference)
+  int c_max_samples = 20;        // sample capacity of <name>_c.h's prediction struct (K = 20: the protocol)
+  std::string spec_label;        // how the header names the spec file (no absolute paths: reproducible)
   std::string weights_label;
   std::string weights_sha256;
 };
