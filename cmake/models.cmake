@@ -78,7 +78,7 @@ endfunction()
 
 # The authors' released checkpoints (read from ../shared/checkpoints at build time, never copied).
 trajmicro_register_model(mcsgcn_sdd_official SPEC ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json
-                         CLI_NAME mcsgcn-sdd-official KIND official
+                         CLI_NAME mcsgcn-sdd-official KIND official SPLIT sdd
                          SOURCE "codegen/specs/mcsgcn_sdd_official.json + the authors' SDD checkpoint")
 foreach(split eth hotel univ zara1 zara2)
   trajmicro_register_model(sgcn_${split}_official SPEC ${PROJECT_SOURCE_DIR}/codegen/specs/sgcn_${split}_official.json

@@ -198,6 +198,25 @@ add_test(NAME cli.malformed_line_skipped
          COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:trajmicro>;eval;--model;cv;--data;${PROJECT_SOURCE_DIR}/tests/data/malformed"
                  "-DEXPECT=1 malformed line\\(s\\) skipped.*crossing.txt:5:.*malformed +[1-9][0-9]* " -DEXIT_CODE=0
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
+# `models` lists the shipped models and, with --data, evaluates each (here on the synthetic scenes).
+add_test(NAME cli.models_list COMMAND trajmicro models)
+set_tests_properties(cli.models_list PROPERTIES PASS_REGULAR_EXPRESSION "model +split +architecture.*cv, cv-gauss")
+if(TARGET trajmicro-codegen)
+  add_test(NAME cli.models_on_synthetic_scenes COMMAND trajmicro models --data ${synthetic} --no-progress)
+  set_tests_properties(cli.models_on_synthetic_scenes PROPERTIES
+    PASS_REGULAR_EXPRESSION "sgcn +eth +deployable = published +[0-9]+ +[0-9.]+ +[0-9.]+ +- +m.*sgcn +zara2 +deployable")
+endif()
+# `plot` draws the synthetic scenes too, and has no --json (`predict --json` prints the numbers).
+if(TARGET PkgConfig::Cairo)
+  add_test(NAME cli.plot_synthetic
+           COMMAND trajmicro plot --model cv-gauss --data ${synthetic} --window 3 --out ${CMAKE_CURRENT_BINARY_DIR}/synthetic_3.png)
+  set_tests_properties(cli.plot_synthetic PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*synthetic_3\\.png")
+endif()
+set(cli_plot_has_no_json "$<TARGET_FILE:trajmicro>;plot;--model;cv;--data;${synthetic};--window;3;--out;x.png;--json")
+set(cli_plot_has_no_json_expect "not expected: --json")
+add_test(NAME cli.message_plot_has_no_json
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${cli_plot_has_no_json}" "-DEXPECT=${cli_plot_has_no_json_expect}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
 # `predict` prints the raw head, the samples and the status of one window as JSON.
 add_test(NAME cli.predict_json
          COMMAND trajmicro predict --model cv-gauss --data ${synthetic} --window 3 --samples 4 --json)

@@ -1,4 +1,4 @@
-add_executable(trajmicro main.cpp generated_models.cpp)
+add_executable(trajmicro main.cpp generated_models.cpp published.cpp)
 target_link_libraries(trajmicro PRIVATE trajmicro_host trajmicro_models_host nlohmann_json::nlohmann_json CLI11::CLI11)
 # `trajmicro plot` draws with cairo (Debian's libcairo2-dev); cross builds have no target cairo.
 if(TARGET PkgConfig::Cairo)

@@ -22,14 +22,14 @@ class GeneratedPredictor {
   std::unique_ptr<Workspace> workspace_ = std::make_unique<Workspace>();  // the arena: megabytes at 128 agents
 };
 
-#define TRAJMICRO_GENERATED(ns, model_name, split_name, source_text)                                                  \
-  GeneratedModel {                                                                                                    \
-    model_name, split_name, models::ns::kCoordinateDivisor, source_text, models::ns::kProtocol, models::ns::kSampler, \
-        [] {                                                                                                          \
-          static_assert(models::ns::kMaxAgents == host::kHostMaxAgents, "the tool's models take host scenes");        \
-          using Model = GeneratedPredictor<models::ns::Workspace, &models::ns::predict<host::kHostMaxSamples>>;       \
-          return std::unique_ptr<host::HostPredictor>(new host::PredictorAdapter<Model>(Model()));                    \
-        }                                                                                                             \
+#define TRAJMICRO_GENERATED(ns, model_name, split_name, source_text)                                              \
+  GeneratedModel {                                                                                                \
+    model_name, split_name, models::ns::kModel, models::ns::kFamily, models::ns::kCoordinateDivisor, source_text, \
+        models::ns::kProtocol, models::ns::kSampler, [] {                                                         \
+          static_assert(models::ns::kMaxAgents == host::kHostMaxAgents, "the tool's models take host scenes");    \
+          using Model = GeneratedPredictor<models::ns::Workspace, &models::ns::predict<host::kHostMaxSamples>>;   \
+          return std::unique_ptr<host::HostPredictor>(new host::PredictorAdapter<Model>(Model()));                \
+        }                                                                                                         \
   }
 
 std::vector<GeneratedModel> build_list() {

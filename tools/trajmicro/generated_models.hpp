@@ -15,6 +15,8 @@ namespace trajmicro::tool {
 struct GeneratedModel {
   std::string name;          // the --model value
   std::string split;         // the split whose training data made it ("" if any split may use it)
+  std::string model;         // the generated model's kModel (the architecture: "sgcn", "multiclass-sgcn")
+  std::string family;        // its kFamily
   float coordinate_divisor;  // model units = data units / this (must match the data's protocol)
   std::string source;        // spec file and weights, for the output
   std::string protocol;      // the generated model's kProtocol

@@ -4,6 +4,7 @@
 //   trajmicro windows --data <dir> [--split s ...] [--json] [--dump K]
 //   trajmicro plot    --model <name> --data <dir> [--split s] --window K --out scene.png|svg
 //                     [--samples 20] [--seed S]
+//   trajmicro models  [--data <root>] [--samples 20] [--seed S] [--json]
 //   trajmicro predict --model <name> --data <dir> [--split s] --window K [--samples 20] [--seed S]
 //                     [--json]
 // --data takes the eth-ucy folder (all five leave-one-out splits, or those named by --split), one
@@ -22,6 +23,7 @@
 
 #include "generated_models.hpp"
 #include "plot.hpp"
+#include "published.hpp"
 #include "trajmicro/constant_velocity.hpp"
 #include "trajmicro/host/dataset.hpp"
 #include "trajmicro/host/evaluate.hpp"
@@ -582,6 +584,152 @@ int run_predict(const CommonArgs& args, const std::string& model, long index, in
   return ok ? 0 : 1;
 }
 
+// "deployable = published: ..." -> "deployable = published": the protocol's label for a table.
+std::string protocol_label(const std::string& protocol) { return protocol.substr(0, protocol.find(':')); }
+
+// One row of `models --data`: a shipped model evaluated on one benchmark split.
+struct ModelRow {
+  const tool::GeneratedModel* model;
+  SplitMetrics metrics;
+  const char* unit;
+};
+
+// Where model `m`'s benchmark split lives under `root` (root/eth-ucy/<split>, root/sdd), or, when
+// root is itself a split folder (the synthetic scenes), root for every model.
+std::optional<SplitSource> benchmark_split(const fs::path& root, const tool::GeneratedModel& m) {
+  std::error_code ec;
+  if (fs::is_directory(root / "test", ec)) {
+    const DataSelection sel = select_data(root, {});
+    if (sel.splits.empty()) return std::nullopt;
+    return sel.splits.front();
+  }
+  const bool eth_ucy = std::find(kEthUcySplits.begin(), kEthUcySplits.end(), m.split) != kEthUcySplits.end();
+  const fs::path dir = eth_ucy ? root / "eth-ucy" / m.split : root / m.split;
+  if (m.split.empty() || !fs::is_directory(dir / "test", ec)) return std::nullopt;
+  return SplitSource{m.split, dir, m.split == "sdd" ? DatasetFormat::kSdd : DatasetFormat::kEthUcy};
+}
+
+void print_models_list() {
+  std::printf("%-22s %-6s %-16s %-7s %s\n", "model", "split", "architecture", "family", "weights");
+  for (const auto& m : tool::generated_models()) {
+    std::printf("%-22s %-6s %-16s %-7s %s\n", m.name.c_str(), m.split.empty() ? "any" : m.split.c_str(),
+                m.model.c_str(), m.family.c_str(), m.source.c_str());
+  }
+  std::printf("cv, cv-gauss: the constant-velocity baselines (any split)\n");
+}
+
+// The ETH/UCY mean of one model's rows, when it has all five splits.
+std::optional<SplitMetrics> eth_ucy_average(const std::vector<ModelRow>& rows, const std::string& name) {
+  std::vector<SplitMetrics> splits;
+  for (const auto& r : rows) {
+    if (r.model->name == name &&
+        std::find(kEthUcySplits.begin(), kEthUcySplits.end(), r.metrics.split) != kEthUcySplits.end())
+      splits.push_back(r.metrics);
+  }
+  if (splits.size() != kEthUcySplits.size()) return std::nullopt;
+  return average_of_splits(splits, "avg");
+}
+
+// `split`: the model's own split (on the synthetic scenes, which weights ran).
+void print_model_row(const std::string& name, const std::string& split, const std::string& model,
+                     const std::string& protocol, const SplitMetrics& m, const char* unit, bool synthetic) {
+  const tool::PublishedResult* paper = synthetic ? nullptr : tool::published_result(model, m.split);
+  char paper_text[32] = "-";
+  if (paper != nullptr) std::snprintf(paper_text, sizeof paper_text, "%.2f / %.2f", paper->ade, paper->fde);
+  std::printf("%-22s %-6s %-24s %8zu %9.3f %9.3f  %-13s %-4s %7.1f\n", name.c_str(), split.c_str(),
+              protocol_label(protocol).c_str(), m.windows, m.best_ade, m.best_fde, paper_text, unit, m.wall_seconds);
+}
+
+// Every shipped generated model on its benchmark test split under `root` (or on the synthetic
+// scenes root holds), one table with the papers' numbers beside; without root, the list.
+int run_models(const std::string& root, int samples, std::uint64_t seed, bool json, bool progress) {
+  if (root.empty()) {
+    print_models_list();
+    return 0;
+  }
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) {
+    std::fprintf(stderr, "models: %s: no such folder\n", root.c_str());
+    return 2;
+  }
+  const bool synthetic = fs::is_directory(fs::path(root) / "test", ec);
+  std::vector<ModelRow> rows;
+  std::vector<std::string> skipped;
+  for (const auto& m : tool::generated_models()) {
+    const std::optional<SplitSource> src = benchmark_split(root, m);
+    if (!src) {
+      skipped.push_back(m.name + " (" + m.split + ")");
+      continue;
+    }
+    WindowOptions wopt;
+    wopt.coordinate_divisor = m.coordinate_divisor;  // the model's units (SDD: pixels / 10)
+    const SplitData test = load_part(*src, "test", wopt, MalformedPolicy::kSkipAndReport);
+    if (!test.ok) return 1;
+    if (progress)
+      std::fprintf(stderr, "models: %s on %s (%zu windows)\n", m.name.c_str(), src->name.c_str(), test.windows.size());
+    ProgressBar bar(progress && isatty(2) != 0, m.name + "/" + src->name);
+    EvalOptions eopt;
+    eopt.samples = samples;
+    eopt.seed = seed;
+    eopt.metric_scale = m.coordinate_divisor;
+    eopt.progress = [&bar](std::size_t done, std::size_t total) { bar.update(done, total); };
+    auto predictor = m.make();
+    rows.push_back(ModelRow{&m, evaluate_split(*predictor, test, eopt), m.split == "sdd" && !synthetic ? "px" : "m"});
+  }
+  if (json) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::array();
+    for (const auto& r : rows) {
+      nlohmann::ordered_json j = {{"model", r.model->name},
+                                  {"split", r.metrics.split},
+                                  {"architecture", r.model->model},
+                                  {"protocol", r.model->protocol},
+                                  {"sampler", r.model->sampler},
+                                  {"windows", r.metrics.windows},
+                                  {"best_of_k.ade", r.metrics.best_ade},
+                                  {"best_of_k.fde", r.metrics.best_fde},
+                                  {"unit", r.unit}};
+      if (const tool::PublishedResult* paper =
+              synthetic ? nullptr : tool::published_result(r.model->model, r.metrics.split))
+        j["paper"] = {{"best_of_k.ade", paper->ade}, {"best_of_k.fde", paper->fde}, {"source", paper->source}};
+      out.push_back(j);
+    }
+    std::printf("%s\n", out.dump(2).c_str());
+    return 0;
+  }
+  std::printf("every shipped model on its benchmark test split%s | K = %d samples, seed %llu | best-of-K\n",
+              synthetic ? " (here: every model's weights on the synthetic scenes, no paper numbers)" : "", samples,
+              static_cast<unsigned long long>(seed));
+  std::printf("%-22s %-6s %-24s %8s %9s %9s  %-13s %-4s %7s\n", "model", "split", "protocol", "windows", "minADE",
+              "minFDE", "paper", "unit", "wall_s");
+  std::vector<std::string> protocols, samplers, papers;
+  auto note = [](std::vector<std::string>& list, const std::string& text) {
+    if (std::find(list.begin(), list.end(), text) == list.end()) list.push_back(text);
+  };
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const ModelRow& r = rows[i];
+    print_model_row(r.model->name, r.model->split, r.model->model, r.model->protocol, r.metrics, r.unit, synthetic);
+    note(protocols, r.model->protocol);
+    note(samplers, r.model->sampler);
+    if (const tool::PublishedResult* paper = tool::published_result(r.model->model, r.metrics.split);
+        paper && !synthetic)
+      note(papers, paper->source);
+    const bool last_of_model = i + 1 == rows.size() || rows[i + 1].model->name != r.model->name;
+    if (!last_of_model) continue;
+    if (const auto avg = eth_ucy_average(rows, r.model->name); avg && !synthetic) {
+      print_model_row(r.model->name, "avg", r.model->model, r.model->protocol, *avg, "m", synthetic);
+    }
+  }
+  for (const auto& p : protocols) std::printf("protocol: %s\n", p.c_str());
+  for (const auto& p : samplers) std::printf("sampler: %s\n", p.c_str());
+  for (const auto& p : papers) std::printf("paper: %s\n", p.c_str());
+  if (!skipped.empty()) {
+    std::string list;
+    for (const auto& name : skipped) list += (list.empty() ? "" : ", ") + name;
+    std::printf("no benchmark data under %s for: %s\n", root.c_str(), list.c_str());
+  }
+  return 0;
+}
+
 // One window of the first selected split's test part as JSON (for cross-checks with training/).
 int dump_window(const SplitSource& src, const CommonArgs& args, MalformedPolicy policy, long index) {
   const SplitData d = load_part(src, "test", window_options_for(src.format, args.sdd_divisor), policy);
@@ -663,17 +811,17 @@ int main(int argc, char** argv) {
   int num_seeds = 1;
   bool no_progress = false;
 
-  auto add_common = [&](CLI::App* sub) {
+  auto add_common = [&](CLI::App* sub, bool json) {
     sub->add_option("--data", common.data, "eth-ucy folder, one split folder, or sdd folder")->required();
     sub->add_option("--split", common.splits, "ETH/UCY split(s): eth hotel univ zara1 zara2");
-    sub->add_flag("--json", common.json, "machine-readable output (one JSON object)");
+    if (json) sub->add_flag("--json", common.json, "machine-readable output (one JSON object)");
     sub->add_flag("--strict", common.strict, "fail on the first malformed data line instead of skipping it");
     sub->add_option("--sdd-divisor", common.sdd_divisor, "SDD coordinate divisor (published protocol: 10)")
         ->check(CLI::PositiveNumber);
   };
 
   CLI::App* eval = app.add_subcommand("eval", "evaluate a model on benchmark test splits");
-  add_common(eval);
+  add_common(eval, true);
   eval->add_option("--model", model, "one of: " + available_models())->required();
   eval->add_option("--samples", samples, "K futures per agent")->capture_default_str();
   eval->add_option("--seed", seed, "sampling seed (first seed with --seeds)")->capture_default_str();
@@ -681,13 +829,13 @@ int main(int argc, char** argv) {
   eval->add_flag("--no-progress", no_progress, "never draw the progress bar");
 
   CLI::App* windows = app.add_subcommand("windows", "count scene windows and agents per split");
-  add_common(windows);
+  add_common(windows, true);
   long dump_index = -1;
   windows->add_option("--dump", dump_index, "print window K of the (first) test split as JSON")
       ->check(CLI::NonNegativeNumber);
 
   CLI::App* plot = app.add_subcommand("plot", "draw one test window with a model's predicted distribution");
-  add_common(plot);
+  add_common(plot, false);  // the numbers of a window: `predict --json`
   std::string out_path;
   long window_index = 0;
   plot->add_option("--model", model, "one of: " + available_models())->required();
@@ -697,13 +845,26 @@ int main(int argc, char** argv) {
   plot->add_option("--seed", seed, "sampling seed")->capture_default_str();
 
   CLI::App* predict = app.add_subcommand("predict", "print a model's raw head, samples and status for one test window");
-  add_common(predict);
+  add_common(predict, true);
   predict->add_option("--model", model, "one of: " + available_models())->required();
   predict->add_option("--window", window_index, "test window index (as `windows --dump` counts)")->required();
   predict->add_option("--samples", samples, "K futures per agent")->capture_default_str();
   predict->add_option("--seed", seed, "sampling seed")->capture_default_str();
 
+  CLI::App* models = app.add_subcommand(
+      "models", "list the shipped generated models; with --data, evaluate each on its benchmark test split");
+  std::string data_root;
+  bool models_json = false;
+  models->add_option("--data", data_root,
+                     "folder holding eth-ucy/ and sdd/ (e.g. ../shared/data), or one split folder such as "
+                     "tests/data/synthetic");
+  models->add_option("--samples", samples, "K futures per agent")->capture_default_str();
+  models->add_option("--seed", seed, "sampling seed")->capture_default_str();
+  models->add_flag("--json", models_json, "machine-readable output (one JSON array)");
+  models->add_flag("--no-progress", no_progress, "print no progress");
+
   CLI11_PARSE(app, argc, argv);
+  if (models->parsed()) return run_models(data_root, samples, seed, models_json, !no_progress && !models_json);
   if (predict->parsed()) return run_predict(common, model, window_index, samples, seed);
   if (plot->parsed()) return run_plot(common, model, window_index, out_path, samples, seed);
   if (eval->parsed()) return run_eval(common, model, samples, seed, num_seeds, !no_progress && !common.json);

@@ -7,10 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <memory>
 #include <vector>
 
-#include "trajmicro/sampling.hpp"
+#include "trajmicro/host/dataset.hpp"
 
 namespace trajmicro::tool {
 namespace {
@@ -19,14 +18,57 @@ struct Rgb {
   double r, g, b;
 };
 
-// Evenly spaced hues at fixed saturation and value: distinct colours for any agent count.
-Rgb agent_colour(int i, int n) {
-  const double h = std::fmod(static_cast<double>(i) / std::max(n, 1) * 6.0 + 0.3, 6.0);
-  const double s = 0.75, v = 0.85, c = v * s, x = c * (1 - std::fabs(std::fmod(h, 2.0) - 1)), m = v - c;
-  const int sector = static_cast<int>(h);
-  const Rgb table[6] = {{c, x, 0}, {x, c, 0}, {0, c, x}, {0, x, c}, {x, 0, c}, {c, 0, x}};
-  const Rgb base = table[sector % 6];
-  return {base.r + m, base.g + m, base.b + m};
+// 26 colours told apart on white (Kelly's contrast set without white, black and the palest,
+// then six more), strong ones first: one per agent of the largest SDD window.
+constexpr Rgb kPalette[] = {{0.745, 0.000, 0.196}, {0.000, 0.404, 0.647}, {0.000, 0.533, 0.337}, {0.953, 0.518, 0.000},
+                            {0.529, 0.337, 0.573}, {0.533, 0.176, 0.090}, {0.553, 0.714, 0.000}, {0.376, 0.306, 0.592},
+                            {0.702, 0.267, 0.424}, {0.886, 0.345, 0.133}, {0.169, 0.239, 0.149}, {0.396, 0.271, 0.133},
+                            {0.518, 0.518, 0.510}, {0.902, 0.561, 0.675}, {0.976, 0.576, 0.475}, {0.965, 0.651, 0.000},
+                            {0.000, 0.545, 0.545}, {0.106, 0.106, 0.561}, {0.780, 0.082, 0.522}, {0.196, 0.804, 0.196},
+                            {0.631, 0.792, 0.945}, {0.761, 0.698, 0.502}, {0.863, 0.827, 0.000}, {0.400, 0.000, 0.000},
+                            {0.000, 0.250, 0.400}, {0.600, 0.400, 0.000}};
+constexpr int kPaletteSize = static_cast<int>(sizeof kPalette / sizeof kPalette[0]);
+
+Rgb agent_colour(int i) { return kPalette[i % kPaletteSize]; }
+Rgb darker(Rgb c, double f) { return {c.r * f, c.g * f, c.b * f}; }
+
+// Marker shape per agent class (the published order: Cart, Skater, Bus, Car, Pedestrian, Biker);
+// no class (ETH/UCY): a circle, like pedestrians.
+enum class Marker { kCircle, kTriangle, kSquare, kDiamond, kPentagon, kCross };
+Marker class_marker(int class_id) {
+  switch (class_id) {
+    case 0: return Marker::kSquare;    // Cart
+    case 1: return Marker::kDiamond;   // Skater
+    case 2: return Marker::kPentagon;  // Bus
+    case 3: return Marker::kCross;     // Car
+    case 5: return Marker::kTriangle;  // Biker
+    default: return Marker::kCircle;   // Pedestrian, or no class
+  }
+}
+
+void polygon(cairo_t* cr, double x, double y, double r, int sides, double turn) {
+  for (int k = 0; k < sides; ++k) {
+    const double a = turn + 2 * M_PI * k / sides;
+    k == 0 ? cairo_move_to(cr, x + r * std::sin(a), y - r * std::cos(a))
+           : cairo_line_to(cr, x + r * std::sin(a), y - r * std::cos(a));
+  }
+  cairo_close_path(cr);
+}
+
+// A filled marker of radius r (the cross is drawn as a thick plus).
+void marker(cairo_t* cr, Marker m, double x, double y, double r) {
+  switch (m) {
+    case Marker::kCircle: cairo_arc(cr, x, y, r, 0, 2 * M_PI); break;
+    case Marker::kTriangle: polygon(cr, x, y, 1.25 * r, 3, 0); break;
+    case Marker::kSquare: cairo_rectangle(cr, x - 0.9 * r, y - 0.9 * r, 1.8 * r, 1.8 * r); break;
+    case Marker::kDiamond: polygon(cr, x, y, 1.25 * r, 4, 0); break;
+    case Marker::kPentagon: polygon(cr, x, y, 1.2 * r, 5, 0); break;
+    case Marker::kCross:
+      cairo_rectangle(cr, x - 1.2 * r, y - 0.4 * r, 2.4 * r, 0.8 * r);
+      cairo_rectangle(cr, x - 0.4 * r, y - 1.2 * r, 0.8 * r, 2.4 * r);
+      break;
+  }
+  cairo_fill(cr);
 }
 
 // A 1, 2 or 5 times a power of ten, about a fifth of `span`.
@@ -39,23 +81,111 @@ double nice_length(double span) {
   return p;
 }
 
-struct View {
-  double min_x, min_y, scale, margin, height;
-  double px(double x) const { return margin + (x - min_x) * scale; }
-  double py(double y) const { return height - margin - (y - min_y) * scale; }  // y up
+struct Box {
+  double min_x = 1e300, max_x = -1e300, min_y = 1e300, max_y = -1e300;
+  void extend(double x, double y) {
+    min_x = std::min(min_x, x);
+    max_x = std::max(max_x, x);
+    min_y = std::min(min_y, y);
+    max_y = std::max(max_y, y);
+  }
+  double span() const { return std::max({max_x - min_x, max_y - min_y, 1e-6}); }
 };
+
+// Scene units -> pixels: the box centred in the plot area, one scale for x and y, y up.
+struct View {
+  double cx, cy, scale, area_x, area_y, area_size;
+  double px(double x) const { return area_x + area_size / 2 + (x - cx) * scale; }
+  double py(double y) const { return area_y + area_size / 2 - (y - cy) * scale; }
+};
+
+// The position covariance of each future step (the sum of the independent step covariances).
+struct Ellipse {
+  double cx, cy, sxx, sxy, syy;
+  // Semi-axes and rotation of the 1-sigma ellipse.
+  void axes(double* a, double* b, double* angle) const {
+    const double tr = sxx + syy, det = sxx * syy - sxy * sxy;
+    const double root = std::sqrt(std::max(tr * tr / 4 - det, 0.0));
+    *a = std::sqrt(tr / 2 + root);
+    *b = std::sqrt(std::max(tr / 2 - root, 0.0));
+    *angle = 0.5 * std::atan2(2 * sxy, sxx - syy);
+  }
+};
+
+constexpr double kWidth = 1240, kHeight = 960, kHeader = 64, kMargin = 24, kLegendWidth = 300;
+
+void draw_legend(cairo_t* cr, const host::HostScene& scene, double x0, double y0) {
+  const Rgb ink{0.15, 0.15, 0.15};
+  cairo_set_font_size(cr, 14);
+  double y = y0;
+  auto line_sample = [&](const char* label, double width, double alpha, bool dashed) {
+    cairo_set_source_rgba(cr, ink.r, ink.g, ink.b, alpha);
+    cairo_set_line_width(cr, width);
+    const double dash[] = {7.0, 4.0};
+    cairo_set_dash(cr, dash, dashed ? 2 : 0, 0);
+    cairo_move_to(cr, x0, y);
+    cairo_line_to(cr, x0 + 44, y);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0);
+    cairo_set_source_rgb(cr, ink.r, ink.g, ink.b);
+    cairo_move_to(cr, x0 + 56, y + 5);
+    cairo_show_text(cr, label);
+    y += 26;
+  };
+  cairo_set_source_rgb(cr, ink.r, ink.g, ink.b);
+  cairo_move_to(cr, x0, y);
+  cairo_show_text(cr, "Lines (colour: agent)");
+  y += 26;
+  line_sample("observed 3.2 s", 3.0, 1.0, false);
+  line_sample("true future", 2.2, 1.0, true);
+  line_sample("predicted mean", 2.0, 0.9, false);
+  line_sample("sampled futures", 1.0, 0.35, false);
+  // The uncertainty: a shaded 1-sigma ellipse (a new path: the text left a current point).
+  cairo_new_path(cr);
+  cairo_save(cr);
+  cairo_translate(cr, x0 + 22, y);
+  cairo_scale(cr, 20, 9);
+  cairo_arc(cr, 0, 0, 1, 0, 2 * M_PI);
+  cairo_restore(cr);
+  cairo_set_source_rgba(cr, ink.r, ink.g, ink.b, 0.12);
+  cairo_fill_preserve(cr);
+  cairo_set_source_rgba(cr, ink.r, ink.g, ink.b, 0.5);
+  cairo_set_line_width(cr, 1.0);
+  cairo_stroke(cr);
+  cairo_move_to(cr, x0 + 56, y + 5);
+  cairo_set_source_rgb(cr, ink.r, ink.g, ink.b);
+  cairo_show_text(cr, "1-sigma position, each step");
+  y += 40;
+
+  // The classes present (markers at the observed steps).
+  bool present[kNumAgentClasses + 1] = {};
+  for (int i = 0; i < scene.live_agents(); ++i) {
+    const int c = scene.class_ids[i];
+    present[c >= 0 && c < kNumAgentClasses ? c : kNumAgentClasses] = true;
+  }
+  cairo_move_to(cr, x0, y);
+  cairo_show_text(cr, "Markers (observed steps)");
+  y += 26;
+  for (int c = 0; c <= kNumAgentClasses; ++c) {
+    if (!present[c]) continue;
+    cairo_set_source_rgb(cr, ink.r, ink.g, ink.b);
+    marker(cr, class_marker(c < kNumAgentClasses ? c : -1), x0 + 22, y, 6);
+    cairo_move_to(cr, x0 + 56, y + 5);
+    cairo_show_text(cr, c < kNumAgentClasses ? host::agent_class_name(c) : "agent (no class in the data)");
+    y += 24;
+  }
+}
 
 }  // namespace
 
 std::string plot_scene(const host::HostScene& scene, const host::HostTruth& truth,
                        const host::HostPrediction& prediction, const PlotRequest& request) {
+  const std::filesystem::path out(request.out_path);
+  const bool svg = out.extension() == ".svg";
+  if (!svg && out.extension() != ".png") return "--out must end in .png or .svg";
   const int n = scene.live_agents();
   const double u = request.unit_scale;
 
-  // Predicted mean positions and position covariances (sums of the independent step covariances).
-  struct Ellipse {
-    double cx, cy, sxx, sxy, syy;
-  };
   std::vector<std::vector<Ellipse>> mean_path(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     double x = scene.positions[i][kObsLen - 1].x, y = scene.positions[i][kObsLen - 1].y;
@@ -72,123 +202,142 @@ std::string plot_scene(const host::HostScene& scene, const host::HostTruth& trut
     }
   }
 
-  // View: everything observed, true and predicted (samples excluded: a wide tail would shrink the
-  // scene), plus a margin.
-  double min_x = 1e300, max_x = -1e300, min_y = 1e300, max_y = -1e300;
-  auto extend = [&](double x, double y) {
-    min_x = std::min(min_x, x);
-    max_x = std::max(max_x, x);
-    min_y = std::min(min_y, y);
-    max_y = std::max(max_y, y);
-  };
+  // The view: observed, true and predicted tracks with their 1-sigma ellipses; samples widen it
+  // up to 1.5 times (a wild sample must not shrink the scene: what falls outside is clipped).
+  Box core, all;
   for (int i = 0; i < n; ++i) {
-    for (int t = 0; t < kObsLen; ++t) extend(scene.positions[i][t].x * u, scene.positions[i][t].y * u);
+    for (int t = 0; t < kObsLen; ++t) core.extend(scene.positions[i][t].x * u, scene.positions[i][t].y * u);
     for (int t = 0; t < kPredLen; ++t) {
-      extend(truth.future[i][t].x * u, truth.future[i][t].y * u);
+      core.extend(truth.future[i][t].x * u, truth.future[i][t].y * u);
       const Ellipse& e = mean_path[static_cast<std::size_t>(i)][static_cast<std::size_t>(t)];
-      extend(e.cx, e.cy);
+      double a, b, angle;
+      e.axes(&a, &b, &angle);
+      core.extend(e.cx - a, e.cy - a);
+      core.extend(e.cx + a, e.cy + a);
     }
   }
-  const double span = std::max({max_x - min_x, max_y - min_y, 1e-6});
-  const double size = 900, margin = 60;
-  const View view{min_x - 0.05 * span, min_y - 0.05 * span, (size - 2 * margin) / (1.1 * span), margin, size};
+  all = core;
+  for (int k = 0; k < prediction.num_samples; ++k) {
+    for (int i = 0; i < n; ++i) {
+      for (int t = 0; t < kPredLen; ++t)
+        all.extend(prediction.samples[k][i][t].x * u, prediction.samples[k][i][t].y * u);
+    }
+  }
+  const double grow = std::min(all.span() / core.span(), 1.5);
+  const double span = core.span() * grow * 1.1;
+  const double area = kHeight - kHeader - 2 * kMargin;
+  const View view{
+      0.5 * (core.min_x + core.max_x), 0.5 * (core.min_y + core.max_y), area / span, kMargin, kHeader + kMargin, area};
 
-  const std::filesystem::path out(request.out_path);
-  const bool svg = out.extension() == ".svg";
-  if (!svg && out.extension() != ".png") return "--out must end in .png or .svg";
   cairo_surface_t* surface =
-      svg ? cairo_svg_surface_create(request.out_path.c_str(), size, size)
-          : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(size), static_cast<int>(size));
+      svg ? cairo_svg_surface_create(request.out_path.c_str(), kWidth, kHeight)
+          : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(kWidth), static_cast<int>(kHeight));
   cairo_t* cr = cairo_create(surface);
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
 
+  // The plot area: framed, everything inside clipped to it.
+  cairo_rectangle(cr, view.area_x, view.area_y, area, area);
+  cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
+  cairo_set_line_width(cr, 1);
+  cairo_stroke_preserve(cr);
+  cairo_save(cr);
+  cairo_clip(cr);
+  auto move = [&](double x, double y) { cairo_move_to(cr, view.px(x * u), view.py(y * u)); };
+  auto line = [&](double x, double y) { cairo_line_to(cr, view.px(x * u), view.py(y * u)); };
+  // Back to front: uncertainty, samples, then each agent's lines and markers.
   for (int i = 0; i < n; ++i) {
-    const Rgb c = agent_colour(i, n);
-    const auto& path = mean_path[static_cast<std::size_t>(i)];
-    // Sampled futures.
-    cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.18);
-    cairo_set_line_width(cr, 1.0);
-    for (int k = 0; k < prediction.num_samples; ++k) {
-      cairo_move_to(cr, view.px(scene.positions[i][kObsLen - 1].x * u), view.py(scene.positions[i][kObsLen - 1].y * u));
-      for (int t = 0; t < kPredLen; ++t) {
-        cairo_line_to(cr, view.px(prediction.samples[k][i][t].x * u), view.py(prediction.samples[k][i][t].y * u));
-      }
-      cairo_stroke(cr);
-    }
-    // 1-sigma ellipses of the position at each future step.
-    cairo_set_line_width(cr, 1.2);
-    for (const Ellipse& e : path) {
-      const double tr = e.sxx + e.syy, det = e.sxx * e.syy - e.sxy * e.sxy;
-      const double root = std::sqrt(std::max(tr * tr / 4 - det, 0.0));
-      const double l1 = tr / 2 + root, l2 = std::max(tr / 2 - root, 0.0);
-      const double angle = std::atan2(l1 - e.sxx, e.sxy == 0 ? 1e-300 : e.sxy);
-      const double a = std::sqrt(l1) * view.scale, b = std::sqrt(l2) * view.scale;
-      if (!(a > 0.3) || !std::isfinite(a) || !std::isfinite(b)) continue;
+    const Rgb c = agent_colour(i);
+    for (const Ellipse& e : mean_path[static_cast<std::size_t>(i)]) {
+      double a, b, angle;
+      e.axes(&a, &b, &angle);
+      if (!std::isfinite(a) || !std::isfinite(b) || a * view.scale < 0.5) continue;
+      cairo_new_path(cr);
       cairo_save(cr);
       cairo_translate(cr, view.px(e.cx), view.py(e.cy));
-      cairo_rotate(cr, -(e.sxy == 0 ? (e.sxx >= e.syy ? 0.0 : M_PI / 2) : angle));
-      cairo_scale(cr, a, std::max(b, 0.3));
+      cairo_rotate(cr, -angle);
+      cairo_scale(cr, a * view.scale, std::max(b * view.scale, 0.5));
       cairo_arc(cr, 0, 0, 1, 0, 2 * M_PI);
       cairo_restore(cr);
-      cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.55);
+      cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.06);
+      cairo_fill_preserve(cr);
+      cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.3);
+      cairo_set_line_width(cr, 0.8);
       cairo_stroke(cr);
     }
-    // Predicted mean trajectory.
-    cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.9);
-    cairo_set_line_width(cr, 1.5);
-    cairo_move_to(cr, view.px(scene.positions[i][kObsLen - 1].x * u), view.py(scene.positions[i][kObsLen - 1].y * u));
-    for (const Ellipse& e : path) cairo_line_to(cr, view.px(e.cx), view.py(e.cy));
-    cairo_stroke(cr);
-    // True future, dashed.
-    const double dash[] = {6.0, 4.0};
-    cairo_set_dash(cr, dash, 2, 0);
-    cairo_set_source_rgb(cr, c.r * 0.7, c.g * 0.7, c.b * 0.7);
-    cairo_set_line_width(cr, 2.0);
-    cairo_move_to(cr, view.px(scene.positions[i][kObsLen - 1].x * u), view.py(scene.positions[i][kObsLen - 1].y * u));
-    for (int t = 0; t < kPredLen; ++t)
-      cairo_line_to(cr, view.px(truth.future[i][t].x * u), view.py(truth.future[i][t].y * u));
-    cairo_stroke(cr);
-    cairo_set_dash(cr, nullptr, 0, 0);
-    // Observed track, solid, with a dot per observed step.
-    cairo_set_source_rgb(cr, c.r * 0.6, c.g * 0.6, c.b * 0.6);
-    cairo_set_line_width(cr, 2.5);
-    for (int t = 0; t < kObsLen; ++t) {
-      const double x = view.px(scene.positions[i][t].x * u), y = view.py(scene.positions[i][t].y * u);
-      t == 0 ? cairo_move_to(cr, x, y) : cairo_line_to(cr, x, y);
-    }
-    cairo_stroke(cr);
-    for (int t = 0; t < kObsLen; ++t) {
-      cairo_arc(cr, view.px(scene.positions[i][t].x * u), view.py(scene.positions[i][t].y * u), 2.5, 0, 2 * M_PI);
-      cairo_fill(cr);
+  }
+  for (int i = 0; i < n; ++i) {
+    const Rgb c = agent_colour(i);
+    cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.35);
+    cairo_set_line_width(cr, 1.0);
+    for (int k = 0; k < prediction.num_samples; ++k) {
+      move(scene.positions[i][kObsLen - 1].x, scene.positions[i][kObsLen - 1].y);
+      for (int t = 0; t < kPredLen; ++t) line(prediction.samples[k][i][t].x, prediction.samples[k][i][t].y);
+      cairo_stroke(cr);
     }
   }
+  for (int i = 0; i < n; ++i) {
+    const Rgb c = agent_colour(i), dark = darker(c, 0.7);
+    const Point& last = scene.positions[i][kObsLen - 1];
+    cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.9);
+    cairo_set_line_width(cr, 2.0);
+    move(last.x, last.y);
+    for (const Ellipse& e : mean_path[static_cast<std::size_t>(i)]) cairo_line_to(cr, view.px(e.cx), view.py(e.cy));
+    cairo_stroke(cr);
+    const double dash[] = {7.0, 4.0};
+    cairo_set_dash(cr, dash, 2, 0);
+    cairo_set_source_rgb(cr, dark.r, dark.g, dark.b);
+    cairo_set_line_width(cr, 2.2);
+    move(last.x, last.y);
+    for (int t = 0; t < kPredLen; ++t) line(truth.future[i][t].x, truth.future[i][t].y);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0);
+    cairo_set_line_width(cr, 3.0);
+    for (int t = 0; t < kObsLen; ++t) {
+      t == 0 ? move(scene.positions[i][t].x, scene.positions[i][t].y)
+             : line(scene.positions[i][t].x, scene.positions[i][t].y);
+    }
+    cairo_stroke(cr);
+    const Marker m = class_marker(scene.class_ids[i]);
+    for (int t = 0; t < kObsLen; ++t) {
+      marker(cr, m, view.px(scene.positions[i][t].x * u), view.py(scene.positions[i][t].y * u),
+             t + 1 == kObsLen ? 5.5 : 3.5);
+    }
+  }
+  cairo_restore(cr);  // the clip
 
-  // Scale bar, bottom left, and the caption.
+  // Scale bar inside the plot area's bottom left corner, on a white box.
   const double bar = nice_length(span);
+  const double bx = view.area_x + 16, by = view.area_y + area - 18;
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+  cairo_rectangle(cr, bx - 8, by - 30, bar * view.scale + 16, 40);
+  cairo_fill(cr);
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_set_line_width(cr, 3);
-  cairo_move_to(cr, margin, size - margin / 2);
-  cairo_line_to(cr, margin + bar * view.scale, size - margin / 2);
+  cairo_move_to(cr, bx, by);
+  cairo_line_to(cr, bx + bar * view.scale, by);
   cairo_stroke(cr);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, 14);
   char label[64];
   std::snprintf(label, sizeof label, "%g %s", bar, request.unit.c_str());
-  cairo_move_to(cr, margin, size - margin / 2 - 8);
+  cairo_move_to(cr, bx, by - 10);
   cairo_show_text(cr, label);
-  cairo_move_to(cr, margin, margin / 2);
+
+  // Header band (title, what is drawn) and the legend beside the plot: never over the scene.
+  cairo_set_font_size(cr, 17);
+  cairo_move_to(cr, kMargin, 28);
   cairo_show_text(cr, request.title.c_str());
-  cairo_set_font_size(cr, 12);
-  cairo_move_to(cr, margin, margin / 2 + 18);
-  char legend[160];
-  std::snprintf(
-      legend, sizeof legend,
-      "observed (solid, dots), truth (dashed), mean prediction with 1-sigma position ellipses, %d samples (thin)",
-      prediction.num_samples);
-  cairo_show_text(cr, legend);
+  cairo_set_font_size(cr, 13);
+  cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+  char subtitle[200];
+  std::snprintf(subtitle, sizeof subtitle, "%d agents, %d sampled futures each; positions in %s", n,
+                prediction.num_samples, request.unit.c_str());
+  cairo_move_to(cr, kMargin, 50);
+  cairo_show_text(cr, subtitle);
+  draw_legend(cr, scene, kWidth - kLegendWidth + 20, kHeader + kMargin + 20);
 
   cairo_destroy(cr);
   std::string error;

@@ -1,8 +1,10 @@
-// `trajmicro plot`: one scene window drawn with cairo (PNG or SVG by the file extension): observed
-// tracks (solid, dots at the observed steps), true futures (dashed), K sampled futures (thin,
-// translucent), the predicted mean trajectory with 1-sigma ellipses of each future step's position
-// covariance (the sum of the step covariances up to that step: the model's steps are independent),
-// one colour per agent, and a scale bar in the data's units (meters, or pixels for SDD).
+// `trajmicro plot`: one scene window drawn with cairo (PNG or SVG by the file extension), for a
+// person to look at. The scene is fitted and centred in a square plot area (clipped: nothing is
+// drawn outside it), the title above and a drawn legend beside it. Per agent one colour (26
+// distinct ones); per agent class one marker shape at the observed steps; observed track solid
+// and thick, true future dashed, predicted mean solid, K sampled futures thin and translucent,
+// shaded 1-sigma ellipses of each future step's position (the sum of the step covariances up to
+// that step: the model's steps are independent); a scale bar in the data's units.
 #pragma once
 
 #include <string>
