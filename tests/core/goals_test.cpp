@@ -183,6 +183,8 @@ TEST(KMeans, RefusesBadInput) {
   EXPECT_EQ(centres[0].x, 9.0f);
 }
 
+float* volatile g_escape;
+
 // The trap sees Eigen's heap (malloc: not under AddressSanitizer, which owns it), so a
 // dynamic-size Eigen matrix in the library could not hide from the test below.
 TEST(GoalsNoAllocation, TrapSeesEigenHeap) {
@@ -190,6 +192,7 @@ TEST(GoalsNoAllocation, TrapSeesEigenHeap) {
   test::NoAllocationScope guard;
   Eigen::MatrixXf heap(16, 16);
   heap.setZero();
+  g_escape = heap.data();  // escapes, so the compiler may not elide the allocation (clang does otherwise)
   EXPECT_GE(guard.allocations(), 1u);
 }
 
