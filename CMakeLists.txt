@@ -12,7 +12,7 @@ option(TRAJMICRO_CODEGEN_ONLY "Build only the host code generator" OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
-# Numeric contract (DESIGN.md "Numbers"): no implicit FMA contraction anywhere; sqrt must not
+# Numeric contract (docs/contracts.md "Numbers"): no implicit FMA contraction anywhere; sqrt must not
 # call libm to set errno (it compiles to the IEEE square-root instruction instead).
 add_compile_options(-ffp-contract=off -fno-math-errno -Wall -Wextra -Wpedantic -Wshadow
                     -Wconversion -Wno-sign-conversion -Werror)

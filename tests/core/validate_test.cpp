@@ -1,4 +1,4 @@
-// Every bad-input class of DESIGN.md "Bad input" at the Scene level, plus the valid edge cases.
+// Every bad-input class of docs/contracts.md "Bad input" at the Scene level, plus the valid edge cases.
 #include "trajmicro/validate.hpp"
 
 #include <gtest/gtest.h>

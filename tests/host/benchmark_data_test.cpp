@@ -1,5 +1,6 @@
 // Window and agent counts of the benchmark test splits, when ../shared/data is present (CI has
-// it beside the checkout). The reference counts come from MODELS.md and the thesis' Table 4.9.
+// it beside the checkout). The reference counts come from the thesis' Table 4.9 (windows) and the hand-out
+// specification (ETH agents); docs/models.md lists them.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -28,7 +29,7 @@ struct SplitCount {
 
 TEST(BenchmarkData, EthUcyTestWindowCountsMatchThesis) {
   if (!have_data()) GTEST_SKIP() << "benchmark data not found at " << data_root();
-  // Windows: Table 4.9 of the thesis. Agents: MODELS.md gives ETH's 181; the other four are the
+  // Windows: Table 4.9 of the thesis. Agents: the specification gives ETH's 181; the other four are the
   // counts this reader recorded in docs/results.md (a regression check, not an outside figure).
   const SplitCount expected[] = {
       {"eth", 70, 181}, {"hotel", 301, 1053}, {"univ", 947, 24334}, {"zara1", 602, 2253}, {"zara2", 921, 5833}};

@@ -122,7 +122,7 @@ TEST_F(SpecFiles, CommittedSpecsLoad) {
   EXPECT_FALSE(ours.class_features);
   EXPECT_EQ(ours.mask, host::MaskKind::kFixed);
   EXPECT_EQ(ours.weights, test::source_dir() / "weights" / "sgcn_eth.safetensors");
-  // The released checkpoint stores 27,673 values (MODELS.md); the forward uses all but the two
+  // The released checkpoint stores 27,673 values (docs/models.md); the forward uses all but the two
   // unused 'embedding' layers (8 -> 64 spatial, 9 -> 64 temporal).
   std::int64_t used = 0;
   for (const auto& [name, shape] : official.tensors) {

@@ -1,6 +1,6 @@
 """Benchmark readers and scene windows, identical to the C++ host readers (core/host).
 
-Windows follow the field's standard loader (../shared/docs/MODELS.md "Scene windows"): unique frame
+Windows follow the field's standard loader (docs/models.md "Data"): unique frame
 ids sorted ascending; for each start s the 20 consecutive unique frames s..s+19; an agent is kept
 only with exactly one row in each of them; a window needs more than one kept agent; agents by
 ascending id; coordinates rounded to 4 decimals (numpy's round-half-even of x * 1e4), then divided

@@ -117,7 +117,7 @@ def scene_tensors(model: SGCN, window: tdata.Window) -> Dict[str, np.ndarray]:
     inter: Dict[str, torch.Tensor] = {}
     with torch.no_grad():
         model(v, inter)
-    # The pre-sigmoid mask logits are not stored: they are not among MODELS.md's named stages and
+    # The pre-sigmoid mask logits are not stored: they are not among docs/models.md's named steps and
     # would add a fifth (T, 4, N, N) map per scene (the 64-agent scene alone would grow by 0.5 MB).
     tensors = {name: value.numpy().astype(np.float32) for name, value in inter.items()
                if not name.startswith("mask_logits")}

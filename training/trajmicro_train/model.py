@@ -1,4 +1,4 @@
-"""SGCN and Multiclass-SGCN in PyTorch, exactly as ../shared/docs/MODELS.md specifies.
+"""SGCN and Multiclass-SGCN in PyTorch, exactly as docs/models.md specifies.
 
 One module, two switches: `class_features` (Multiclass-SGCN: the one-hot agent class joins the
 attention embeddings and the graph-convolution input) and `mask` ("fixed": keep sigmoid values

@@ -1,4 +1,4 @@
-# SGCN and Multiclass-SGCN (MODELS.md "SGCN and Multiclass-SGCN"): one graph, two switches.
+# SGCN and Multiclass-SGCN (docs/models.md "SGCN and Multiclass-SGCN"): one graph, two switches.
 trajmicro_model_family(sgcn
   MODELS sgcn multiclass-sgcn
   RUNTIME runtime                                 # features.hpp: the model input V of a scene

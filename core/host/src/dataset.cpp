@@ -261,7 +261,7 @@ SplitData load_split(const std::filesystem::path& dir, const std::string& name, 
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
     if (entry.is_regular_file() && entry.path().extension() == ".txt") paths.push_back(entry.path());
   }
-  // The released loaders use os.listdir order (unspecified); we sort by name (MODELS.md).
+  // The released loaders use os.listdir order (unspecified); we sort by name (docs/models.md).
   std::sort(paths.begin(), paths.end(), [](const auto& a, const auto& b) { return a.filename() < b.filename(); });
   if (paths.empty()) {
     split.diagnostics.push_back(Diagnostic{dir.string(), 0, "no .txt track files"});

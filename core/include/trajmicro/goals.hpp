@@ -1,7 +1,7 @@
 // Goal retrieval's dense algebra, firmware-safe: soft-DTW between short 2-D sequences and k-means
 // over 2-D points, in static memory (fixed maximum sizes, no heap) with a bounded iteration count.
 // UniEdge matches an agent's observed motion against a goal database with normalised soft-DTW and
-// clusters the nearest experts' final displacements with k-means (MODELS.md, "Goal retrieval");
+// clusters the nearest experts' final displacements with k-means (issue 16, UniEdge's goal retrieval);
 // BP-SGCN clusters behaviour features the same way.
 //
 // Bits: every sum runs in the order stated per function, with det::exp / det::log for the

@@ -1,4 +1,4 @@
-// The SGCN family (SGCN, Multiclass-SGCN) for trajmicro-codegen: the forward pass of MODELS.md as a
+// The SGCN family (SGCN, Multiclass-SGCN) for trajmicro-codegen: the forward pass of docs/models.md as a
 // typed op list over arena tensors. Every call passes the kernels the same arguments, element for
 // element, as the float reference (reference.cpp) does, so the generated forward reproduces its
 // bits; only the grouping into steps and tiles differs.
@@ -19,7 +19,7 @@ constexpr int kGcn = host::kSgcnGcnWidth;
 constexpr int kT = kObsLen;
 constexpr int kP = kPredLen;
 constexpr int kHeadDim = kWidth / kHeads;
-constexpr float kAttentionScale = 8.0f;  // sqrt of the model width, not of the head width (MODELS.md)
+constexpr float kAttentionScale = 8.0f;  // sqrt of the model width, not of the head width (docs/models.md)
 
 const Size n = Size::symbol("n");
 const Size t = Size::symbol("t");
@@ -90,12 +90,13 @@ const Size step_maps = kHeads * map;  // one step's (4, n, n) maps
 const Size row = kT * kGcn;           // one (agent, head)'s (8, 16) block of H
 
 Op input_op(const Context& c) {
-  return make_op(c.kernels, "MODELS.md input: V = (t + 1, dx, dy[, class one-hot]) per step and agent",
+  return make_op(c.kernels, "docs/models.md input: V = (t + 1, dx, dy[, class one-hot]) per step and agent",
                  {call("sgcn.build_input", {scene(), flag(c.classes), tensor("input")})});
 }
 
 Op spatial_attention_op(const Context& c) {
-  return make_op(c.kernels, "MODELS.md step 1: spatial attention per step over agents -> spatial_maps (8, 4, n, n)",
+  return make_op(c.kernels,
+                 "docs/models.md step 1: spatial attention per step over agents -> spatial_maps (8, 4, n, n)",
                  {loop("t", kT,
                        attention_calls("spatial_attn", "spatial", t * n * c.f + 1, n, c.f, 2, c.classes,
                                        tensor("spatial_maps", t * step_maps)))});
@@ -118,13 +119,14 @@ Op spatial_mask_op(const Context& c) {
   step.push_back(call(c.mask_kernel, {mask, size(kHeads), size(n), size(n)}));
   step.push_back(call("zero_softmax", {tensor("spatial_maps", t * step_maps), mask, size(kHeads * n), size(n), slot}));
   return make_op(c.kernels,
-                 "MODELS.md steps 3-6: spatial fusion, interaction mask and ZeroSoftmax adjacency, one step at "
+                 "docs/models.md steps 3-6: spatial fusion, interaction mask and ZeroSoftmax adjacency, one step at "
                  "a time in its adjacency slot and one tile",
                  {loop("t", kT, std::move(step))});
 }
 
 Op temporal_attention_op(const Context& c) {
-  return make_op(c.kernels, "MODELS.md step 2: temporal attention per agent over steps -> temporal_maps (n, 4, 8, 8)",
+  return make_op(c.kernels,
+                 "docs/models.md step 2: temporal attention per agent over steps -> temporal_maps (n, 4, 8, 8)",
                  {loop("i", n,
                        attention_calls("temporal_attn", "temporal", i * c.f, kT, n * c.f, 3, c.classes,
                                        tensor("temporal_maps", i * kHeads * tmap)))});
@@ -138,7 +140,7 @@ Op temporal_mask_op(const Context& c) {
   agent.push_back(call(c.mask_kernel, {mask, size(kHeads), size(kT), size(kT)}));
   agent.push_back(call("zero_softmax", {maps, mask, size(kHeads * kT), size(kT), maps}));
   return make_op(c.kernels,
-                 "MODELS.md steps 4-6: temporal interaction mask and adjacency per agent; the adjacency "
+                 "docs/models.md steps 4-6: temporal interaction mask and adjacency per agent; the adjacency "
                  "replaces the maps in place",
                  {loop("i", n, std::move(agent))});
 }
@@ -150,7 +152,7 @@ Op st_branch_op(const Context& c) {
   // by head.
   return make_op(
       c.kernels,
-      "MODELS.md step 7: ST branch per head (spatial, then temporal in place), H[.][h'] += head_mix[h'][h] ST_h",
+      "docs/models.md step 7: ST branch per head (spatial, then temporal in place), H[.][h'] += head_mix[h'][h] ST_h",
       {call("zero", {tensor("hidden"), size(n * kHeads * row)}),
        loop("h", kHeads,
             {loop("t", kT,
@@ -173,7 +175,7 @@ Op st_branch_op(const Context& c) {
 
 Op ts_branch_op(const Context& c) {
   return make_op(
-      c.kernels, "MODELS.md step 7: TS branch per head (temporal, then spatial in place), H[.][h] += TS_h",
+      c.kernels, "docs/models.md step 7: TS branch per head (temporal, then spatial in place), H[.][h] += TS_h",
       {loop("h", kHeads,
             {loop("i", n,
                   {call("aggregate", {tensor("temporal_maps", (i * kHeads + h) * tmap), size(kT), size(kT),
@@ -215,9 +217,10 @@ Op tcn_head_op(const Context& c) {
                        {call("mean_of", {tensor("head_tile", p * kHeads * kStepGaussianFloats), size(kHeads),
                                          size(kStepGaussianFloats), size(kStepGaussianFloats), tensor("head_mean")}),
                         call("step_gaussian", {tensor("head_mean"), head_slot(p, i)})}));
-  return make_op(c.kernels,
-                 "MODELS.md steps 8-9: TCN on (8 channels, 4 x 16) per agent, output head, mean over heads -> head",
-                 {loop("i", n, std::move(agent))});
+  return make_op(
+      c.kernels,
+      "docs/models.md steps 8-9: TCN on (8 channels, 4 x 16) per agent, output head, mean over heads -> head",
+      {loop("i", n, std::move(agent))});
 }
 
 class SgcnSource : public ModelSource {

@@ -1,4 +1,4 @@
-// The SGCN-family forward pass, step by step as MODELS.md numbers it, from reference kernels only.
+// The SGCN-family forward pass, step by step as docs/models.md numbers it, from reference kernels only.
 #include "trajmicro/models/sgcn/reference.hpp"
 
 #include <algorithm>

@@ -6,7 +6,7 @@
 // by default the line is skipped (the released loaders drop lines of the wrong width too), with
 // MalformedPolicy::kFail the file is rejected. Unreadable files are always an error.
 //
-// Windows follow the field's standard loader (MODELS.md "Scene windows"): unique frame ids sorted
+// Windows follow the field's standard loader (docs/models.md "Data"): unique frame ids sorted
 // ascending; for each start s, the 20 consecutive unique frames s..s+19; an agent is kept only if
 // it has exactly one row in every one of those frames (an agent with a gap or with a duplicated
 // row in the window is dropped from that window and counted); windows with more than one kept

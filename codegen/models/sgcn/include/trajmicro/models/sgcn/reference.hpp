@@ -1,4 +1,4 @@
-// Float reference of SGCN and Multiclass-SGCN (host only): the forward pass of MODELS.md written
+// Float reference of SGCN and Multiclass-SGCN (host only): the forward pass of docs/models.md written
 // straight from the scalar reference kernels, with heap buffers and a runtime agent count. It is
 // the oracle the generated code must equal bit for bit, and it is checked against the PyTorch
 // goldens (tests/golden) stage by stage.

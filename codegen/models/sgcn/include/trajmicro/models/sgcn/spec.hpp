@@ -14,7 +14,7 @@ namespace trajmicro::host {
 
 enum class MaskKind { kFixed, kAdaptive };
 
-// The architecture the kernels implement (MODELS.md "SGCN and Multiclass-SGCN").
+// The architecture the kernels implement (docs/models.md "SGCN and Multiclass-SGCN").
 inline constexpr int kSgcnHeads = 4;
 inline constexpr int kSgcnWidth = 64;
 inline constexpr int kSgcnGcnWidth = 16;
@@ -33,7 +33,7 @@ struct SgcnSpec : ModelSpec {
 };
 
 // Parameter names and shapes the forward pass needs (the spec's tensors must be exactly these), in
-// the order of MODELS.md's layers.
+// the order of docs/models.md's steps.
 TensorShapes sgcn_parameters(bool class_features);
 
 // The model's parameters by our names, with the switches the float reference needs.

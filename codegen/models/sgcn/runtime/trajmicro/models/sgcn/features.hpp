@@ -1,6 +1,6 @@
 // The SGCN-family model input V (8, n, F) of a validated scene, in the scene's (model) units:
 // V[t][i] = (t + 1, dx, dy[, class one-hot]) with (dx, dy) = p_t - p_{t-1}, zero at t = 0
-// (MODELS.md "SGCN and Multiclass-SGCN"); F = 9 with class features, 3 without. An agent without a
+// (docs/models.md "SGCN and Multiclass-SGCN"); F = 9 with class features, 3 without. An agent without a
 // class (kNoClass) gets all-zero class features. Rows are packed for the live agents: row (t, i)
 // starts at v + (t * n + i) * F. Firmware-safe: no heap, no libm.
 #pragma once
