@@ -163,23 +163,25 @@ set_tests_properties(cli.eval_synthetic_json PROPERTIES
 # (tests/cli_expect.cmake). cli_<name>: the command line (a ;-list), then the expected and (where
 # a wrong message once followed) the forbidden output.
 set(synthetic ${PROJECT_SOURCE_DIR}/tests/data/synthetic)
-set(cli_unknown_model "$<TARGET_FILE:trajmicro>;eval;--model;nope;--data;${synthetic}")
+# The tool as a command line, behind the cross presets' emulator (cmake -P runs it directly).
+set(trajmicro_cli ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:trajmicro>)
+set(cli_unknown_model "${trajmicro_cli};eval;--model;nope;--data;${synthetic}")
 set(cli_unknown_model_expect "unknown model 'nope' \\(available: cv, cv-gauss")
-set(cli_missing_data "$<TARGET_FILE:trajmicro>;eval;--model;cv;--data;${synthetic}/absent")
+set(cli_missing_data "${trajmicro_cli};eval;--model;cv;--data;${synthetic}/absent")
 set(cli_missing_data_expect "synthetic/absent: no such file or folder")
-set(cli_data_not_a_folder "$<TARGET_FILE:trajmicro>;eval;--model;cv;--data;${synthetic}/test/crossing.txt")
+set(cli_data_not_a_folder "${trajmicro_cli};eval;--model;cv;--data;${synthetic}/test/crossing.txt")
 set(cli_data_not_a_folder_expect "crossing.txt: not a folder")
-set(cli_data_without_splits "$<TARGET_FILE:trajmicro>;eval;--model;cv;--data;${PROJECT_SOURCE_DIR}/docs")
+set(cli_data_without_splits "${trajmicro_cli};eval;--model;cv;--data;${PROJECT_SOURCE_DIR}/docs")
 set(cli_data_without_splits_expect "docs: neither a split folder \\(with test/\\) nor a folder of splits")
-set(cli_strict_stops "$<TARGET_FILE:trajmicro>;eval;--model;cv;--data;${PROJECT_SOURCE_DIR}/tests/data/malformed;--strict")
+set(cli_strict_stops "${trajmicro_cli};eval;--model;cv;--data;${PROJECT_SOURCE_DIR}/tests/data/malformed;--strict")
 set(cli_strict_stops_expect "malformed/test: stopped at a malformed line \\(--strict\\):.*crossing.txt:5: column 3")
 set(cli_strict_stops_forbid "skipped|cannot read")
-set(cli_predict_window_range "$<TARGET_FILE:trajmicro>;predict;--model;cv;--data;${synthetic};--window;99999")
+set(cli_predict_window_range "${trajmicro_cli};predict;--model;cv;--data;${synthetic};--window;99999")
 set(cli_predict_window_range_expect "predict: --window 99999 out of range \\([0-9]+ test windows in synthetic\\)")
 set(cli_messages unknown_model missing_data data_not_a_folder data_without_splits strict_stops predict_window_range)
 if(TARGET trajmicro-codegen)  # the CLI has the generated models (tools/trajmicro)
   # A model without weights for the split lists the splits it has, not the models.
-  set(cli_model_without_split "$<TARGET_FILE:trajmicro>;eval;--model;sgcn;--data;${synthetic}")
+  set(cli_model_without_split "${trajmicro_cli};eval;--model;sgcn;--data;${synthetic}")
   set(cli_model_without_split_expect "model 'sgcn' has no weights for split synthetic \\(it has weights for: eth, hotel")
   set(cli_model_without_split_forbid "cv-gauss")
   list(APPEND cli_messages model_without_split)
@@ -195,7 +197,7 @@ foreach(name ${cli_messages})
 endforeach()
 # The skipping default reports the bad line and goes on.
 add_test(NAME cli.malformed_line_skipped
-         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:trajmicro>;eval;--model;cv;--data;${PROJECT_SOURCE_DIR}/tests/data/malformed"
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${trajmicro_cli};eval;--model;cv;--data;${PROJECT_SOURCE_DIR}/tests/data/malformed"
                  "-DEXPECT=1 malformed line\\(s\\) skipped.*crossing.txt:5:.*malformed +[1-9][0-9]* " -DEXIT_CODE=0
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
 # `models` lists the shipped models and, with --data, evaluates each (here on the synthetic scenes).
@@ -212,7 +214,7 @@ if(TARGET PkgConfig::Cairo)
            COMMAND trajmicro plot --model cv-gauss --data ${synthetic} --window 3 --out ${CMAKE_CURRENT_BINARY_DIR}/synthetic_3.png)
   set_tests_properties(cli.plot_synthetic PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*synthetic_3\\.png")
 endif()
-set(cli_plot_has_no_json "$<TARGET_FILE:trajmicro>;plot;--model;cv;--data;${synthetic};--window;3;--out;x.png;--json")
+set(cli_plot_has_no_json "${trajmicro_cli};plot;--model;cv;--data;${synthetic};--window;3;--out;x.png;--json")
 set(cli_plot_has_no_json_expect "not expected: --json")
 add_test(NAME cli.message_plot_has_no_json
          COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${cli_plot_has_no_json}" "-DEXPECT=${cli_plot_has_no_json_expect}"
