@@ -112,6 +112,24 @@ struct Ellipse {
   }
 };
 
+// An ellipse of semi-axes a, b (pixels) turned by `angle`, filled and outlined in `c` (a new
+// path: drawn text leaves a current point that cairo_arc would join).
+void shaded_ellipse(cairo_t* cr, double x, double y, double a, double b, double angle, Rgb c, double fill_alpha,
+                    double line_alpha, double line_width) {
+  cairo_new_path(cr);
+  cairo_save(cr);
+  cairo_translate(cr, x, y);
+  cairo_rotate(cr, angle);
+  cairo_scale(cr, a, b);
+  cairo_arc(cr, 0, 0, 1, 0, 2 * M_PI);
+  cairo_restore(cr);
+  cairo_set_source_rgba(cr, c.r, c.g, c.b, fill_alpha);
+  cairo_fill_preserve(cr);
+  cairo_set_source_rgba(cr, c.r, c.g, c.b, line_alpha);
+  cairo_set_line_width(cr, line_width);
+  cairo_stroke(cr);
+}
+
 constexpr double kWidth = 1240, kHeight = 960, kHeader = 64, kMargin = 24, kLegendWidth = 300;
 
 void draw_legend(cairo_t* cr, const host::HostScene& scene, double x0, double y0) {
@@ -140,18 +158,7 @@ void draw_legend(cairo_t* cr, const host::HostScene& scene, double x0, double y0
   line_sample("true future", 2.2, 1.0, true);
   line_sample("predicted mean", 2.0, 0.9, false);
   line_sample("sampled futures", 1.0, 0.35, false);
-  // The uncertainty: a shaded 1-sigma ellipse (a new path: the text left a current point).
-  cairo_new_path(cr);
-  cairo_save(cr);
-  cairo_translate(cr, x0 + 22, y);
-  cairo_scale(cr, 20, 9);
-  cairo_arc(cr, 0, 0, 1, 0, 2 * M_PI);
-  cairo_restore(cr);
-  cairo_set_source_rgba(cr, ink.r, ink.g, ink.b, 0.12);
-  cairo_fill_preserve(cr);
-  cairo_set_source_rgba(cr, ink.r, ink.g, ink.b, 0.5);
-  cairo_set_line_width(cr, 1.0);
-  cairo_stroke(cr);
+  shaded_ellipse(cr, x0 + 22, y, 20, 9, 0, ink, 0.12, 0.5, 1.0);  // the uncertainty
   cairo_move_to(cr, x0 + 56, y + 5);
   cairo_set_source_rgb(cr, ink.r, ink.g, ink.b);
   cairo_show_text(cr, "1-sigma position, each step");
@@ -255,18 +262,8 @@ std::string plot_scene(const host::HostScene& scene, const host::HostTruth& trut
       double a, b, angle;
       e.axes(&a, &b, &angle);
       if (!std::isfinite(a) || !std::isfinite(b) || a * view.scale < 0.5) continue;
-      cairo_new_path(cr);
-      cairo_save(cr);
-      cairo_translate(cr, view.px(e.cx), view.py(e.cy));
-      cairo_rotate(cr, -angle);
-      cairo_scale(cr, a * view.scale, std::max(b * view.scale, 0.5));
-      cairo_arc(cr, 0, 0, 1, 0, 2 * M_PI);
-      cairo_restore(cr);
-      cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.06);
-      cairo_fill_preserve(cr);
-      cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.3);
-      cairo_set_line_width(cr, 0.8);
-      cairo_stroke(cr);
+      shaded_ellipse(cr, view.px(e.cx), view.py(e.cy), a * view.scale, std::max(b * view.scale, 0.5), -angle, c, 0.06,
+                     0.3, 0.8);
     }
   }
   for (int i = 0; i < n; ++i) {
