@@ -106,6 +106,14 @@ if(TARGET trajmicro-codegen)
                    --out-dir ${CMAKE_CURRENT_BINARY_DIR}/codegen_refused)
   set_tests_properties(codegen.refuses_wrong_weights PROPERTIES PASS_REGULAR_EXPRESSION "not the weights the spec describes")
   set_tests_properties(codegen.refuses_zero_capacity PROPERTIES PASS_REGULAR_EXPRESSION "MaxAgents 0 outside")
+  # A model name is a C++ namespace: a keyword or a reserved name would write code that does not
+  # compile, so the generator refuses it.
+  foreach(bad_name int class __x _X)
+    add_test(NAME codegen.refuses_name_${bad_name}
+             COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:trajmicro-codegen>;--spec;${PROJECT_SOURCE_DIR}/weights/sgcn_eth.json;--max-agents;8;--name;${bad_name};--out-dir;${CMAKE_CURRENT_BINARY_DIR}/codegen_refused"
+                     "-DEXPECT=model name '${bad_name}' is (a C\\+\\+ keyword|reserved in C\\+\\+)"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
+  endforeach()
   set_tests_properties(codegen.refuses_non_spec PROPERTIES PASS_REGULAR_EXPRESSION "needs a string 'format'")
   # Its default kernel set is trajmicro_add_model's (fast), and --help says so.
   add_test(NAME codegen.help_states_default_kernels
@@ -195,6 +203,22 @@ foreach(name ${cli_messages})
            COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${cli_${name}}" "-DEXPECT=${cli_${name}_expect}" ${forbid}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
 endforeach()
+# A split that yields no window is an error, not a table of zeros; a blank first line does not
+# make an ETH/UCY file look like SDD.
+set(cli_no_windows "${trajmicro_cli};eval;--model;cv;--data;${PROJECT_SOURCE_DIR}/tests/data/no_windows")
+add_test(NAME cli.message_no_windows
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${cli_no_windows}" "-DEXPECT=no_windows/test has no scene window \\(1 track files\\): nothing to evaluate"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
+add_test(NAME cli.blank_first_line_is_still_eth_ucy
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${trajmicro_cli};eval;--model;cv;--data;${PROJECT_SOURCE_DIR}/tests/data/blank_first_line;--json"
+                 "-DEXPECT=\"windows\": 21," -DFORBID=malformed -DEXIT_CODE=0 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
+# Names that are not UTF-8 do not abort the JSON output (host builds: the script runs the tool).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME cli.non_utf8_names
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_non_utf8.sh $<TARGET_FILE:trajmicro> ${synthetic}
+                   ${CMAKE_CURRENT_BINARY_DIR}/non_utf8)
+  set_tests_properties(cli.non_utf8_names PROPERTIES PASS_REGULAR_EXPRESSION "non-UTF-8 names: ok")
+endif()
 # The skipping default reports the bad line and goes on.
 add_test(NAME cli.malformed_line_skipped
          COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${trajmicro_cli};eval;--model;cv;--data;${PROJECT_SOURCE_DIR}/tests/data/malformed"

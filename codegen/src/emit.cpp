@@ -28,6 +28,26 @@ std::string hex_float(float v) {
   return (negative ? "-0x" : "0x") + digits + "f";
 }
 
+// The C++ keywords (C++20, alternative tokens included): a model name is a namespace.
+bool is_cpp_keyword(const std::string& s) {
+  static const std::set<std::string> kKeywords = {
+      "alignas",     "alignof",   "and",        "and_eq",    "asm",      "auto",         "bitand",
+      "bitor",       "bool",      "break",      "case",      "catch",    "char",         "char8_t",
+      "char16_t",    "char32_t",  "class",      "compl",     "concept",  "const",        "consteval",
+      "constexpr",   "constinit", "const_cast", "continue",  "co_await", "co_return",    "co_yield",
+      "decltype",    "default",   "delete",     "do",        "double",   "dynamic_cast", "else",
+      "enum",        "explicit",  "export",     "extern",    "false",    "float",        "for",
+      "friend",      "goto",      "if",         "inline",    "int",      "long",         "mutable",
+      "namespace",   "new",       "noexcept",   "not",       "not_eq",   "nullptr",      "operator",
+      "or",          "or_eq",     "private",    "protected", "public",   "register",     "reinterpret_cast",
+      "requires",    "return",    "short",      "signed",    "sizeof",   "static",       "static_assert",
+      "static_cast", "struct",    "switch",     "template",  "this",     "thread_local", "throw",
+      "true",        "try",       "typedef",    "typeid",    "typename", "union",        "unsigned",
+      "using",       "virtual",   "void",       "volatile",  "wchar_t",  "while",        "xor",
+      "xor_eq"};
+  return kKeywords.count(s) != 0;
+}
+
 bool is_identifier(const std::string& s) {
   if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
   for (char c : s) {
@@ -191,6 +211,11 @@ struct Emission {
 
 void check_options(const EmitOptions& options) {
   if (!is_identifier(options.name)) throw CodegenError("model name '" + options.name + "' is not a C++ identifier");
+  if (is_cpp_keyword(options.name)) throw CodegenError("model name '" + options.name + "' is a C++ keyword");
+  // Reserved for the implementation: a double underscore anywhere, or _ and a capital first.
+  if (options.name.find("__") != std::string::npos ||
+      (options.name.size() > 1 && options.name[0] == '_' && std::isupper(static_cast<unsigned char>(options.name[1]))))
+    throw CodegenError("model name '" + options.name + "' is reserved in C++ (double underscore, or _ and a capital)");
   if (options.kernels != "ref" && options.kernels != "fast") throw CodegenError("kernels must be ref or fast");
   if (options.c_max_samples < 1 || options.c_max_samples > kMaxCSamples) {
     throw CodegenError("C API samples " + std::to_string(options.c_max_samples) + " outside [1, " +

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "trajmicro/constant_velocity.hpp"
+#include "trajmicro/validate.hpp"
 
 namespace trajmicro::host {
 namespace {
@@ -113,6 +115,28 @@ TEST(Evaluate, OversizedWindowIsRejectedAndCounted) {
   EXPECT_EQ(m.windows, 0u);
   EXPECT_EQ(m.rejected_windows, 1u);
   EXPECT_EQ(m.rejected_by_status.at("too_many_agents"), 1u);
+}
+
+// Track ids that agree in their low 32 bits are different agents: the scene must not see them as
+// duplicates (they once were, and the window was lost as kDuplicateAgentId).
+TEST(Evaluate, WideTrackIdsAreNotDuplicates) {
+  std::string text;
+  for (int f = 0; f < 20; ++f) {
+    for (const char* id : {"1", "4294967297"}) {
+      text +=
+          std::to_string(f * 10) + "\t" + id + "\t" + std::to_string(0.3 * f) + "\t" + (id[1] ? "1.0" : "0.0") + "\n";
+    }
+  }
+  const ReadResult r = parse_track_text(text, "wide_ids.txt", DatasetFormat::kEthUcy, MalformedPolicy::kFail);
+  ASSERT_TRUE(r.ok);
+  WindowStats stats;
+  const auto windows = build_windows(r.rows, "wide_ids.txt", WindowOptions{}, &stats);
+  ASSERT_EQ(windows.size(), 1u);
+  ASSERT_EQ(windows[0].num_agents(), 2);
+  auto scene = std::make_unique<HostScene>();
+  auto truth = std::make_unique<HostTruth>();
+  ASSERT_EQ(window_to_scene(windows[0], *scene, *truth), Status::kOk);
+  EXPECT_EQ(validate_scene(*scene), Status::kOk);
 }
 
 }  // namespace

@@ -155,9 +155,13 @@ TEST_F(SpecFiles, RefusesBadSpecs) {
   j = spec_;
   j["sha256"] = "ABC";
   expect_spec_refused(j, "sha256");
-  j = spec_;
-  j["coordinate_divisor"] = 0;
-  expect_spec_refused(j, "coordinate_divisor");
+  // A divisor the generated header cannot state as a normal float is refused too (it once
+  // became 0x0p+0f at 1e-50 and a denormal at 1e-40).
+  for (double bad : {0.0, -1.0, 1e-50, 1e-40, 1e-7, 2e6}) {
+    j = spec_;
+    j["coordinate_divisor"] = bad;
+    expect_spec_refused(j, "coordinate_divisor must be in [1e-6, 1e6]");
+  }
   j = spec_;
   j["stored_names"]["nothing"] = "x";
   expect_spec_refused(j, "stored_names maps 'nothing'");

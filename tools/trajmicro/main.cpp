@@ -49,14 +49,21 @@ struct DataSelection {
   std::string error;
 };
 
-// Tab-separated first line -> ETH/UCY; otherwise SDD.
+// The first line with content in the folder's track files (in name order) decides: tab-separated
+// -> ETH/UCY, else SDD. Blank lines are skipped (a leading blank line once made an ETH/UCY file
+// read as SDD, every line rejected).
 std::optional<DatasetFormat> sniff_format(const fs::path& test_dir) {
   std::error_code ec;
+  std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(test_dir, ec)) {
-    if (entry.path().extension() != ".txt") continue;
-    std::ifstream in(entry.path());
+    if (entry.path().extension() == ".txt") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& file : files) {
+    std::ifstream in(file);
     std::string line;
-    if (std::getline(in, line)) {
+    while (std::getline(in, line)) {
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
       return line.find('\t') != std::string::npos ? DatasetFormat::kEthUcy : DatasetFormat::kSdd;
     }
   }
@@ -133,6 +140,12 @@ void print_diagnostics(const SplitData& data, const std::string& part, Malformed
   for (std::size_t i = 0; i < shown; ++i) {
     std::fprintf(stderr, "  %s:%zu: %s\n", lines[i]->file.c_str(), lines[i]->line, lines[i]->message.c_str());
   }
+}
+
+// Prints JSON on stdout. File and folder names need not be UTF-8 (a Latin-1 'caf\xe9.txt'): the
+// bytes JSON cannot hold become U+FFFD instead of aborting the tool.
+void print_json(const nlohmann::ordered_json& j, int indent = -1) {
+  std::printf("%s\n", j.dump(indent, ' ', false, nlohmann::ordered_json::error_handler_t::replace).c_str());
 }
 
 class ProgressBar {
@@ -305,6 +318,11 @@ int evaluate_splits(const CommonArgs& args, const DataSelection& sel, const std:
     const WindowOptions wopt = window_options_for(src.format, args.sdd_divisor);
     const SplitData test = load_part(src, "test", wopt, policy);
     if (!test.ok) return 1;
+    if (test.windows.empty()) {
+      std::fprintf(stderr, "eval: %s/test has no scene window (%zu track files): nothing to evaluate\n",
+                   src.name.c_str(), test.files.size());
+      return 1;
+    }
     SplitPredictor p = make_predictor(model, src, wopt, policy);
     if (!p.predictor) {
       std::fprintf(stderr, "eval: %s\n", p.error.c_str());
@@ -418,7 +436,7 @@ int run_eval(const CommonArgs& args, const std::string& model, int samples, std:
   out["splits"] = splits;
   if (sel.eth_ucy_average) out["eth_ucy_average"] = metrics_json(summary.average, num_seeds > 1);
   if (!r.sources.empty()) out[generated ? "model_source" : "fitted_log_sigma"] = r.sources;
-  std::printf("%s\n", out.dump(2).c_str());
+  print_json(out, 2);
   return 0;
 }
 
@@ -580,7 +598,7 @@ int run_predict(const CommonArgs& args, const std::string& model, long index, in
     }
     j["samples"] = drawn;  // [sample][agent][step] positions
   }
-  std::printf("%s\n", j.dump().c_str());
+  print_json(j);
   return ok ? 0 : 1;
 }
 
@@ -693,7 +711,7 @@ int run_models(const std::string& root, int samples, std::uint64_t seed, bool js
         j["paper"] = {{"best_of_k.ade", paper->ade}, {"best_of_k.fde", paper->fde}, {"source", paper->source}};
       out.push_back(j);
     }
-    std::printf("%s\n", out.dump(2).c_str());
+    print_json(out, 2);
     return 0;
   }
   std::printf("every shipped model on its benchmark test split%s | K = %d samples, seed %llu | best-of-K\n",
@@ -755,7 +773,7 @@ int dump_window(const SplitSource& src, const CommonArgs& args, MalformedPolicy 
     positions.push_back(track);
   }
   j["positions"] = positions;
-  std::printf("%s\n", j.dump().c_str());
+  print_json(j);
   return 0;
 }
 
@@ -794,7 +812,7 @@ int run_windows(const CommonArgs& args, long dump_index) {
       }
     }
   }
-  if (args.json) std::printf("%s\n", out.dump(2).c_str());
+  if (args.json) print_json(out, 2);
   return 0;
 }
 

@@ -49,6 +49,7 @@ bool parse_number(std::string_view field, double* out) {
 }
 
 bool is_integral(double v) { return std::nearbyint(v) == v; }
+constexpr double kMaxExactInteger = 9007199254740992.0;  // 2^53: every integer up to it is a double
 
 // numpy.round(x, 4): round-half-even of x * 10^4, divided back.
 double round4(double v) { return std::nearbyint(v * 10000.0) / 10000.0; }
@@ -122,6 +123,10 @@ ReadResult parse_track_text(std::string_view text, const std::string& file_label
                ") is not a finite number: '" + std::string(trim(fields[bad])) + "'");
       } else if (!is_integral(values[0]) || !is_integral(values[1])) {
         reject("frame and agent id must be integers");
+      } else if (std::fabs(values[0]) > kMaxExactInteger || std::fabs(values[1]) > kMaxExactInteger) {
+        // Beyond 2^53 neighbouring ids share one double, and beyond 2^63 the id does not fit the
+        // 64-bit integer it is stored as: refused rather than merged or undefined.
+        reject("frame and agent id must be at most 2^53 in magnitude");
       } else {
         std::int8_t class_id = kNoClass;
         bool class_ok = true;

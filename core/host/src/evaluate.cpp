@@ -23,7 +23,9 @@ Status window_to_scene(const SceneWindow& window, HostScene& scene, HostTruth& t
       truth.future[i][t] = Point{static_cast<float>(p.x), static_cast<float>(p.y)};
     }
     scene.observed_mask[i] = HostScene::kAllObserved;
-    scene.agent_ids[i] = static_cast<std::int32_t>(window.agent_ids[static_cast<std::size_t>(i)]);
+    // The window's index, not the track id: windows hold each id once, and a 64-bit id cut to the
+    // scene's 32 bits could collide (ids 1 and 2^32 + 1) and be refused as a duplicate.
+    scene.agent_ids[i] = i;
     scene.class_ids[i] = window.class_ids[static_cast<std::size_t>(i)];
   }
   return Status::kOk;

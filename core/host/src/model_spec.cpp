@@ -45,7 +45,9 @@ ModelSpec ModelSpec::load(const std::filesystem::path& path) {
   spec.model = need("model", is_string, "a string").get<std::string>();
   spec.config = need("config", is_object, "an object");
   const double divisor = need("coordinate_divisor", is_number, "a number").get<double>();
-  if (!(divisor > 0.0 && divisor < 1e6)) spec.fail("coordinate_divisor must be positive");
+  // A normal float well inside float's range: the generated header states it as a float, and the
+  // model and the metrics divide and multiply by it.
+  if (!(divisor >= 1e-6 && divisor <= 1e6)) spec.fail("coordinate_divisor must be in [1e-6, 1e6]");
   spec.coordinate_divisor = static_cast<float>(divisor);
   spec.weights = path.parent_path() / need("weights", is_string, "a string").get<std::string>();
   spec.sha256 = need("sha256", is_string, "a string").get<std::string>();
