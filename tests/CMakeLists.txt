@@ -186,7 +186,15 @@ set(cli_strict_stops_expect "malformed/test: stopped at a malformed line \\(--st
 set(cli_strict_stops_forbid "skipped|cannot read")
 set(cli_predict_window_range "${trajmicro_cli};predict;--model;cv;--data;${synthetic};--window;99999")
 set(cli_predict_window_range_expect "predict: --window 99999 out of range \\([0-9]+ test windows in synthetic\\)")
-set(cli_messages unknown_model missing_data data_not_a_folder data_without_splits strict_stops predict_window_range)
+# --strict on `windows` says why it stops, and prints no half table.
+set(cli_windows_strict "${trajmicro_cli};windows;--data;${PROJECT_SOURCE_DIR}/tests/data/malformed;--strict")
+set(cli_windows_strict_expect "malformed/test: stopped at a malformed line \\(--strict\\):.*crossing.txt:5: column 3")
+set(cli_windows_strict_forbid "split +part +windows")
+# Track files that hold nothing are called that, not "no readable file".
+set(cli_empty_files "${trajmicro_cli};eval;--model;cv;--data;${PROJECT_SOURCE_DIR}/tests/data/empty_file")
+set(cli_empty_files_expect "empty_file/test: 2 .txt track file\\(s\\), all empty or blank: no data line")
+set(cli_messages unknown_model missing_data data_not_a_folder data_without_splits strict_stops predict_window_range
+    windows_strict empty_files)
 if(TARGET trajmicro-codegen)  # the CLI has the generated models (tools/trajmicro)
   # A model without weights for the split lists the splits it has, not the models.
   set(cli_model_without_split "${trajmicro_cli};eval;--model;sgcn;--data;${synthetic}")
@@ -207,7 +215,7 @@ endforeach()
 # make an ETH/UCY file look like SDD.
 set(cli_no_windows "${trajmicro_cli};eval;--model;cv;--data;${PROJECT_SOURCE_DIR}/tests/data/no_windows")
 add_test(NAME cli.message_no_windows
-         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${cli_no_windows}" "-DEXPECT=no_windows/test has no scene window \\(1 track files\\): nothing to evaluate"
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${cli_no_windows}" "-DEXPECT=short.txt: yields no window.*no_windows/test has no scene window \\(1 track files\\): nothing to evaluate"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
 add_test(NAME cli.blank_first_line_is_still_eth_ucy
          COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${trajmicro_cli};eval;--model;cv;--data;${PROJECT_SOURCE_DIR}/tests/data/blank_first_line;--json"

@@ -15,6 +15,8 @@ const char* status_name(Status status) {
     case Status::kDuplicateAgentId: return "duplicate_agent_id";
     case Status::kInvalidClassId: return "invalid_class_id";
     case Status::kInvalidArgument: return "invalid_argument";
+    case Status::kMisalignedBuffer: return "misaligned_buffer";
+    case Status::kOutsideModelRange: return "outside_model_range";
   }
   return "unknown";
 }
@@ -30,12 +32,14 @@ static_assert(TRAJMICRO_OK == static_cast<int>(trajmicro::Status::kOk) &&
                   TRAJMICRO_TRACK_GAP == static_cast<int>(trajmicro::Status::kTrackGap) &&
                   TRAJMICRO_DUPLICATE_AGENT_ID == static_cast<int>(trajmicro::Status::kDuplicateAgentId) &&
                   TRAJMICRO_INVALID_CLASS_ID == static_cast<int>(trajmicro::Status::kInvalidClassId) &&
-                  TRAJMICRO_INVALID_ARGUMENT == static_cast<int>(trajmicro::Status::kInvalidArgument),
+                  TRAJMICRO_INVALID_ARGUMENT == static_cast<int>(trajmicro::Status::kInvalidArgument) &&
+                  TRAJMICRO_MISALIGNED_BUFFER == static_cast<int>(trajmicro::Status::kMisalignedBuffer) &&
+                  TRAJMICRO_OUTSIDE_MODEL_RANGE == static_cast<int>(trajmicro::Status::kOutsideModelRange),
               "c_api.h and status.hpp disagree");
 
 extern "C" const char* trajmicro_status_name(trajmicro_status status) {
   // A C caller may pass any int; the cast below would wrap values above 255 onto real codes.
   const int code = static_cast<int>(status);
-  if (code < TRAJMICRO_OK || code > TRAJMICRO_INVALID_ARGUMENT) return "unknown";
+  if (code < TRAJMICRO_OK || code > TRAJMICRO_OUTSIDE_MODEL_RANGE) return "unknown";
   return trajmicro::status_name(static_cast<trajmicro::Status>(code));
 }

@@ -65,6 +65,33 @@ TEST(Metrics, RejectsMismatchedCounts) {
   EXPECT_EQ(compute_agent_errors(*p, mean, truth, 1.0f, errors), Status::kInvalidArgument);
 }
 
+// Issue 15: the true future was never checked, and one x of 1e30 gave an infinite minADE.
+TEST(Metrics, RejectsUnusableTruthAndLeavesErrorsUntouched) {
+  auto p = std::make_unique<TestPrediction>();
+  p->num_agents = 2;
+  p->num_samples = 1;
+  GroundTruth<kCap> truth{};
+  truth.num_agents = 2;
+  Point mean[kCap][kPredLen] = {};
+  AgentErrors errors[kCap] = {};
+  errors[0].best_ade = -7.0f;  // a marker: errors must stay as they are on a rejection
+  ASSERT_EQ(validate_truth(truth), Status::kOk);
+  truth.future[1][11].x = 2.0e6f;
+  ValidationDetail d;
+  EXPECT_EQ(validate_truth(truth, &d), Status::kCoordinateOutOfRange);
+  EXPECT_EQ(d.agent, 1);
+  EXPECT_EQ(d.step, 11);
+  EXPECT_EQ(compute_agent_errors(*p, mean, truth, 1.0f, errors), Status::kCoordinateOutOfRange);
+  truth.future[1][3].y = std::numeric_limits<float>::infinity();  // non-finite is reported first
+  EXPECT_EQ(compute_agent_errors(*p, mean, truth, 1.0f, errors), Status::kNonFiniteInput);
+  truth.future[0][0].x = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(validate_truth(truth, &d), Status::kNonFiniteInput);
+  EXPECT_EQ(d.agent, 0);
+  EXPECT_EQ(errors[0].best_ade, -7.0f);
+  truth.num_agents = 0;
+  EXPECT_EQ(validate_truth(truth), Status::kInvalidArgument);
+}
+
 TEST(ConstantVelocity, RepeatsLastDisplacement) {
   const Scene<kCap> scene = test::make_linear_scene<kCap>(3);
   auto p = std::make_unique<TestPrediction>();

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <set>
+#include <string>
 
 #include "../support/scene_builders.hpp"
 
@@ -108,6 +110,35 @@ TEST(ValidateScene, RejectsInvalidClassId) {
   EXPECT_EQ(validate_scene(s), Status::kInvalidClassId);
 }
 
+// The classes are checked in the documented order over all agents: a later agent's defect of an
+// earlier class wins over an earlier agent's defect of a later class (issue 15: an out-of-range
+// agent 0 once hid agent 1's NaN).
+TEST(ValidateScene, ReportsTheFirstClassInTheDocumentedOrder) {
+  TestScene s = test::make_linear_scene<kCap>(5);
+  s.agent_ids[0] = s.agent_ids[1];                                                // duplicate id
+  s.class_ids[1] = kNumAgentClasses;                                              // invalid class
+  s.positions[2][0].x = 2.0f * kMaxAbsCoordinate;                                 // out of range
+  s.positions[3][6].y = std::numeric_limits<float>::quiet_NaN();                  // non-finite
+  s.observed_mask[4] = static_cast<std::uint8_t>(TestScene::kAllObserved & ~1u);  // gap
+  ValidationDetail d;
+  EXPECT_EQ(validate_scene(s, &d), Status::kTrackGap);
+  EXPECT_EQ(d.agent, 4);
+  s.observed_mask[4] = TestScene::kAllObserved;
+  EXPECT_EQ(validate_scene(s, &d), Status::kNonFiniteInput);
+  EXPECT_EQ(d.agent, 3);
+  EXPECT_EQ(d.step, 6);
+  s.positions[3][6].y = 0.0f;
+  EXPECT_EQ(validate_scene(s, &d), Status::kCoordinateOutOfRange);
+  EXPECT_EQ(d.agent, 2);
+  s.positions[2][0].x = 0.0f;
+  EXPECT_EQ(validate_scene(s, &d), Status::kInvalidClassId);
+  EXPECT_EQ(d.agent, 1);
+  s.class_ids[1] = kNoClass;
+  EXPECT_EQ(validate_scene(s, &d), Status::kDuplicateAgentId);
+  EXPECT_EQ(d.agent, 1);
+  EXPECT_EQ(d.other_agent, 0);
+}
+
 TEST(ValidateScene, AcceptsStationaryAndCoincidentAgents) {
   TestScene s = test::make_linear_scene<kCap>(3);
   for (int t = 0; t < kObsLen; ++t) {
@@ -120,6 +151,15 @@ TEST(ValidateScene, AcceptsStationaryAndCoincidentAgents) {
 TEST(StatusName, NamesEveryCode) {
   EXPECT_STREQ(status_name(Status::kOk), "ok");
   EXPECT_STREQ(status_name(Status::kTrackGap), "track_gap");
+  EXPECT_STREQ(status_name(Status::kMisalignedBuffer), "misaligned_buffer");
+  EXPECT_STREQ(status_name(Status::kOutsideModelRange), "outside_model_range");
+  std::set<std::string> names;
+  for (int code = 0; code <= static_cast<int>(Status::kOutsideModelRange); ++code) {
+    const std::string name = status_name(static_cast<Status>(code));
+    EXPECT_NE(name, "unknown") << code;
+    EXPECT_TRUE(names.insert(name).second) << name;
+  }
+  EXPECT_STREQ(status_name(static_cast<Status>(static_cast<int>(Status::kOutsideModelRange) + 1)), "unknown");
   EXPECT_STREQ(status_name(static_cast<Status>(200)), "unknown");
 }
 

@@ -4,7 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
+
+#include "../support/alloc_guard.hpp"
 
 namespace trajmicro::host {
 namespace {
@@ -68,6 +72,11 @@ TEST(ReadTracks, ReportsEveryMalformedLineClassWithFileAndLine) {
       {"10 1 2.0 3.0", DatasetFormat::kSdd, "expected 5 columns, found 4"},
       {"10  1 2.0 3.0 Biker", DatasetFormat::kSdd, "expected 5 columns, found 6"},
       {"10 x 2.0 3.0 Biker", DatasetFormat::kSdd, "column 2 (agent id) is not a finite number"},
+      // Issue 15: a second sign was once accepted ("+-1.0" read as -1.0).
+      {"10\t1\t+-1.0\t3.0", DatasetFormat::kEthUcy, "column 3 (x) is not a finite number: '+-1.0'"},
+      {"10\t1\t2.0\t++3.0", DatasetFormat::kEthUcy, "column 4 (y) is not a finite number"},
+      // A control byte is shown, not cut at: NUL once ended the message.
+      {"10\t1\t2.0\t3\x01", DatasetFormat::kEthUcy, "is not a finite number: '3\\x01'"},
   };
   for (const auto& c : cases) {
     const std::string good = c.format == DatasetFormat::kSdd ? "0 1 1.0 1.0 Car\n" : "0\t1\t1.0\t1.0\n";
@@ -85,6 +94,109 @@ TEST(ReadTracks, ReportsEveryMalformedLineClassWithFileAndLine) {
     const ReadResult fail = parse_track_text(text, "f.txt", c.format, MalformedPolicy::kFail);
     EXPECT_FALSE(fail.ok) << c.line;
     EXPECT_EQ(fail.diagnostics.size(), 1u) << c.line;
+  }
+}
+
+TEST(ReadTracks, AcceptsOneLeadingPlus) {
+  const ReadResult r =
+      parse_track_text("+10\t+1\t+2.5\t-3.0\n", "f.txt", DatasetFormat::kEthUcy, MalformedPolicy::kFail);
+  ASSERT_TRUE(r.ok);
+  ASSERT_EQ(r.rows.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.rows[0].x, 2.5);
+}
+
+TEST(ReadTracks, NulByteIsShownInTheMessage) {
+  const std::string line = std::string("10\t1\t2.0\t3") + '\0' + "7\n";
+  const ReadResult r = parse_track_text(line, "f.txt", DatasetFormat::kEthUcy, MalformedPolicy::kSkipAndReport);
+  ASSERT_EQ(r.diagnostics.size(), 1u);
+  EXPECT_NE(r.diagnostics[0].message.find("'3\\x007'"), std::string::npos) << r.diagnostics[0].message;
+  EXPECT_EQ(r.diagnostics[0].message.find('\0'), std::string::npos);
+}
+
+TEST(ReadTracks, KeepsTheFirstDiagnosticsAndCountsTheRest) {
+  std::string text = "0\t1\t1.0\t1.0\n";
+  for (int i = 0; i < 1000; ++i) text += "garbage\n";
+  text += std::string(kMaxTrackLineBytes + 1, '7') + "\n1\t1\t1.0\t1.0\n";
+  const ReadResult r = parse_track_text(text, "f.txt", DatasetFormat::kEthUcy, MalformedPolicy::kSkipAndReport);
+  EXPECT_TRUE(r.ok);
+  EXPECT_EQ(r.rows.size(), 2u);
+  EXPECT_EQ(r.lines_skipped, 1001u);
+  EXPECT_EQ(r.lines_read, 1003u);
+  ASSERT_EQ(r.diagnostics.size(), kMaxKeptLineDiagnostics);
+  EXPECT_EQ(r.diagnostics.front().line, 2u);
+  EXPECT_EQ(r.diagnostics.back().line, 1 + kMaxKeptLineDiagnostics);
+}
+
+// A temporary track file, removed at the end of the test.
+struct TempTrackFile {
+  std::filesystem::path path;
+  explicit TempTrackFile(const std::string& name)
+      : path(std::filesystem::temp_directory_path() /
+             (name + "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + ".txt")) {}
+  ~TempTrackFile() {
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+  }
+};
+
+// Issue 15: 200 MB of bad lines once took 6 GB (every diagnostic kept, the file read whole). The
+// reader's heap now follows the rows kept: 8 MB of garbage lines and a 4 MB line without an end
+// take a small fraction of the file.
+TEST(ReadTracks, FileReaderMemoryFollowsTheRowsKept) {
+  if (!test::malloc_family_trapped()) GTEST_SKIP() << "heap bytes are counted outside ASan builds only";
+  TempTrackFile file("trajmicro_garbage");
+  {
+    std::ofstream out(file.path, std::ios::binary);
+    out << "0\t1\t1.0\t1.0\n";
+    const std::string garbage = "garbage\n";
+    for (int i = 0; i < 1 << 20; ++i) out << garbage;
+    out << "1\t1\t1.0\t1.0\n" << std::string(4 << 20, '9');
+  }
+  ReadResult r;
+  std::size_t peak = 0;
+  {
+    test::HeapPeakScope heap;
+    r = read_track_file(file.path, DatasetFormat::kEthUcy, MalformedPolicy::kSkipAndReport);
+    peak = heap.peak_bytes();
+  }
+  EXPECT_TRUE(r.ok);
+  EXPECT_EQ(r.rows.size(), 2u);
+  EXPECT_EQ(r.lines_skipped, (1u << 20) + 1u);
+  EXPECT_EQ(r.diagnostics.size(), kMaxKeptLineDiagnostics);
+  EXPECT_NE(r.diagnostics.back().message.find("expected 4 columns"), std::string::npos);
+  EXPECT_LT(peak, 512u * 1024u) << "heap peak while reading 12 MB of bad input";
+}
+
+TEST(ReadTracks, FileReaderMatchesTheTextParser) {
+  TempTrackFile file("trajmicro_blocks");
+  // Lines that straddle the reader's 64 KiB blocks, a CRLF, a blank line, no final newline.
+  std::string text;
+  for (int i = 0; i < 9000; ++i) {
+    text += std::to_string(i) + "\t" + std::to_string(i % 7) + "\t" + std::to_string(0.25 * i) +
+            (i % 5 == 0 ? "\t1.5\r\n" : "\t-2\n");
+    if (i % 1000 == 0) text += "\n";
+    if (i % 777 == 0) text += "bad line\n";
+  }
+  text += "9000\t1\t2\t3";
+  {
+    std::ofstream out(file.path, std::ios::binary);
+    out << text;
+  }
+  const ReadResult from_file = read_track_file(file.path, DatasetFormat::kEthUcy, MalformedPolicy::kSkipAndReport);
+  const ReadResult from_text =
+      parse_track_text(text, file.path.filename().string(), DatasetFormat::kEthUcy, MalformedPolicy::kSkipAndReport);
+  ASSERT_EQ(from_file.rows.size(), 9001u);
+  ASSERT_EQ(from_file.rows.size(), from_text.rows.size());
+  for (std::size_t i = 0; i < from_file.rows.size(); ++i) {
+    EXPECT_EQ(from_file.rows[i].frame, from_text.rows[i].frame);
+    EXPECT_EQ(from_file.rows[i].x, from_text.rows[i].x);
+    EXPECT_EQ(from_file.rows[i].y, from_text.rows[i].y);
+  }
+  EXPECT_EQ(from_file.lines_read, from_text.lines_read);
+  EXPECT_EQ(from_file.lines_skipped, from_text.lines_skipped);
+  ASSERT_EQ(from_file.diagnostics.size(), from_text.diagnostics.size());
+  for (std::size_t i = 0; i < from_file.diagnostics.size(); ++i) {
+    EXPECT_EQ(from_file.diagnostics[i].line, from_text.diagnostics[i].line);
   }
 }
 
@@ -237,6 +349,19 @@ TEST(Windows, ShippedSyntheticScenes) {
   EXPECT_EQ(d.stats.agents, 91u);
   EXPECT_EQ(d.stats.max_agents, 5);
   EXPECT_EQ(d.stats.min_agents, 4);
+}
+
+// Issue 15: 200 MB of one valid line repeated gave 0 windows and no word. A file that yields no
+// window is now named, while the split still loads its other files.
+TEST(Windows, LoadSplitNamesAFileWithoutWindows) {
+  const SplitData d = load_split(TRAJMICRO_SOURCE_DIR "/tests/data/no_windows/test", "no_windows",
+                                 DatasetFormat::kEthUcy, WindowOptions{}, MalformedPolicy::kFail);
+  EXPECT_TRUE(d.ok);
+  EXPECT_TRUE(d.windows.empty());
+  ASSERT_EQ(d.diagnostics.size(), 1u);
+  EXPECT_EQ(d.diagnostics[0].file, "short.txt");
+  EXPECT_EQ(d.diagnostics[0].line, 0u);
+  EXPECT_NE(d.diagnostics[0].message.find("yields no window"), std::string::npos) << d.diagnostics[0].message;
 }
 
 TEST(Windows, LoadSplitReportsMissingDirectory) {

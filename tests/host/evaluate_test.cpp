@@ -139,5 +139,34 @@ TEST(Evaluate, WideTrackIdsAreNotDuplicates) {
   EXPECT_EQ(validate_scene(*scene), Status::kOk);
 }
 
+// Issue 15: a future coordinate of 1e30 made the split's minADE inf with no word, and 2e6 gave an
+// ADE of 55,555. Such a window is now rejected and counted as a truth problem; the others stay.
+TEST(Evaluate, WindowWithUnusableTruthIsRejectedAndCounted) {
+  for (const char* bad_x : {"1e30", "2e6"}) {
+    std::string text;
+    for (int f = 0; f < 21; ++f) {
+      for (int a = 1; a <= 2; ++a) {
+        // Agent 2's x at frame 15 (a future step of the windows starting at 0 and 1).
+        const std::string x = (a == 2 && f == 15) ? bad_x : std::to_string(0.5 * f);
+        text += std::to_string(f) + "\t" + std::to_string(a) + "\t" + x + "\t" + std::to_string(a) + "\n";
+      }
+    }
+    const ReadResult r = parse_track_text(text, "far.txt", DatasetFormat::kEthUcy, MalformedPolicy::kFail);
+    ASSERT_TRUE(r.ok);
+    SplitData d;
+    d.name = "far";
+    d.windows = build_windows(r.rows, "far.txt", WindowOptions{}, &d.stats);
+    ASSERT_EQ(d.windows.size(), 2u);
+    PredictorAdapter<ConstantVelocity> cv{ConstantVelocity()};
+    const SplitMetrics m = evaluate_split(cv, d, EvalOptions{});
+    EXPECT_EQ(m.windows, 0u) << bad_x;
+    EXPECT_EQ(m.rejected_windows, 2u) << bad_x;
+    const std::string key = std::string("truth ") + status_name(Status::kCoordinateOutOfRange);
+    ASSERT_EQ(m.rejected_by_status.count(key), 1u) << bad_x;
+    EXPECT_EQ(m.rejected_by_status.at(key), 2u);
+    EXPECT_TRUE(std::isfinite(m.best_ade));
+  }
+}
+
 }  // namespace
 }  // namespace trajmicro::host

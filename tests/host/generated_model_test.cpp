@@ -371,8 +371,94 @@ TEST(GeneratedModelCApi, BadInputIsAStatusAndLeavesThePredictionUntouched) {
   EXPECT_EQ(c_prediction->num_samples, 0);
   EXPECT_STREQ(trajmicro_status_name(TRAJMICRO_TRACK_GAP), "track_gap");
   // (C code may pass any int; C++ may only name values within the enum's bit range.)
-  EXPECT_STREQ(trajmicro_status_name(static_cast<trajmicro_status>(9)), "unknown");
+  EXPECT_STREQ(trajmicro_status_name(TRAJMICRO_MISALIGNED_BUFFER), "misaligned_buffer");
+  EXPECT_STREQ(trajmicro_status_name(static_cast<trajmicro_status>(11)), "unknown");
   EXPECT_STREQ(trajmicro_status_name(static_cast<trajmicro_status>(15)), "unknown");
+}
+
+// Issue 15: a workspace a few bytes off its 16-byte alignment used to run (UBSan flagged the
+// vector loads). Each struct moved off its alignment, the others valid, is now refused before
+// anything is read through it, and the prediction stays as it was. The structs sit in one raw
+// buffer, as firmware that carves memory by hand would have them.
+TEST(GeneratedModelCApi, MisalignedBuffersAreRefusedBeforeAnythingIsRead) {
+  struct Memory {
+    alignas(16) unsigned char scene[sizeof(sgcn_eth_16_scene) + 16];
+    alignas(16) unsigned char prediction[sizeof(sgcn_eth_16_prediction) + 16];
+    alignas(16) unsigned char workspace[sizeof(sgcn_eth_16_workspace) + 16];
+  };
+  static_assert(alignof(sgcn_eth_16_workspace) == 16 && alignof(sgcn_eth_16_scene) == 4 &&
+                alignof(sgcn_eth_16_prediction) == 4);
+  auto memory = std::make_unique<Memory>();
+  const Scene<16> scene = test::make_linear_scene<16>(3);
+  sgcn_eth_16_scene valid{};
+  valid.num_agents = 3;
+  std::memcpy(valid.positions, scene.positions, sizeof scene.positions);
+  std::memcpy(valid.observed_mask, scene.observed_mask, sizeof scene.observed_mask);
+  std::memcpy(valid.agent_ids, scene.agent_ids, sizeof scene.agent_ids);
+  std::memcpy(valid.class_ids, scene.class_ids, sizeof scene.class_ids);
+  // Pointers at `offset` bytes into each buffer; the scene's bytes are copied there, so only the
+  // address is wrong.
+  auto scene_at = [&](std::size_t offset) {
+    std::memcpy(memory->scene + offset, &valid, sizeof valid);
+    return reinterpret_cast<const sgcn_eth_16_scene*>(memory->scene + offset);
+  };
+  auto prediction_at = [&](std::size_t offset) {
+    return reinterpret_cast<sgcn_eth_16_prediction*>(memory->prediction + offset);
+  };
+  auto workspace_at = [&](std::size_t offset) {
+    return reinterpret_cast<sgcn_eth_16_workspace*>(memory->workspace + offset);
+  };
+  std::memset(memory->prediction, 0xab, sizeof memory->prediction);
+  const auto before = std::make_unique<Memory>(*memory);
+  auto prediction_untouched = [&] {
+    return std::memcmp(memory->prediction, before->prediction, sizeof memory->prediction) == 0;
+  };
+  for (const std::size_t off : {4u, 8u, 12u, 1u}) {
+    EXPECT_EQ(sgcn_eth_16_predict(scene_at(0), prediction_at(0), workspace_at(off)), TRAJMICRO_MISALIGNED_BUFFER)
+        << "workspace +" << off;
+  }
+  for (const std::size_t off : {1u, 2u, 3u}) {
+    EXPECT_EQ(sgcn_eth_16_predict(scene_at(off), prediction_at(0), workspace_at(0)), TRAJMICRO_MISALIGNED_BUFFER)
+        << "scene +" << off;
+    EXPECT_EQ(sgcn_eth_16_predict(scene_at(0), prediction_at(off), workspace_at(0)), TRAJMICRO_MISALIGNED_BUFFER)
+        << "prediction +" << off;
+    EXPECT_EQ(sgcn_eth_16_sample(scene_at(off), prediction_at(0), 20, 1u, 0u), TRAJMICRO_MISALIGNED_BUFFER);
+    EXPECT_EQ(sgcn_eth_16_sample(scene_at(0), prediction_at(off), 20, 1u, 0u), TRAJMICRO_MISALIGNED_BUFFER);
+  }
+  EXPECT_TRUE(prediction_untouched());
+  // The same buffers at their alignment work.
+  ASSERT_EQ(sgcn_eth_16_predict(scene_at(0), prediction_at(0), workspace_at(0)), TRAJMICRO_OK);
+  EXPECT_EQ(sgcn_eth_16_sample(scene_at(0), prediction_at(0), 20, 1u, 0u), TRAJMICRO_OK);
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+#define TRAJMICRO_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(undefined_behavior_sanitizer)
+#define TRAJMICRO_SANITIZED 1
+#endif
+#endif
+
+// The C++ entry point refuses a misaligned workspace too. Binding the reference is itself the
+// caller's undefined behaviour, which UBSan rightly reports: checked in the other builds only.
+TEST(GeneratedModel, MisalignedWorkspaceIsRefused) {
+#if defined(TRAJMICRO_SANITIZED)
+  GTEST_SKIP() << "UBSan reports the misaligned reference at the call (the C test covers these builds)";
+#else
+  struct alignas(16) Memory {
+    unsigned char bytes[sizeof(SgcnEth16::Workspace) + 16];
+  };
+  auto memory = std::make_unique<Memory>();
+  auto prediction = std::make_unique<Prediction<16, 20>>();
+  std::memset(static_cast<void*>(prediction.get()), 0xab, sizeof *prediction);
+  const auto before = std::make_unique<Prediction<16, 20>>(*prediction);
+  auto& misaligned = *reinterpret_cast<models::sgcn_eth_16::Workspace*>(memory->bytes + 4);
+  EXPECT_EQ(models::sgcn_eth_16::predict(test::make_linear_scene<16>(3), *prediction, misaligned),
+            Status::kMisalignedBuffer);
+  EXPECT_EQ(std::memcmp(prediction.get(), before.get(), sizeof *prediction), 0);
+  auto& aligned = *reinterpret_cast<models::sgcn_eth_16::Workspace*>(memory->bytes);
+  EXPECT_EQ(models::sgcn_eth_16::predict(test::make_linear_scene<16>(3), *prediction, aligned), Status::kOk);
+#endif
 }
 
 }  // namespace

@@ -3,8 +3,10 @@
 // sampler, digested. Only the models this build generated are compiled in (target_models.inc).
 #include "model_checks.hpp"
 
-#include "../support/fnv1a.hpp"
+#include <cstring>
+#include <initializer_list>
 
+#include "../support/fnv1a.hpp"
 #include "../support/scene_builders.hpp"
 #include "trajmicro/prediction.hpp"
 #include "trajmicro/sampling.hpp"
@@ -79,6 +81,92 @@ std::uint32_t digest_scene_set(Workspace& workspace, Predict predict) {
 #undef TRAJMICRO_TARGET_MODEL
 
 }  // namespace
+
+// Entry guards: every model's C entry points called with one struct off its alignment (the
+// workspace by 4 bytes, the scene or the prediction by 2) must return MISALIGNED_BUFFER and leave
+// the prediction's bytes as they were (their hash); the aligned call must then succeed. The digest of those
+// outcomes is the same for every model, so one value is committed (kEntryGuardsDigest); a model
+// that differs makes the check return 0. The structs live in g_guard_memory and the workspace
+// statics above, at offsets only (nothing is read through a misaligned pointer).
+namespace {
+
+constexpr std::size_t max_of(std::initializer_list<std::size_t> sizes) {
+  std::size_t m = 0;
+  for (std::size_t s : sizes) m = s > m ? s : m;
+  return m;
+}
+constexpr std::size_t kGuardSceneBytes = max_of({
+#define TRAJMICRO_TARGET_MODEL(ns, label, digest) sizeof(ns##_scene),
+#include "target_models.inc"
+#undef TRAJMICRO_TARGET_MODEL
+});
+constexpr std::size_t kGuardPredictionBytes = max_of({
+#define TRAJMICRO_TARGET_MODEL(ns, label, digest) sizeof(ns##_prediction),
+#include "target_models.inc"
+#undef TRAJMICRO_TARGET_MODEL
+});
+struct GuardMemory {
+  alignas(16) unsigned char scene[kGuardSceneBytes + 16];
+  alignas(16) unsigned char prediction[kGuardPredictionBytes + 16];
+};
+GuardMemory g_guard_memory;
+
+template <typename CScene, typename CPrediction, typename CWorkspace, typename Predict, typename Sample>
+std::uint32_t entry_guards(unsigned char* workspace_bytes, Predict predict, Sample sample) {
+  GuardMemory& m = g_guard_memory;
+  const Scene<kCap> valid = test::make_linear_scene<kCap>(3);
+  CScene c{};
+  c.num_agents = valid.num_agents;
+  std::memcpy(c.positions, valid.positions, sizeof c.positions);
+  std::memcpy(c.observed_mask, valid.observed_mask, sizeof c.observed_mask);
+  std::memcpy(c.agent_ids, valid.agent_ids, sizeof c.agent_ids);
+  std::memcpy(c.class_ids, valid.class_ids, sizeof c.class_ids);
+  auto scene_at = [&](std::size_t offset) {
+    std::memcpy(m.scene + offset, &c, sizeof c);
+    return reinterpret_cast<const CScene*>(m.scene + offset);
+  };
+  auto prediction_at = [&](std::size_t offset) { return reinterpret_cast<CPrediction*>(m.prediction + offset); };
+  auto workspace_at = [&](std::size_t offset) { return reinterpret_cast<CWorkspace*>(workspace_bytes + offset); };
+  std::memset(m.prediction, 0xab, sizeof m.prediction);
+  auto prediction_bytes = [&] {
+    Fnv1a bytes;
+    for (const unsigned char b : m.prediction) bytes.add_u32(b);
+    return bytes.value();
+  };
+  const std::uint32_t untouched = prediction_bytes();
+  Fnv1a h;
+  auto add = [&](trajmicro_status status) {
+    h.add_u32(static_cast<std::uint32_t>(status));
+    h.add_u32(prediction_bytes() == untouched ? 1u : 0u);
+  };
+  add(predict(scene_at(0), prediction_at(0), workspace_at(4)));
+  add(predict(scene_at(2), prediction_at(0), workspace_at(0)));
+  add(predict(scene_at(0), prediction_at(2), workspace_at(0)));
+  add(sample(scene_at(2), prediction_at(0)));
+  add(sample(scene_at(0), prediction_at(2)));
+  add(predict(scene_at(0), prediction_at(0), workspace_at(0)));  // aligned: TRAJMICRO_OK
+  return h.value();
+}
+
+}  // namespace
+
+std::uint32_t entry_guards_digest() {
+  std::uint32_t first = 0;
+  bool have_first = false;
+#define TRAJMICRO_TARGET_MODEL(ns, label, digest)                                                         \
+  {                                                                                                       \
+    const std::uint32_t d = entry_guards<ns##_scene, ns##_prediction, ns##_workspace>(                    \
+        reinterpret_cast<unsigned char*>(&g_##ns##_workspace),                                            \
+        [](const ns##_scene* s, ns##_prediction* p, ns##_workspace* w) { return ns##_predict(s, p, w); }, \
+        [](const ns##_scene* s, ns##_prediction* p) { return ns##_sample(s, p, 1, 1u, 0u); });            \
+    if (have_first && d != first) return 0;                                                               \
+    first = d;                                                                                            \
+    have_first = true;                                                                                    \
+  }
+#include "target_models.inc"
+#undef TRAJMICRO_TARGET_MODEL
+  return first;
+}
 
 #define TRAJMICRO_TARGET_MODEL(ns, label, digest)                                                                  \
   std::uint32_t ns##_digest() {                                                                                    \

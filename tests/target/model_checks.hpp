@@ -8,6 +8,9 @@
 
 namespace trajmicro::target {
 
+// Misaligned calls to every model's C entry points (one value for all models; 0 if they differ).
+std::uint32_t entry_guards_digest();
+
 #define TRAJMICRO_TARGET_MODEL(ns, label, digest) std::uint32_t ns##_digest();
 #include "target_models.inc"
 #undef TRAJMICRO_TARGET_MODEL

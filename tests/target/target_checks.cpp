@@ -29,6 +29,7 @@ constexpr std::uint32_t kDetMathDigest = 0x4e854fbcu;
 constexpr std::uint32_t kSamplingDigest = 0x86deeefbu;
 constexpr std::uint32_t kValidationDigest = 0x43eeb066u;
 constexpr std::uint32_t kFastKernelsDigest = 0xb647a649u;  // cases of tests/support/kernel_cases.hpp
+constexpr std::uint32_t kEntryGuardsDigest = 0xeb11353du;  // misaligned C calls: model_checks.cpp
 #ifdef TRAJMICRO_HAVE_GOALS
 constexpr std::uint32_t kGoalMathDigest = 0xeb9bd6dcu;
 #endif
@@ -168,8 +169,11 @@ std::uint32_t goal_math_digest() {
 
 const Check* all_checks(int* count) {
   static const Check kChecks[] = {
-      {"det_math", det_math_digest, kDetMathDigest},        {"sampling", sampling_digest, kSamplingDigest},
-      {"validation", validation_digest, kValidationDigest}, {"fast_kernels", fast_kernels_digest, kFastKernelsDigest},
+      {"det_math", det_math_digest, kDetMathDigest},
+      {"sampling", sampling_digest, kSamplingDigest},
+      {"validation", validation_digest, kValidationDigest},
+      {"fast_kernels", fast_kernels_digest, kFastKernelsDigest},
+      {"entry_guards", entry_guards_digest, kEntryGuardsDigest},
 #ifdef TRAJMICRO_HAVE_GOALS
       {"goal_math", goal_math_digest, kGoalMathDigest},
 #endif

@@ -52,22 +52,36 @@ struct DataSelection {
 // The first line with content in the folder's track files (in name order) decides: tab-separated
 // -> ETH/UCY, else SDD. Blank lines are skipped (a leading blank line once made an ETH/UCY file
 // read as SDD, every line rejected).
-std::optional<DatasetFormat> sniff_format(const fs::path& test_dir) {
+struct SniffedFormat {
+  std::optional<DatasetFormat> format;  // none: no .txt file, or none with a line of content
+  std::size_t txt_files = 0;
+};
+SniffedFormat sniff_format(const fs::path& test_dir) {
+  SniffedFormat out;
   std::error_code ec;
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(test_dir, ec)) {
     if (entry.path().extension() == ".txt") files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
+  out.txt_files = files.size();
   for (const auto& file : files) {
     std::ifstream in(file);
     std::string line;
     while (std::getline(in, line)) {
       if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      return line.find('\t') != std::string::npos ? DatasetFormat::kEthUcy : DatasetFormat::kSdd;
+      out.format = line.find('\t') != std::string::npos ? DatasetFormat::kEthUcy : DatasetFormat::kSdd;
+      return out;
     }
   }
-  return std::nullopt;
+  return out;
+}
+
+// Why a test/ folder gave no format.
+std::string unsniffable(const fs::path& test_dir, const SniffedFormat& sniffed) {
+  if (sniffed.txt_files == 0) return test_dir.string() + ": no .txt track file";
+  return test_dir.string() + ": " + std::to_string(sniffed.txt_files) +
+         " .txt track file(s), all empty or blank: no data line";
 }
 
 DataSelection select_data(const fs::path& data, const std::vector<std::string>& wanted) {
@@ -82,15 +96,16 @@ DataSelection select_data(const fs::path& data, const std::vector<std::string>& 
     return sel;
   }
   if (fs::is_directory(data / "test", ec)) {
-    const auto format = sniff_format(data / "test");
-    if (!format) {
-      sel.error = (data / "test").string() + ": no readable .txt track file";
+    const SniffedFormat sniffed = sniff_format(data / "test");
+    if (!sniffed.format) {
+      sel.error = unsniffable(data / "test", sniffed);
       return sel;
     }
+    const DatasetFormat format = *sniffed.format;
     std::string name =
-        *format == DatasetFormat::kSdd ? "sdd" : fs::absolute(data).lexically_normal().filename().string();
+        format == DatasetFormat::kSdd ? "sdd" : fs::absolute(data).lexically_normal().filename().string();
     if (name.empty()) name = fs::absolute(data).lexically_normal().parent_path().filename().string();
-    sel.splits.push_back(SplitSource{name, data, *format});
+    sel.splits.push_back(SplitSource{name, data, format});
     return sel;
   }
   const std::vector<std::string>& names = wanted.empty() ? kEthUcySplits : wanted;
@@ -102,12 +117,12 @@ DataSelection select_data(const fs::path& data, const std::vector<std::string>& 
       }
       continue;
     }
-    const auto format = sniff_format(data / name / "test");
-    if (!format) {
-      sel.error = (data / name / "test").string() + ": no readable .txt track file";
+    const SniffedFormat sniffed = sniff_format(data / name / "test");
+    if (!sniffed.format) {
+      sel.error = unsniffable(data / name / "test", sniffed);
       return sel;
     }
-    sel.splits.push_back(SplitSource{name, data / name, *format});
+    sel.splits.push_back(SplitSource{name, data / name, *sniffed.format});
   }
   if (sel.splits.empty()) {
     sel.error =
@@ -134,7 +149,8 @@ void print_diagnostics(const SplitData& data, const std::string& part, Malformed
   if (policy == MalformedPolicy::kFail) {
     std::fprintf(stderr, "%s: stopped at a malformed line (--strict):\n", part.c_str());
   } else {
-    std::fprintf(stderr, "%s: %zu malformed line(s) skipped\n", part.c_str(), lines.size());
+    std::fprintf(stderr, "%s: %zu malformed line(s) skipped%s\n", part.c_str(), data.lines_skipped,
+                 data.lines_skipped > 5 ? ", the first 5:" : ":");
   }
   const std::size_t shown = std::min<std::size_t>(lines.size(), 5);
   for (std::size_t i = 0; i < shown; ++i) {
@@ -785,31 +801,43 @@ int run_windows(const CommonArgs& args, long dump_index) {
   }
   const MalformedPolicy policy = args.strict ? MalformedPolicy::kFail : MalformedPolicy::kSkipAndReport;
   if (dump_index >= 0) return dump_window(sel.splits.front(), args, policy, dump_index);
+  // Every part is read before anything is printed: a part that fails (--strict) leaves its
+  // message alone on stderr, not under a half-printed table.
+  struct PartStats {
+    std::string split;
+    const char* part;
+    WindowStats stats;
+    std::vector<std::string> files;
+  };
+  std::vector<PartStats> parts;
+  for (const auto& src : sel.splits) {
+    for (const char* part : {"train", "val", "test"}) {
+      std::error_code ec;
+      if (!fs::is_directory(src.dir / part, ec)) continue;
+      SplitData d = load_part(src, part, window_options_for(src.format, args.sdd_divisor), policy);
+      if (!d.ok) return 1;
+      parts.push_back(PartStats{src.name, part, d.stats, std::move(d.files)});
+    }
+  }
   nlohmann::ordered_json out;
   if (!args.json) {
     std::printf("%-8s %-6s %8s %8s %6s %6s %10s %10s %10s\n", "split", "part", "windows", "agents", "min_n", "max_n",
                 "gap_drops", "dup_drops", "irregular");
   }
-  for (const auto& src : sel.splits) {
-    for (const char* part : {"train", "val", "test"}) {
-      std::error_code ec;
-      if (!fs::is_directory(src.dir / part, ec)) continue;
-      const SplitData d = load_part(src, part, window_options_for(src.format, args.sdd_divisor), policy);
-      if (!d.ok) return 1;
-      const WindowStats& s = d.stats;
-      if (args.json) {
-        out[src.name][part] = {{"windows", s.windows},
-                               {"agents", s.agents},
-                               {"min_agents", s.min_agents},
-                               {"max_agents", s.max_agents},
-                               {"dropped_for_gap", s.dropped_for_gap},
-                               {"dropped_for_duplicate", s.dropped_for_duplicate},
-                               {"irregular_step_windows", s.irregular_step_windows},
-                               {"files", d.files}};
-      } else {
-        std::printf("%-8s %-6s %8zu %8zu %6d %6d %10zu %10zu %10zu\n", src.name.c_str(), part, s.windows, s.agents,
-                    s.min_agents, s.max_agents, s.dropped_for_gap, s.dropped_for_duplicate, s.irregular_step_windows);
-      }
+  for (const auto& p : parts) {
+    const WindowStats& s = p.stats;
+    if (args.json) {
+      out[p.split][p.part] = {{"windows", s.windows},
+                              {"agents", s.agents},
+                              {"min_agents", s.min_agents},
+                              {"max_agents", s.max_agents},
+                              {"dropped_for_gap", s.dropped_for_gap},
+                              {"dropped_for_duplicate", s.dropped_for_duplicate},
+                              {"irregular_step_windows", s.irregular_step_windows},
+                              {"files", p.files}};
+    } else {
+      std::printf("%-8s %-6s %8zu %8zu %6d %6d %10zu %10zu %10zu\n", p.split.c_str(), p.part, s.windows, s.agents,
+                  s.min_agents, s.max_agents, s.dropped_for_gap, s.dropped_for_duplicate, s.irregular_step_windows);
     }
   }
   if (args.json) print_json(out, 2);

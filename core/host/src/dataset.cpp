@@ -4,9 +4,9 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
-#include <sstream>
 #include <unordered_map>
 
 namespace trajmicro::host {
@@ -38,7 +38,11 @@ std::vector<std::string_view> split(std::string_view s, char delimiter) {
 // Strict decimal number: the whole field must parse, and the value must be finite.
 bool parse_number(std::string_view field, double* out) {
   field = trim(field);
-  if (!field.empty() && field.front() == '+') field.remove_prefix(1);
+  // from_chars takes no '+'; one leading '+' is allowed, but not a second sign ("+-1.0").
+  if (!field.empty() && field.front() == '+') {
+    field.remove_prefix(1);
+    if (!field.empty() && (field.front() == '-' || field.front() == '+')) return false;
+  }
   if (field.empty()) return false;
   double value = 0.0;
   const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
@@ -46,6 +50,25 @@ bool parse_number(std::string_view field, double* out) {
   if (!std::isfinite(value)) return false;
   *out = value;
   return true;
+}
+
+// A field quoted in a diagnostic: control bytes (NUL among them, which would end the C string the
+// message is printed as) and DEL become \xNN, and a long field is cut to 40 bytes plus "...".
+std::string quoted(std::string_view field) {
+  constexpr std::size_t kMaxShown = 40;
+  std::string out = "'";
+  for (std::size_t i = 0; i < field.size() && i < kMaxShown; ++i) {
+    const auto c = static_cast<unsigned char>(field[i]);
+    if (c < 0x20 || c == 0x7f) {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  if (field.size() > kMaxShown) out += "...";
+  return out + "'";
 }
 
 bool is_integral(double v) { return std::nearbyint(v) == v; }
@@ -82,79 +105,156 @@ void WindowStats::add(const WindowStats& other) {
   irregular_step_windows += other.irregular_step_windows;
 }
 
+namespace {
+
+// The reader's core, one line at a time, so that a file is read in blocks and only the rows kept
+// take memory: a line longer than kMaxTrackLineBytes is rejected without being stored, and only
+// the first kMaxKeptLineDiagnostics messages are kept (every malformed line is counted).
+class TrackLineParser {
+ public:
+  TrackLineParser(std::string file_label, DatasetFormat format, MalformedPolicy policy)
+      : file_label_(std::move(file_label)),
+        format_(format),
+        policy_(policy),
+        delimiter_(format == DatasetFormat::kEthUcy ? '\t' : ' '),
+        expected_columns_(format == DatasetFormat::kEthUcy ? 4 : 5) {
+    result_.ok = true;
+  }
+
+  // False once a malformed line has stopped the file (MalformedPolicy::kFail).
+  bool line(std::string_view raw) {
+    ++line_number_;
+    const std::string_view text = trim(raw);
+    if (text.empty()) return true;
+    ++result_.lines_read;
+    parse(text);
+    return result_.ok;
+  }
+  bool overlong_line() {
+    ++line_number_;
+    ++result_.lines_read;
+    reject("line longer than " + std::to_string(kMaxTrackLineBytes) + " bytes");
+    return result_.ok;
+  }
+  void fail(std::string message) {
+    result_.ok = false;
+    result_.diagnostics.push_back(Diagnostic{file_label_, 0, std::move(message)});
+  }
+  ReadResult take() { return std::move(result_); }
+
+ private:
+  void reject(std::string message) {
+    if (result_.lines_skipped < kMaxKeptLineDiagnostics) {
+      result_.diagnostics.push_back(Diagnostic{file_label_, line_number_, std::move(message)});
+    }
+    ++result_.lines_skipped;
+    if (policy_ == MalformedPolicy::kFail) result_.ok = false;
+  }
+
+  void parse(std::string_view line) {
+    const auto fields = split(line, delimiter_);
+    if (fields.size() != expected_columns_) {
+      reject("expected " + std::to_string(expected_columns_) + " columns, found " + std::to_string(fields.size()));
+      return;
+    }
+    double values[4];
+    static constexpr const char* kColumnNames[4] = {"frame", "agent id", "x", "y"};
+    for (std::size_t c = 0; c < 4; ++c) {
+      if (!parse_number(fields[c], &values[c])) {
+        reject(std::string("column ") + std::to_string(c + 1) + " (" + kColumnNames[c] +
+               ") is not a finite number: " + quoted(trim(fields[c])));
+        return;
+      }
+    }
+    if (!is_integral(values[0]) || !is_integral(values[1])) {
+      reject("frame and agent id must be integers");
+      return;
+    }
+    if (std::fabs(values[0]) > kMaxExactInteger || std::fabs(values[1]) > kMaxExactInteger) {
+      // Beyond 2^53 neighbouring ids share one double, and beyond 2^63 the id does not fit the
+      // 64-bit integer it is stored as: refused rather than merged or undefined.
+      reject("frame and agent id must be at most 2^53 in magnitude");
+      return;
+    }
+    std::int8_t class_id = kNoClass;
+    if (format_ == DatasetFormat::kSdd) {
+      const int c = sdd_class_index(trim(fields[4]));
+      if (c < 0) {
+        reject("unknown SDD class " + quoted(trim(fields[4])));
+        return;
+      }
+      class_id = static_cast<std::int8_t>(c);
+    }
+    result_.rows.push_back(TrackRow{values[0], values[1], values[2], values[3], class_id});
+  }
+
+  std::string file_label_;
+  DatasetFormat format_;
+  MalformedPolicy policy_;
+  char delimiter_;
+  std::size_t expected_columns_;
+  std::size_t line_number_ = 0;
+  ReadResult result_;
+};
+
+}  // namespace
+
 ReadResult parse_track_text(std::string_view text, const std::string& file_label, DatasetFormat format,
                             MalformedPolicy policy) {
-  ReadResult result;
-  result.ok = true;
-  const char delimiter = format == DatasetFormat::kEthUcy ? '\t' : ' ';
-  const std::size_t expected_columns = format == DatasetFormat::kEthUcy ? 4 : 5;
-  std::size_t line_number = 0;
+  TrackLineParser parser(file_label, format, policy);
   std::size_t start = 0;
   while (start < text.size()) {
     auto end = text.find('\n', start);
     if (end == std::string_view::npos) end = text.size();
-    const std::string_view line = trim(text.substr(start, end - start));
+    const std::string_view line = text.substr(start, end - start);
     start = end + 1;
-    ++line_number;
-    if (line.empty()) continue;
-    ++result.lines_read;
-
-    auto reject = [&](std::string message) {
-      result.diagnostics.push_back(Diagnostic{file_label, line_number, std::move(message)});
-      ++result.lines_skipped;
-      if (policy == MalformedPolicy::kFail) result.ok = false;
-    };
-
-    const auto fields = split(line, delimiter);
-    if (fields.size() != expected_columns) {
-      reject("expected " + std::to_string(expected_columns) + " columns, found " + std::to_string(fields.size()));
-    } else {
-      double values[4];
-      std::size_t bad = 4;
-      for (std::size_t c = 0; c < 4; ++c) {
-        if (!parse_number(fields[c], &values[c])) {
-          bad = c;
-          break;
-        }
-      }
-      static constexpr const char* kColumnNames[4] = {"frame", "agent id", "x", "y"};
-      if (bad < 4) {
-        reject(std::string("column ") + std::to_string(bad + 1) + " (" + kColumnNames[bad] +
-               ") is not a finite number: '" + std::string(trim(fields[bad])) + "'");
-      } else if (!is_integral(values[0]) || !is_integral(values[1])) {
-        reject("frame and agent id must be integers");
-      } else if (std::fabs(values[0]) > kMaxExactInteger || std::fabs(values[1]) > kMaxExactInteger) {
-        // Beyond 2^53 neighbouring ids share one double, and beyond 2^63 the id does not fit the
-        // 64-bit integer it is stored as: refused rather than merged or undefined.
-        reject("frame and agent id must be at most 2^53 in magnitude");
-      } else {
-        std::int8_t class_id = kNoClass;
-        bool class_ok = true;
-        if (format == DatasetFormat::kSdd) {
-          const int c = sdd_class_index(trim(fields[4]));
-          if (c < 0) {
-            reject("unknown SDD class '" + std::string(trim(fields[4])) + "'");
-            class_ok = false;
-          }
-          class_id = static_cast<std::int8_t>(c);
-        }
-        if (class_ok) result.rows.push_back(TrackRow{values[0], values[1], values[2], values[3], class_id});
-      }
-    }
-    if (!result.ok) return result;
+    const bool go_on = line.size() > kMaxTrackLineBytes ? parser.overlong_line() : parser.line(line);
+    if (!go_on) break;
   }
-  return result;
+  return parser.take();
 }
 
 ReadResult read_track_file(const std::filesystem::path& path, DatasetFormat format, MalformedPolicy policy) {
+  TrackLineParser parser(path.filename().string(), format, policy);
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     ReadResult failed;
     failed.diagnostics.push_back(Diagnostic{path.string(), 0, "cannot open file"});
     return failed;
   }
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parse_track_text(text, path.filename().string(), format, policy);
+  // Blocks in, lines out: `pending` holds the start of a line that spans blocks, at most
+  // kMaxTrackLineBytes of it (a longer line is only counted).
+  std::vector<char> block(64 * 1024);
+  std::string pending;
+  bool overlong = false;
+  bool go_on = true;
+  while (go_on && in) {
+    in.read(block.data(), static_cast<std::streamsize>(block.size()));
+    std::string_view chunk(block.data(), static_cast<std::size_t>(in.gcount()));
+    while (go_on && !chunk.empty()) {
+      const auto newline = chunk.find('\n');
+      const std::string_view piece = chunk.substr(0, newline);
+      if (!overlong && pending.size() + piece.size() > kMaxTrackLineBytes) {
+        overlong = true;
+        pending.clear();
+      }
+      if (!overlong) pending.append(piece);
+      if (newline == std::string_view::npos) break;
+      chunk.remove_prefix(newline + 1);
+      go_on = overlong ? parser.overlong_line() : parser.line(pending);
+      pending.clear();
+      overlong = false;
+    }
+  }
+  if (go_on && in.bad()) parser.fail("read error");
+  if (go_on && !in.bad() && (overlong || !pending.empty())) {
+    if (overlong) {
+      parser.overlong_line();
+    } else {
+      parser.line(pending);
+    }
+  }
+  return parser.take();
 }
 
 std::vector<SceneWindow> build_windows(const std::vector<TrackRow>& rows, const std::string& file,
@@ -273,9 +373,14 @@ SplitData load_split(const std::filesystem::path& dir, const std::string& name, 
     return split;
   }
   split.ok = true;
+  std::size_t kept_line_diagnostics = 0;
   for (const auto& path : paths) {
     ReadResult read = read_track_file(path, format, policy);
-    split.diagnostics.insert(split.diagnostics.end(), read.diagnostics.begin(), read.diagnostics.end());
+    for (auto& d : read.diagnostics) {
+      if (d.line != 0 && kept_line_diagnostics++ >= kMaxKeptLineDiagnostics) continue;
+      split.diagnostics.push_back(std::move(d));
+    }
+    split.lines_skipped += read.lines_skipped;
     if (!read.ok) {
       split.ok = false;
       return split;
@@ -283,6 +388,14 @@ SplitData load_split(const std::filesystem::path& dir, const std::string& name, 
     const std::string file = path.filename().string();
     split.files.push_back(file);
     auto windows = build_windows(read.rows, file, options, &split.stats);
+    if (windows.empty()) {
+      // Said, not silent: a file can hold many valid rows and still no window (one frame repeated).
+      split.diagnostics.push_back(Diagnostic{file, 0,
+                                             "yields no window (" + std::to_string(read.rows.size()) +
+                                                 " rows kept of " + std::to_string(read.lines_read) +
+                                                 " lines; a window needs two or more agents with one row in each of " +
+                                                 std::to_string(kSeqLen) + " consecutive frames)"});
+    }
     std::move(windows.begin(), windows.end(), std::back_inserter(split.windows));
   }
   return split;

@@ -51,6 +51,14 @@ SplitMetrics evaluate_split(HostPredictor& predictor, const SplitData& split, co
   const std::size_t total = split.windows.size();
   for (std::size_t w = 0; w < total; ++w) {
     Status status = window_to_scene(split.windows[w], scene, buffers->truth);
+    // A window whose true future is unusable is counted apart from those the predictor refuses.
+    const Status truth_status = status == Status::kOk ? validate_truth(buffers->truth) : Status::kOk;
+    if (truth_status != Status::kOk) {
+      ++m.rejected_windows;
+      ++m.rejected_by_status[std::string("truth ") + status_name(truth_status)];
+      if (options.progress) options.progress(w + 1, total);
+      continue;
+    }
     if (status == Status::kOk) status = predictor.predict(scene, buffers->prediction);
     if (status == Status::kOk) {
       status = sample_futures(scene, buffers->prediction, options.samples,

@@ -11,6 +11,7 @@
 #include "trajmicro/prediction.hpp"
 #include "trajmicro/scene.hpp"
 #include "trajmicro/status.hpp"
+#include "trajmicro/validate.hpp"
 
 namespace trajmicro {
 
@@ -47,8 +48,37 @@ inline void trajectory_errors(const Point (&traj)[kPredLen], const Point (&truth
 }
 }  // namespace detail
 
-// errors[i] for each live agent. `mean_traj` is the output of mean_trajectory().
-// kInvalidArgument (errors untouched) when the agent or sample counts disagree or are empty.
+// The true future holds the same bounds as an observed scene: every live agent's points finite
+// (else kNonFiniteInput) and within kMaxAbsCoordinate (else kCoordinateOutOfRange), NaN/Inf
+// checked first over all agents; kInvalidArgument when num_agents is outside [1, MaxAgents].
+// Without it one x of 1e30 in a track file made a split's minADE inf, and 2e6 an ADE of 55,555.
+template <int MaxAgents>
+Status validate_truth(const GroundTruth<MaxAgents>& truth, ValidationDetail* detail = nullptr) {
+  detail::set_detail(detail, -1, -1, -1);
+  const int n = truth.num_agents;
+  if (n < 1 || n > MaxAgents) return Status::kInvalidArgument;
+  for (int i = 0; i < n; ++i) {
+    for (int t = 0; t < kPredLen; ++t) {
+      if (!detail::is_finite_bits(truth.future[i][t].x) || !detail::is_finite_bits(truth.future[i][t].y)) {
+        detail::set_detail(detail, i, t, -1);
+        return Status::kNonFiniteInput;
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int t = 0; t < kPredLen; ++t) {
+      if (!detail::within_range(truth.future[i][t].x) || !detail::within_range(truth.future[i][t].y)) {
+        detail::set_detail(detail, i, t, -1);
+        return Status::kCoordinateOutOfRange;
+      }
+    }
+  }
+  return Status::kOk;
+}
+
+// errors[i] for each live agent. `mean_traj` is the output of mean_trajectory(). Errors (errors
+// untouched): kInvalidArgument when the agent or sample counts disagree or are empty; those of
+// validate_truth.
 template <int MaxAgents, int MaxSamples>
 Status compute_agent_errors(const Prediction<MaxAgents, MaxSamples>& prediction,
                             const Point (&mean_traj)[MaxAgents][kPredLen], const GroundTruth<MaxAgents>& truth,
@@ -58,6 +88,8 @@ Status compute_agent_errors(const Prediction<MaxAgents, MaxSamples>& prediction,
   if (n < 1 || n > MaxAgents || truth.num_agents != n || num_k < 1 || num_k > MaxSamples) {
     return Status::kInvalidArgument;
   }
+  const Status truth_status = validate_truth(truth);
+  if (truth_status != Status::kOk) return truth_status;
   for (int i = 0; i < n; ++i) {
     float best_ade = 0.0f, best_fde = 0.0f, sum_ade = 0.0f, sum_fde = 0.0f;
     for (int k = 0; k < num_k; ++k) {

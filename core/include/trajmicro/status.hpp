@@ -16,6 +16,8 @@ enum class Status : std::uint8_t {
   kDuplicateAgentId,      // two live agents carry the same id
   kInvalidClassId,        // class id outside [0, kNumAgentClasses) and not kNoClass
   kInvalidArgument,       // a size or option outside its documented range (e.g. samples > capacity)
+  kMisalignedBuffer,      // a workspace not 16-byte aligned, or a scene / prediction not at its type's alignment
+  kOutsideModelRange,     // an observed step longer than the model's trained range (its kMaxStepDisplacement)
 };
 
 // A short, static, human-readable name (no allocation); "unknown" for values outside the enum.

@@ -6,6 +6,10 @@
 // by default the line is skipped (the released loaders drop lines of the wrong width too), with
 // MalformedPolicy::kFail the file is rejected. Unreadable files are always an error.
 //
+// Memory follows the rows kept, not the input: files are read in blocks, a line longer than
+// kMaxTrackLineBytes is rejected without being stored, and of the malformed lines only the first
+// kMaxKeptLineDiagnostics messages are kept (all are counted in lines_skipped).
+//
 // Windows follow the field's standard loader (docs/models.md "Data"): unique frame ids sorted
 // ascending; for each start s, the 20 consecutive unique frames s..s+19; an agent is kept only if
 // it has exactly one row in every one of those frames (an agent with a gap or with a duplicated
@@ -30,6 +34,9 @@ inline constexpr int kSeqLen = kObsLen + kPredLen;
 enum class DatasetFormat { kEthUcy, kSdd };
 enum class MalformedPolicy { kSkipAndReport, kFail };
 
+inline constexpr std::size_t kMaxTrackLineBytes = 1024;
+inline constexpr std::size_t kMaxKeptLineDiagnostics = 20;
+
 struct Diagnostic {
   std::string file;
   std::size_t line = 0;  // 1-based; 0 when the problem is about the whole file
@@ -47,6 +54,7 @@ struct TrackRow {
 struct ReadResult {
   bool ok = false;  // false: file unreadable, or a malformed line under kFail
   std::vector<TrackRow> rows;
+  // File-level problems (line 0), then the first kMaxKeptLineDiagnostics malformed lines.
   std::vector<Diagnostic> diagnostics;
   std::size_t lines_read = 0;  // non-empty lines
   std::size_t lines_skipped = 0;
@@ -104,12 +112,16 @@ struct SplitData {
   std::string name;
   std::vector<std::string> files;  // sorted by name: the enumeration order of the windows
   std::vector<SceneWindow> windows;
+  // Every file-level message (line 0: unreadable, or a file that yields no window), and the first
+  // kMaxKeptLineDiagnostics malformed lines of the split.
   std::vector<Diagnostic> diagnostics;
+  std::size_t lines_skipped = 0;  // malformed lines of all files
   WindowStats stats;
   bool ok = false;
 };
 
-// Reads every *.txt file of `dir` in name order and builds its windows.
+// Reads every *.txt file of `dir` in name order and builds its windows. A readable file that
+// yields no window is reported (line 0) but is not an error: the split is, when none yields any.
 SplitData load_split(const std::filesystem::path& dir, const std::string& name, DatasetFormat format,
                      const WindowOptions& options, MalformedPolicy policy);
 

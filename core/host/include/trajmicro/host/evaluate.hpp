@@ -4,7 +4,9 @@
 // to the predictor; K futures are sampled with the key (seed, window index in the split); each
 // agent's best-of-K, mean-of-K and mean-trajectory errors are averaged over all agents of all
 // windows (the released evaluation's convention). A window that the predictor or the sampler
-// rejects is counted in `rejected_windows` with its Status and left out of the averages.
+// rejects is counted in `rejected_windows` with its Status and left out of the averages; so is a
+// window whose true future fails validate_truth (non-finite or beyond kMaxAbsCoordinate), under
+// "truth <STATUS>".
 #pragma once
 
 #include <array>
