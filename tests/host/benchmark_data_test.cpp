@@ -3,8 +3,13 @@
 // specification (ETH agents); docs/models.md lists them.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "trajmicro/host/dataset.hpp"
@@ -55,6 +60,45 @@ TEST(BenchmarkData, SddTestSplitMatchesReferenceCounts) {
   EXPECT_EQ(d.stats.agents, 61205u);
   EXPECT_EQ(d.stats.max_agents, 26);
   EXPECT_TRUE(d.diagnostics.empty());
+}
+
+// Every shipped spec's input_range (issue 15, item 11) is what its training split says: the
+// largest observed |dx|, |dy| of <dataset>/train in float, as training/trajmicro_train/input_range.py
+// computes it, and max_step twice that. Recomputed here from the C++ windows.
+TEST(BenchmarkData, SpecInputRangesFollowTheirTrainingSplits) {
+  if (!have_data()) GTEST_SKIP() << "benchmark data not found at " << data_root();
+  int specs = 0;
+  for (const char* folder : {"weights", "codegen/specs"}) {
+    for (const auto& entry :
+         std::filesystem::directory_iterator(std::filesystem::path(TRAJMICRO_SOURCE_DIR) / folder)) {
+      if (entry.path().extension() != ".json") continue;
+      const nlohmann::json spec = nlohmann::json::parse(std::ifstream(entry.path()));
+      const std::string dataset = spec.at("dataset").get<std::string>();  // "data/eth-ucy/eth"
+      ASSERT_EQ(dataset.rfind("data/", 0), 0u) << entry.path();
+      WindowOptions options;
+      options.coordinate_divisor = spec.at("coordinate_divisor").get<double>();
+      const bool sdd = options.coordinate_divisor != 1.0;
+      const SplitData train =
+          load_split(data_root() / dataset.substr(5) / "train", dataset,
+                     sdd ? DatasetFormat::kSdd : DatasetFormat::kEthUcy, options, MalformedPolicy::kSkipAndReport);
+      ASSERT_TRUE(train.ok) << dataset;
+      float largest = 0.0f;
+      for (const auto& w : train.windows) {
+        for (int a = 0; a < w.num_agents(); ++a) {
+          for (int t = 1; t < kObsLen; ++t) {
+            const float dx = static_cast<float>(w.at(a, t).x) - static_cast<float>(w.at(a, t - 1).x);
+            const float dy = static_cast<float>(w.at(a, t).y) - static_cast<float>(w.at(a, t - 1).y);
+            largest = std::max({largest, std::fabs(dx), std::fabs(dy)});
+          }
+        }
+      }
+      const auto& range = spec.at("input_range");
+      EXPECT_EQ(range.at("trained_max_step").get<float>(), largest) << entry.path();
+      EXPECT_EQ(range.at("max_step").get<float>(), 2.0f * largest) << entry.path();
+      ++specs;
+    }
+  }
+  EXPECT_EQ(specs, 12);
 }
 
 }  // namespace

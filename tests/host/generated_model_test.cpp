@@ -431,6 +431,47 @@ TEST(GeneratedModelCApi, MisalignedBuffersAreRefusedBeforeAnythingIsRead) {
   EXPECT_EQ(sgcn_eth_16_sample(scene_at(0), prediction_at(0), 20, 1u, 0u), TRAJMICRO_OK);
 }
 
+// Issue 15, item 11: at +-1e6 coordinates the forward returned OK with log sigmas near 8.7e5 and
+// sample() then NON_FINITE_INPUT for finite input. Steps longer than the model's trained range
+// (kMaxStepDisplacement, from its spec) are now refused by predict and sample alike, C and C++.
+TEST(GeneratedModel, StepsBeyondTheTrainedRangeAreRefusedByPredictAndSample) {
+  namespace m = models::sgcn_eth_16;
+  static_assert(m::kMaxStepDisplacement > 1.0f && m::kMaxStepDisplacement < 10.0f, "ETH: metres per 0.4 s");
+  auto ws = std::make_unique<m::Workspace>();
+  auto prediction = std::make_unique<Prediction<16, 20>>();
+  Scene<16> s = test::make_linear_scene<16>(3);
+  for (int t = 0; t < kObsLen; ++t) s.positions[1][t].x = (t % 2 == 0 ? 1.0e6f : -1.0e6f);
+  ASSERT_EQ(validate_scene(s), Status::kOk);  // every point finite and in range
+  std::memset(static_cast<void*>(prediction.get()), 0xab, sizeof *prediction);
+  const auto before = std::make_unique<Prediction<16, 20>>(*prediction);
+  EXPECT_EQ(m::predict(s, *prediction, *ws), Status::kOutsideModelRange);
+  EXPECT_EQ(m::sample(s, *prediction, 20, SampleKey{1, 0}), Status::kOutsideModelRange);
+  EXPECT_EQ(std::memcmp(prediction.get(), before.get(), sizeof *prediction), 0);
+  ValidationDetail d;
+  EXPECT_EQ(validate_step_range(s, m::kMaxStepDisplacement, &d), Status::kOutsideModelRange);
+  EXPECT_EQ(d.agent, 1);
+  EXPECT_EQ(d.step, 1);
+  // The bound itself is accepted, the next float above it is not (a y step this time).
+  s = test::make_linear_scene<16>(3);
+  for (int t = 0; t < kObsLen; ++t) s.positions[2][t] = Point{0.0f, t == 0 ? 0.0f : m::kMaxStepDisplacement};
+  ASSERT_EQ(m::predict(s, *prediction, *ws), Status::kOk);
+  EXPECT_EQ(m::sample(s, *prediction, 20, SampleKey{1, 0}), Status::kOk);
+  s.positions[2][1].y = std::nextafter(m::kMaxStepDisplacement, 1e9f);
+  EXPECT_EQ(m::predict(s, *prediction, *ws), Status::kOutsideModelRange);
+  // The C entry points agree.
+  auto c_scene = std::make_unique<sgcn_eth_16_scene>();
+  auto c_prediction = std::make_unique<sgcn_eth_16_prediction>();
+  auto c_workspace = std::make_unique<sgcn_eth_16_workspace>();
+  c_scene->num_agents = s.num_agents;
+  std::memcpy(c_scene->positions, s.positions, sizeof s.positions);
+  std::memcpy(c_scene->observed_mask, s.observed_mask, sizeof s.observed_mask);
+  std::memcpy(c_scene->agent_ids, s.agent_ids, sizeof s.agent_ids);
+  std::memcpy(c_scene->class_ids, s.class_ids, sizeof s.class_ids);
+  EXPECT_EQ(sgcn_eth_16_predict(c_scene.get(), c_prediction.get(), c_workspace.get()), TRAJMICRO_OUTSIDE_MODEL_RANGE);
+  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), 20, 1u, 0u), TRAJMICRO_OUTSIDE_MODEL_RANGE);
+  EXPECT_EQ(SGCN_ETH_16_MAX_STEP_DISPLACEMENT, m::kMaxStepDisplacement);
+}
+
 #if defined(__SANITIZE_ADDRESS__)
 #define TRAJMICRO_SANITIZED 1
 #elif defined(__has_feature)

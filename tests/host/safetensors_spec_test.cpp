@@ -162,6 +162,18 @@ TEST_F(SpecFiles, RefusesBadSpecs) {
     j["coordinate_divisor"] = bad;
     expect_spec_refused(j, "coordinate_divisor must be in [1e-6, 1e6]");
   }
+  // The input range is required: the longest observed step the model accepts, from its data.
+  j = spec_;
+  j.erase("input_range");
+  expect_spec_refused(j, "needs an object 'input_range'");
+  j = spec_;
+  j["input_range"].erase("max_step");
+  expect_spec_refused(j, "input_range.max_step");
+  for (double bad : {0.0, -1.0, 3e6}) {
+    j = spec_;
+    j["input_range"]["max_step"] = bad;
+    expect_spec_refused(j, "input_range.max_step must be in (0, 2e6]");
+  }
   j = spec_;
   j["stored_names"]["nothing"] = "x";
   expect_spec_refused(j, "stored_names maps 'nothing'");

@@ -21,6 +21,7 @@ import torch
 
 from . import data as tdata
 from . import safetensors_io
+from .input_range import input_range
 from .evaluate import evaluate, load_run, summarize
 from .model import GCN_WIDTH, HEADS, MODEL_WIDTH, NUM_MASK_LAYERS, SGCN
 from .train import OLD_NLL_FORM
@@ -32,7 +33,7 @@ MODEL_NAMES = {"sgcn": "sgcn", "mcsgcn": "multiclass-sgcn"}
 
 
 def spec_for(model_key: str, model: SGCN, divisor: float, weights_file: str, sha: str, dataset: str) -> dict:
-    return {
+    spec = {
         "format": "trajmicro-model-spec",
         "version": 1,
         "model": MODEL_NAMES[model_key],
@@ -45,6 +46,8 @@ def spec_for(model_key: str, model: SGCN, divisor: float, weights_file: str, sha
         "sha256": sha,
         "tensors": {name: list(p.shape) for name, p in model.state_dict().items()},
     }
+    spec["input_range"] = input_range(spec)
+    return spec
 
 
 def update_manifest(weights_dir: str, name: str, line: str) -> None:

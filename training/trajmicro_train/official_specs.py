@@ -17,6 +17,7 @@ import os
 import sys
 
 from . import safetensors_io
+from .input_range import input_range
 from .model import GCN_WIDTH, HEADS, MODEL_WIDTH, NUM_MASK_LAYERS, SGCN, official_name
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -58,6 +59,7 @@ def spec_text(split: str) -> str:
                   "read from ../shared/checkpoints at build time, never copied; written by "
                   "training/trajmicro_train/official_specs.py",
     }
+    spec["input_range"] = input_range(spec)
     return json.dumps(spec, indent=2) + "\n"
 
 

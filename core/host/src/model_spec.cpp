@@ -49,6 +49,14 @@ ModelSpec ModelSpec::load(const std::filesystem::path& path) {
   // model and the metrics divide and multiply by it.
   if (!(divisor >= 1e-6 && divisor <= 1e6)) spec.fail("coordinate_divisor must be in [1e-6, 1e6]");
   spec.coordinate_divisor = static_cast<float>(divisor);
+  // The longest observed step (|dx| or |dy|, model units) the forward accepts: derived from the
+  // training data (training/trajmicro_train/input_range.py); at most the 2e6 two in-range points
+  // can be apart.
+  const auto& range = need("input_range", is_object, "an object");
+  if (!range.contains("max_step") || !range["max_step"].is_number()) spec.fail("needs a number 'input_range.max_step'");
+  const double max_step = range["max_step"].get<double>();
+  if (!(max_step > 0.0 && max_step <= 2e6)) spec.fail("input_range.max_step must be in (0, 2e6]");
+  spec.max_step = static_cast<float>(max_step);
   spec.weights = path.parent_path() / need("weights", is_string, "a string").get<std::string>();
   spec.sha256 = need("sha256", is_string, "a string").get<std::string>();
   if (spec.sha256.size() != 64 || spec.sha256.find_first_not_of("0123456789abcdef") != std::string::npos) {

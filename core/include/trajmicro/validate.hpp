@@ -95,4 +95,24 @@ Status validate_scene(const Scene<MaxAgents>& scene, ValidationDetail* detail = 
   return Status::kOk;
 }
 
+// A model's own input range, checked after validate_scene by its generated forward: every observed
+// step of a live agent (p[t] - p[t-1] in float, t = 1..kObsLen-1, as the features compute it) within
+// [-max_step, max_step] in x and in y, else kOutsideModelRange naming the agent and the step t.
+// max_step comes from the model's training data (its spec's input_range).
+template <int MaxAgents>
+Status validate_step_range(const Scene<MaxAgents>& scene, float max_step, ValidationDetail* detail = nullptr) {
+  detail::set_detail(detail, -1, -1, -1);
+  for (int i = 0; i < scene.num_agents; ++i) {
+    for (int t = 1; t < kObsLen; ++t) {
+      const float dx = scene.positions[i][t].x - scene.positions[i][t - 1].x;
+      const float dy = scene.positions[i][t].y - scene.positions[i][t - 1].y;
+      if (!(dx <= max_step && dx >= -max_step && dy <= max_step && dy >= -max_step)) {
+        detail::set_detail(detail, i, t, -1);
+        return Status::kOutsideModelRange;
+      }
+    }
+  }
+  return Status::kOk;
+}
+
 }  // namespace trajmicro

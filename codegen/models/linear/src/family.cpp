@@ -30,6 +30,7 @@ class LinearSource : public ModelSource {
     model.facts.sampler = kSampleFuturesSampler;
     model.facts.description = "one Linear layer on the observed displacements";
     model.facts.coordinate_divisor = spec_.coordinate_divisor;
+    model.facts.max_step = spec_.max_step;
     for (const auto& [name, shape] : spec_.tensors) model.weights.push_back({name, shape, weights_[name]});
     const std::size_t m = static_cast<std::size_t>(max_agents);
     Graph& g = model.graph;

@@ -41,6 +41,8 @@ spec = {
     "sha256": hashlib.sha256(blob).hexdigest(),
     "tensors": {name: shape for name, (shape, _) in sorted(tensors.items())},
     "source": "set by hand in make_constant_velocity.py: the constant-velocity baseline as a linear layer (a test model)",
+    # No training data: the bound any step between two in-range points can reach.
+    "input_range": {"max_step": 2.0e6, "source": "a test model with no training data: any step of an in-range scene"},
 }
 with open("constant_velocity.json", "w") as f:
     json.dump(spec, f, indent=2, sort_keys=True)

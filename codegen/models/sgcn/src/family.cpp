@@ -243,6 +243,7 @@ class SgcnSource : public ModelSource {
                               (spec_.mask == host::MaskKind::kFixed ? "fixed 0.5 mask" : "adaptive head-mean mask");
     model.facts.class_features = spec_.class_features;
     model.facts.coordinate_divisor = spec_.coordinate_divisor;
+    model.facts.max_step = spec_.max_step;
     for (const auto& [name, shape] : spec_.tensors) model.weights.push_back({name, shape, weights_[name]});
     model.graph = graph(max_agents, model.kernels);
     return model;

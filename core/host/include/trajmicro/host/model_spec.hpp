@@ -2,7 +2,8 @@
 // the weights it describes.
 //
 // A spec names its format and version, the model ("sgcn", "multiclass-sgcn", ...: the family
-// reads its own "config" object), the coordinate divisor, the weights file (relative to the spec's
+// reads its own "config" object), the coordinate divisor, the input range (the longest observed
+// step the model accepts, from its training data), the weights file (relative to the spec's
 // folder) with its sha256, and every parameter tensor with its shape. Checkpoints that use other
 // tensor names map them with "stored_names" (our name -> stored name) and list the stored tensors
 // the forward does not use in "unused_tensors"; any other stored tensor is an error, so nothing is
@@ -36,6 +37,7 @@ struct ModelSpec {
   std::string model;
   nlohmann::json config;            // the family's own switches (an object)
   float coordinate_divisor = 1.0f;  // model units = scene units / divisor
+  float max_step = 0.0f;            // input_range.max_step: the longest observed |dx|, |dy| accepted
   std::filesystem::path weights;    // resolved against the spec's folder
   std::string sha256;               // of the weights file, lowercase hex
   // Every parameter with its shape, sorted by name (nlohmann::json keeps an object's keys sorted,
