@@ -8,6 +8,8 @@ option(TRAJMICRO_BUILD_BENCH "Build the Google Benchmark suite" ON)
 # Only what trajmicro-codegen needs: the nested native build of cross and firmware presets
 # (cmake/HostCodegen.cmake).
 option(TRAJMICRO_CODEGEN_ONLY "Build only the host code generator" OFF)
+# The libFuzzer harnesses of tests/fuzz (clang only; the fuzz preset).
+option(TRAJMICRO_BUILD_FUZZERS "Build the libFuzzer harnesses" OFF)
 
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -83,6 +85,11 @@ if(TRAJMICRO_BUILD_TESTS)
   if(TRAJMICRO_BOARD)
     add_subdirectory(bench/target)
   endif()
+endif()
+
+if(TRAJMICRO_BUILD_FUZZERS)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(TRAJMICRO_BUILD_HOST AND NOT TRAJMICRO_CODEGEN_ONLY)

@@ -14,7 +14,7 @@
 #   binutils                 - nm, for the firmware symbol check
 set -euo pipefail
 
-packages=(cmake ninja-build g++ clang clang-format libeigen3-dev googletest libgtest-dev libbenchmark-dev
+packages=(cmake ninja-build g++ clang libclang-rt-14-dev clang-format libeigen3-dev googletest libgtest-dev libbenchmark-dev
           nlohmann-json3-dev libcli11-dev libssl-dev libcairo2-dev pkg-config binutils)
 
 source "$(dirname "$0")/lib/apt-install.sh"
