@@ -15,6 +15,7 @@
 #include <memory>
 
 #include "../support/alloc_guard.hpp"
+#include "../support/scene_builders.hpp"
 #include "fuzz_check.hpp"
 #include "fuzz_models.inc"  // the generated models (tests/fuzz/CMakeLists.txt)
 #include "trajmicro/prediction.hpp"
@@ -150,11 +151,7 @@ void run_model(const Scene<kCap>& scene, float max_step, Api api) {
   }
   TRAJMICRO_FUZZ_CHECK(status == expected);
   TRAJMICRO_FUZZ_CHECK(allocations == 0);
-  c_scene->num_agents = scene.num_agents;
-  std::memcpy(c_scene->positions, scene.positions, sizeof scene.positions);
-  std::memcpy(c_scene->observed_mask, scene.observed_mask, sizeof scene.observed_mask);
-  std::memcpy(c_scene->agent_ids, scene.agent_ids, sizeof scene.agent_ids);
-  std::memcpy(c_scene->class_ids, scene.class_ids, sizeof scene.class_ids);
+  trajmicro::test::copy_to_c_scene(scene, *c_scene);
   const trajmicro_status c_status = api.c_predict(c_scene.get(), c_prediction.get(), c_workspace.get());
   TRAJMICRO_FUZZ_CHECK(static_cast<int>(c_status) == static_cast<int>(expected));
   if (status != Status::kOk) {

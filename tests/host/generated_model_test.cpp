@@ -313,11 +313,7 @@ TEST(GeneratedModelCApi, SameBitsAsCxx) {
   std::uint32_t state = 77u;
   for (int n = 1; n <= 16; ++n) {
     const Scene<16> scene = test::make_pseudo_random_scene<16>(n, &state);
-    c_scene->num_agents = scene.num_agents;
-    std::memcpy(c_scene->positions, scene.positions, sizeof scene.positions);
-    std::memcpy(c_scene->observed_mask, scene.observed_mask, sizeof scene.observed_mask);
-    std::memcpy(c_scene->agent_ids, scene.agent_ids, sizeof scene.agent_ids);
-    std::memcpy(c_scene->class_ids, scene.class_ids, sizeof scene.class_ids);
+    test::copy_to_c_scene(scene, *c_scene);
     ASSERT_EQ(sgcn_eth_16_predict(c_scene.get(), c_prediction.get(), c_workspace.get()), TRAJMICRO_OK);
     ASSERT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), kSamples, 5u, static_cast<std::uint32_t>(n)),
               TRAJMICRO_OK);
@@ -337,11 +333,7 @@ TEST(GeneratedModelCApi, BadInputIsAStatusAndLeavesThePredictionUntouched) {
   auto c_prediction = std::make_unique<sgcn_eth_16_prediction>();
   auto c_workspace = std::make_unique<sgcn_eth_16_workspace>();
   const Scene<16> scene = test::make_linear_scene<16>(3);
-  c_scene->num_agents = 3;
-  std::memcpy(c_scene->positions, scene.positions, sizeof scene.positions);
-  std::memcpy(c_scene->observed_mask, scene.observed_mask, sizeof scene.observed_mask);
-  std::memcpy(c_scene->agent_ids, scene.agent_ids, sizeof scene.agent_ids);
-  std::memcpy(c_scene->class_ids, scene.class_ids, sizeof scene.class_ids);
+  test::copy_to_c_scene(scene, *c_scene);
   std::memset(c_prediction.get(), 0xab, sizeof *c_prediction);
   const auto before = std::make_unique<sgcn_eth_16_prediction>(*c_prediction);
   auto untouched = [&] { return std::memcmp(c_prediction.get(), before.get(), sizeof *c_prediction) == 0; };
@@ -391,11 +383,7 @@ TEST(GeneratedModelCApi, MisalignedBuffersAreRefusedBeforeAnythingIsRead) {
   auto memory = std::make_unique<Memory>();
   const Scene<16> scene = test::make_linear_scene<16>(3);
   sgcn_eth_16_scene valid{};
-  valid.num_agents = 3;
-  std::memcpy(valid.positions, scene.positions, sizeof scene.positions);
-  std::memcpy(valid.observed_mask, scene.observed_mask, sizeof scene.observed_mask);
-  std::memcpy(valid.agent_ids, scene.agent_ids, sizeof scene.agent_ids);
-  std::memcpy(valid.class_ids, scene.class_ids, sizeof scene.class_ids);
+  test::copy_to_c_scene(scene, valid);
   // Pointers at `offset` bytes into each buffer; the scene's bytes are copied there, so only the
   // address is wrong.
   auto scene_at = [&](std::size_t offset) {
@@ -462,11 +450,7 @@ TEST(GeneratedModel, StepsBeyondTheTrainedRangeAreRefusedByPredictAndSample) {
   auto c_scene = std::make_unique<sgcn_eth_16_scene>();
   auto c_prediction = std::make_unique<sgcn_eth_16_prediction>();
   auto c_workspace = std::make_unique<sgcn_eth_16_workspace>();
-  c_scene->num_agents = s.num_agents;
-  std::memcpy(c_scene->positions, s.positions, sizeof s.positions);
-  std::memcpy(c_scene->observed_mask, s.observed_mask, sizeof s.observed_mask);
-  std::memcpy(c_scene->agent_ids, s.agent_ids, sizeof s.agent_ids);
-  std::memcpy(c_scene->class_ids, s.class_ids, sizeof s.class_ids);
+  test::copy_to_c_scene(s, *c_scene);
   EXPECT_EQ(sgcn_eth_16_predict(c_scene.get(), c_prediction.get(), c_workspace.get()), TRAJMICRO_OUTSIDE_MODEL_RANGE);
   EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), 20, 1u, 0u), TRAJMICRO_OUTSIDE_MODEL_RANGE);
   EXPECT_EQ(SGCN_ETH_16_MAX_STEP_DISPLACEMENT, m::kMaxStepDisplacement);

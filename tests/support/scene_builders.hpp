@@ -62,4 +62,16 @@ Scene<MaxAgents> make_pseudo_random_scene(int n, std::uint32_t* state) {
   return s;
 }
 
+// A generated model's C scene (<name>_scene: the same members as Scene<M>) filled from a C++ one.
+template <typename CScene, int MaxAgents>
+void copy_to_c_scene(const Scene<MaxAgents>& from, CScene& to) {
+  static_assert(sizeof to.positions == sizeof from.positions && sizeof to.agent_ids == sizeof from.agent_ids,
+                "C and C++ scene capacities differ");
+  to.num_agents = from.num_agents;
+  __builtin_memcpy(to.positions, from.positions, sizeof to.positions);
+  __builtin_memcpy(to.observed_mask, from.observed_mask, sizeof to.observed_mask);
+  __builtin_memcpy(to.agent_ids, from.agent_ids, sizeof to.agent_ids);
+  __builtin_memcpy(to.class_ids, from.class_ids, sizeof to.class_ids);
+}
+
 }  // namespace trajmicro::test

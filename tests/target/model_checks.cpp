@@ -116,11 +116,7 @@ std::uint32_t entry_guards(unsigned char* workspace_bytes, Predict predict, Samp
   GuardMemory& m = g_guard_memory;
   const Scene<kCap> valid = test::make_linear_scene<kCap>(3);
   CScene c{};
-  c.num_agents = valid.num_agents;
-  std::memcpy(c.positions, valid.positions, sizeof c.positions);
-  std::memcpy(c.observed_mask, valid.observed_mask, sizeof c.observed_mask);
-  std::memcpy(c.agent_ids, valid.agent_ids, sizeof c.agent_ids);
-  std::memcpy(c.class_ids, valid.class_ids, sizeof c.class_ids);
+  test::copy_to_c_scene(valid, c);
   auto scene_at = [&](std::size_t offset) {
     std::memcpy(m.scene + offset, &c, sizeof c);
     return reinterpret_cast<const CScene*>(m.scene + offset);
