@@ -1,0 +1,157 @@
+"""UniEdge's PyTorch reference: the released checkpoint loads with every stored tensor accounted
+for, and each quirk of docs/models.md ("UniEdge") holds, one test each."""
+import os
+
+import pytest
+import torch
+
+from conftest import DATA, SHARED
+from trajmicro_train import data as tdata
+from trajmicro_train import safetensors_io
+from trajmicro_train.uniedge import (DIST_EPS, NUM_PATCHES, PATCH_LEN, WIDTH, GATv2, NodeGCN, UniEdge, load_official,
+                                     patch_edges, step_angles)
+
+CHECKPOINT = os.path.join(SHARED, "checkpoints", "uniedge-eth", "val_best.safetensors")
+have_checkpoint = pytest.mark.skipif(not os.path.isfile(CHECKPOINT), reason="UniEdge checkpoint absent")
+have_data = pytest.mark.skipif(not os.path.isdir(os.path.join(DATA, "eth-ucy")), reason="benchmark data absent")
+
+EXPECTED_UNUSED_PREFIXES = {"BN", "MPNN", "NodeGCN.layer_norm", "cls_head", "embedding", "embedding_traj",
+                            "graph_construction", "ln", "nei_embedding", "reg_head", "single_step_placeholder",
+                            "step_placeholder", "traj_embedding", "traj_transform"}
+
+
+def official():
+    tensors, _ = safetensors_io.load(CHECKPOINT)
+    state = {k: torch.from_numpy(v.copy()) for k, v in tensors.items()}
+    model = UniEdge().eval()
+    return model, load_official(model, state), state
+
+
+def random_scene(n, seed=0, spread=3.0):
+    g = torch.Generator().manual_seed(seed)
+    start = torch.rand(n, 1, 2, generator=g) * spread
+    steps = torch.randn(n, 8, 2, generator=g) * 0.3
+    steps[:, 0] = 0
+    return start + steps.cumsum(dim=1), torch.randn(n, 2, generator=g) * 0.5, torch.randn(n, WIDTH, generator=g)
+
+
+@have_checkpoint
+def test_checkpoint_loads_and_every_stored_tensor_is_accounted_for():
+    model, unused, state = official()
+    for key in unused:
+        assert any(key == p or key.startswith(p + ".") for p in EXPECTED_UNUSED_PREFIXES), key
+    assert set(state) - set(unused) == set(model.state_dict())
+    assert len(unused) == 34
+
+
+def test_edges_are_strict_explicit_and_row_major():
+    # Three nodes: 0-1 at 1.0 m, 0-2 at 2 - 1e-6 (d = dist + 1e-6 = 2.0: not < 2), 1-2 at 1 - 1e-6.
+    p = torch.tensor([[0.0, 0.0], [1.0, 0.0], [2.0 - 1e-6, 0.0]], dtype=torch.float32)
+    edges, d = patch_edges(p)
+    pairs = list(zip(edges[0].tolist(), edges[1].tolist()))
+    assert pairs == [(0, 1), (1, 0), (1, 2), (2, 1)]  # by src, then dst; no self loops
+    assert torch.equal(d[0], torch.tensor(1.0, dtype=torch.float32) + DIST_EPS)
+    far = torch.tensor([[0.0, 0.0], [0.0, 2.5]])
+    assert patch_edges(far)[0].shape == (2, 0)
+
+
+def test_same_agent_steps_inside_a_patch_are_linked():
+    positions, goal, placeholder = random_scene(1)
+    positions = torch.zeros(1, 8, 2)  # one agent standing still: its 3 nodes per patch coincide
+    inter = {}
+    with torch.no_grad():
+        UniEdge().eval()(positions, goal, placeholder, inter)
+    for patch in inter["patches"]:
+        assert patch["edges"].shape[1] == PATCH_LEN * (PATCH_LEN - 1)
+
+
+def test_gatv2_node_without_incoming_edges_gets_the_bias():
+    torch.manual_seed(1)
+    gat = GATv2().eval()
+    with torch.no_grad():
+        gat.bias.copy_(torch.randn(WIDTH))
+        x = torch.randn(3, WIDTH)
+        out = gat(x, torch.tensor([[0], [1]]))  # only 0 -> 1
+    assert torch.equal(out[0], gat.bias)
+    assert torch.equal(out[2], gat.bias)
+    # One incoming edge: alpha = 1, so h_1 = lin_l(x_0) + bias.
+    assert torch.allclose(out[1], gat.lin_l(x[0]) + gat.bias, atol=1e-6)
+
+
+def test_fusion_weights_follow_the_flattened_order_not_the_edge():
+    # Two edges 0->1 and 1->2 with outputs w = [[2, 3], [5, 7]]. The doubled list is 0->1, 1->2,
+    # 1->0, 2->1 and takes the flat weights 2, 3, 5, 7 in that order: the reversed copy of edge 0
+    # gets 5, not its own second output 3.
+    gcn = NodeGCN().eval()
+    with torch.no_grad():
+        gcn.lin.weight.copy_(torch.eye(WIDTH))
+        gcn.bias.zero_()
+        h = torch.zeros(3, WIDTH)
+        h[0, 0], h[1, 1], h[2, 2] = 1.0, 1.0, 1.0  # node k's value sits in channel k
+        out = gcn(h, torch.tensor([[0, 1], [1, 2]]), torch.tensor([[2.0, 3.0], [5.0, 7.0]]))
+    agg = torch.zeros(3, WIDTH)
+    agg[1, 0] = 2.0  # 0->1, weight 2
+    agg[2, 1] = 3.0  # 1->2, weight 3
+    agg[0, 1] = 5.0  # 1->0, weight 5
+    agg[1, 2] = 7.0  # 2->1, weight 7
+    expected = torch.nn.functional.layer_norm(h + agg, (3, WIDTH), eps=1e-5)
+    assert torch.allclose(out, expected, atol=1e-6)
+
+
+def test_layer_norm_is_over_the_whole_graph():
+    gcn = NodeGCN().eval()
+    torch.manual_seed(2)
+    with torch.no_grad():
+        out = gcn(torch.randn(6, WIDTH) * 3 + 1, torch.tensor([[0, 1], [1, 0]]), torch.randn(2, 2))
+    assert abs(out.mean().item()) < 1e-5
+    assert abs(out.var(unbiased=False).item() - 1.0) < 1e-3
+    assert out.mean(dim=1).abs().max() > 1e-3  # rows are not normalised one by one
+
+
+def test_goal_is_subtracted_from_every_observed_step_and_not_added_back():
+    positions, goal, placeholder = random_scene(3)
+    inter = {}
+    model = UniEdge().eval()
+    with torch.no_grad():
+        model(positions, goal, placeholder, inter)
+        u = inter["u"]
+        assert torch.equal(u[:, 0], -goal)
+        assert torch.allclose(u[:, 1:], positions[:, 1:] - positions[:, :-1] - goal[:, None], atol=0)
+        # The first step's angle compares u[0] with itself: (nearly) zero, not a turn from rest.
+        angles = step_angles(u)
+        assert (angles[:, 0] < 0.01).all()
+        assert torch.allclose(angles[:, 1], step_angles(u[:, :2].flip(1))[:, 1], atol=1e-6)
+
+
+@have_checkpoint
+@have_data
+def test_placeholder_moves_the_output_a_little():
+    # docs/models.md: ~0.001-0.005 in mu. Over every 10th ETH test window (goal: the last true
+    # displacement) the mean |change| of mu between two draws was 0.0005-0.024 m.
+    model, _, _ = official()
+    windows = tdata.load_split(os.path.join(DATA, "eth-ucy", "eth", "test"))
+    g = torch.Generator().manual_seed(0)
+    for w in windows[::10]:
+        positions = torch.tensor(w.positions[:, :8], dtype=torch.float32)
+        goal = torch.tensor(w.positions[:, 19] - w.positions[:, 18], dtype=torch.float32)
+        with torch.no_grad():
+            a = model(positions, goal, torch.randn(w.num_agents, WIDTH, generator=g))
+            b = model(positions, goal, torch.randn(w.num_agents, WIDTH, generator=g))
+        shift = (a[..., :2] - b[..., :2]).abs().mean().item()
+        assert 0 < shift < 0.05
+
+
+@have_checkpoint
+@have_data
+def test_real_eth_windows_give_finite_heads_of_the_right_shape():
+    model, _, _ = official()
+    windows = tdata.load_split(os.path.join(DATA, "eth-ucy", "eth", "test"))
+    g = torch.Generator().manual_seed(0)
+    for w in windows[:5]:
+        positions = torch.tensor(w.positions[:, :8], dtype=torch.float32)
+        goal = torch.tensor(w.positions[:, 19] - w.positions[:, 18], dtype=torch.float32)
+        with torch.no_grad():
+            head = model(positions, goal, torch.randn(w.num_agents, WIDTH, generator=g))
+        assert head.shape == (12, w.num_agents, 5)
+        assert torch.isfinite(head).all()
+    assert NUM_PATCHES == 6
