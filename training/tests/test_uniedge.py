@@ -2,12 +2,14 @@
 for, and each quirk of docs/models.md ("UniEdge") holds, one test each."""
 import os
 
+import numpy as np
 import pytest
 import torch
 
 from conftest import DATA, SHARED
 from trajmicro_train import data as tdata
 from trajmicro_train import safetensors_io
+from trajmicro_train.uniedge_goals import expert_set
 from trajmicro_train.uniedge import (DIST_EPS, NUM_PATCHES, PATCH_LEN, WIDTH, GATv2, NodeGCN, UniEdge, load_official,
                                      patch_edges, step_angles)
 
@@ -155,3 +157,23 @@ def test_real_eth_windows_give_finite_heads_of_the_right_shape():
         assert head.shape == (12, w.num_agents, 5)
         assert torch.isfinite(head).all()
     assert NUM_PATCHES == 6
+
+
+@have_data
+def test_expert_set_is_the_released_training_loaders():
+    # docs/models.md: 727,368 trajectories for the ETH split (30,307 windows x agents, 24 rotations).
+    experts = expert_set(os.path.join(DATA, "eth-ucy", "eth", "train"))
+    assert experts.shape == (727368, 20, 2)
+    assert (experts[:, 0] == 0).all()
+    # The first file's trajectories come once per rotation, in turn: same step lengths each time
+    # (to the 4-decimal rounding), different directions.
+    rows = _first_file_trajectories(os.path.join(DATA, "eth-ucy", "eth", "train"))
+    a, b = experts[:rows], experts[rows:2 * rows]
+    assert np.allclose(np.linalg.norm(a, axis=-1), np.linalg.norm(b, axis=-1), atol=2e-4)
+    assert not np.allclose(a, b)
+
+
+def _first_file_trajectories(train_dir):
+    from trajmicro_train.uniedge_goals import _file_rows, _trajectory_rows
+    name = sorted(f for f in os.listdir(train_dir) if f.endswith(".txt"))[0]
+    return len(_trajectory_rows(_file_rows(os.path.join(train_dir, name))))
