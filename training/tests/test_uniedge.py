@@ -9,7 +9,8 @@ import torch
 from conftest import DATA, SHARED
 from trajmicro_train import data as tdata
 from trajmicro_train import safetensors_io
-from trajmicro_train.uniedge_goals import expert_set
+from trajmicro_train.uniedge_goals import (expert_set, gradient_features, soft_dtw_batch, soft_dtw_divergence_batch,
+                                           soft_dtw_self_batch)
 from trajmicro_train.uniedge import (DIST_EPS, NUM_PATCHES, PATCH_LEN, WIDTH, GATv2, NodeGCN, UniEdge, load_official,
                                      patch_edges, step_angles)
 
@@ -177,3 +178,41 @@ def _first_file_trajectories(train_dir):
     from trajmicro_train.uniedge_goals import _file_rows, _trajectory_rows
     name = sorted(f for f in os.listdir(train_dir) if f.endswith(".txt"))[0]
     return len(_trajectory_rows(_file_rows(os.path.join(train_dir, name))))
+
+
+def _soft_dtw_scalar(a, b, gamma):
+    """The recurrence written cell by cell, for checking the vectorised one."""
+    import math
+    r = [[math.inf] * (len(b) + 1) for _ in range(len(a) + 1)]
+    r[0][0] = 0.0
+    for i in range(1, len(a) + 1):
+        for j in range(1, len(b) + 1):
+            options = [r[i - 1][j - 1], r[i - 1][j], r[i][j - 1]]
+            low = min(options)
+            total = sum(math.exp(-(o - low) / gamma) for o in options if o != math.inf)
+            d = float(((a[i - 1] - b[j - 1]) ** 2).sum())
+            r[i][j] = d + low - gamma * math.log(total)
+    return r[len(a)][len(b)]
+
+
+def test_soft_dtw_batch_matches_the_recurrence_and_normalises_to_zero():
+    rng = np.random.default_rng(5)
+    a = rng.normal(size=(8, 2))
+    experts = rng.normal(size=(6, 8, 2))
+    batch = soft_dtw_batch(a, experts, 2.0)
+    for k in range(6):
+        assert abs(batch[k] - _soft_dtw_scalar(a, experts[k], 2.0)) < 1e-9
+    assert np.allclose(soft_dtw_self_batch(experts, 2.0), [_soft_dtw_scalar(e, e, 2.0) for e in experts], atol=1e-9)
+    divergence = soft_dtw_divergence_batch(a, np.concatenate([a[None], experts]), 2.0)
+    assert abs(divergence[0]) < 1e-12 and (divergence[1:] > 0).all()
+    # Shorter sequences: length 1 against length 1 is the squared distance.
+    assert abs(soft_dtw_batch(a[:1], experts[:, :1], 2.0)[2] - ((a[0] - experts[2, 0]) ** 2).sum()) < 1e-12
+
+
+def test_gradient_features_peek_at_the_future_only_over_the_whole_track():
+    rel = np.zeros((20, 2))
+    rel[8] = [1.0, 0.0]  # the first future step moves
+    published = gradient_features(rel)  # over all 20 steps
+    deployable = gradient_features(rel[:8])  # over the observed steps only
+    assert published[7, 0] != 0  # step 7's central difference reads step 8
+    assert (deployable == 0).all()

@@ -13,7 +13,7 @@ The files are taken in name order (the released loader uses directory order).
 from __future__ import annotations
 
 import os
-from typing import List
+from typing import List, Optional
 
 import numpy as np
 
@@ -62,3 +62,64 @@ def expert_set(train_dir: str) -> np.ndarray:
             rel[:, 1:] = positions[:, 1:] - positions[:, :-1]
             chunks.append(rel)
     return np.concatenate(chunks, axis=0)
+
+
+def gradient_features(rel: np.ndarray, steps: int = 8) -> np.ndarray:
+    """np.gradient of the displacements along time with spacing 0.6, as the released retrieval
+    computes it, then the first `steps` steps. Over a whole 20-step trajectory (published), the
+    central difference at step 7 reads step 8, the first future one; over the 8 observed steps
+    only (deployable) it does not. rel: (..., T, 2)."""
+    return np.gradient(rel, 0.6, axis=-2)[..., :steps, :]
+
+
+def _softmin3(x: np.ndarray, y: np.ndarray, z: np.ndarray, gamma: float) -> np.ndarray:
+    low = np.minimum(np.minimum(x, y), z)
+    total = np.exp((low - x) / gamma) + np.exp((low - y) / gamma) + np.exp((low - z) / gamma)
+    return low - gamma * np.log(total)
+
+
+def _soft_dtw(ax: np.ndarray, ay: np.ndarray, bx: np.ndarray, by: np.ndarray, gamma: float) -> np.ndarray:
+    """The recurrence between sequences given by components, (La, M) and (Lb, M) arrays (a row per
+    step, a column per pair; broadcasting lets one side be a single sequence): R(La, Lb) per pair.
+    The cost of each cell is formed when it is needed, never as an (M, La, Lb) table. The borders
+    are +inf, so every cell has a finite option (exp(-inf) = 0)."""
+    la, lb = ax.shape[0], bx.shape[0]
+    m = max(ax.shape[1], bx.shape[1])
+    r = np.full((la + 1, lb + 1, m), np.inf)
+    r[0, 0] = 0.0
+    with np.errstate(invalid="ignore"):
+        for i in range(1, la + 1):
+            for j in range(1, lb + 1):
+                dx = ax[i - 1] - bx[j - 1]
+                dy = ay[i - 1] - by[j - 1]
+                r[i, j] = dx * dx + dy * dy + _softmin3(r[i - 1, j - 1], r[i - 1, j], r[i, j - 1], gamma)
+    return r[la, lb]
+
+
+def _components(seqs: np.ndarray):
+    """(M, L, 2) -> two contiguous (L, M) arrays."""
+    return np.ascontiguousarray(seqs[..., 0].T), np.ascontiguousarray(seqs[..., 1].T)
+
+
+def soft_dtw_batch(a: np.ndarray, b: np.ndarray, gamma: float) -> np.ndarray:
+    """Soft-DTW between a (La, 2) and each of b (M, Lb, 2), squared Euclidean cost, float64:
+    R(i, j) = d(i-1, j-1) + softmin_gamma(R(i-1, j-1), R(i-1, j), R(i, j-1)), R(0, 0) = 0 and the
+    other borders +inf; the same recurrence as core's goals::soft_dtw."""
+    bx, by = _components(b)
+    return _soft_dtw(a[:, 0:1], a[:, 1:2], bx, by, gamma)
+
+
+def soft_dtw_self_batch(b: np.ndarray, gamma: float) -> np.ndarray:
+    """soft_dtw(b_k, b_k) for each of b (M, L, 2)."""
+    bx, by = _components(b)
+    return _soft_dtw(bx, by, bx, by, gamma)
+
+
+def soft_dtw_divergence_batch(a: np.ndarray, b: np.ndarray, gamma: float,
+                              b_self: Optional[np.ndarray] = None) -> np.ndarray:
+    """soft_dtw(a, b) - (soft_dtw(a, a) + soft_dtw(b, b)) / 2 for each b (normalised soft-DTW, 0
+    for b == a); b_self may hold the experts' own terms, computed once."""
+    if b_self is None:
+        b_self = soft_dtw_self_batch(b, gamma)
+    a_self = soft_dtw_batch(a, a[None], gamma)[0]
+    return soft_dtw_batch(a, b, gamma) - 0.5 * (a_self + b_self)
