@@ -82,7 +82,7 @@ TEST(Metrics, RejectsUnusableTruthAndLeavesErrorsUntouched) {
   EXPECT_EQ(d.agent, 1);
   EXPECT_EQ(d.step, 11);
   EXPECT_EQ(compute_agent_errors(*p, mean, truth, 1.0f, errors), Status::kCoordinateOutOfRange);
-  truth.future[1][3].y = std::numeric_limits<float>::infinity();  // non-finite is reported first
+  truth.future[1][3].y = std::numeric_limits<float>::infinity();  // an earlier bad point decides
   EXPECT_EQ(compute_agent_errors(*p, mean, truth, 1.0f, errors), Status::kNonFiniteInput);
   truth.future[0][0].x = std::numeric_limits<float>::quiet_NaN();
   EXPECT_EQ(validate_truth(truth, &d), Status::kNonFiniteInput);

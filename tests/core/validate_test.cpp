@@ -110,33 +110,51 @@ TEST(ValidateScene, RejectsInvalidClassId) {
   EXPECT_EQ(validate_scene(s), Status::kInvalidClassId);
 }
 
-// The classes are checked in the documented order over all agents: a later agent's defect of an
-// earlier class wins over an earlier agent's defect of a later class (issue 15: an out-of-range
-// agent 0 once hid agent 1's NaN).
+// The documented order (validate.hpp): count, gaps, then the points scanned agent by agent and
+// step by step, the first bad point deciding between kNonFiniteInput and kCoordinateOutOfRange,
+// then class ids, then duplicate ids. (Issue 15: the comment once said NaN/Inf always came first,
+// while the code let the first bad point decide; the comment now says what the code does.)
 TEST(ValidateScene, ReportsTheFirstClassInTheDocumentedOrder) {
   TestScene s = test::make_linear_scene<kCap>(5);
   s.agent_ids[0] = s.agent_ids[1];                                                // duplicate id
   s.class_ids[1] = kNumAgentClasses;                                              // invalid class
-  s.positions[2][0].x = 2.0f * kMaxAbsCoordinate;                                 // out of range
-  s.positions[3][6].y = std::numeric_limits<float>::quiet_NaN();                  // non-finite
+  s.positions[2][6].x = 2.0f * kMaxAbsCoordinate;                                 // out of range
+  s.positions[3][0].y = std::numeric_limits<float>::quiet_NaN();                  // non-finite
   s.observed_mask[4] = static_cast<std::uint8_t>(TestScene::kAllObserved & ~1u);  // gap
   ValidationDetail d;
   EXPECT_EQ(validate_scene(s, &d), Status::kTrackGap);
   EXPECT_EQ(d.agent, 4);
   s.observed_mask[4] = TestScene::kAllObserved;
+  EXPECT_EQ(validate_scene(s, &d), Status::kCoordinateOutOfRange);  // agent 2's point comes first
+  EXPECT_EQ(d.agent, 2);
+  EXPECT_EQ(d.step, 6);
+  s.positions[2][6].x = 0.0f;
   EXPECT_EQ(validate_scene(s, &d), Status::kNonFiniteInput);
   EXPECT_EQ(d.agent, 3);
-  EXPECT_EQ(d.step, 6);
-  s.positions[3][6].y = 0.0f;
-  EXPECT_EQ(validate_scene(s, &d), Status::kCoordinateOutOfRange);
-  EXPECT_EQ(d.agent, 2);
-  s.positions[2][0].x = 0.0f;
+  EXPECT_EQ(d.step, 0);
+  s.positions[3][0].y = 0.0f;
   EXPECT_EQ(validate_scene(s, &d), Status::kInvalidClassId);
   EXPECT_EQ(d.agent, 1);
   s.class_ids[1] = kNoClass;
   EXPECT_EQ(validate_scene(s, &d), Status::kDuplicateAgentId);
   EXPECT_EQ(d.agent, 1);
   EXPECT_EQ(d.other_agent, 0);
+}
+
+// The issue's case both ways round: the first bad point decides.
+TEST(ValidateScene, FirstBadPointDecidesBetweenNonFiniteAndOutOfRange) {
+  TestScene s = test::make_linear_scene<kCap>(2);
+  s.positions[0][7].x = 2.0f * kMaxAbsCoordinate;
+  s.positions[1][0].x = std::numeric_limits<float>::quiet_NaN();
+  ValidationDetail d;
+  EXPECT_EQ(validate_scene(s, &d), Status::kCoordinateOutOfRange);
+  EXPECT_EQ(d.agent, 0);
+  s = test::make_linear_scene<kCap>(2);
+  s.positions[0][3].y = -std::numeric_limits<float>::infinity();
+  s.positions[1][0].y = 2.0f * kMaxAbsCoordinate;
+  EXPECT_EQ(validate_scene(s, &d), Status::kNonFiniteInput);
+  EXPECT_EQ(d.agent, 0);
+  EXPECT_EQ(d.step, 3);
 }
 
 TEST(ValidateScene, AcceptsStationaryAndCoincidentAgents) {

@@ -91,13 +91,14 @@ Status expected_status(const Scene<kCap>& s, float max_step) {
   if (n > kCap) return Status::kTooManyAgents;
   for (int i = 0; i < n; ++i)
     if (s.observed_mask[i] != 0xff) return Status::kTrackGap;
-  for (int i = 0; i < n; ++i)
-    for (int t = 0; t < kObsLen; ++t)
-      if (!std::isfinite(s.positions[i][t].x) || !std::isfinite(s.positions[i][t].y)) return Status::kNonFiniteInput;
-  for (int i = 0; i < n; ++i)
-    for (int t = 0; t < kObsLen; ++t)
-      if (std::fabs(s.positions[i][t].x) > kMaxAbsCoordinate || std::fabs(s.positions[i][t].y) > kMaxAbsCoordinate)
+  for (int i = 0; i < n; ++i) {  // the first bad point decides between the two classes
+    for (int t = 0; t < kObsLen; ++t) {
+      const Point p = s.positions[i][t];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y)) return Status::kNonFiniteInput;
+      if (std::fabs(p.x) > kMaxAbsCoordinate || std::fabs(p.y) > kMaxAbsCoordinate)
         return Status::kCoordinateOutOfRange;
+    }
+  }
   for (int i = 0; i < n; ++i)
     if (s.class_ids[i] != kNoClass && (s.class_ids[i] < 0 || s.class_ids[i] >= kNumAgentClasses))
       return Status::kInvalidClassId;

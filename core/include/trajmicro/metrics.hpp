@@ -48,10 +48,11 @@ inline void trajectory_errors(const Point (&traj)[kPredLen], const Point (&truth
 }
 }  // namespace detail
 
-// The true future holds the same bounds as an observed scene: every live agent's points finite
-// (else kNonFiniteInput) and within kMaxAbsCoordinate (else kCoordinateOutOfRange), NaN/Inf
-// checked first over all agents; kInvalidArgument when num_agents is outside [1, MaxAgents].
-// Without it one x of 1e30 in a track file made a split's minADE inf, and 2e6 an ADE of 55,555.
+// The true future holds the same bounds as an observed scene, by the same rule: its points scanned
+// agent by agent, step by step, the first bad one deciding - a NaN or +-Inf gives kNonFiniteInput,
+// a finite point beyond kMaxAbsCoordinate kCoordinateOutOfRange; kInvalidArgument when num_agents
+// is outside [1, MaxAgents]. Without it one x of 1e30 in a track file made a split's minADE inf,
+// and 2e6 an ADE of 55,555.
 template <int MaxAgents>
 Status validate_truth(const GroundTruth<MaxAgents>& truth, ValidationDetail* detail = nullptr) {
   detail::set_detail(detail, -1, -1, -1);
@@ -59,15 +60,12 @@ Status validate_truth(const GroundTruth<MaxAgents>& truth, ValidationDetail* det
   if (n < 1 || n > MaxAgents) return Status::kInvalidArgument;
   for (int i = 0; i < n; ++i) {
     for (int t = 0; t < kPredLen; ++t) {
-      if (!detail::is_finite_bits(truth.future[i][t].x) || !detail::is_finite_bits(truth.future[i][t].y)) {
+      const Point p = truth.future[i][t];
+      if (!detail::is_finite_bits(p.x) || !detail::is_finite_bits(p.y)) {
         detail::set_detail(detail, i, t, -1);
         return Status::kNonFiniteInput;
       }
-    }
-  }
-  for (int i = 0; i < n; ++i) {
-    for (int t = 0; t < kPredLen; ++t) {
-      if (!detail::within_range(truth.future[i][t].x) || !detail::within_range(truth.future[i][t].y)) {
+      if (!detail::within_range(p.x) || !detail::within_range(p.y)) {
         detail::set_detail(detail, i, t, -1);
         return Status::kCoordinateOutOfRange;
       }

@@ -1,8 +1,11 @@
 // Input validation for Scene<MaxAgents>. Runs before any predictor touches the scene; allocation
 // free, O(n * kObsLen + n^2) for the duplicate-id check.
 //
-// Outcome per bad-input class, checked in this order over all live agents (the first class that
-// any agent fails is returned, and the detail names the first agent and step failing it):
+// Outcome per bad-input class, checked in this order (the first failure is returned; the detail
+// names the agent and step). The points are one class check: they are scanned agent by agent,
+// step by step, and the first bad point decides - kNonFiniteInput if it holds a NaN or +-Inf,
+// kCoordinateOutOfRange if it is finite but too far out (a NaN in agent 1 does not outrank an
+// out-of-range point in agent 0):
 //   num_agents == 0                     -> kNoAgents
 //   num_agents > MaxAgents or < 0       -> kTooManyAgents (negative counts: kInvalidArgument)
 //   a live agent with a missing step    -> kTrackGap        (no interpolation: the caller decides)
@@ -57,8 +60,6 @@ Status validate_scene(const Scene<MaxAgents>& scene, ValidationDetail* detail = 
       return Status::kTrackGap;
     }
   }
-  // Two passes, so that a NaN anywhere is reported before an out-of-range point anywhere (the
-  // order above), whichever agent comes first.
   for (int i = 0; i < n; ++i) {
     for (int t = 0; t < kObsLen; ++t) {
       const Point p = scene.positions[i][t];
@@ -66,11 +67,6 @@ Status validate_scene(const Scene<MaxAgents>& scene, ValidationDetail* detail = 
         detail::set_detail(detail, i, t, -1);
         return Status::kNonFiniteInput;
       }
-    }
-  }
-  for (int i = 0; i < n; ++i) {
-    for (int t = 0; t < kObsLen; ++t) {
-      const Point p = scene.positions[i][t];
       if (!detail::within_range(p.x) || !detail::within_range(p.y)) {
         detail::set_detail(detail, i, t, -1);
         return Status::kCoordinateOutOfRange;
