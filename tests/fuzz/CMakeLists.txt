@@ -24,9 +24,13 @@ endforeach()
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fuzz_models.inc CONTENT "${fuzz_model_headers}")
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fuzz_model_list.inc CONTENT "${fuzz_model_lines}")
 
-# name, seed folders (the first, committed, under corpus/), libraries
+# name, seed folders (the first, committed, under corpus/), libraries, and the seconds one input
+# may take before libFuzzer calls it a hang (default 20)
 function(trajmicro_add_fuzzer name)
-  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SEEDS;LIBS")
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "INPUT_TIMEOUT" "SEEDS;LIBS")
+  if(NOT ARG_INPUT_TIMEOUT)
+    set(ARG_INPUT_TIMEOUT 20)
+  endif()
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
@@ -34,7 +38,7 @@ function(trajmicro_add_fuzzer name)
   set_target_properties(${name} PROPERTIES CXX_STANDARD 20 CXX_STANDARD_REQUIRED ON)
   set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name})
   add_test(NAME fuzz.${name}
-           COMMAND $<TARGET_FILE:${name}> -max_total_time=${TRAJMICRO_FUZZ_SECONDS} -timeout=20 -rss_limit_mb=2048
+           COMMAND $<TARGET_FILE:${name}> -max_total_time=${TRAJMICRO_FUZZ_SECONDS} -timeout=${ARG_INPUT_TIMEOUT} -rss_limit_mb=2048
                    -print_final_stats=1 ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${ARG_SEEDS})
   set_tests_properties(fuzz.${name} PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED fuzz_corpus)
 endfunction()
@@ -47,6 +51,9 @@ set_tests_properties(fuzz.make_corpus_folders PROPERTIES FIXTURES_SETUP fuzz_cor
 
 trajmicro_add_fuzzer(fuzz_safetensors LIBS trajmicro_host)
 trajmicro_add_fuzzer(fuzz_track_reader SEEDS ${PROJECT_SOURCE_DIR}/tests/data/malformed/test LIBS trajmicro_host)
-trajmicro_add_fuzzer(fuzz_spec_graph LIBS trajmicro_codegen_lib)
-trajmicro_add_fuzzer(fuzz_models LIBS ${fuzz_model_targets} trajmicro_fuzz_alloc_guard)
+# A spec the family accepts is planned at all 256 capacities: about 6 s under ASan on a 2-core
+# machine, 30 s and more when that machine is busy (a 20 s limit once took it for a hang).
+trajmicro_add_fuzzer(fuzz_spec_graph INPUT_TIMEOUT 120 LIBS trajmicro_codegen_lib)
+# Three forward passes and two samplers of a 16-agent model per input: up to 12 s on a busy machine.
+trajmicro_add_fuzzer(fuzz_models INPUT_TIMEOUT 60 LIBS ${fuzz_model_targets} trajmicro_fuzz_alloc_guard)
 target_include_directories(fuzz_models PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
