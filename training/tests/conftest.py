@@ -1,6 +1,10 @@
 import os
 import sys
 
+# The goldens' CPU kernels (trajmicro_train/goldens.py): set before any test imports torch.
+os.environ.setdefault("ATEN_CPU_CAPABILITY", "avx2")
+os.environ.setdefault("DNNL_MAX_CPU_ISA", "AVX2")
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 TRAINING = os.path.dirname(HERE)
 PROJECT = os.path.dirname(TRAINING)

@@ -32,7 +32,8 @@ WEIGHTS = os.path.join(PROJECT, "weights")
 MODEL_NAMES = {"sgcn": "sgcn", "mcsgcn": "multiclass-sgcn"}
 
 
-def spec_for(model_key: str, model: SGCN, divisor: float, weights_file: str, sha: str, dataset: str) -> dict:
+def spec_for(model_key: str, model: SGCN, divisor: float, weights_file: str, sha: str, dataset: str,
+             train_dir: str) -> dict:
     spec = {
         "format": "trajmicro-model-spec",
         "version": 1,
@@ -46,7 +47,7 @@ def spec_for(model_key: str, model: SGCN, divisor: float, weights_file: str, sha
         "sha256": sha,
         "tensors": {name: list(p.shape) for name, p in model.state_dict().items()},
     }
-    spec["input_range"] = input_range(spec)
+    spec["input_range"] = input_range(spec, train_dir)  # the data the run was trained on
     return spec
 
 
@@ -91,7 +92,7 @@ def main(argv=None) -> int:
                                {"model": MODEL_NAMES[model_key], "source": "trajmicro training run"})
     sha = hashlib.sha256(blob).hexdigest()
     split = os.path.relpath(os.path.abspath(args.data), os.path.join(PROJECT, "..", "shared"))
-    spec = spec_for(model_key, model, divisor, weights_file, sha, split)
+    spec = spec_for(model_key, model, divisor, weights_file, sha, split, os.path.join(config["data"], "train"))
     with open(os.path.join(args.weights_dir, f"{args.name}.json"), "w") as f:
         json.dump(spec, f, indent=2)
         f.write("\n")

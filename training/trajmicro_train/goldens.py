@@ -15,8 +15,8 @@ one .safetensors file holding
 and every intermediate the model records (see SGCN.forward) but the mask logits, plus `output`
 (12, N, 5). index.json
 names, per set, the model, the weights file and its sha256, each scene's source and sha256, and
-the tolerances the C++ side must meet. One thread, deterministic algorithms: on the same machine the
-bytes reproduce exactly.
+the tolerances the C++ side must meet. One thread, deterministic algorithms, PyTorch's AVX2 kernels
+(pinned below): on any x86-64 machine with AVX2 the bytes reproduce exactly.
 """
 from __future__ import annotations
 
@@ -29,7 +29,13 @@ import sys
 from typing import Dict, List, Tuple
 
 import numpy as np
-import torch
+
+# PyTorch and oneDNN pick their CPU kernels at run time (AVX-512 where the CPU has it), and the
+# kernels round differently: bytes made on one CPU did not reproduce on another. Pinned to the
+# AVX2 paths, before torch is imported, so that every x86-64 machine with AVX2 gives the same bytes.
+os.environ.setdefault("ATEN_CPU_CAPABILITY", "avx2")
+os.environ.setdefault("DNNL_MAX_CPU_ISA", "AVX2")
+import torch  # noqa: E402
 
 from . import data as tdata
 from . import safetensors_io

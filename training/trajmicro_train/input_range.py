@@ -40,8 +40,9 @@ def trained_max_step(train_dir: str, divisor: float) -> float:
     return float(largest)
 
 
-def input_range(spec: dict) -> dict:
-    train = os.path.join(SHARED, spec["dataset"], "train")
+def input_range(spec: dict, train_dir: str = "") -> dict:
+    """The spec's input_range, from train_dir (default: <shared>/<spec's dataset>/train)."""
+    train = train_dir or os.path.join(SHARED, spec["dataset"], "train")
     m = trained_max_step(train, float(spec["coordinate_divisor"]))
     return {"max_step": float(np.float32(MARGIN * m)), "trained_max_step": m,
             "source": f"largest observed |dx|, |dy| of {spec['dataset']}/train, times {MARGIN:g} "
