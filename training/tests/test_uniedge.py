@@ -216,3 +216,39 @@ def test_gradient_features_peek_at_the_future_only_over_the_whole_track():
     deployable = gradient_features(rel[:8])  # over the observed steps only
     assert published[7, 0] != 0  # step 7's central difference reads step 8
     assert (deployable == 0).all()
+
+
+def test_batched_training_forward_is_the_scene_by_scene_forward():
+    # Scenes of 1..8 agents, dense enough for hundreds of edges per patch: the training path
+    # (disjoint graphs, per-scene doubled weights and LayerNorm, folded edge branch, sparse sums)
+    # gives what forward() gives scene by scene, to float rounding; and so do its gradients.
+    from trajmicro_train.uniedge import SceneBatch, scene_patch_edges
+    torch.manual_seed(3)
+    model = UniEdge().train()
+    for p in model.parameters():
+        torch.nn.init.normal_(p, std=0.1)
+    scenes = [random_scene(n, seed=n) for n in (1, 2, 5, 3, 8)]
+    reference = torch.cat([model(p, g, ph).permute(1, 0, 2) for p, g, ph in scenes])
+    batch = SceneBatch([s[0] for s in scenes], [scene_patch_edges(s[0]) for s in scenes])
+    batched = model.forward_batch(batch, torch.cat([s[1] for s in scenes]), torch.cat([s[2] for s in scenes]))
+    assert min(p.edges.shape[1] for p in batch.patches) > 100
+    assert torch.allclose(batched, reference, atol=1e-5)
+    grads = []
+    for out in (reference, batched):
+        model.zero_grad()
+        (out * torch.linspace(-1, 1, out.numel()).view_as(out)).sum().backward()
+        grads.append({name: p.grad.clone() for name, p in model.named_parameters()})
+    for name, expected in grads[0].items():
+        scale = expected.abs().max().item()
+        assert (grads[1][name] - expected).abs().max().item() <= 1e-4 * scale + 1e-7, name
+
+
+def test_folded_edge_branch_is_the_three_layers():
+    torch.manual_seed(4)
+    model = UniEdge()
+    for p in model.parameters():
+        torch.nn.init.normal_(p, std=0.2)
+    d = torch.rand(50, 1) * 2
+    layered = model.EdgeCausal(model.HodgeGCN(model.EdgeEmbed(d)))
+    slope, intercept = model.folded_edge_branch()
+    assert torch.allclose(d * slope + intercept, layered, atol=1e-5)

@@ -85,7 +85,7 @@ def _parse_lines(path: str, sdd: bool, diagnostics: List[Diagnostic]) -> np.ndar
     return np.asarray(rows, dtype=np.float64).reshape(-1, 5)
 
 
-def build_windows(rows: np.ndarray, file: str, divisor: float = 1.0) -> List[Window]:
+def build_windows(rows: np.ndarray, file: str, divisor: float = 1.0, min_agents: int = 2) -> List[Window]:
     windows: List[Window] = []
     if rows.shape[0] == 0:
         return windows
@@ -103,7 +103,7 @@ def build_windows(rows: np.ndarray, file: str, divisor: float = 1.0) -> List[Win
             agent_steps = steps[sel]
             if agent_steps.shape[0] == SEQ_LEN and np.array_equal(agent_steps, np.arange(SEQ_LEN)):
                 kept.append((agent, chunk[sel]))
-        if len(kept) <= 1:
+        if len(kept) < min_agents:
             continue
         positions = np.stack([np.round(r[:, 2:4], 4) / divisor for _, r in kept])
         windows.append(Window(
@@ -118,8 +118,11 @@ def build_windows(rows: np.ndarray, file: str, divisor: float = 1.0) -> List[Win
 
 
 def load_split(directory: str, sdd: Optional[bool] = None, divisor: Optional[float] = None,
-               diagnostics: Optional[List[Diagnostic]] = None) -> List[Window]:
+               diagnostics: Optional[List[Diagnostic]] = None, min_agents: int = 2) -> List[Window]:
     """All windows of the *.txt files of `directory`, files in name order.
+
+    min_agents: 2 is the standard loader's rule; UniEdge's released training loader keeps windows
+    with a single agent too (1).
 
     sdd: None sniffs the format from the first line (a tab means ETH/UCY). divisor: None means 10
     for SDD (the published protocol) and 1 for ETH/UCY.
@@ -136,7 +139,7 @@ def load_split(directory: str, sdd: Optional[bool] = None, divisor: Optional[flo
     windows: List[Window] = []
     for name in files:
         rows = _parse_lines(os.path.join(directory, name), sdd, diagnostics)
-        windows.extend(build_windows(rows, name, divisor))
+        windows.extend(build_windows(rows, name, divisor, min_agents))
     return windows
 
 

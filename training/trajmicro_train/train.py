@@ -50,7 +50,14 @@ def nll_history(recorded: str, start_epoch: int, epochs: int) -> str:
 
 
 def bivariate_nll(head: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
-    """head (B, 12, N, 5), target (B, 12, N, 2) -> per-window mean NLL (B,), capped at NLL_CAP.
+    """head (B, 12, N, 5), target (B, 12, N, 2) -> per-window mean NLL (B,), capped at NLL_CAP
+    (see bivariate_nll_terms)."""
+    return bivariate_nll_terms(head, target).mean(dim=(1, 2)).float()
+
+
+def bivariate_nll_terms(head: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """head (..., 5), target (..., 2) -> the NLL of each displacement (...), float64, capped at
+    NLL_CAP.
 
     The released density in log space, evaluated in float64 and in a form that cannot overflow
     for any finite head: the errors are standardised by multiplying with exp(-log_sigma) (a large
@@ -72,8 +79,7 @@ def bivariate_nll(head: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
     log_one_minus = 2.0 * (math.log(2.0) - abs_r - torch.log1p(torch.exp(-2.0 * abs_r)))
     z = ux * ux + uy * uy - 2.0 * rho * ux * uy
     nll = math.log(2.0 * math.pi) + log_sx + log_sy + 0.5 * log_one_minus + 0.5 * z * torch.exp(-log_one_minus)
-    nll = torch.clamp(nll, max=NLL_CAP)
-    return nll.mean(dim=(1, 2)).float()
+    return torch.clamp(nll, max=NLL_CAP)
 
 
 class WindowTensors:
@@ -106,6 +112,23 @@ class WindowTensors:
         return total
 
 
+def load_last(path: str, model, optimizer, scheduler) -> Dict:
+    """Restores a run's last state in place; returns the whole record (history, best, epoch, ...)."""
+    state = torch.load(path, map_location="cpu")
+    model.load_state_dict(state["model"])
+    optimizer.load_state_dict(state["optimizer"])
+    scheduler.load_state_dict(state["scheduler"])
+    return state
+
+
+def save_last(path: str, model, optimizer, scheduler, history, best, epoch: int, **extra) -> None:
+    """Writes the state a resumed run continues from, atomically (an interrupted write leaves the
+    previous one)."""
+    torch.save({"model": model.state_dict(), "optimizer": optimizer.state_dict(), "scheduler": scheduler.state_dict(),
+                "history": history, "best": best, "epoch": epoch, **extra}, path + ".tmp")
+    os.replace(path + ".tmp", path)
+
+
 def run(args) -> int:
     torch.set_num_threads(args.threads)
     class_features, mask = MODELS[args.model]
@@ -126,15 +149,12 @@ def run(args) -> int:
     config_path = os.path.join(args.out, "config.json")
     nll_form = NLL_FORM
     if os.path.exists(last_path):
-        state = torch.load(last_path, map_location="cpu")
+        state = load_last(last_path, model, optimizer, scheduler)
         recorded = OLD_NLL_FORM
         if os.path.exists(config_path):
             with open(config_path) as f:
                 recorded = json.load(f).get("nll", recorded)
         recorded = state.get("nll", recorded)
-        model.load_state_dict(state["model"])
-        optimizer.load_state_dict(state["optimizer"])
-        scheduler.load_state_dict(state["scheduler"])
         history, best, start_epoch = state["history"], state["best"], state["epoch"] + 1
         print(f"resuming {args.out} at epoch {start_epoch}", flush=True)
         nll_form = nll_history(recorded, start_epoch, args.epochs)
@@ -172,10 +192,7 @@ def run(args) -> int:
         if improved:
             best = {"epoch": epoch, "val_loss": val_loss}
             torch.save(model.state_dict(), os.path.join(args.out, "best.pt"))
-        torch.save({"model": model.state_dict(), "optimizer": optimizer.state_dict(), "nll": nll_form,
-                    "scheduler": scheduler.state_dict(), "history": history, "best": best, "epoch": epoch},
-                   last_path + ".tmp")
-        os.replace(last_path + ".tmp", last_path)
+        save_last(last_path, model, optimizer, scheduler, history, best, epoch, nll=nll_form)
         print(f"epoch {epoch:3d}/{args.epochs}  train {record['train_loss']:8.4f}  val {val_loss:8.4f}"
               f"{' *' if improved else '  '}  lr {record['lr']:.2e}  {record['seconds']:6.1f} s"
               f"{f'  ({skipped} non-finite steps skipped)' if skipped else ''}", flush=True)

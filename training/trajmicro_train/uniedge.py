@@ -197,6 +197,41 @@ class UniEdge(nn.Module):
         return torch.cat([self.embedding_norm(speed[..., None]), self.embedding_angle(step_angles(u)[..., None]),
                           self.embedding_vel(u)], dim=-1)
 
+    def folded_edge_branch(self) -> Tuple[torch.Tensor, torch.Tensor]:
+        """The edge branch Lin(1->128) -> Lin_nobias(128->128) + bias -> Lin(128->2) is affine in
+        the scalar d: (slope (2,), intercept (2,)) with out = d * slope + intercept. The same
+        function as the three layers (rounded differently), 128x cheaper per edge, and it trains
+        the same parameters."""
+        embed, hodge, causal = self.EdgeEmbed, self.HodgeGCN, self.EdgeCausal
+        slope = causal.weight @ (hodge.lins[0].weight @ embed.weight[:, 0])
+        intercept = causal.weight @ (hodge.lins[0].weight @ embed.bias + hodge.bias) + causal.bias
+        return slope, intercept
+
+    def forward_batch(self, batch: "SceneBatch", goal: torch.Tensor, placeholder: torch.Tensor) -> torch.Tensor:
+        """Many scenes at once for training: the same function as forward() scene by scene (the
+        graphs are disjoint; the doubled-edge weights and the whole-graph LayerNorm stay per
+        scene; the edge branch folded), with the edges computed once per window. goal (A, 2), placeholder (A, 128) for
+        the batch's A agents, scene by scene. Returns (A, 12, 5)."""
+        a = batch.positions.shape[0]
+        v = torch.zeros_like(batch.positions)
+        v[:, 1:] = batch.positions[:, 1:] - batch.positions[:, :-1]
+        x = self.node_features(v - goal[:, None, :])
+        slope, intercept = self.folded_edge_branch()
+        tokens = []
+        for p, graph in enumerate(batch.patches):
+            steps = slice(p * PATCH_STRIDE, p * PATCH_STRIDE + PATCH_LEN)
+            xp = x[:, steps].reshape(a * PATCH_LEN, WIDTH)
+            h = _gat_sparse(self.NodeGAT, xp, graph.edges)
+            edge_out = graph.attr[:, None] * slope + intercept
+            y = self.NodeGCN.lin(h)
+            weights = edge_out.reshape(-1)[graph.doubled_weight]
+            agg = F.relu(_sparse_aggregate(graph.doubled_dst, graph.doubled_src, weights, y))
+            z = self.NodeGCN.bias + y + agg
+            tokens.append((_scene_layer_norm(z, batch.node_scene, batch.node_count) + xp)
+                          .view(a, PATCH_LEN, WIDTH).mean(dim=1))
+        sequence = torch.cat([torch.stack(tokens, dim=1), placeholder[:, None, :].expand(a, PRED_LEN, WIDTH)], dim=1)
+        return self.output(self.encoder(sequence + self.W_pos))[:, NUM_PATCHES:]
+
     def forward(self, positions: torch.Tensor, goal: torch.Tensor, placeholder: torch.Tensor,
                 intermediates: Optional[Dict[str, object]] = None) -> torch.Tensor:
         n = positions.shape[0]
@@ -224,6 +259,104 @@ class UniEdge(nn.Module):
             intermediates.update({"u": u, "node_features": x, "patches": patches, "tokens": sequence,
                                   "encoded": encoded})
         return head.permute(1, 0, 2).contiguous()
+
+
+class _EdgeAggregate(torch.autograd.Function):
+    """out[dst] += weight * y[src] over the edges as a sparse (M, M) x (M, C) product (repeated
+    pairs add up): much faster to train than gathering E x C rows. The weights' gradient is
+    formed edge by edge (torch's own sparse backward forms a dense M x M product)."""
+
+    @staticmethod
+    def forward(ctx, dst, src, weight, y):
+        m = y.shape[0]
+        ctx.save_for_backward(dst, src, weight, y)
+        return torch.sparse.mm(torch.sparse_coo_tensor(torch.stack([dst, src]), weight, (m, m)), y)
+
+    @staticmethod
+    def backward(ctx, grad):
+        dst, src, weight, y = ctx.saved_tensors
+        m = y.shape[0]
+        grad_y = torch.sparse.mm(torch.sparse_coo_tensor(torch.stack([src, dst]), weight, (m, m)), grad)
+        grad_weight = (grad[dst] * y[src]).sum(dim=1)
+        return None, None, grad_weight, grad_y
+
+
+def _sparse_aggregate(dst: torch.Tensor, src: torch.Tensor, weight: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
+    return _EdgeAggregate.apply(dst, src, weight, y)
+
+
+def _gat_sparse(gat: GATv2, x: torch.Tensor, edges: torch.Tensor) -> torch.Tensor:
+    """GATv2.forward with the weighted sum as a sparse product (the training path). The per-node
+    maximum is a constant shift of each softmax, so it carries no gradient and is detached."""
+    src, dst = edges[0], edges[1]
+    xl, xr = gat.lin_l(x), gat.lin_r(x)
+    scores = F.leaky_relu(xl[src] + xr[dst], GAT_SLOPE) @ gat.att.view(-1)
+    m = x.shape[0]
+    with torch.no_grad(), warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        top = torch.full((m,), -math.inf, dtype=x.dtype).scatter_reduce(0, dst, scores, "amax", include_self=True)
+    weights = torch.exp(scores - top[dst])
+    total = torch.zeros(m, dtype=x.dtype).index_add_(0, dst, weights)
+    return _sparse_aggregate(dst, src, weights / (total[dst] + 1e-16), xl) + gat.bias
+
+
+def _scene_layer_norm(z: torch.Tensor, node_scene: torch.Tensor, node_count: torch.Tensor) -> torch.Tensor:
+    """LayerNorm over each scene's whole graph (its nodes x 128 values), no affine."""
+    count = (node_count * z.shape[1]).to(z.dtype)
+    mean = torch.zeros(count.shape[0], dtype=z.dtype).index_add_(0, node_scene, z.sum(dim=1)) / count
+    centred = z - mean[node_scene, None]
+    var = torch.zeros(count.shape[0], dtype=z.dtype).index_add_(0, node_scene, (centred * centred).sum(dim=1)) / count
+    return centred * torch.rsqrt(var + LN_EPS)[node_scene, None]
+
+
+class PatchGraph:
+    """One patch's edges over a batch of scenes, global node indices, with the fusion GCN's doubled
+    list: per scene [its E edges ; reversed], doubled edge r of the scene taking the scene's flat
+    weight r (⚑), i.e. flat index 2 * (scene's first edge) + r of the batch's (E_total, 2) outputs."""
+
+    def __init__(self, edges: torch.Tensor, attr: torch.Tensor, doubled_src: torch.Tensor,
+                 doubled_dst: torch.Tensor, doubled_weight: torch.Tensor):
+        self.edges, self.attr = edges, attr
+        self.doubled_src, self.doubled_dst, self.doubled_weight = doubled_src, doubled_dst, doubled_weight
+
+
+class SceneBatch:
+    """Scenes concatenated agent by agent. scene_edges[k][p] = patch_edges() of scene k's patch p
+    (local node indices), computed once per window by the caller."""
+
+    def __init__(self, positions: List[torch.Tensor], scene_edges: List[List[Tuple[torch.Tensor, torch.Tensor]]]):
+        sizes = [p.shape[0] for p in positions]
+        self.positions = torch.cat(positions)
+        scene = torch.repeat_interleave(torch.arange(len(sizes)), torch.tensor(sizes))
+        self.agent_scene = scene
+        self.node_scene = torch.repeat_interleave(scene, PATCH_LEN)
+        self.node_count = torch.tensor(sizes) * PATCH_LEN
+        node_offsets = [0]
+        for n in sizes[:-1]:
+            node_offsets.append(node_offsets[-1] + n * PATCH_LEN)
+        self.patches: List[PatchGraph] = []
+        for p in range(NUM_PATCHES):
+            edges, attrs, dsrc, ddst, dweight = [], [], [], [], []
+            edge_offset = 0
+            for k, offset in enumerate(node_offsets):
+                local, attr = scene_edges[k][p]
+                e = local.shape[1]
+                g = local + offset
+                edges.append(g)
+                attrs.append(attr)
+                dsrc.append(torch.cat([g[0], g[1]]))
+                ddst.append(torch.cat([g[1], g[0]]))
+                dweight.append(2 * edge_offset + torch.arange(2 * e))
+                edge_offset += e
+            self.patches.append(PatchGraph(torch.cat(edges, dim=1), torch.cat(attrs), torch.cat(dsrc), torch.cat(ddst),
+                                           torch.cat(dweight)))
+
+
+def scene_patch_edges(positions: torch.Tensor) -> List[Tuple[torch.Tensor, torch.Tensor]]:
+    """patch_edges() of each of the six patches of one scene's (N, 8, 2) observed positions."""
+    n = positions.shape[0]
+    return [patch_edges(positions[:, p * PATCH_STRIDE:p * PATCH_STRIDE + PATCH_LEN].reshape(n * PATCH_LEN, 2))
+            for p in range(NUM_PATCHES)]
 
 
 def load_official(model: UniEdge, state: Dict[str, torch.Tensor]) -> List[str]:
