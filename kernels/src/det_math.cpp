@@ -264,6 +264,72 @@ float tanh(float x) {
   return (bits_of(x) >> 31) != 0u ? -t : t;  // sign bit, so tanh(-0) = -0
 }
 
+namespace {
+#include "det_erf_tables.inc"
+
+// asin(z) for |z| <= 1/2: z + z^3 sum_n a_n z^(2n - 2), a_n = (2n)! / (4^n (n!)^2 (2n + 1)), the
+// Taylor series to n = 12 (the rest is below 2^-32 relative at z = 1/2).
+float asin_reduced(float z) {
+  const float z2 = z * z;
+  float p = 676039.0f / 104857600.0f;
+  p = p * z2 + 88179.0f / 12058624.0f;
+  p = p * z2 + 46189.0f / 5505024.0f;
+  p = p * z2 + 12155.0f / 1245184.0f;
+  p = p * z2 + 6435.0f / 557056.0f;
+  p = p * z2 + 143.0f / 10240.0f;
+  p = p * z2 + 231.0f / 13312.0f;
+  p = p * z2 + 63.0f / 2816.0f;
+  p = p * z2 + 35.0f / 1152.0f;
+  p = p * z2 + 5.0f / 112.0f;
+  p = p * z2 + 3.0f / 40.0f;
+  p = p * z2 + 1.0f / 6.0f;
+  return z + (z * z2) * p;
+}
+
+// pi / 2 = kHalfPiHi + kHalfPiLo, kHalfPiHi the float nearest.
+constexpr float kHalfPiHi = 1.57079637050628662109375f;
+constexpr float kHalfPiLo = -4.37113900018624283e-08f;
+}  // namespace
+
+float erf(float x) {
+  if (is_nan(x)) return x;
+  const std::uint32_t sign = bits_of(x) & 0x80000000u;
+  const float ax = float_of(bits_of(x) & 0x7fffffffu);
+  float r;
+  if (ax < kErfPieceStart) {
+    // ax (c0 + x2 q(x2)) with c0 = kErfLeadHi + kErfLeadLo: the large product rounds once.
+    const float x2 = ax * ax;
+    float q = kErfTaylor[7];
+    for (int n = 6; n >= 1; --n) q = q * x2 + kErfTaylor[n];
+    r = ax * kErfLeadHi + ax * (kErfLeadLo + x2 * q);
+  } else if (ax < 4.0f) {
+    // ax - 1/4 and the offset from the piece centre are exact (both operands are multiples of
+    // the smaller one's ulp and the result is no larger), so the piece is the exact floor.
+    const int piece = static_cast<int>((ax - kErfPieceStart) * 4.0f);
+    const float t = ax - (kErfPieceStart + (static_cast<float>(piece) + 0.5f) * kErfPieceWidth);
+    const float* c = kErfPiece[piece];
+    float p = c[9];
+    for (int k = 8; k >= 0; --k) p = p * t + c[k];
+    r = p;
+  } else {
+    r = 1.0f;  // 1 - erf(4) < 2^-26: rounds to 1 (and +Inf -> 1)
+  }
+  return float_of(bits_of(r) | sign);
+}
+
+float acos(float x) {
+  if (is_nan(x)) return x;
+  const float ax = float_of(bits_of(x) & 0x7fffffffu);
+  if (ax > 1.0f) return quiet_nan();
+  if (ax <= 0.5f) return kHalfPiHi - (asin_reduced(x) - kHalfPiLo);
+  // 1 -+ x is exact here (Sterbenz), the halving too; acos(x) = 2 asin(sqrt((1 - x) / 2)) and
+  // acos(-x) = pi - acos(x).
+  const float z = __builtin_sqrtf((1.0f - ax) * 0.5f);
+  const float half = asin_reduced(z);
+  if (x > 0.0f) return half + half;
+  return 2.0f * (kHalfPiHi - (half - kHalfPiLo));
+}
+
 void sincos_turns(float t, float* sin_out, float* cos_out) {
   if ((bits_of(t) & 0x7f800000u) == 0x7f800000u) {  // NaN or Inf
     *sin_out = quiet_nan();

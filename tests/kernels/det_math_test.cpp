@@ -114,6 +114,33 @@ TEST(DetMath, LogAccuracy) {
   EXPECT_LE(near_one.max_ulp, 2.0);
 }
 
+TEST(DetMath, ErfAccuracy) {
+  // Every float in [0, 4.5] and [-4.5, -0] at the usual stride, and densely around the pieces'
+  // joins (0.5, 0.75, ..., 3.75), where a wrong piece would show.
+  check_both_signs(
+      "erf", 4.5f, -4.5f, 1.5, [](float x) { return det::erf(x); }, [](long double x) { return std::erf(x); });
+  for (int join = 2; join < 16; ++join) {
+    const float at = 0.25f * static_cast<float>(join);
+    const Sweep s = sweep(
+        std::nextafter(at, 0.0f) - 2000 * std::numeric_limits<float>::epsilon(),
+        at + 2000 * std::numeric_limits<float>::epsilon(), 1, [](float x) { return det::erf(x); },
+        [](long double x) { return std::erf(x); });
+    EXPECT_LE(s.max_ulp, 1.5) << "around " << at << " worst at " << s.worst_x;
+  }
+}
+
+TEST(DetMath, AcosAccuracy) {
+  auto f = [](float x) { return det::acos(x); };
+  auto o = [](long double x) { return std::acos(x); };
+  check_both_signs("acos", 1.0f, -1.0f, 1.5, f, o);
+  // Dense near +-1 (the square-root branch, tiny or near-pi results) and near +-0.5 (the switch).
+  for (const float edge : {1.0f, -1.0f, 0.5f, -0.5f}) {
+    const float inside = edge * (1.0f - 4000 * std::numeric_limits<float>::epsilon());
+    const Sweep s = sweep(inside, std::fabs(edge) == 1.0f ? edge : edge * (1.0f + 4000 * 1.2e-7f), 1, f, o);
+    EXPECT_LE(s.max_ulp, 1.5) << "near " << edge << " worst at " << s.worst_x;
+  }
+}
+
 TEST(DetMath, SinCosTurnsAccuracy) {
   constexpr long double kTwoPi = 6.283185307179586476925286766559L;
   auto fs = [](float t) {
@@ -216,6 +243,22 @@ TEST(DetMath, SpecialValues) {
   EXPECT_EQ(det::sigmoid(-inf), 0.0f);
   EXPECT_EQ(det::sigmoid(-120.0f), 0.0f);  // true value 8e-53: below the smallest subnormal
   EXPECT_TRUE(std::isnan(det::sigmoid(nan)));
+  // erf
+  EXPECT_EQ(det::erf(0.0f), 0.0f);
+  EXPECT_TRUE(std::signbit(det::erf(-0.0f)));
+  EXPECT_EQ(det::erf(inf), 1.0f);
+  EXPECT_EQ(det::erf(-inf), -1.0f);
+  EXPECT_EQ(det::erf(4.0f), 1.0f);
+  EXPECT_LT(det::erf(3.9f), 1.0f);  // 1 - erf(3.9) = 3.5e-8: above half an ulp of 1
+  EXPECT_GT(det::erf(denorm), 0.0f);
+  EXPECT_TRUE(std::isnan(det::erf(nan)));
+  // acos
+  EXPECT_EQ(det::acos(1.0f), 0.0f);
+  EXPECT_EQ(det::acos(-1.0f), 3.14159274101257324219f);  // pi rounded to float
+  EXPECT_EQ(det::acos(0.0f), 1.57079637050628662109f);
+  EXPECT_TRUE(std::isnan(det::acos(1.0000001f)));
+  EXPECT_TRUE(std::isnan(det::acos(-inf)));
+  EXPECT_TRUE(std::isnan(det::acos(nan)));
   // sincos_turns
   float s, c;
   det::sincos_turns(0.0f, &s, &c);

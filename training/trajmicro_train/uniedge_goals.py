@@ -1,14 +1,21 @@
-"""UniEdge's goal retrieval, as released (docs/models.md "Goal retrieval as released").
+"""UniEdge's goal retrieval, both protocols (docs/models.md "Goal retrieval as released").
 
-This module holds the expert set so far: every 20-step trajectory of a split's training files, in
-the 24 rotations the released training loader makes.
+The expert set: every 20-step trajectory of a split's training files, in the 24 rotations the
+released training loader makes.
   - Each file's (x, y) are turned about the world origin by 0, 15, ..., 345 degrees.
   - Only then are they rounded to 4 decimals.
   - Windows are 20 consecutive unique frames, and an agent counts when its first and last rows in
     the window are 20 frames apart.
   - Windows with a single agent count too: the training loader keeps every window with at least
     one agent, unlike the standard test loader's two.
+  - Displacements are float32 values, as the loader's tensors hold them.
 The files are taken in name order (the released loader uses directory order).
+
+Retrieval (GoalRetriever): the query's feature is np.gradient of its displacements with spacing
+0.6 (published: over all 20 steps, so step 7 reads step 8; deployable: over the 8 observed steps),
+its first 8 steps matched against every expert's by normalised soft-DTW (gamma 2); the 100 nearest
+(stable order) are clustered by their final-step displacement with scikit-learn's KMeans
+(k-means++, one init, random_state 0), as the released test does.
 """
 from __future__ import annotations
 
@@ -18,7 +25,11 @@ from typing import List, Optional
 import numpy as np
 
 SEQ_LEN = 20
+OBS_LEN = 8
 ROTATIONS_DEG = tuple(range(0, 360, 15))
+GAMMA = 2.0
+RETRIEVED = 100
+PROTOCOLS = ("published", "deployable")
 
 
 def _file_rows(path: str) -> np.ndarray:
@@ -60,7 +71,7 @@ def expert_set(train_dir: str) -> np.ndarray:
             positions = turned[index]  # (m, 20, 2)
             rel = np.zeros_like(positions)
             rel[:, 1:] = positions[:, 1:] - positions[:, :-1]
-            chunks.append(rel)
+            chunks.append(rel.astype(np.float32).astype(np.float64))
     return np.concatenate(chunks, axis=0)
 
 
@@ -123,3 +134,46 @@ def soft_dtw_divergence_batch(a: np.ndarray, b: np.ndarray, gamma: float,
         b_self = soft_dtw_self_batch(b, gamma)
     a_self = soft_dtw_batch(a, a[None], gamma)[0]
     return soft_dtw_batch(a, b, gamma) - 0.5 * (a_self + b_self)
+
+
+def query_features(rel: np.ndarray, protocol: str) -> np.ndarray:
+    """(N, 20, 2) test displacements -> (N, 8, 2) float64 matching features. The released test
+    takes np.gradient of its float32 tensor in float32; the deployable one never sees steps >= 8."""
+    rel = rel.astype(np.float32)
+    return gradient_features(rel if protocol == "published" else rel[:, :OBS_LEN]).astype(np.float64)
+
+
+def expert_features(experts: np.ndarray, protocol: str) -> np.ndarray:
+    """(M, 20, 2) experts -> (M, 8, 2) features, in float64 as the released code computes them."""
+    return gradient_features(experts if protocol == "published" else experts[:, :OBS_LEN])
+
+
+class GoalRetriever:
+    """The expert set's features and soft-DTW self terms, computed once per split and protocol."""
+
+    def __init__(self, experts: np.ndarray, protocol: str):
+        if protocol not in PROTOCOLS:
+            raise ValueError(f"protocol must be one of {PROTOCOLS}, not {protocol!r}")
+        self.protocol = protocol
+        self.finals = experts[:, -1]
+        self.features = expert_features(experts, protocol)
+        self.self_terms = soft_dtw_self_batch(self.features, GAMMA)
+
+    def nearest(self, feature: np.ndarray, count: int = RETRIEVED) -> np.ndarray:
+        """Indices of the `count` experts nearest to one (8, 2) feature, nearest first (ties in
+        expert order)."""
+        divergence = soft_dtw_divergence_batch(feature, self.features, GAMMA, self.self_terms)
+        return np.argsort(divergence, kind="stable")[:count]
+
+    def centres(self, nearest: np.ndarray, k: int):
+        """k-means of the retrieved experts' final-step displacements: (centres (k, 2), cluster
+        sizes (k,)), as scikit-learn returns them."""
+        import warnings
+        from sklearn.cluster import KMeans
+        from sklearn.exceptions import ConvergenceWarning
+        with warnings.catch_warnings():
+            # Fewer distinct final displacements than k: scikit-learn repeats centres, as it did
+            # for the released test; say nothing.
+            warnings.simplefilter("ignore", ConvergenceWarning)
+            fit = KMeans(n_clusters=k, n_init="auto", random_state=0).fit(self.finals[nearest])
+        return fit.cluster_centers_, np.bincount(fit.labels_, minlength=k)

@@ -24,6 +24,10 @@ float log(float x);
 float sigmoid(float x);
 // Hyperbolic tangent; odd, |result| <= 1. NaN -> NaN, +-Inf -> +-1.
 float tanh(float x);
+// The error function (GELU's erf). Odd; NaN -> NaN, +-Inf -> +-1; |x| >= 4 -> +-1.
+float erf(float x);
+// Arc cosine in [0, pi]. |x| > 1 or NaN -> NaN.
+float acos(float x);
 // sin(2 pi t) and cos(2 pi t) for t in turns (any finite t; t - round(t) is exact in float, so
 // large t loses nothing beyond its own resolution). NaN or Inf t -> NaN in both outputs.
 void sincos_turns(float t, float* sin_out, float* cos_out);
