@@ -12,7 +12,7 @@
 #                    (C++20, public headers in <family>/include), linked into trajmicro::models_host;
 #   CODEGEN_SOURCES  its graph builder, compiled into trajmicro-codegen, which finds it through the
 #                    generated registry (one TRAJMICRO_FAMILY(<family>) line; the function
-#                    `const Family& <family>_family()`);
+#                    `const Family& <family>_family()`); a family without it is not offered;
 #   TESTS            GoogleTest sources added to trajmicro_tests;
 #   TEST_MODELS      models the tests generate (trajmicro_add_model, fast kernels) and link, where the
 #                    generator is native; the tests include "<target>.hpp";
@@ -57,5 +57,8 @@ function(trajmicro_model_family family)
     endforeach()
     set_property(GLOBAL APPEND PROPERTY TRAJMICRO_FAMILY_${kind}_SOURCES ${absolute})
   endforeach()
-  set_property(GLOBAL APPEND PROPERTY TRAJMICRO_FAMILIES ${family})
+  # The generator offers a family once it has its op graph (CODEGEN_SOURCES).
+  if(ARG_CODEGEN_SOURCES)
+    set_property(GLOBAL APPEND PROPERTY TRAJMICRO_FAMILIES ${family})
+  endif()
 endfunction()

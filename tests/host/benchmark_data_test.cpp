@@ -98,7 +98,7 @@ TEST(BenchmarkData, SpecInputRangesFollowTheirTrainingSplits) {
       ++specs;
     }
   }
-  EXPECT_EQ(specs, 12);
+  EXPECT_EQ(specs, 13);  // 6 trained here, 7 of the authors' checkpoints (SGCN x 5, Multiclass-SGCN, UniEdge)
 }
 
 }  // namespace

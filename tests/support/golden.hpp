@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
@@ -26,6 +27,7 @@ struct GoldenScene {
 
 struct GoldenSet {
   std::string name;
+  std::string family;          // the model family whose tests take the set (codegen/models/<family>)
   std::filesystem::path spec;  // the model spec whose weights the set was generated with
   std::string weights_sha256;  // of the safetensors file the goldens were computed from
   std::string not_asserted;    // why the C++-vs-PyTorch rule is printed, not asserted ("" : asserted)
@@ -49,6 +51,7 @@ inline GoldenIndex load_golden_index() {
   for (const auto& s : j["sets"]) {
     GoldenSet set;
     set.name = s["name"].get<std::string>();
+    set.family = s["family"].get<std::string>();
     set.spec = source_dir() / s["spec"].get<std::string>();
     set.not_asserted = s.value("cpp_rule_not_asserted", std::string());
     const auto& w = s["weights"];
@@ -62,12 +65,39 @@ inline GoldenIndex load_golden_index() {
   return index;
 }
 
+// The names of the sets of one family, in index order.
+inline std::vector<std::string> golden_set_names(const std::string& family) {
+  std::vector<std::string> names;
+  for (const auto& s : load_golden_index().sets) {
+    if (s.family == family) names.push_back(s.name);
+  }
+  return names;
+}
+
 // Worst element of |got - want| / (relative |want| + floor): <= 1 passes the index's rule.
 struct Agreement {
   double worst_ratio = 0;
   std::size_t worst_index = 0;
   float got = 0, want = 0;
 };
+
+// The same rule with each element's scale taken as the largest |want| of its row of `row` values
+// (the last axis): a norm-wise bound per row, for stages whose elements are sums that cancel.
+inline Agreement compare_rows(const std::vector<float>& got, const std::vector<float>& want, std::size_t row,
+                              double relative, double floor) {
+  Agreement a;
+  for (std::size_t start = 0; start < got.size() && start < want.size(); start += row) {
+    double scale = 0;
+    for (std::size_t i = start; i < start + row && i < want.size(); ++i)
+      scale = std::max(scale, std::fabs(double{want[i]}));
+    for (std::size_t i = start; i < start + row && i < got.size() && i < want.size(); ++i) {
+      const double g = got[i], w = want[i];
+      const double ratio = std::isfinite(g) ? std::fabs(g - w) / (relative * scale + floor) : 1e30;
+      if (ratio > a.worst_ratio) a = {ratio, i, got[i], want[i]};
+    }
+  }
+  return a;
+}
 
 inline Agreement compare(const std::vector<float>& got, const std::vector<float>& want, double relative, double floor) {
   Agreement a;

@@ -14,7 +14,7 @@ one .safetensors file holding
   class_ids            (N,) int32
 and every intermediate the model records (see SGCN.forward) but the mask logits, plus `output`
 (12, N, 5). index.json
-names, per set, the model, the weights file and its sha256, each scene's source and sha256, and
+names, per set, the model family (the C++ tests of each family take its sets), the model, the weights file and its sha256, each scene's source and sha256, and
 the tolerances the C++ side must meet. One thread, deterministic algorithms, PyTorch's AVX2 kernels
 (pinned below): on any x86-64 machine with AVX2 the bytes reproduce exactly.
 """
@@ -133,6 +133,109 @@ def scene_tensors(model: SGCN, window: tdata.Window) -> Dict[str, np.ndarray]:
     return tensors
 
 
+UNIEDGE_SET = "uniedge-eth-official"
+UNIEDGE_CHECKPOINT = os.path.join(SHARED, "checkpoints", "uniedge-eth", "val_best.safetensors")
+UNIEDGE_PLACEHOLDER_SEED = 0
+
+
+def uniedge_synthetic_window(name: str) -> tdata.Window:
+    """UniEdge's edge cases, in metres: an agent without edges (2.5 m a step, 10 m from the others:
+    its nodes get the GAT bias alone), six agents within 2 m of each other at every step (every
+    node pair an edge), two agents on one track, and a 64-agent crowd on a 1.5 m grid."""
+    t = np.arange(tdata.SEQ_LEN, dtype=np.float64)
+    if name == "isolated_agent":
+        tracks = [np.stack([1 + 0.3 * t, 2 + 0.05 * t], -1), np.stack([1.6 + 0.28 * t, 2.5 + 0.04 * t], -1),
+                  np.stack([20 + 2.5 * t, -10 + 0 * t], -1)]
+    elif name == "all_within_2m":
+        tracks = [np.stack([0.3 * (i % 3) + 0.02 * t, 0.4 * (i // 3) + 0.01 * (i - 2) * t], -1) for i in range(6)]
+    elif name == "coincident_agents":
+        shared_track = np.stack([5 + 0.4 * t, 6 + 0.1 * t], -1)
+        tracks = [shared_track, shared_track.copy(), np.stack([6 - 0.3 * t, 6.5 + 0 * t], -1)]
+    elif name == "crowd_64":
+        tracks = []
+        for i in range(64):
+            row, col = divmod(i, 8)
+            angle = 2 * math.pi * i / 64
+            speed = 0.2 + 0.05 * (i % 7)
+            tracks.append(np.stack([1.5 * col + speed * math.cos(angle) * t, 1.5 * row + speed * math.sin(angle) * t], -1))
+    else:
+        raise KeyError(name)
+    positions = np.round(np.stack(tracks), 4)
+    n = len(tracks)
+    return tdata.Window(file=f"synthetic:{name}", start_index=0, start_frame=0.0, agent_ids=np.arange(n, dtype=np.int64),
+                        class_ids=np.full(n, tdata.NO_CLASS, dtype=np.int8), positions=positions)
+
+
+def uniedge_scene_tensors(model, window: tdata.Window, scene_index: int) -> Dict[str, np.ndarray]:
+    """Inputs (positions, goals = the true last displacement, the placeholder draw keyed by
+    (UNIEDGE_PLACEHOLDER_SEED, scene index, agent)) and every intermediate the C++ float reference
+    names (codegen/models/uniedge/include/trajmicro/models/uniedge/reference.hpp)."""
+    from . import philox
+    from .uniedge import norm2, step_angles
+    n = window.num_agents
+    positions = torch.from_numpy(window.positions[:, :tdata.OBS_LEN]).float()
+    goals = torch.from_numpy(window.positions[:, -1] - window.positions[:, -2]).float()
+    placeholder = torch.from_numpy(philox.placeholder(UNIEDGE_PLACEHOLDER_SEED, scene_index, n))
+    inter: Dict[str, object] = {}
+    with torch.no_grad():
+        output = model(positions, goals, placeholder, inter)
+        u = inter["u"]
+        motion = torch.stack([norm2(u), step_angles(u), u[..., 0], u[..., 1]], dim=-1)
+    tensors = {"positions": window.positions.astype(np.float32), "goals": goals.numpy(),
+               "placeholder": placeholder.numpy(), "motion": motion.numpy(), "tokens": inter["tokens"].numpy(),
+               "encoded": inter["encoded"].numpy(), "output": output.numpy()}
+    for p, patch in enumerate(inter["patches"]):
+        src, dst = patch["edges"][0].numpy(), patch["edges"][1].numpy()
+        rows = np.searchsorted(src, np.arange(n * 3 + 1), side="left").astype(np.float32)
+        tensors[f"patch{p}.rows"] = rows
+        tensors[f"patch{p}.neighbours"] = dst.astype(np.float32)
+        tensors[f"patch{p}.gat"] = patch["gat"].numpy()
+        tensors[f"patch{p}.fused"] = patch["fused"].numpy()
+    return {k: np.ascontiguousarray(v, dtype=np.float32) for k, v in tensors.items()}
+
+
+def uniedge_set_entry(out_dir: str, check: bool):
+    """The UniEdge ETH checkpoint's set: (index entry, mismatches, bytes)."""
+    from .uniedge import UniEdge, load_official as load_uniedge
+    tensors, _ = safetensors_io.load(UNIEDGE_CHECKPOINT)
+    model = UniEdge().eval()
+    unused = load_uniedge(model, {k: torch.from_numpy(v.copy()) for k, v in tensors.items()})
+    data = os.path.join(SHARED, "data", "eth-ucy", "eth")
+    windows = tdata.load_split(os.path.join(data, "test"))
+    scenes = []
+    for label, index_in_split in pick_real_windows(windows):
+        w = windows[index_in_split]
+        scenes.append((f"test_{label}_n{w.num_agents}", w,
+                       {"dataset": "data/eth-ucy/eth", "split": "test", "window_index": index_in_split, "file": w.file,
+                        "start_index": w.start_index, "coordinate_divisor": 1.0}))
+    for name in ("isolated_agent", "all_within_2m", "coincident_agents", "crowd_64"):
+        scenes.append((f"synthetic_{name}", uniedge_synthetic_window(name),
+                       {"synthetic": name, "generator": "trajmicro_train.goldens.uniedge_synthetic_window"}))
+    os.makedirs(os.path.join(out_dir, UNIEDGE_SET), exist_ok=True)
+    entry = {"name": UNIEDGE_SET, "family": "uniedge", "model": "uniedge", "spec": "codegen/specs/uniedge_eth_official.json",
+             "config": {}, "inputs": {"goals": "the true last displacement (positions[19] - positions[18])",
+                                      "placeholder": f"philox.placeholder({UNIEDGE_PLACEHOLDER_SEED}, scene index, n)"},
+             "weights": {"path": "../shared/checkpoints/uniedge-eth/val_best.safetensors",
+                         "sha256": sha256_file(UNIEDGE_CHECKPOINT), "unused_tensors": unused},
+             "units": "meters", "scenes": []}
+    mismatches, total = 0, 0
+    for k, (name, window, source) in enumerate(scenes):
+        blob = safetensors_io.dumps(uniedge_scene_tensors(model, window, k), {"scene": name, "model": "uniedge"})
+        rel_path = f"{UNIEDGE_SET}/{name}.safetensors"
+        path = os.path.join(out_dir, rel_path)
+        if check:
+            same = os.path.exists(path) and open(path, "rb").read() == blob
+            print(f"{'same' if same else 'DIFFERENT'}  {rel_path}")
+            mismatches += 0 if same else 1
+        else:
+            with open(path, "wb") as f:
+                f.write(blob)
+        entry["scenes"].append({"name": name, "file": rel_path, "num_agents": window.num_agents, "source": source,
+                                "scene_index": k, "sha256": hashlib.sha256(blob).hexdigest(), "bytes": len(blob)})
+        total += len(blob)
+    return entry, mismatches, total
+
+
 def official_set(name: str, checkpoint_dir: str, model: str, data: str, divisor: float, crowd: bool, spec: str,
                  units: str) -> dict:
     checkpoint = os.path.join(SHARED, "checkpoints", checkpoint_dir, "val_best.pth")
@@ -208,7 +311,7 @@ def build(out_dir: str, check: bool) -> int:
             scenes.append((f"synthetic_{name}", synthetic_window(name),
                            {"synthetic": name, "generator": "trajmicro_train.goldens.synthetic_window"}))
         os.makedirs(os.path.join(out_dir, gset["name"]), exist_ok=True)
-        entry = {"name": gset["name"], "model": gset["model"], "spec": gset["spec"],
+        entry = {"name": gset["name"], "family": "sgcn", "model": gset["model"], "spec": gset["spec"],
                  **({"cpp_rule_not_asserted": NOT_ASSERTED[gset["name"]]} if gset["name"] in NOT_ASSERTED else {}),
                  "config": {"class_features": gset["class_features"], "mask": gset["mask"]},
                  "weights": {**gset["weights"], "unused_tensors": unused}, "units": gset["units"], "scenes": []}
@@ -227,6 +330,11 @@ def build(out_dir: str, check: bool) -> int:
                                     "sha256": hashlib.sha256(blob).hexdigest(), "bytes": len(blob)})
             total += len(blob)
         index["sets"].append(entry)
+    if os.path.isfile(UNIEDGE_CHECKPOINT):
+        entry, uniedge_mismatches, uniedge_bytes = uniedge_set_entry(out_dir, check)
+        index["sets"].append(entry)
+        mismatches += uniedge_mismatches
+        total += uniedge_bytes
     text = json.dumps(index, indent=2) + "\n"
     index_path = os.path.join(out_dir, "index.json")
     if check:

@@ -1,4 +1,5 @@
-"""Specs for the SGCN authors' released checkpoints: codegen/specs/sgcn_<split>_official.json.
+"""Specs for the authors' released checkpoints: codegen/specs/sgcn_<split>_official.json (SGCN) and
+codegen/specs/uniedge_eth_official.json (UniEdge).
 
     cd training && /usr/bin/python3 -m trajmicro_train.official_specs           # writes the five specs
     cd training && /usr/bin/python3 -m trajmicro_train.official_specs --check   # compares with the files
@@ -19,6 +20,7 @@ import sys
 from . import safetensors_io
 from .input_range import input_range
 from .model import GCN_WIDTH, HEADS, MODEL_WIDTH, NUM_MASK_LAYERS, SGCN, official_name
+from . import uniedge
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PROJECT = os.path.dirname(os.path.dirname(HERE))
@@ -63,14 +65,53 @@ def spec_text(split: str) -> str:
     return json.dumps(spec, indent=2) + "\n"
 
 
+def uniedge_spec_text() -> str:
+    """The UniEdge ETH checkpoint: its stored names are the module's own; 34 tensors unused."""
+    path = os.path.join(CHECKPOINTS, "uniedge-eth", "val_best.safetensors")
+    with open(path, "rb") as f:
+        blob = f.read()
+    tensors, _ = safetensors_io.loads(blob)
+    model = uniedge.UniEdge()
+    shapes = {name: list(p.shape) for name, p in model.state_dict().items()}
+    unused = sorted(k for k in tensors if k.startswith(uniedge.UNUSED_PREFIXES))
+    for name, shape in shapes.items():
+        if name not in tensors or list(tensors[name].shape) != shape:
+            raise KeyError(f"{path}: {name} {shape} missing or of another shape")
+    if set(tensors) - set(shapes) - set(unused):
+        raise KeyError(f"{path}: unexpected tensors {sorted(set(tensors) - set(shapes) - set(unused))}")
+    spec = {
+        "format": "trajmicro-model-spec",
+        "version": 1,
+        "model": "uniedge",
+        "config": {"obs_len": uniedge.OBS_LEN, "pred_len": uniedge.PRED_LEN, "patch_len": uniedge.PATCH_LEN,
+                   "patch_stride": uniedge.PATCH_STRIDE, "dist_threshold": int(uniedge.DIST_THRESHOLD),
+                   "width": uniedge.WIDTH, "heads": uniedge.HEADS, "ffn_width": uniedge.FFN_WIDTH,
+                   "layers": uniedge.LAYERS, "hodge_k": 1},
+        "coordinate_divisor": 1.0,
+        "dataset": "data/eth-ucy/eth",
+        "weights": "../../../shared/checkpoints/uniedge-eth/val_best.safetensors",
+        "sha256": hashlib.sha256(blob).hexdigest(),
+        "tensors": shapes,
+        "stored_names": {name: name for name in shapes},
+        "unused_tensors": unused,
+        "source": "the UniEdge authors' released ETH checkpoint (Carrotsniper/UniEdge val_best.pth, as "
+                  "safetensors); read from ../shared/checkpoints at build time, never copied; written by "
+                  "training/trajmicro_train/official_specs.py",
+    }
+    spec["input_range"] = input_range(spec)
+    return json.dumps(spec, indent=2) + "\n"
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--check", action="store_true", help="compare with the committed specs")
     args = parser.parse_args(argv)
     different = 0
-    for split in SPLITS:
-        out = os.path.join(PROJECT, "codegen", "specs", f"sgcn_{split}_official.json")
-        text = spec_text(split)
+    specs = [(f"sgcn_{split}_official.json", lambda split=split: spec_text(split)) for split in SPLITS]
+    specs.append(("uniedge_eth_official.json", uniedge_spec_text))
+    for name, make in specs:
+        out = os.path.join(PROJECT, "codegen", "specs", name)
+        text = make()
         if args.check:
             same = os.path.exists(out) and open(out).read() == text
             print(f"{'same' if same else 'DIFFERENT'}  {os.path.relpath(out, PROJECT)}")

@@ -68,12 +68,20 @@ def patch_edges(positions: torch.Tensor) -> Tuple[torch.Tensor, torch.Tensor]:
     return torch.stack([src, dst]), attr
 
 
+def norm2(v: torch.Tensor) -> torch.Tensor:
+    """|v| over the last axis (of size 2) as sqrt(x * x + y * y), each operation rounded: the
+    released torch.linalg.norm, computed explicitly. PyTorch's CPU kernel fuses the second
+    multiply-add (one rounding fewer), and the step angle near 0 is so ill-conditioned that this
+    one rounding moved the head of a 64-agent scene by 9x the golden tolerance; the C++ side
+    computes the same explicit form, as it does the edge lengths."""
+    return torch.sqrt(v[..., 0] * v[..., 0] + v[..., 1] * v[..., 1])
+
+
 def step_angles(u: torch.Tensor) -> torch.Tensor:
     """(N, T, 2) -> (N, T): the angle between u[t] and u[t-1], the first step's previous being u[0]
     itself; cos = (u_prev . u) / ((|u_prev| + 1e-6)(|u| + 1e-6)), clamped to [-1, 1]."""
     u_prev = torch.cat([u[:, :1], u[:, :-1]], dim=1)
-    cos = (u_prev * u).sum(-1) / ((torch.linalg.norm(u_prev, dim=-1) + ANGLE_EPS) *
-                                  (torch.linalg.norm(u, dim=-1) + ANGLE_EPS))
+    cos = (u_prev * u).sum(-1) / ((norm2(u_prev) + ANGLE_EPS) * (norm2(u) + ANGLE_EPS))
     return torch.acos(torch.clamp(cos, -1.0, 1.0))
 
 
@@ -193,7 +201,7 @@ class UniEdge(nn.Module):
 
     def node_features(self, u: torch.Tensor) -> torch.Tensor:
         """(N, 8, 2) goal-relative displacements -> (N, 8, 128)."""
-        speed = torch.linalg.norm(u, dim=-1)
+        speed = norm2(u)
         return torch.cat([self.embedding_norm(speed[..., None]), self.embedding_angle(step_angles(u)[..., None]),
                           self.embedding_vel(u)], dim=-1)
 

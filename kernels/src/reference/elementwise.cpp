@@ -1,5 +1,6 @@
 // Reference copies, element-wise sums and means: plain loops in exactly the order reference.hpp
 // states.
+#include "trajmicro/kernels/det_math.hpp"
 #include "trajmicro/kernels/reference.hpp"
 
 namespace trajmicro::kernels::ref {
@@ -28,6 +29,10 @@ void mean_of(const float* v, int count, int stride, int len, float* y) {
     for (int k = 1; k < count; ++k) sum += v[k * stride + l];
     y[l] = sum / static_cast<float>(count);
   }
+}
+
+void gelu_erf(float* x, int count) {
+  for (int i = 0; i < count; ++i) x[i] = (x[i] * 0.5f) * (1.0f + det::erf(x[i] * 0.707106781186547524f));
 }
 
 }  // namespace trajmicro::kernels::ref

@@ -18,4 +18,12 @@ void linear_prelu(const float* x, int rows, int in, const float* w, const float*
   for (int i = 0; i < rows * out; ++i) y[i] = prelu(y[i], slope);
 }
 
+void linear_in_place(float* x, int rows, int width, const float* w, const float* b) {
+  float row[kMaxInPlaceWidth];
+  for (int r = 0; r < rows; ++r) {
+    for (int k = 0; k < width; ++k) row[k] = x[r * width + k];
+    linear(row, 1, width, width, w, b, width, x + r * width);
+  }
+}
+
 }  // namespace trajmicro::kernels::ref

@@ -123,6 +123,7 @@ TEST(SgcnReference, DeviceFeaturesMatchGoldenInput) {
   const test::GoldenIndex index = test::load_golden_index();
   int scenes = 0;
   for (const auto& set : index.sets) {
+    if (set.family != "sgcn") continue;
     const bool classes = SgcnSpec::load(set.spec).class_features;
     for (const auto& g : set.scenes) {
       if (g.num_agents > 64) continue;
@@ -155,15 +156,10 @@ TEST(SgcnReference, DeviceFeaturesMatchGoldenInput) {
   EXPECT_GE(scenes, 14);
 }
 
-// Every set of tests/golden/index.json, one test each (a new set needs no code here).
+// Every SGCN-family set of tests/golden/index.json, one test each (a new set needs no code here).
 class GoldenSets : public ::testing::TestWithParam<std::string> {};
 TEST_P(GoldenSets, FloatReferenceMatchesPyTorch) { check_set(GetParam()); }
-std::vector<std::string> golden_set_names() {
-  std::vector<std::string> names;
-  for (const auto& s : test::load_golden_index().sets) names.push_back(s.name);
-  return names;
-}
-INSTANTIATE_TEST_SUITE_P(SgcnReference, GoldenSets, ::testing::ValuesIn(golden_set_names()),
+INSTANTIATE_TEST_SUITE_P(SgcnReference, GoldenSets, ::testing::ValuesIn(test::golden_set_names("sgcn")),
                          [](const ::testing::TestParamInfo<std::string>& param) {
                            std::string name = param.param;
                            for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';

@@ -188,4 +188,111 @@ constexpr N mean_of_flops(N count, N len) {
   return len * count;
 }
 
+// ---- Graph models (UniEdge): data-dependent edge lists over agent-step nodes ----------------------
+//
+// A patch graph has m = agents * patch_len nodes, node (agent i, step s) numbered i * patch_len + s,
+// at position xy[2 * (i * point_stride + first_step + s)] (x, then y). Its edges are stored as
+// compressed rows: rows[0] = 0, rows[v + 1] - rows[v] = out-degree of v, and the targets of v's
+// edges at neighbours[rows[v] ..rows[v + 1]) ascending. Both arrays hold small non-negative
+// integers as floats (exact: every count is below 2^24), so the arena keeps one element type.
+// Capacity: m + 1 and m * (m - 1) (every ordered pair an edge).
+
+// The edge length as UniEdge's released code computes it (explicitly, not cdist's other formula):
+// d = sqrt(dx * dx + dy * dy) + eps, dx = x_src - x_dst. d(u, v) == d(v, u) bit for bit.
+inline float edge_length(const float* p_src, const float* p_dst, float eps) {
+  const float dx = p_src[0] - p_dst[0];
+  const float dy = p_src[1] - p_dst[1];
+  return __builtin_sqrtf(dx * dx + dy * dy) + eps;
+}
+
+// Directed edges src -> dst for every ordered pair src != dst with edge_length < threshold
+// (strict), in row-major (src, dst) order. The relation is symmetric, so the incoming edges of v
+// are its outgoing ones reversed, their sources ascending.
+void patch_graph(const float* xy, int agents, int point_stride, int first_step, int patch_len, float threshold,
+                 float eps, float* rows, float* neighbours);
+template <class N>
+constexpr N patch_graph_flops(N agents, N patch_len) {
+  return agents * patch_len * (agents * patch_len - 1) * 8;  // 2 sub, 2 mul, add, sqrt, add, compare
+}
+
+// GATv2, one head, no self loops, over a symmetric patch graph. For each node v (ascending):
+//   s_k = sum over c ascending of att[c] * LeakyReLU(xl[u_k][c] + xr[v][c]) for v's neighbours
+//   u_k (ascending); m = their maximum (ascending scan); e_k = exp(s_k - m);
+//   den = (sum over k ascending of e_k) + 1e-16f; a_k = e_k / den;
+//   h[v][c] = (sum over k ascending of a_k * xl[u_k][c]) + bias[c]   (no neighbour: bias[c]).
+// LeakyReLU(t) = t > 0 ? t : slope * t. h is written over xr (row v of xr is read only for h[v]).
+// scores: nodes floats of scratch. xl, xr / h: nodes x width.
+void gatv2(const float* xl, float* xr_h, int nodes, int width, const float* rows, const float* neighbours,
+           const float* att, const float* bias, float slope, float* scores);
+template <class N>
+constexpr N gatv2_flops(N nodes, N edges, N width) {
+  return edges * (6 * width + 4) + nodes * width;
+}
+
+// UniEdge's fusion aggregation (docs/models.md step 7, the released code's quirk): the edge list
+// doubled as [the E edges ; the E edges reversed], doubled edge r taking the flat weight
+// w_r = edge_length(edge r / 2) * slope[r % 2] + intercept[r % 2] (the folded edge branch's two
+// outputs of edge r / 2, flattened row-major: not r's own edge's pair). For r ascending:
+// agg[dst_r][c] += w_r * y[src_r][c], agg starting at +0. Lengths are recomputed from xy exactly as
+// patch_graph computed them. y, agg: nodes x width.
+void edge_scatter(const float* y, int width, const float* xy, int agents, int point_stride, int first_step,
+                  int patch_len, float eps, const float* rows, const float* neighbours, const float* slope,
+                  const float* intercept, float* agg);
+template <class N>
+constexpr N edge_scatter_flops(N edges, N width) {
+  return edges * (8 + 2 * (2 + 2 * width));  // a length per edge, two weighted rows per edge
+}
+
+// z[i][c] = (bias[c] + y[i][c]) + max(z[i][c], 0): UniEdge's bias + y + ReLU(agg), over agg.
+void fusion_combine(float* z, const float* y, const float* bias, int rows, int width);
+template <class N>
+constexpr N fusion_combine_flops(N rows, N width) {
+  return rows * width * 3;
+}
+
+// ---- Normalisation and the transformer ------------------------------------------------------------
+
+// LayerNorm of each row (biased variance): mean = (sum ascending) / width,
+// var = (sum ascending of (x - mean)^2) / width, r = 1 / sqrt(var + eps),
+// y = ((x - mean) * r) * gamma + beta. y may be x.
+void layer_norm(const float* x, int rows, int width, const float* gamma, const float* beta, float eps, float* y);
+template <class N>
+constexpr N layer_norm_flops(N rows, N width) {
+  return rows * (width * 7 + 3);
+}
+
+// LayerNorm over all rows x width values at once, without affine (UniEdge's whole-graph norm): row
+// sums ascending, then the row sums ascending, for the mean and then for the biased variance;
+// x = (x - mean) * (1 / sqrt(var + eps)), in place.
+void layer_norm_all(float* x, int rows, int width, float eps);
+template <class N>
+constexpr N layer_norm_all_flops(N rows, N width) {
+  return rows * width * 6 + 4;
+}
+
+// GELU with the exact erf: x = (x * 0.5) * (1 + erf(x * (1 / sqrt 2))), in place.
+void gelu_erf(float* x, int count);
+template <class N>
+constexpr N gelu_erf_flops(N count) {
+  return count * 5;
+}
+
+// Attention's weighted values: out[i][h * head_dim + c] = sum over j ascending of
+// probs[h][i][j] * v[j][h * head_dim + c]. probs: heads x len x len (attention_scores), v and out:
+// len x (heads * head_dim).
+void attention_context(const float* probs, const float* v, int len, int heads, int head_dim, float* out);
+template <class N>
+constexpr N attention_context_flops(N len, N heads, N head_dim) {
+  return heads * len * len * head_dim * 2;
+}
+
+// y[r][o] = (sum over k ascending of x[r][k] * w[o][k]) + b[o] with x == y, in place (width in =
+// out <= kMaxInPlaceWidth): each row is copied aside before it is overwritten.
+inline constexpr int kMaxInPlaceWidth = 256;
+void linear_in_place(float* x, int rows, int width, const float* w, const float* b);
+template <class N>
+constexpr N linear_in_place_flops(N rows, N width, bool bias) {
+  return linear_flops(rows, width, width, bias);
+}
+
 }  // namespace trajmicro::kernels::ref

@@ -1,0 +1,123 @@
+// Reference graph kernels (UniEdge's patch graph): plain loops in exactly the order reference.hpp
+// states.
+#include "trajmicro/kernels/det_math.hpp"
+#include "trajmicro/kernels/reference.hpp"
+
+namespace trajmicro::kernels::ref {
+namespace {
+
+const float* node_point(const float* xy, int node, int point_stride, int first_step, int patch_len) {
+  const int agent = node / patch_len;
+  const int step = first_step + node % patch_len;
+  return xy + 2 * (agent * point_stride + step);
+}
+
+int as_index(float v) { return static_cast<int>(v); }
+
+// Walks the edges of a compressed-row graph in row-major order.
+struct EdgeWalk {
+  const float* rows;
+  const float* neighbours;
+  int src = 0, next = 0;
+  void start(int edge) {
+    next = edge;
+    src = 0;
+  }
+  // The edge at `next` (which must exist), then step past it.
+  void take(int* from, int* to) {
+    while (as_index(rows[src + 1]) <= next) ++src;
+    *from = src;
+    *to = as_index(neighbours[next]);
+    ++next;
+  }
+};
+
+}  // namespace
+
+void patch_graph(const float* xy, int agents, int point_stride, int first_step, int patch_len, float threshold,
+                 float eps, float* rows, float* neighbours) {
+  const int nodes = agents * patch_len;
+  int count = 0;
+  rows[0] = 0.0f;
+  for (int src = 0; src < nodes; ++src) {
+    const float* p = node_point(xy, src, point_stride, first_step, patch_len);
+    for (int dst = 0; dst < nodes; ++dst) {
+      if (dst == src) continue;
+      if (edge_length(p, node_point(xy, dst, point_stride, first_step, patch_len), eps) < threshold) {
+        neighbours[count++] = static_cast<float>(dst);
+      }
+    }
+    rows[src + 1] = static_cast<float>(count);
+  }
+}
+
+void gatv2(const float* xl, float* xr_h, int nodes, int width, const float* rows, const float* neighbours,
+           const float* att, const float* bias, float slope, float* scores) {
+  for (int v = 0; v < nodes; ++v) {
+    const int begin = as_index(rows[v]), end = as_index(rows[v + 1]);
+    float* row = xr_h + v * width;
+    for (int k = begin; k < end; ++k) {
+      const float* left = xl + as_index(neighbours[k]) * width;
+      float s = 0.0f;
+      for (int c = 0; c < width; ++c) s += att[c] * prelu(left[c] + row[c], slope);
+      scores[k - begin] = s;
+    }
+    float top = end > begin ? scores[0] : 0.0f;
+    for (int k = 1; k < end - begin; ++k) top = scores[k] > top ? scores[k] : top;
+    float den = 0.0f;
+    for (int k = 0; k < end - begin; ++k) {
+      scores[k] = det::exp(scores[k] - top);
+      den += scores[k];
+    }
+    den = den + 1e-16f;
+    for (int k = 0; k < end - begin; ++k) scores[k] = scores[k] / den;
+    for (int c = 0; c < width; ++c) {
+      float acc = 0.0f;
+      for (int k = begin; k < end; ++k) acc += scores[k - begin] * xl[as_index(neighbours[k]) * width + c];
+      row[c] = acc + bias[c];
+    }
+  }
+}
+
+void edge_scatter(const float* y, int width, const float* xy, int agents, int point_stride, int first_step,
+                  int patch_len, float eps, const float* rows, const float* neighbours, const float* slope,
+                  const float* intercept, float* agg) {
+  const int nodes = agents * patch_len;
+  const int edges = as_index(rows[nodes]);
+  for (int i = 0; i < nodes * width; ++i) agg[i] = 0.0f;
+  EdgeWalk doubled{rows, neighbours}, halved{rows, neighbours};
+  doubled.start(0);
+  halved.start(0);
+  float length = 0.0f;
+  for (int r = 0; r < 2 * edges; ++r) {
+    if (r == edges) doubled.start(0);  // the reversed copy
+    int src, dst;
+    doubled.take(&src, &dst);
+    if (r >= edges) {
+      const int t = src;
+      src = dst;
+      dst = t;
+    }
+    if (r % 2 == 0) {  // the flat weights 2e and 2e + 1 are edge e's two outputs
+      int a, b;
+      halved.take(&a, &b);
+      length = edge_length(node_point(xy, a, point_stride, first_step, patch_len),
+                           node_point(xy, b, point_stride, first_step, patch_len), eps);
+    }
+    const float w = length * slope[r % 2] + intercept[r % 2];
+    const float* from = y + src * width;
+    float* to = agg + dst * width;
+    for (int c = 0; c < width; ++c) to[c] += w * from[c];
+  }
+}
+
+void fusion_combine(float* z, const float* y, const float* bias, int rows, int width) {
+  for (int i = 0; i < rows; ++i) {
+    for (int c = 0; c < width; ++c) {
+      const float a = z[i * width + c];
+      z[i * width + c] = (bias[c] + y[i * width + c]) + (a > 0.0f ? a : 0.0f);
+    }
+  }
+}
+
+}  // namespace trajmicro::kernels::ref
