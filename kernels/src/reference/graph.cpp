@@ -58,9 +58,9 @@ void gatv2(const float* xl, float* xr_h, int nodes, int width, const float* rows
     float* row = xr_h + v * width;
     for (int k = begin; k < end; ++k) {
       const float* left = xl + as_index(neighbours[k]) * width;
-      float s = 0.0f;
-      for (int c = 0; c < width; ++c) s += att[c] * prelu(left[c] + row[c], slope);
-      scores[k - begin] = s;
+      float p[kStripes] = {};
+      for (int c = 0; c < width; ++c) p[c % kStripes] += att[c] * prelu(left[c] + row[c], slope);
+      scores[k - begin] = combine_stripes(p);
     }
     float top = end > begin ? scores[0] : 0.0f;
     for (int k = 1; k < end - begin; ++k) top = scores[k] > top ? scores[k] : top;

@@ -188,6 +188,15 @@ constexpr N mean_of_flops(N count, N len) {
   return len * count;
 }
 
+// ---- Striped sums: the reduction order of the 128-wide feature rows (UniEdge) ----------------------
+//
+// A sum over a row of `width` values (width a multiple of 8) is taken in 8 interleaved partial
+// sums, p_l = sum over j ascending of v[8 j + l] (each from +0), combined as
+// ((p0 + p1) + (p2 + p3)) + ((p4 + p5) + (p6 + p7)): one 8-lane accumulator on AVX2, two 4-lane
+// ones on SSE2 / NEON, eight scalars on Cortex-M, the same bits everywhere.
+inline constexpr int kStripes = 8;
+inline float combine_stripes(const float* p) { return ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7])); }
+
 // ---- Graph models (UniEdge): data-dependent edge lists over agent-step nodes ----------------------
 //
 // A patch graph has m = agents * patch_len nodes, node (agent i, step s) numbered i * patch_len + s,
@@ -216,8 +225,8 @@ constexpr N patch_graph_flops(N agents, N patch_len) {
 }
 
 // GATv2, one head, no self loops, over a symmetric patch graph. For each node v (ascending):
-//   s_k = sum over c ascending of att[c] * LeakyReLU(xl[u_k][c] + xr[v][c]) for v's neighbours
-//   u_k (ascending); m = their maximum (ascending scan); e_k = exp(s_k - m);
+//   s_k = striped sum over c of att[c] * LeakyReLU(xl[u_k][c] + xr[v][c]) for v's neighbours
+//   u_k (ascending; width a multiple of 8); m = their maximum (ascending scan); e_k = exp(s_k - m);
 //   den = (sum over k ascending of e_k) + 1e-16f; a_k = e_k / den;
 //   h[v][c] = (sum over k ascending of a_k * xl[u_k][c]) + bias[c]   (no neighbour: bias[c]).
 // LeakyReLU(t) = t > 0 ? t : slope * t. h is written over xr (row v of xr is read only for h[v]).
@@ -252,17 +261,17 @@ constexpr N fusion_combine_flops(N rows, N width) {
 
 // ---- Normalisation and the transformer ------------------------------------------------------------
 
-// LayerNorm of each row (biased variance): mean = (sum ascending) / width,
-// var = (sum ascending of (x - mean)^2) / width, r = 1 / sqrt(var + eps),
-// y = ((x - mean) * r) * gamma + beta. y may be x.
+// LayerNorm of each row (biased variance): mean = (striped sum) / width,
+// var = (striped sum of (x - mean)^2) / width, r = 1 / sqrt(var + eps),
+// y = ((x - mean) * r) * gamma + beta. y may be x; width a multiple of 8.
 void layer_norm(const float* x, int rows, int width, const float* gamma, const float* beta, float eps, float* y);
 template <class N>
 constexpr N layer_norm_flops(N rows, N width) {
   return rows * (width * 7 + 3);
 }
 
-// LayerNorm over all rows x width values at once, without affine (UniEdge's whole-graph norm): row
-// sums ascending, then the row sums ascending, for the mean and then for the biased variance;
+// LayerNorm over all rows x width values at once, without affine (UniEdge's whole-graph norm):
+// striped row sums, then the row sums ascending, for the mean and then for the biased variance;
 // x = (x - mean) * (1 / sqrt(var + eps)), in place.
 void layer_norm_all(float* x, int rows, int width, float eps);
 template <class N>
