@@ -95,4 +95,51 @@ inline V prelu_lanes(V v, V slope) {
 #endif
 }
 
+// Eight floats as one 8-lane vector (AVX2) or two 4-lane ones: lane l of the striped sums'
+// accumulator is the reference's partial sum p_l (reference.hpp, "Striped sums"), so every build
+// combines the same eight partial sums the same way.
+struct F8 {
+#if defined(TRAJMICRO_AVX2_LANES)
+  V8 v;
+  static F8 load(const float* p) { return {simd::load<V8>(p)}; }
+  static F8 splat(float s) { return {simd::splat<V8>(s)}; }
+  void store(float* p) const { simd::store(p, v); }
+  friend F8 operator+(F8 a, F8 b) { return {a.v + b.v}; }
+  friend F8 operator-(F8 a, F8 b) { return {a.v - b.v}; }
+  friend F8 operator*(F8 a, F8 b) { return {a.v * b.v}; }
+  friend F8 prelu8(F8 x, F8 slope) { return {prelu_lanes(x.v, slope.v)}; }
+  friend F8 relu8(F8 x) { return {select(x.v > V8{}, x.v, V8{})}; }
+#else
+  V4 lo, hi;
+  static F8 load(const float* p) { return {simd::load<V4>(p), simd::load<V4>(p + 4)}; }
+  static F8 splat(float s) { return {simd::splat<V4>(s), simd::splat<V4>(s)}; }
+  void store(float* p) const {
+    simd::store(p, lo);
+    simd::store(p + 4, hi);
+  }
+  friend F8 operator+(F8 a, F8 b) { return {a.lo + b.lo, a.hi + b.hi}; }
+  friend F8 operator-(F8 a, F8 b) { return {a.lo - b.lo, a.hi - b.hi}; }
+  friend F8 operator*(F8 a, F8 b) { return {a.lo * b.lo, a.hi * b.hi}; }
+  friend F8 prelu8(F8 x, F8 slope) { return {prelu_lanes(x.lo, slope.lo), prelu_lanes(x.hi, slope.hi)}; }
+  friend F8 relu8(F8 x) {
+#if defined(TRAJMICRO_FLOAT_SIMD)
+    return {select(x.lo > V4{}, x.lo, V4{}), select(x.hi > V4{}, x.hi, V4{})};
+#else
+    F8 out;
+    for (int l = 0; l < 4; ++l) {
+      out.lo[l] = x.lo[l] > 0.0f ? x.lo[l] : 0.0f;
+      out.hi[l] = x.hi[l] > 0.0f ? x.hi[l] : 0.0f;
+    }
+    return out;
+#endif
+  }
+#endif
+  // The reference's combination of the eight partial sums.
+  float combine() const {
+    float p[8];
+    store(p);
+    return ref::combine_stripes(p);
+  }
+};
+
 }  // namespace trajmicro::kernels::simd

@@ -94,26 +94,40 @@ struct ReferenceKernels {
   static constexpr auto mask_adaptive = &kernels::ref::mask_adaptive;
   static constexpr auto aggregate = &kernels::ref::aggregate;
   static constexpr auto conv3x3_prelu = &kernels::ref::conv3x3_prelu;
+  static constexpr auto linear_in_place = &kernels::ref::linear_in_place;
+  static constexpr auto gatv2 = &kernels::ref::gatv2;
+  static constexpr auto edge_scatter = &kernels::ref::edge_scatter;
+  static constexpr auto fusion_combine = &kernels::ref::fusion_combine;
+  static constexpr auto layer_norm = &kernels::ref::layer_norm;
+  static constexpr auto layer_norm_all = &kernels::ref::layer_norm_all;
+  static constexpr auto attention_context = &kernels::ref::attention_context;
 };
 
 // A variant struct for the tuned kernels of namespace `ns` (fast.hpp included with
 // TRAJMICRO_FAST_NAMESPACE = ns), named by the library (fast.hpp, variant_name).
-#define TRAJMICRO_TUNED_KERNELS(Struct, ns)                         \
-  struct Struct {                                                   \
-    static const char* name() { return ns::variant_name(); }        \
-    static constexpr bool kPackedLinearWeights = true;              \
-    static constexpr auto linear = &ns::linear;                     \
-    static constexpr auto linear_prelu = &ns::linear_prelu;         \
-    static constexpr auto attention_scores = &ns::attention_scores; \
-    static constexpr auto conv1x1 = &ns::conv1x1;                   \
-    static constexpr auto fusion_channel = &ns::fusion_channel;     \
-    static constexpr auto asymmetric_conv = &ns::asymmetric_conv;   \
-    static constexpr auto softmax_rows = &ns::softmax_rows;         \
-    static constexpr auto sigmoid = &ns::sigmoid;                   \
-    static constexpr auto zero_softmax = &ns::zero_softmax;         \
-    static constexpr auto mask_adaptive = &ns::mask_adaptive;       \
-    static constexpr auto aggregate = &ns::aggregate;               \
-    static constexpr auto conv3x3_prelu = &ns::conv3x3_prelu;       \
+#define TRAJMICRO_TUNED_KERNELS(Struct, ns)                           \
+  struct Struct {                                                     \
+    static const char* name() { return ns::variant_name(); }          \
+    static constexpr bool kPackedLinearWeights = true;                \
+    static constexpr auto linear = &ns::linear;                       \
+    static constexpr auto linear_prelu = &ns::linear_prelu;           \
+    static constexpr auto attention_scores = &ns::attention_scores;   \
+    static constexpr auto conv1x1 = &ns::conv1x1;                     \
+    static constexpr auto fusion_channel = &ns::fusion_channel;       \
+    static constexpr auto asymmetric_conv = &ns::asymmetric_conv;     \
+    static constexpr auto softmax_rows = &ns::softmax_rows;           \
+    static constexpr auto sigmoid = &ns::sigmoid;                     \
+    static constexpr auto zero_softmax = &ns::zero_softmax;           \
+    static constexpr auto mask_adaptive = &ns::mask_adaptive;         \
+    static constexpr auto aggregate = &ns::aggregate;                 \
+    static constexpr auto conv3x3_prelu = &ns::conv3x3_prelu;         \
+    static constexpr auto linear_in_place = &ns::linear_in_place;     \
+    static constexpr auto gatv2 = &ns::gatv2;                         \
+    static constexpr auto edge_scatter = &ns::edge_scatter;           \
+    static constexpr auto fusion_combine = &ns::fusion_combine;       \
+    static constexpr auto layer_norm = &ns::layer_norm;               \
+    static constexpr auto layer_norm_all = &ns::layer_norm_all;       \
+    static constexpr auto attention_context = &ns::attention_context; \
   }
 
 namespace kernel_cases {
@@ -478,6 +492,235 @@ struct Conv3x3PreluCase {
     std::snprintf(text, size, "conv3x3_prelu %dx%dx%d->%d%s", in, height, width, out, residual ? " residual" : "");
   }
 };
+
+// ---- UniEdge's kernels (their own list until UniEdge joins the target digests) ----------------------
+
+namespace kernel_cases {
+// A patch graph of `agents` agents x 3 steps at random positions in a square of `side` metres,
+// patch first_step .. first_step + 2, built by the reference (so it is one patch_graph can
+// produce): into w2 as [rows | neighbours | scratch for the scores], then the positions (agents x 8
+// points). Returns the float offset of the positions.
+inline int random_patch_graph(CaseRng& rng, int agents, int side, int first_step, float* w2) {
+  const int nodes = agents * 3;
+  const int xy = (nodes + 1) + nodes * (nodes - 1) + nodes;  // rows, neighbours, scores scratch
+  for (int i = 0; i < agents * 8 * 2; ++i) {
+    w2[xy + i] = static_cast<float>(rng.next() % 100000u) * (static_cast<float>(side) / 100000.0f);
+  }
+  kernels::ref::patch_graph(w2 + xy, agents, 8, first_step, 3, 2.0f, 1e-6f, w2, w2 + nodes + 1);
+  return xy;
+}
+inline int patch_graph_floats(int agents) {
+  const int nodes = agents * 3;
+  return (nodes + 1) + nodes * (nodes - 1) + nodes + agents * 16;
+}
+}  // namespace kernel_cases
+
+// y = x W^T + b over rows, in place (UniEdge's node transforms).
+struct LinearInPlaceCase {
+  static constexpr const char* kName = "linear_in_place";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int rows, width;
+  bool bias;
+  static LinearInPlaceCase model(int n, int) { return {3 * n, 128, true}; }
+  static LinearInPlaceCase random(CaseRng& rng, int max_side) {
+    return {rng.size(1, max_side), rng.size(1, kernels::ref::kMaxInPlaceWidth), rng.coin()};
+  }
+  KernelExtents extents() const { return {rows * width, 0, width * width, 0, width, rows * width}; }
+  int output_count() const { return rows * width; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    rng.fill(o.x, rows * width, 10, 3);
+    rng.fill(o.w, width * width);
+    rng.fill(o.bias, width);
+    kernel_cases::pack_linear(o.w, width, width, o.w_packed);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    kernel_cases::copy(o.x, rows * width, y);
+    V::linear_in_place(y, rows, width, V::kPackedLinearWeights ? o.w_packed : o.w, bias ? o.bias : nullptr);
+  }
+  double flops() const { return kernels::ref::linear_in_place_flops<double>(rows, width, bias); }
+  void describe(char* text, int size) const { std::snprintf(text, size, "linear_in_place %dx%d", rows, width); }
+};
+
+// GATv2 over a random patch graph (xl = x, xr = x2, att = w, bias).
+struct Gatv2Case {
+  static constexpr const char* kName = "gatv2";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int agents, width, side, first;
+  static Gatv2Case model(int n, int) { return {n, 128, 4, 0}; }
+  static Gatv2Case random(CaseRng& rng, int max_side) {
+    return {rng.size(1, kernel_cases::min_int(max_side, 24)), 8 * rng.size(1, 20), rng.size(1, 8), rng.size(0, 5)};
+  }
+  KernelExtents extents() const {
+    const int nodes = agents * 3;
+    return {nodes * width, nodes * width, width, kernel_cases::patch_graph_floats(agents), width, nodes * width};
+  }
+  int output_count() const { return agents * 3 * width; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    const int nodes = agents * 3;
+    rng.fill(o.x, nodes * width, 5, 2);
+    rng.fill(o.x2, nodes * width, 5, 2);
+    rng.fill(o.w, width);
+    rng.fill(o.bias, width);
+    kernel_cases::random_patch_graph(rng, agents, side, first, o.w2);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    const int nodes = agents * 3;
+    kernel_cases::copy(o.x2, nodes * width, y);
+    V::gatv2(o.x, y, nodes, width, o.w2, o.w2 + nodes + 1, o.w, o.bias, 0.2f, o.w2 + (nodes + 1) + nodes * (nodes - 1));
+  }
+  double flops() const {
+    const int nodes = agents * 3;
+    return kernels::ref::gatv2_flops<double>(nodes, nodes * (nodes - 1), width);
+  }
+  void describe(char* text, int size) const {
+    std::snprintf(text, size, "gatv2 %d nodes, width %d, square %d m", agents * 3, width, side);
+  }
+};
+
+// The doubled-edge scatter over a random patch graph (y = x, slope and intercept in w).
+struct EdgeScatterCase {
+  static constexpr const char* kName = "edge_scatter";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int agents, width, side, first;
+  static EdgeScatterCase model(int n, int) { return {n, 128, 4, 0}; }
+  static EdgeScatterCase random(CaseRng& rng, int max_side) {
+    return {rng.size(1, kernel_cases::min_int(max_side, 24)), 8 * rng.size(1, 20), rng.size(1, 8), rng.size(0, 5)};
+  }
+  KernelExtents extents() const {
+    return {agents * 3 * width, 0, 4, kernel_cases::patch_graph_floats(agents), 0, agents * 3 * width};
+  }
+  int output_count() const { return agents * 3 * width; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    rng.fill(o.x, agents * 3 * width, 5, 2);
+    rng.fill(o.w, 4, 0);
+    kernel_cases::random_patch_graph(rng, agents, side, first, o.w2);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    const int nodes = agents * 3;
+    const int xy = (nodes + 1) + nodes * (nodes - 1) + nodes;
+    V::edge_scatter(o.x, width, o.w2 + xy, agents, 8, first, 3, 1e-6f, o.w2, o.w2 + nodes + 1, o.w, o.w + 2, y);
+  }
+  double flops() const {
+    const int nodes = agents * 3;
+    return kernels::ref::edge_scatter_flops<double>(nodes * (nodes - 1), width);
+  }
+  void describe(char* text, int size) const {
+    std::snprintf(text, size, "edge_scatter %d nodes, width %d, square %d m", agents * 3, width, side);
+  }
+};
+
+// z = (bias + y) + ReLU(z), in place (z = x, y = x2).
+struct FusionCombineCase {
+  static constexpr const char* kName = "fusion_combine";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int rows, width;
+  static FusionCombineCase model(int n, int) { return {3 * n, 128}; }
+  static FusionCombineCase random(CaseRng& rng, int max_side) { return {rng.size(1, max_side), 8 * rng.size(1, 20)}; }
+  KernelExtents extents() const { return {rows * width, rows * width, 0, 0, width, rows * width}; }
+  int output_count() const { return rows * width; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    rng.fill(o.x, rows * width, 20);
+    rng.fill(o.x2, rows * width);
+    rng.fill(o.bias, width);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    kernel_cases::copy(o.x, rows * width, y);
+    V::fusion_combine(y, o.x2, o.bias, rows, width);
+  }
+  double flops() const { return kernels::ref::fusion_combine_flops<double>(rows, width); }
+  void describe(char* text, int size) const { std::snprintf(text, size, "fusion_combine %dx%d", rows, width); }
+};
+
+// Row LayerNorm with affine (gamma = w, beta = bias).
+struct LayerNormCase {
+  static constexpr const char* kName = "layer_norm";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int rows, width;
+  static LayerNormCase model(int, int) { return {18, 128}; }
+  static LayerNormCase random(CaseRng& rng, int max_side) { return {rng.size(1, max_side), 8 * rng.size(1, 32)}; }
+  KernelExtents extents() const { return {rows * width, 0, width, 0, width, rows * width}; }
+  int output_count() const { return rows * width; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    rng.fill(o.x, rows * width, 5, 3);
+    rng.fill(o.w, width);
+    rng.fill(o.bias, width);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    V::layer_norm(o.x, rows, width, o.w, o.bias, 1e-5f, y);
+  }
+  double flops() const { return kernels::ref::layer_norm_flops<double>(rows, width); }
+  void describe(char* text, int size) const { std::snprintf(text, size, "layer_norm %dx%d", rows, width); }
+};
+
+// One LayerNorm over a whole graph's rows x width, in place.
+struct LayerNormAllCase {
+  static constexpr const char* kName = "layer_norm_all";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int rows, width;
+  static LayerNormAllCase model(int n, int) { return {3 * n, 128}; }
+  static LayerNormAllCase random(CaseRng& rng, int max_side) {
+    return {rng.size(1, 3 * max_side), 8 * rng.size(1, 20)};
+  }
+  KernelExtents extents() const { return {rows * width, 0, 0, 0, 0, rows * width}; }
+  int output_count() const { return rows * width; }
+  void fill(CaseRng& rng, const KernelOperands& o) const { rng.fill(o.x, rows * width, 5, 3); }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    kernel_cases::copy(o.x, rows * width, y);
+    V::layer_norm_all(y, rows, width, 1e-5f);
+  }
+  double flops() const { return kernels::ref::layer_norm_all_flops<double>(rows, width); }
+  void describe(char* text, int size) const { std::snprintf(text, size, "layer_norm_all %dx%d", rows, width); }
+};
+
+// Attention's weighted values (probs = x, values = x2).
+struct AttentionContextCase {
+  static constexpr const char* kName = "attention_context";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int len, heads, head_dim;
+  static AttentionContextCase model(int, int) { return {18, 4, 32}; }
+  static AttentionContextCase random(CaseRng& rng, int max_side) {
+    const int heads = rng.size(1, 4);
+    return {rng.size(1, max_side), heads, rng.coin() ? 8 * rng.size(1, 8) : rng.size(1, 64)};
+  }
+  KernelExtents extents() const { return {heads * len * len, len * heads * head_dim, 0, 0, 0, len * heads * head_dim}; }
+  int output_count() const { return len * heads * head_dim; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    rng.fill(o.x, heads * len * len, 10);
+    rng.fill(o.x2, len * heads * head_dim, 5, 2);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    V::attention_context(o.x, o.x2, len, heads, head_dim, y);
+  }
+  double flops() const { return kernels::ref::attention_context_flops<double>(len, heads, head_dim); }
+  void describe(char* text, int size) const {
+    std::snprintf(text, size, "attention_context len %d, %d heads of %d", len, heads, head_dim);
+  }
+};
+
+// clang-format off
+#define TRAJMICRO_UNIEDGE_KERNEL_CASES(X) \
+  X(LinearInPlaceCase) \
+  X(Gatv2Case) \
+  X(EdgeScatterCase) \
+  X(FusionCombineCase) \
+  X(LayerNormCase) \
+  X(LayerNormAllCase) \
+  X(AttentionContextCase)
+// clang-format on
 
 // The list: X(Case) for every hand-tuned kernel, in fast.hpp's order.
 // clang-format off

@@ -82,4 +82,24 @@ void attention_scores(const float* q, const float* k, int len, int heads, int he
 }
 #endif
 
+// Reference: per head, query and channel, the sum over keys. Here the channels of a head eight at a
+// time (F8) with the keys inside; a head width that is not a multiple of 8 takes the reference.
+void attention_context(const float* probs, const float* v, int len, int heads, int head_dim, float* out) {
+  if (head_dim % 8 != 0 || head_dim > kMaxHeadDim) return ref::attention_context(probs, v, len, heads, head_dim, out);
+  const int width = heads * head_dim;
+  for (int h = 0; h < heads; ++h) {
+    for (int i = 0; i < len; ++i) {
+      const float* p = probs + (h * len + i) * len;
+      F8 acc[kMaxHeadDim / 8];
+      for (int b = 0; b < head_dim / 8; ++b) acc[b] = F8::splat(0.0f);
+      for (int j = 0; j < len; ++j) {
+        const F8 pj = F8::splat(p[j]);
+        const float* vj = v + j * width + h * head_dim;
+        for (int b = 0; b < head_dim / 8; ++b) acc[b] = acc[b] + pj * F8::load(vj + 8 * b);
+      }
+      for (int b = 0; b < head_dim / 8; ++b) acc[b].store(out + i * width + h * head_dim + 8 * b);
+    }
+  }
+}
+
 }  // namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE

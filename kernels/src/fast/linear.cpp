@@ -176,6 +176,17 @@ void linear_prelu(const float* x, int rows, int in, const float* w_io, const flo
 #endif
 }
 
+// Rows are copied aside kInPlaceRows at a time, then the out-of-place kernel writes them back.
+void linear_in_place(float* x, int rows, int width, const float* w_io, const float* b) {
+  float block[kInPlaceRows * ref::kMaxInPlaceWidth];
+  static_assert(sizeof block == kLinearInPlaceScratchBytes, "fast.hpp declares this block");
+  for (int r0 = 0; r0 < rows; r0 += kInPlaceRows) {
+    const int count = min_int(kInPlaceRows, rows - r0);
+    for (int i = 0; i < count * width; ++i) block[i] = x[r0 * width + i];
+    linear(block, count, width, width, w_io, b, width, x + r0 * width);
+  }
+}
+
 #define TRAJMICRO_NAME_OF(ns) #ns
 #define TRAJMICRO_NAME(ns) TRAJMICRO_NAME_OF(ns)
 const char* variant_name() { return TRAJMICRO_NAME(TRAJMICRO_FAST_NAMESPACE) "__" TRAJMICRO_VARIANT_ISA; }

@@ -4,35 +4,9 @@
 #include "trajmicro/kernels/reference.hpp"
 
 namespace trajmicro::kernels::ref {
-namespace {
-
-const float* node_point(const float* xy, int node, int point_stride, int first_step, int patch_len) {
-  const int agent = node / patch_len;
-  const int step = first_step + node % patch_len;
-  return xy + 2 * (agent * point_stride + step);
-}
-
-int as_index(float v) { return static_cast<int>(v); }
-
-// Walks the edges of a compressed-row graph in row-major order.
-struct EdgeWalk {
-  const float* rows;
-  const float* neighbours;
-  int src = 0, next = 0;
-  void start(int edge) {
-    next = edge;
-    src = 0;
-  }
-  // The edge at `next` (which must exist), then step past it.
-  void take(int* from, int* to) {
-    while (as_index(rows[src + 1]) <= next) ++src;
-    *from = src;
-    *to = as_index(neighbours[next]);
-    ++next;
-  }
-};
-
-}  // namespace
+using graph::as_index;
+using graph::EdgeWalk;
+using graph::node_point;
 
 void patch_graph(const float* xy, int agents, int point_stride, int first_step, int patch_len, float threshold,
                  float eps, float* rows, float* neighbours) {
@@ -86,11 +60,9 @@ void edge_scatter(const float* y, int width, const float* xy, int agents, int po
   const int edges = as_index(rows[nodes]);
   for (int i = 0; i < nodes * width; ++i) agg[i] = 0.0f;
   EdgeWalk doubled{rows, neighbours}, halved{rows, neighbours};
-  doubled.start(0);
-  halved.start(0);
   float length = 0.0f;
   for (int r = 0; r < 2 * edges; ++r) {
-    if (r == edges) doubled.start(0);  // the reversed copy
+    if (r == edges) doubled.start();  // the reversed copy
     int src, dst;
     doubled.take(&src, &dst);
     if (r >= edges) {

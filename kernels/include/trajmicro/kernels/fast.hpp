@@ -53,6 +53,8 @@ inline constexpr std::size_t kLinearScratchBytes = sizeof(float) * (kMaxNarrowIn
 inline constexpr std::size_t kAttentionScoresScratchBytes = sizeof(float) * (kMaxHeadDim + 1) * kAttentionKeyBlock;
 inline constexpr std::size_t kConv1x1ScratchBytes = sizeof(float) * kConv1x1Chunk;
 inline constexpr std::size_t kAsymmetricConvScratchBytes = sizeof(float) * kMaskChannels * (kMaxRowLength + 2);
+inline constexpr int kInPlaceRows = 4;  // linear_in_place's rows copied aside at once
+inline constexpr std::size_t kLinearInPlaceScratchBytes = sizeof(float) * kInPlaceRows * ref::kMaxInPlaceWidth;
 
 // This build's variant, `<namespace>__<isa>` (XNNPACK's naming habit): fast__avx2, fast__sse2,
 // fast__neon, fast__scalar (Cortex-M4F/M7), scalar_blocks__scalar (the host's Cortex-M build).
@@ -81,11 +83,27 @@ void aggregate(const float* z, int rows, int len, const float* x, int x_row_stri
 void conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
                    int out_channels, float slope, bool residual, float* y);
 
+// UniEdge's kernels. linear_in_place takes packed (in, out) weights, like linear. gatv2,
+// layer_norm and layer_norm_all need width % 8 == 0, edge_scatter and fusion_combine too;
+// attention_context's fast path takes head_dim % 8 == 0 (up to kMaxHeadDim), others the reference.
+void linear_in_place(float* x, int rows, int width, const float* w_io, const float* b);
+void gatv2(const float* xl, float* xr_h, int nodes, int width, const float* rows, const float* neighbours,
+           const float* att, const float* bias, float slope, float* scores);
+void edge_scatter(const float* y, int width, const float* xy, int agents, int point_stride, int first_step,
+                  int patch_len, float eps, const float* rows, const float* neighbours, const float* slope,
+                  const float* intercept, float* agg);
+void fusion_combine(float* z, const float* y, const float* bias, int rows, int width);
+void layer_norm(const float* x, int rows, int width, const float* gamma, const float* beta, float eps, float* y);
+void layer_norm_all(float* x, int rows, int width, float eps);
+void attention_context(const float* probs, const float* v, int len, int heads, int head_dim, float* out);
+
 using ref::add;
 using ref::axpy;
 using ref::copy_rows;
+using ref::gelu_erf;
 using ref::mask_fixed;
 using ref::mean_of;
+using ref::patch_graph;
 using ref::zero;
 
 }  // namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE

@@ -195,7 +195,9 @@ constexpr N mean_of_flops(N count, N len) {
 // ((p0 + p1) + (p2 + p3)) + ((p4 + p5) + (p6 + p7)): one 8-lane accumulator on AVX2, two 4-lane
 // ones on SSE2 / NEON, eight scalars on Cortex-M, the same bits everywhere.
 inline constexpr int kStripes = 8;
-inline float combine_stripes(const float* p) { return ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7])); }
+inline float combine_stripes(const float* p) {
+  return ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7]));
+}
 
 // ---- Graph models (UniEdge): data-dependent edge lists over agent-step nodes ----------------------
 //
@@ -213,6 +215,31 @@ inline float edge_length(const float* p_src, const float* p_dst, float eps) {
   const float dy = p_src[1] - p_dst[1];
   return __builtin_sqrtf(dx * dx + dy * dy) + eps;
 }
+
+namespace graph {
+// The position of node `node` of a patch (the layout above).
+inline const float* node_point(const float* xy, int node, int point_stride, int first_step, int patch_len) {
+  return xy + 2 * ((node / patch_len) * point_stride + first_step + node % patch_len);
+}
+inline int as_index(float v) { return static_cast<int>(v); }
+// Walks the edges of a compressed-row graph in row-major order: take() gives the edge at `next`
+// (which must exist) and steps past it.
+struct EdgeWalk {
+  const float* rows;
+  const float* neighbours;
+  int src = 0, next = 0;
+  void start() {
+    next = 0;
+    src = 0;
+  }
+  void take(int* from, int* to) {
+    while (as_index(rows[src + 1]) <= next) ++src;
+    *from = src;
+    *to = as_index(neighbours[next]);
+    ++next;
+  }
+};
+}  // namespace graph
 
 // Directed edges src -> dst for every ordered pair src != dst with edge_length < threshold
 // (strict), in row-major (src, dst) order. The relation is symmetric, so the incoming edges of v
