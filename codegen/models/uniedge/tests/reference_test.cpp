@@ -10,6 +10,7 @@
 
 #include <cctype>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include "support/golden.hpp"
@@ -94,6 +95,27 @@ void check_set(const std::string& set_name) {
       }
     }
   }
+}
+
+// The goldens' placeholders were drawn by the numpy port of the counter-based generator
+// (philox.py): the firmware's draw must give the same bits, agent by agent.
+TEST(UniEdgeReference, PlaceholderDrawIsTheGoldensBitForBit) {
+  const test::GoldenIndex index = test::load_golden_index();
+  int scenes = 0;
+  for (const auto& set : index.sets) {
+    if (set.family != "uniedge") continue;
+    for (std::size_t k = 0; k < set.scenes.size(); ++k) {
+      const auto want = SafetensorsFile::load(set.scenes[k].file).f32("placeholder");
+      std::vector<float> got(want.size());
+      for (int i = 0; i < set.scenes[k].num_agents; ++i) {
+        uniedge_placeholder(0, static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(i), 0,
+                            got.data() + static_cast<std::size_t>(i) * kUniEdgeWidth);
+      }
+      ASSERT_EQ(std::memcmp(got.data(), want.data(), want.size() * sizeof(float)), 0) << set.scenes[k].name;
+      ++scenes;
+    }
+  }
+  EXPECT_GE(scenes, 8);
 }
 
 class UniEdgeGoldenSets : public ::testing::TestWithParam<std::string> {};

@@ -4,11 +4,16 @@
 //     g the agent's goal displacement, never added back), |u| and the angle between u and the
 //     previous step's u (the first step's previous being itself);
 //   uniedge_patch_nodes: the node features [Lin(1->32)(|u|) | Lin(1->32)(angle) | Lin(2->64)(u)] of
-//     one patch's steps, node (agent i, step s) in row i * patch_len + s.
+//     one patch's steps, node (agent i, step s) in row i * patch_len + s;
+//   uniedge_placeholder: the per-forward standard-normal placeholder of one agent (⚑: the released
+//     code draws it afresh at every forward), from the counter-based generator.
 // Every operation is the released PyTorch code's, in its order (float32, no fused multiply-add).
 #pragma once
 
+#include <cstdint>
+
 #include "trajmicro/kernels/det_math.hpp"
+#include "trajmicro/sampling.hpp"
 #include "trajmicro/scene.hpp"
 
 namespace trajmicro {
@@ -71,6 +76,20 @@ inline void uniedge_patch_nodes(const float* motion, int agents, int first_step,
       for (int o = 0; o < 32; ++o) row[32 + o] = (0.0f + m[1] * w_angle[o]) + b_angle[o];
       for (int o = 0; o < 64; ++o) row[64 + o] = ((0.0f + m[2] * w_vel[2 * o]) + m[3] * w_vel[2 * o + 1]) + b_vel[o];
     }
+  }
+}
+
+// The placeholder's counters carry this tag in their step word; sample draws use steps 0..11, so the
+// two never share a block (training/trajmicro_train/philox.py draws the same numbers in numpy).
+inline constexpr std::uint32_t kUniEdgePlaceholderTag = 0x80000000u;
+
+// out[2 j], out[2 j + 1] = the Box-Muller pair of the Philox block keyed by (seed; window, agent,
+// tag | forward, j), j < 64: the placeholder of forward number `forward` (a hypothesis) of a scene.
+inline void uniedge_placeholder(std::uint64_t seed, std::uint32_t window, std::uint32_t agent, std::uint32_t forward,
+                                float* out) {
+  for (std::uint32_t j = 0; j < kUniEdgeWidth / 2; ++j) {
+    const Philox4x32Block block = draw_block(seed, SampleCounter{window, agent, kUniEdgePlaceholderTag | forward, j});
+    standard_normal_pair(block, &out[2 * j], &out[2 * j + 1]);
   }
 }
 
