@@ -200,4 +200,80 @@ Status kmeans(const Point* points, int count, const KMeansOptions& options, Poin
   return Status::kOk;
 }
 
+void matching_feature(const Point* positions, int steps, Point* feature) {
+  float dx[kMaxSequence] = {}, dy[kMaxSequence] = {};  // d[0] = 0
+  for (int t = 1; t < steps; ++t) {
+    dx[t] = positions[t].x - positions[t - 1].x;
+    dy[t] = positions[t].y - positions[t - 1].y;
+  }
+  const int kept = steps < kFeatureSteps ? steps : kFeatureSteps;
+  for (int t = 0; t < kept; ++t) {
+    if (t == 0) {
+      feature[t] = Point{(dx[1] - dx[0]) / 0.6f, (dy[1] - dy[0]) / 0.6f};
+    } else if (t == steps - 1) {
+      feature[t] = Point{(dx[t] - dx[t - 1]) / 0.6f, (dy[t] - dy[t - 1]) / 0.6f};
+    } else {
+      feature[t] = Point{(dx[t + 1] - dx[t - 1]) / 1.2f, (dy[t + 1] - dy[t - 1]) / 1.2f};
+    }
+  }
+}
+
+Status nearest_entries(const GoalDatabase& db, const Point* feature, int count, int* nearest) {
+  if (feature == nullptr || nearest == nullptr || db.features == nullptr || db.self_terms == nullptr)
+    return Status::kInvalidArgument;
+  if (count < 1 || count > kMaxRetrieved || count > db.entries) return Status::kInvalidArgument;
+  for (int t = 0; t < kFeatureSteps; ++t) {
+    if (!is_finite(feature[t].x) || !is_finite(feature[t].y)) return Status::kNonFiniteInput;
+  }
+  const float own = soft_dtw_checked(feature, kFeatureSteps, feature, kFeatureSteps, kGoalGamma);
+  float kept[kMaxRetrieved];
+  int filled = 0;
+  for (int e = 0; e < db.entries; ++e) {
+    const float d =
+        soft_dtw_checked(feature, kFeatureSteps, db.features + e * kFeatureSteps, kFeatureSteps, kGoalGamma) -
+        0.5f * (own + db.self_terms[e]);
+    if (filled == count && !(d < kept[count - 1])) continue;  // not nearer than the farthest kept
+    int at = filled < count ? filled++ : count - 1;
+    // Insert after every kept entry that is not farther: equal divergences keep index order.
+    while (at > 0 && d < kept[at - 1]) {
+      kept[at] = kept[at - 1];
+      nearest[at] = nearest[at - 1];
+      --at;
+    }
+    kept[at] = d;
+    nearest[at] = e;
+  }
+  return Status::kOk;
+}
+
+Status goal_hypotheses(const GoalDatabase& db, const int* nearest, int count, const KMeansOptions& options,
+                       Point* goals, int* sizes) {
+  if (nearest == nullptr || goals == nullptr || db.finals == nullptr) return Status::kInvalidArgument;
+  if (count < 1 || count > kMaxRetrieved || count > kMaxPoints) return Status::kInvalidArgument;
+  Point finals[kMaxRetrieved];
+  for (int i = 0; i < count; ++i) {
+    if (nearest[i] < 0 || nearest[i] >= db.entries) return Status::kInvalidArgument;
+    finals[i] = db.finals[nearest[i]];
+  }
+  Point centres[kMaxCentres];
+  int owner[kMaxRetrieved];
+  const Status status = kmeans(finals, count, options, centres, owner);
+  if (status != Status::kOk) return status;
+  int members[kMaxCentres] = {}, order[kMaxCentres];
+  for (int i = 0; i < count; ++i) ++members[owner[i]];
+  for (int c = 0; c < options.centres; ++c) {
+    int at = c;  // insertion by size, larger first; equal sizes keep centre order
+    while (at > 0 && members[c] > members[order[at - 1]]) {
+      order[at] = order[at - 1];
+      --at;
+    }
+    order[at] = c;
+  }
+  for (int h = 0; h < options.centres; ++h) {
+    goals[h] = centres[order[h]];
+    if (sizes != nullptr) sizes[h] = members[order[h]];
+  }
+  return Status::kOk;
+}
+
 }  // namespace trajmicro::goals

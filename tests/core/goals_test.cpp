@@ -221,3 +221,116 @@ TEST(GoalsNoAllocation, GoalMathAllocatesNothing) {
 
 }  // namespace
 }  // namespace trajmicro
+
+namespace trajmicro {
+namespace {
+
+// numpy.gradient of the displacements, written out (spacing 0.6): a constant-velocity track has
+// zero gradient inside and the jump from d[0] = 0 at both ends of the first step.
+TEST(GoalRetrieval, MatchingFeatureIsNumpysGradientOfTheDisplacements) {
+  Point track[20];
+  for (int t = 0; t < 20; ++t) track[t] = Point{0.5f * static_cast<float>(t), -0.25f * static_cast<float>(t)};
+  Point f[goals::kFeatureSteps];
+  goals::matching_feature(track, 8, f);
+  EXPECT_EQ(f[0].x, 0.5f / 0.6f);
+  EXPECT_EQ(f[1].x, 0.5f / 1.2f);  // (d[2] - d[0]) / 1.2
+  for (int t = 2; t < 8; ++t) EXPECT_EQ(f[t].x, 0.0f) << t;
+  EXPECT_EQ(f[0].y, -0.25f / 0.6f);
+  // Published (20 steps): step 7 is a central difference reading step 8.
+  track[8].x += 1.0f;
+  goals::matching_feature(track, 20, f);
+  EXPECT_GT(f[7].x, 0.0f);
+  Point observed[goals::kFeatureSteps];
+  goals::matching_feature(track, 8, observed);
+  EXPECT_EQ(observed[7].x, 0.0f);  // the deployable feature never sees it
+}
+
+struct RandomDatabase {
+  std::vector<Point> features, finals;
+  std::vector<float> self_terms;
+  goals::GoalDatabase view() const {
+    return {static_cast<int>(finals.size()), features.data(), self_terms.data(), finals.data()};
+  }
+};
+
+RandomDatabase random_database(std::mt19937& rng, int entries) {
+  std::normal_distribution<float> v(0.0f, 0.4f);
+  RandomDatabase db;
+  for (int e = 0; e < entries; ++e) {
+    for (int t = 0; t < goals::kFeatureSteps; ++t) db.features.push_back(Point{v(rng), v(rng)});
+    // Repeat some entries exactly: ties must keep index order.
+    if (e % 7 == 6) {
+      for (int t = 0; t < goals::kFeatureSteps; ++t) db.features[db.features.size() - 8 + t] = db.features[t];
+    }
+    db.finals.push_back(Point{v(rng), v(rng)});
+    float self = 0;
+    EXPECT_EQ(goals::soft_dtw(&db.features[db.features.size() - 8], 8, &db.features[db.features.size() - 8], 8,
+                              goals::kGoalGamma, &self),
+              Status::kOk);
+    db.self_terms.push_back(self);
+  }
+  return db;
+}
+
+TEST(GoalRetrieval, NearestEntriesAreTheSortedDivergences) {
+  std::mt19937 rng(16);
+  const RandomDatabase db = random_database(rng, 400);
+  const goals::GoalDatabase view = db.view();
+  for (int trial = 0; trial < 5; ++trial) {
+    const Point* query = &db.features[static_cast<std::size_t>(trial * 8)];
+    std::vector<std::pair<float, int>> all;
+    for (int e = 0; e < view.entries; ++e) {
+      float ab = 0, aa = 0;
+      ASSERT_EQ(goals::soft_dtw(query, 8, &db.features[static_cast<std::size_t>(e) * 8], 8, 2.0f, &ab), Status::kOk);
+      ASSERT_EQ(goals::soft_dtw(query, 8, query, 8, 2.0f, &aa), Status::kOk);
+      all.push_back({ab - 0.5f * (aa + db.self_terms[static_cast<std::size_t>(e)]), e});
+    }
+    std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    int nearest[100];
+    ASSERT_EQ(goals::nearest_entries(view, query, 100, nearest), Status::kOk);
+    for (int k = 0; k < 100; ++k) ASSERT_EQ(nearest[k], all[static_cast<std::size_t>(k)].second) << k;
+    EXPECT_EQ(nearest[0], trial);  // itself (divergence 0), or its first exact copy
+  }
+  int nearest[4];
+  EXPECT_EQ(goals::nearest_entries(view, db.features.data(), 0, nearest), Status::kInvalidArgument);
+  EXPECT_EQ(goals::nearest_entries(view, db.features.data(), goals::kMaxRetrieved + 1, nearest),
+            Status::kInvalidArgument);
+  Point bad[8] = {};
+  bad[3].y = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(goals::nearest_entries(view, bad, 4, nearest), Status::kNonFiniteInput);
+}
+
+TEST(GoalRetrieval, HypothesesAreCentresLargestClusterFirst) {
+  // Finals in three tight groups of 50, 30 and 20: the centres come out by group size.
+  RandomDatabase db;
+  std::mt19937 rng(3);
+  std::normal_distribution<float> jitter(0.0f, 0.01f);
+  const Point group[3] = {{1.0f, 0.0f}, {-1.0f, 1.0f}, {0.0f, -2.0f}};
+  const int size_of[3] = {20, 50, 30};
+  std::vector<int> nearest;
+  for (int g = 0; g < 3; ++g) {
+    for (int i = 0; i < size_of[g]; ++i) {
+      db.finals.push_back(Point{group[g].x + jitter(rng), group[g].y + jitter(rng)});
+      nearest.push_back(static_cast<int>(nearest.size()));
+    }
+  }
+  db.features.assign(db.finals.size() * 8, Point{0, 0});
+  db.self_terms.assign(db.finals.size(), 0.0f);
+  goals::KMeansOptions options;
+  options.centres = 3;
+  Point goals_out[3];
+  int sizes[3];
+  ASSERT_EQ(goals::goal_hypotheses(db.view(), nearest.data(), 100, options, goals_out, sizes), Status::kOk);
+  EXPECT_EQ(sizes[0], 50);
+  EXPECT_EQ(sizes[1], 30);
+  EXPECT_EQ(sizes[2], 20);
+  EXPECT_NEAR(goals_out[0].x, -1.0f, 0.01f);
+  EXPECT_NEAR(goals_out[1].y, -2.0f, 0.01f);
+  EXPECT_NEAR(goals_out[2].x, 1.0f, 0.01f);
+  int bad_index[1] = {100};
+  options.centres = 1;
+  EXPECT_EQ(goals::goal_hypotheses(db.view(), bad_index, 1, options, goals_out, sizes), Status::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace trajmicro

@@ -51,4 +51,38 @@ struct KMeansOptions {
 // written only on kOk.
 Status kmeans(const Point* points, int count, const KMeansOptions& options, Point* centres, int* assignment);
 
+// ---- Goal retrieval (UniEdge, docs/models.md "Goal retrieval as released") ------------------------
+
+inline constexpr int kFeatureSteps = kObsLen;  // the matching feature: 8 steps
+inline constexpr float kGoalGamma = 2.0f;      // soft-DTW's gamma, as released
+inline constexpr int kMaxRetrieved = 128;      // nearest entries kept (the released retrieval keeps 100)
+
+// The matching feature of one track of `steps` positions (2 <= steps <= kMaxSequence): numpy's
+// gradient, spacing 0.6, of its displacements d (d[0] = 0, d[t] = p[t] - p[t-1]):
+// g[0] = (d[1] - d[0]) / 0.6, g[t] = (d[t + 1] - d[t - 1]) / 1.2, g[steps - 1] = (d[steps - 1] -
+// d[steps - 2]) / 0.6; feature = g[0 .. min(steps, 8)). Deployable: the 8 observed positions.
+// Published (host only): all 20, so g[7] reads the first future step.
+void matching_feature(const Point* positions, int steps, Point* feature);
+
+// A goal database: per entry an 8-step matching feature, its soft-DTW self term
+// soft_dtw(feature, feature, kGoalGamma) (precomputed) and the entry's final-step displacement.
+struct GoalDatabase {
+  int entries = 0;
+  const Point* features = nullptr;    // entries x kFeatureSteps
+  const float* self_terms = nullptr;  // entries
+  const Point* finals = nullptr;      // entries
+};
+
+// The `count` entries nearest to `feature` (kFeatureSteps points) by normalised soft-DTW,
+// soft_dtw(f, e) - 0.5 (soft_dtw(f, f) + self_term(e)), ascending, ties to the lower index, into
+// nearest[0 .. count). 1 <= count <= min(kMaxRetrieved, entries), non-null arrays, else
+// kInvalidArgument; a non-finite feature gives kNonFiniteInput. Cost: one soft-DTW per entry.
+Status nearest_entries(const GoalDatabase& db, const Point* feature, int count, int* nearest);
+
+// Goal hypotheses from retrieved entries: k-means (options.centres of them; options.seed) of the
+// entries' final displacements, the centres ordered by cluster size, largest first (ties: the
+// lower centre index); sizes[h] (may be null) the cluster sizes in that order. Errors as kmeans'.
+Status goal_hypotheses(const GoalDatabase& db, const int* nearest, int count, const KMeansOptions& options,
+                       Point* goals, int* sizes);
+
 }  // namespace trajmicro::goals
