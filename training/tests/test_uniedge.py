@@ -252,3 +252,23 @@ def test_folded_edge_branch_is_the_three_layers():
     layered = model.EdgeCausal(model.HodgeGCN(model.EdgeEmbed(d)))
     slope, intercept = model.folded_edge_branch()
     assert torch.allclose(d * slope + intercept, layered, atol=1e-5)
+
+
+def test_retriever_finds_the_query_itself_and_clusters_final_displacements():
+    pytest.importorskip("sklearn")
+    from trajmicro_train.uniedge_goals import GoalRetriever, query_features
+    rng = np.random.default_rng(9)
+    experts = (rng.normal(size=(300, 20, 2)) * 0.3).astype(np.float32).astype(np.float64)
+    experts[:, 0] = 0
+    for protocol in ("published", "deployable"):
+        retriever = GoalRetriever(experts, protocol)
+        feature = query_features(experts[5:6], protocol)[0]
+        nearest = retriever.nearest(feature)
+        assert nearest[0] == 5 and len(nearest) == 100 and len(set(nearest.tolist())) == 100
+        centres, sizes = retriever.centres(nearest, 20)
+        assert centres.shape == (20, 2) and sizes.sum() == 100
+    # The deployable feature ignores the future: changing step 8 onwards leaves it as it was.
+    changed = experts[5:6].copy()
+    changed[:, 8:] += 1.0
+    assert np.array_equal(query_features(changed, "deployable"), query_features(experts[5:6], "deployable"))
+    assert not np.array_equal(query_features(changed, "published"), query_features(experts[5:6], "published"))

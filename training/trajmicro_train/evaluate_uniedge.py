@@ -48,11 +48,26 @@ def official_model(path: str):
     return model, unused
 
 
+# A goal database entry on the device: 8 feature points, the soft-DTW self term, the final step.
+DATABASE_ENTRY_FLOATS = 8 * 2 + 1 + 2
+
+
+def database_subset(count: int, size: int) -> np.ndarray:
+    """Rows of the expert set kept in a database of `size` entries (0: all): a uniform draw without
+    replacement (numpy, seed 0), in expert order."""
+    if size <= 0 or size >= count:
+        return np.arange(count)
+    return np.sort(np.random.default_rng(0).choice(count, size, replace=False))
+
+
 def retrieve_goals(windows: List[tdata.Window], train_dir: str, protocol: str, k: int,
-                   cache_dir: str, progress: bool) -> List[np.ndarray]:
+                   cache_dir: str, progress: bool, database: int = 0) -> List[np.ndarray]:
     """Per window (N, H, 2) goals: H = 1 (published) or k (deployable). The 100 nearest experts of
-    every agent (the slow part: soft-DTW against every expert) are cached per split and protocol."""
-    retriever = GoalRetriever(expert_set(train_dir), protocol)
+    every agent (the slow part: soft-DTW against every expert) are cached per split, protocol and
+    database size (database: keep that many experts, database_subset; 0 keeps all)."""
+    experts = expert_set(train_dir)
+    retriever = GoalRetriever(experts[database_subset(len(experts), database)], protocol)
+    retriever.cache_tag = f"db{database}" if database else ""
     nearest = _nearest_experts(windows, retriever, train_dir, cache_dir, progress)
     goals = []
     for w, near in zip(windows, nearest):
@@ -72,7 +87,8 @@ def retrieve_goals(windows: List[tdata.Window], train_dir: str, protocol: str, k
 def _nearest_experts(windows: List[tdata.Window], retriever: GoalRetriever, train_dir: str, cache_dir: str,
                      progress: bool) -> List[np.ndarray]:
     names = "|".join(f"{w.file}:{w.start_index}" for w in windows)
-    key = hashlib.sha256(f"{os.path.abspath(train_dir)}|{retriever.protocol}|{names}".encode()).hexdigest()[:16]
+    tag = getattr(retriever, "cache_tag", "")
+    key = hashlib.sha256(f"{os.path.abspath(train_dir)}|{retriever.protocol}|{tag}{names}".encode()).hexdigest()[:16]
     path = os.path.join(cache_dir, f"uniedge_nearest_{retriever.protocol}_{key}.npz")
     if os.path.exists(path):
         with np.load(path) as f:
@@ -158,6 +174,9 @@ def main(argv=None) -> int:
     parser.add_argument("--protocol", default="deployable", choices=("published", "deployable"))
     parser.add_argument("--sampler", default="released", choices=("released", "iid"))
     parser.add_argument("--goals", type=int, default=20, help="K: samples (published) or goal hypotheses")
+    parser.add_argument("--database", type=int, default=0,
+                        help=f"keep this many experts (a device goal database: {DATABASE_ENTRY_FLOATS * 4} bytes each; "
+                             "0: the whole expert set)")
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--seed", type=int, default=0, help="first seed")
     parser.add_argument("--cache", default="cache", help="folder for retrieved goals")
@@ -175,17 +194,18 @@ def main(argv=None) -> int:
     if args.limit:
         windows = windows[:args.limit]
     goals = retrieve_goals(windows, os.path.join(args.data, "train"), args.protocol, args.goals, args.cache,
-                           progress=not args.json)
+                           progress=not args.json, database=args.database)
     runs = [evaluate(model, windows, goals, args.protocol, args.sampler, args.goals, args.seed + s)
             for s in range(args.seeds)]
     summary = summarize(runs)
-    summary.update({"protocol": args.protocol, "sampler": args.sampler, "goals": args.goals, "per_seed": runs,
+    summary.update({"protocol": args.protocol, "sampler": args.sampler, "goals": args.goals,
+                    "database_entries": args.database, "per_seed": runs,
                     "unused_checkpoint_tensors": unused})
     if args.json:
         print(json.dumps(summary, indent=2))
         return 0
     print(f"{summary['windows']} windows, {summary['agents']} agents, protocol {args.protocol}, sampler "
-          f"{args.sampler}, K = {args.goals}, seeds {args.seed}..{args.seed + args.seeds - 1}, torch {torch.__version__}")
+          f"{args.sampler}, K = {args.goals}, database {args.database or 'all experts'}, seeds {args.seed}..{args.seed + args.seeds - 1}, torch {torch.__version__}")
     for key in METRICS:
         print(f"  {key:14s} {summary[key]:9.4f} +- {summary[key + '_std']:.4f}")
     return 0
