@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
@@ -63,6 +64,12 @@ inline GoldenIndex load_golden_index() {
     index.sets.push_back(std::move(set));
   }
   return index;
+}
+
+// A set's name as a test name (letters and digits; the rest becomes '_').
+inline std::string test_name_of_set(std::string name) {
+  for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return name;
 }
 
 // The names of the sets of one family, in index order.

@@ -133,6 +133,19 @@ def scene_tensors(model: SGCN, window: tdata.Window) -> Dict[str, np.ndarray]:
     return tensors
 
 
+def write_or_compare(out_dir: str, rel_path: str, blob: bytes, check: bool) -> int:
+    """Writes one scene file, or (check) compares it with the file and prints the verdict; 1 for a
+    difference."""
+    path = os.path.join(out_dir, rel_path)
+    if check:
+        same = os.path.exists(path) and open(path, "rb").read() == blob
+        print(f"{'same' if same else 'DIFFERENT'}  {rel_path}")
+        return 0 if same else 1
+    with open(path, "wb") as f:
+        f.write(blob)
+    return 0
+
+
 UNIEDGE_SET = "uniedge-eth-official"
 UNIEDGE_CHECKPOINT = os.path.join(SHARED, "checkpoints", "uniedge-eth", "val_best.safetensors")
 UNIEDGE_PLACEHOLDER_SEED = 0
@@ -222,14 +235,7 @@ def uniedge_set_entry(out_dir: str, check: bool):
     for k, (name, window, source) in enumerate(scenes):
         blob = safetensors_io.dumps(uniedge_scene_tensors(model, window, k), {"scene": name, "model": "uniedge"})
         rel_path = f"{UNIEDGE_SET}/{name}.safetensors"
-        path = os.path.join(out_dir, rel_path)
-        if check:
-            same = os.path.exists(path) and open(path, "rb").read() == blob
-            print(f"{'same' if same else 'DIFFERENT'}  {rel_path}")
-            mismatches += 0 if same else 1
-        else:
-            with open(path, "wb") as f:
-                f.write(blob)
+        mismatches += write_or_compare(out_dir, rel_path, blob, check)
         entry["scenes"].append({"name": name, "file": rel_path, "num_agents": window.num_agents, "source": source,
                                 "scene_index": k, "sha256": hashlib.sha256(blob).hexdigest(), "bytes": len(blob)})
         total += len(blob)
@@ -318,14 +324,7 @@ def build(out_dir: str, check: bool) -> int:
         for name, window, source in scenes:
             blob = safetensors_io.dumps(scene_tensors(model, window), {"scene": name, "model": gset["model"]})
             rel_path = f"{gset['name']}/{name}.safetensors"
-            path = os.path.join(out_dir, rel_path)
-            if check:
-                same = os.path.exists(path) and open(path, "rb").read() == blob
-                print(f"{'same' if same else 'DIFFERENT'}  {rel_path}")
-                mismatches += 0 if same else 1
-            else:
-                with open(path, "wb") as f:
-                    f.write(blob)
+            mismatches += write_or_compare(out_dir, rel_path, blob, check)
             entry["scenes"].append({"name": name, "file": rel_path, "num_agents": window.num_agents, "source": source,
                                     "sha256": hashlib.sha256(blob).hexdigest(), "bytes": len(blob)})
             total += len(blob)

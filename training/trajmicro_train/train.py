@@ -129,6 +129,24 @@ def save_last(path: str, model, optimizer, scheduler, history, best, epoch: int,
     os.replace(path + ".tmp", path)
 
 
+def end_epoch(out: str, epochs: int, model, optimizer, scheduler, history: List[Dict], best: Dict, record: Dict,
+              **extra) -> Dict:
+    """Records an epoch: its line in history, best.pt when the validation loss improved, the
+    resumable last.pt (with `extra`), one progress line. Returns the best so far."""
+    history.append(record)
+    epoch, val_loss = record["epoch"], record["val_loss"]
+    improved = val_loss < best["val_loss"]
+    if improved:
+        best = {"epoch": epoch, "val_loss": val_loss}
+        torch.save(model.state_dict(), os.path.join(out, "best.pt"))
+    save_last(os.path.join(out, "last.pt"), model, optimizer, scheduler, history, best, epoch, **extra)
+    skipped = record["skipped_steps"]
+    print(f"epoch {epoch:3d}/{epochs}  train {record['train_loss']:8.4f}  val {val_loss:8.4f}"
+          f"{' *' if improved else '  '}  lr {record['lr']:.2e}  {record['seconds']:6.1f} s"
+          f"{f'  ({skipped} non-finite steps skipped)' if skipped else ''}", flush=True)
+    return best
+
+
 def run(args) -> int:
     torch.set_num_threads(args.threads)
     class_features, mask = MODELS[args.model]
@@ -187,15 +205,7 @@ def run(args) -> int:
         record = {"epoch": epoch, "train_loss": train_sum / max(trained_windows, 1), "val_loss": val_loss,
                   "lr": optimizer.param_groups[0]["lr"], "steps": steps, "skipped_steps": skipped,
                   "seconds": time.time() - began}
-        history.append(record)
-        improved = val_loss < best["val_loss"]
-        if improved:
-            best = {"epoch": epoch, "val_loss": val_loss}
-            torch.save(model.state_dict(), os.path.join(args.out, "best.pt"))
-        save_last(last_path, model, optimizer, scheduler, history, best, epoch, nll=nll_form)
-        print(f"epoch {epoch:3d}/{args.epochs}  train {record['train_loss']:8.4f}  val {val_loss:8.4f}"
-              f"{' *' if improved else '  '}  lr {record['lr']:.2e}  {record['seconds']:6.1f} s"
-              f"{f'  ({skipped} non-finite steps skipped)' if skipped else ''}", flush=True)
+        best = end_epoch(args.out, args.epochs, model, optimizer, scheduler, history, best, record, nll=nll_form)
     with open(os.path.join(args.out, "history.json"), "w") as f:
         json.dump({"history": history, "best": best}, f, indent=2)
     return 0

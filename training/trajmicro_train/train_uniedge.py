@@ -36,7 +36,7 @@ import numpy as np
 import torch
 
 from . import data as tdata
-from .train import bivariate_nll_terms, load_last, save_last
+from .train import bivariate_nll_terms, end_epoch, load_last
 from .uniedge import OBS_LEN, WIDTH, SceneBatch, UniEdge, scene_patch_edges
 
 ROTATION_STEP_DEG = 15
@@ -146,15 +146,8 @@ def run(args) -> int:
         record = {"epoch": epoch, "train_loss": train_sum / max(trained, 1), "val_loss": val_loss,
                   "lr": optimizer.param_groups[0]["lr"], "steps": steps, "skipped_steps": skipped,
                   "seconds": time.time() - began}
-        history.append(record)
-        improved = val_loss < best["val_loss"]
-        if improved:
-            best = {"epoch": epoch, "val_loss": val_loss}
-            torch.save(model.state_dict(), os.path.join(args.out, "best.pt"))
-        save_last(last_path, model, optimizer, scheduler, history, best, epoch, torch_rng=torch.get_rng_state())
-        print(f"epoch {epoch:3d}/{args.epochs}  train {record['train_loss']:8.4f}  val {val_loss:8.4f}"
-              f"{' *' if improved else '  '}  lr {record['lr']:.2e}  {record['seconds']:6.1f} s"
-              f"{f'  ({skipped} non-finite steps skipped)' if skipped else ''}", flush=True)
+        best = end_epoch(args.out, args.epochs, model, optimizer, scheduler, history, best, record,
+                         torch_rng=torch.get_rng_state())
     with open(os.path.join(args.out, "history.json"), "w") as f:
         json.dump({"history": history, "best": best}, f, indent=2)
     return 0

@@ -10,8 +10,6 @@ namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE {
 
 using namespace ::trajmicro::kernels::simd;  // NOLINT: the vector helpers every fast kernel uses
 using ref::graph::as_index;
-using ref::graph::EdgeWalk;
-using ref::graph::node_point;
 
 namespace {
 constexpr int kGatBlock = 32;  // channels whose weighted sums stay in registers at once
@@ -65,28 +63,14 @@ void edge_scatter(const float* y, int width, const float* xy, int agents, int po
                   int patch_len, float eps, const float* rows, const float* neighbours, const float* slope,
                   const float* intercept, float* agg) {
   const int nodes = agents * patch_len;
-  const int edges = as_index(rows[nodes]);
   const F8 zero = F8::splat(0.0f);
   for (int i = 0; i < nodes * width; i += 8) zero.store(agg + i);
-  EdgeWalk doubled{rows, neighbours}, halved{rows, neighbours};
-  float length = 0.0f;
-  for (int r = 0; r < 2 * edges; ++r) {
-    if (r == edges) doubled.start();
-    int src, dst;
-    doubled.take(&src, &dst);
-    if (r >= edges) {
-      const int t = src;
-      src = dst;
-      dst = t;
-    }
-    if (r % 2 == 0) {
-      int a, b;
-      halved.take(&a, &b);
-      length = ref::edge_length(node_point(xy, a, point_stride, first_step, patch_len),
-                                node_point(xy, b, point_stride, first_step, patch_len), eps);
-    }
-    axpy8(agg + dst * width, length * slope[r % 2] + intercept[r % 2], y + src * width, width);
-  }
+  ref::graph::DoubledEdges walk{
+      {rows, neighbours}, {rows, neighbours},    xy, slope, intercept, point_stride, first_step,
+      patch_len,          as_index(rows[nodes]), 0,  eps};
+  int src, dst;
+  float w;
+  while (walk.next(&src, &dst, &w)) axpy8(agg + dst * width, w, y + src * width, width);
 }
 
 void fusion_combine(float* z, const float* y, const float* bias, int rows, int width) {

@@ -5,7 +5,6 @@
 
 namespace trajmicro::kernels::ref {
 using graph::as_index;
-using graph::EdgeWalk;
 using graph::node_point;
 
 void patch_graph(const float* xy, int agents, int point_stride, int first_step, int patch_len, float threshold,
@@ -53,30 +52,36 @@ void gatv2(const float* xl, float* xr_h, int nodes, int width, const float* rows
   }
 }
 
+bool graph::DoubledEdges::next(int* src, int* dst, float* weight) {
+  if (r == 2 * edges) return false;
+  if (r == edges) doubled.start();  // the reversed copy
+  doubled.take(src, dst);
+  if (r >= edges) {
+    const int t = *src;
+    *src = *dst;
+    *dst = t;
+  }
+  if (r % 2 == 0) {  // the flat weights 2e and 2e + 1 are edge e's two outputs
+    int a, b;
+    halved.take(&a, &b);
+    length = edge_length(node_point(xy, a, point_stride, first_step, patch_len),
+                         node_point(xy, b, point_stride, first_step, patch_len), eps);
+  }
+  *weight = length * slope[r % 2] + intercept[r % 2];
+  ++r;
+  return true;
+}
+
 void edge_scatter(const float* y, int width, const float* xy, int agents, int point_stride, int first_step,
                   int patch_len, float eps, const float* rows, const float* neighbours, const float* slope,
                   const float* intercept, float* agg) {
   const int nodes = agents * patch_len;
-  const int edges = as_index(rows[nodes]);
   for (int i = 0; i < nodes * width; ++i) agg[i] = 0.0f;
-  EdgeWalk doubled{rows, neighbours}, halved{rows, neighbours};
-  float length = 0.0f;
-  for (int r = 0; r < 2 * edges; ++r) {
-    if (r == edges) doubled.start();  // the reversed copy
-    int src, dst;
-    doubled.take(&src, &dst);
-    if (r >= edges) {
-      const int t = src;
-      src = dst;
-      dst = t;
-    }
-    if (r % 2 == 0) {  // the flat weights 2e and 2e + 1 are edge e's two outputs
-      int a, b;
-      halved.take(&a, &b);
-      length = edge_length(node_point(xy, a, point_stride, first_step, patch_len),
-                           node_point(xy, b, point_stride, first_step, patch_len), eps);
-    }
-    const float w = length * slope[r % 2] + intercept[r % 2];
+  graph::DoubledEdges walk{{rows, neighbours}, {rows, neighbours},    xy, slope, intercept, point_stride, first_step,
+                           patch_len,          as_index(rows[nodes]), 0,  eps};
+  int src, dst;
+  float w;
+  while (walk.next(&src, &dst, &w)) {
     const float* from = y + src * width;
     float* to = agg + dst * width;
     for (int c = 0; c < width; ++c) to[c] += w * from[c];

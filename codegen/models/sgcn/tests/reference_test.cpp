@@ -160,10 +160,8 @@ TEST(SgcnReference, DeviceFeaturesMatchGoldenInput) {
 class GoldenSets : public ::testing::TestWithParam<std::string> {};
 TEST_P(GoldenSets, FloatReferenceMatchesPyTorch) { check_set(GetParam()); }
 INSTANTIATE_TEST_SUITE_P(SgcnReference, GoldenSets, ::testing::ValuesIn(test::golden_set_names("sgcn")),
-                         [](const ::testing::TestParamInfo<std::string>& param) {
-                           std::string name = param.param;
-                           for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-                           return name;
+                         [](const ::testing::TestParamInfo<std::string>& p) {
+                           return test::test_name_of_set(p.param);
                          });
 
 }  // namespace

@@ -121,10 +121,8 @@ TEST(UniEdgeReference, PlaceholderDrawIsTheGoldensBitForBit) {
 class UniEdgeGoldenSets : public ::testing::TestWithParam<std::string> {};
 TEST_P(UniEdgeGoldenSets, FloatReferenceMatchesPyTorch) { check_set(GetParam()); }
 INSTANTIATE_TEST_SUITE_P(UniEdgeReference, UniEdgeGoldenSets, ::testing::ValuesIn(test::golden_set_names("uniedge")),
-                         [](const ::testing::TestParamInfo<std::string>& param) {
-                           std::string name = param.param;
-                           for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-                           return name;
+                         [](const ::testing::TestParamInfo<std::string>& p) {
+                           return test::test_name_of_set(p.param);
                          });
 
 }  // namespace

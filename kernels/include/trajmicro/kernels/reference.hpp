@@ -239,6 +239,15 @@ struct EdgeWalk {
     ++next;
   }
 };
+// edge_scatter's doubled list (below), in order: doubled edge r's source, destination and flat
+// weight length(edge r / 2) * slope[r % 2] + intercept[r % 2], lengths recomputed from xy.
+struct DoubledEdges {
+  EdgeWalk doubled, halved;
+  const float *xy, *slope, *intercept;
+  int point_stride, first_step, patch_len, edges, r = 0;
+  float eps, length = 0.0f;
+  bool next(int* src, int* dst, float* weight);
+};
 }  // namespace graph
 
 // Directed edges src -> dst for every ordered pair src != dst with edge_length < threshold
