@@ -94,40 +94,42 @@ struct ReferenceKernels {
   static constexpr auto mask_adaptive = &kernels::ref::mask_adaptive;
   static constexpr auto aggregate = &kernels::ref::aggregate;
   static constexpr auto conv3x3_prelu = &kernels::ref::conv3x3_prelu;
-  static constexpr auto linear_in_place = &kernels::ref::linear_in_place;
-  static constexpr auto gatv2 = &kernels::ref::gatv2;
-  static constexpr auto edge_scatter = &kernels::ref::edge_scatter;
-  static constexpr auto fusion_combine = &kernels::ref::fusion_combine;
-  static constexpr auto layer_norm = &kernels::ref::layer_norm;
-  static constexpr auto layer_norm_all = &kernels::ref::layer_norm_all;
-  static constexpr auto attention_context = &kernels::ref::attention_context;
+  [[maybe_unused]] static constexpr auto linear_in_place = &kernels::ref::linear_in_place;
+  [[maybe_unused]] static constexpr auto gatv2 = &kernels::ref::gatv2;
+  [[maybe_unused]] static constexpr auto edge_scatter = &kernels::ref::edge_scatter;
+  [[maybe_unused]] static constexpr auto fusion_combine = &kernels::ref::fusion_combine;
+  [[maybe_unused]] static constexpr auto layer_norm = &kernels::ref::layer_norm;
+  [[maybe_unused]] static constexpr auto layer_norm_all = &kernels::ref::layer_norm_all;
+  [[maybe_unused]] static constexpr auto attention_context = &kernels::ref::attention_context;
 };
 
 // A variant struct for the tuned kernels of namespace `ns` (fast.hpp included with
-// TRAJMICRO_FAST_NAMESPACE = ns), named by the library (fast.hpp, variant_name).
-#define TRAJMICRO_TUNED_KERNELS(Struct, ns)                           \
-  struct Struct {                                                     \
-    static const char* name() { return ns::variant_name(); }          \
-    static constexpr bool kPackedLinearWeights = true;                \
-    static constexpr auto linear = &ns::linear;                       \
-    static constexpr auto linear_prelu = &ns::linear_prelu;           \
-    static constexpr auto attention_scores = &ns::attention_scores;   \
-    static constexpr auto conv1x1 = &ns::conv1x1;                     \
-    static constexpr auto fusion_channel = &ns::fusion_channel;       \
-    static constexpr auto asymmetric_conv = &ns::asymmetric_conv;     \
-    static constexpr auto softmax_rows = &ns::softmax_rows;           \
-    static constexpr auto sigmoid = &ns::sigmoid;                     \
-    static constexpr auto zero_softmax = &ns::zero_softmax;           \
-    static constexpr auto mask_adaptive = &ns::mask_adaptive;         \
-    static constexpr auto aggregate = &ns::aggregate;                 \
-    static constexpr auto conv3x3_prelu = &ns::conv3x3_prelu;         \
-    static constexpr auto linear_in_place = &ns::linear_in_place;     \
-    static constexpr auto gatv2 = &ns::gatv2;                         \
-    static constexpr auto edge_scatter = &ns::edge_scatter;           \
-    static constexpr auto fusion_combine = &ns::fusion_combine;       \
-    static constexpr auto layer_norm = &ns::layer_norm;               \
-    static constexpr auto layer_norm_all = &ns::layer_norm_all;       \
-    static constexpr auto attention_context = &ns::attention_context; \
+// TRAJMICRO_FAST_NAMESPACE = ns), named by the library (fast.hpp, variant_name). UniEdge's kernels
+// are [[maybe_unused]]: only the host sweeps take their list so far (the target check and the
+// benchmarks iterate TRAJMICRO_KERNEL_CASES).
+#define TRAJMICRO_TUNED_KERNELS(Struct, ns)                                            \
+  struct Struct {                                                                      \
+    static const char* name() { return ns::variant_name(); }                           \
+    static constexpr bool kPackedLinearWeights = true;                                 \
+    static constexpr auto linear = &ns::linear;                                        \
+    static constexpr auto linear_prelu = &ns::linear_prelu;                            \
+    static constexpr auto attention_scores = &ns::attention_scores;                    \
+    static constexpr auto conv1x1 = &ns::conv1x1;                                      \
+    static constexpr auto fusion_channel = &ns::fusion_channel;                        \
+    static constexpr auto asymmetric_conv = &ns::asymmetric_conv;                      \
+    static constexpr auto softmax_rows = &ns::softmax_rows;                            \
+    static constexpr auto sigmoid = &ns::sigmoid;                                      \
+    static constexpr auto zero_softmax = &ns::zero_softmax;                            \
+    static constexpr auto mask_adaptive = &ns::mask_adaptive;                          \
+    static constexpr auto aggregate = &ns::aggregate;                                  \
+    static constexpr auto conv3x3_prelu = &ns::conv3x3_prelu;                          \
+    [[maybe_unused]] static constexpr auto linear_in_place = &ns::linear_in_place;     \
+    [[maybe_unused]] static constexpr auto gatv2 = &ns::gatv2;                         \
+    [[maybe_unused]] static constexpr auto edge_scatter = &ns::edge_scatter;           \
+    [[maybe_unused]] static constexpr auto fusion_combine = &ns::fusion_combine;       \
+    [[maybe_unused]] static constexpr auto layer_norm = &ns::layer_norm;               \
+    [[maybe_unused]] static constexpr auto layer_norm_all = &ns::layer_norm_all;       \
+    [[maybe_unused]] static constexpr auto attention_context = &ns::attention_context; \
   }
 
 namespace kernel_cases {

@@ -205,7 +205,8 @@ def main(argv=None) -> int:
         print(json.dumps(summary, indent=2))
         return 0
     print(f"{summary['windows']} windows, {summary['agents']} agents, protocol {args.protocol}, sampler "
-          f"{args.sampler}, K = {args.goals}, database {args.database or 'all experts'}, seeds {args.seed}..{args.seed + args.seeds - 1}, torch {torch.__version__}")
+          f"{args.sampler}, K = {args.goals}, database {args.database or 'all experts'}, "
+          f"seeds {args.seed}..{args.seed + args.seeds - 1}, torch {torch.__version__}")
     for key in METRICS:
         print(f"  {key:14s} {summary[key]:9.4f} +- {summary[key + '_std']:.4f}")
     return 0

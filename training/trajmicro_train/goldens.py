@@ -14,8 +14,9 @@ one .safetensors file holding
   class_ids            (N,) int32
 and every intermediate the model records (see SGCN.forward) but the mask logits, plus `output`
 (12, N, 5). index.json
-names, per set, the model family (the C++ tests of each family take its sets), the model, the weights file and its sha256, each scene's source and sha256, and
-the tolerances the C++ side must meet. One thread, deterministic algorithms, PyTorch's AVX2 kernels
+names, per set, the model family (the C++ tests of each family take its sets), the model, the
+weights file and its sha256, each scene's source and sha256, and the tolerances the C++ side must
+meet. One thread, deterministic algorithms, PyTorch's AVX2 kernels
 (pinned below): on any x86-64 machine with AVX2 the bytes reproduce exactly.
 """
 from __future__ import annotations
@@ -170,13 +171,15 @@ def uniedge_synthetic_window(name: str) -> tdata.Window:
             row, col = divmod(i, 8)
             angle = 2 * math.pi * i / 64
             speed = 0.2 + 0.05 * (i % 7)
-            tracks.append(np.stack([1.5 * col + speed * math.cos(angle) * t, 1.5 * row + speed * math.sin(angle) * t], -1))
+            tracks.append(np.stack([1.5 * col + speed * math.cos(angle) * t,
+                                    1.5 * row + speed * math.sin(angle) * t], -1))
     else:
         raise KeyError(name)
     positions = np.round(np.stack(tracks), 4)
     n = len(tracks)
-    return tdata.Window(file=f"synthetic:{name}", start_index=0, start_frame=0.0, agent_ids=np.arange(n, dtype=np.int64),
-                        class_ids=np.full(n, tdata.NO_CLASS, dtype=np.int8), positions=positions)
+    return tdata.Window(file=f"synthetic:{name}", start_index=0, start_frame=0.0,
+                        agent_ids=np.arange(n, dtype=np.int64), class_ids=np.full(n, tdata.NO_CLASS, dtype=np.int8),
+                        positions=positions)
 
 
 def uniedge_scene_tensors(model, window: tdata.Window, scene_index: int) -> Dict[str, np.ndarray]:
@@ -225,7 +228,8 @@ def uniedge_set_entry(out_dir: str, check: bool):
         scenes.append((f"synthetic_{name}", uniedge_synthetic_window(name),
                        {"synthetic": name, "generator": "trajmicro_train.goldens.uniedge_synthetic_window"}))
     os.makedirs(os.path.join(out_dir, UNIEDGE_SET), exist_ok=True)
-    entry = {"name": UNIEDGE_SET, "family": "uniedge", "model": "uniedge", "spec": "codegen/specs/uniedge_eth_official.json",
+    entry = {"name": UNIEDGE_SET, "family": "uniedge", "model": "uniedge",
+             "spec": "codegen/specs/uniedge_eth_official.json",
              "config": {}, "inputs": {"goals": "the true last displacement (positions[19] - positions[18])",
                                       "placeholder": f"philox.placeholder({UNIEDGE_PLACEHOLDER_SEED}, scene index, n)"},
              "weights": {"path": "../shared/checkpoints/uniedge-eth/val_best.safetensors",

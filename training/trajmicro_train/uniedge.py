@@ -218,8 +218,8 @@ class UniEdge(nn.Module):
     def forward_batch(self, batch: "SceneBatch", goal: torch.Tensor, placeholder: torch.Tensor) -> torch.Tensor:
         """Many scenes at once for training: the same function as forward() scene by scene (the
         graphs are disjoint; the doubled-edge weights and the whole-graph LayerNorm stay per
-        scene; the edge branch folded), with the edges computed once per window. goal (A, 2), placeholder (A, 128) for
-        the batch's A agents, scene by scene. Returns (A, 12, 5)."""
+        scene; the edge branch folded), with the edges computed once per window. goal (A, 2) and
+        placeholder (A, 128) for the batch's A agents, scene by scene. Returns (A, 12, 5)."""
         a = batch.positions.shape[0]
         v = torch.zeros_like(batch.positions)
         v[:, 1:] = batch.positions[:, 1:] - batch.positions[:, :-1]

@@ -65,9 +65,8 @@ void edge_scatter(const float* y, int width, const float* xy, int agents, int po
   const int nodes = agents * patch_len;
   const F8 zero = F8::splat(0.0f);
   for (int i = 0; i < nodes * width; i += 8) zero.store(agg + i);
-  ref::graph::DoubledEdges walk{
-      {rows, neighbours}, {rows, neighbours},    xy, slope, intercept, point_stride, first_step,
-      patch_len,          as_index(rows[nodes]), 0,  eps};
+  ref::graph::DoubledEdges walk = ref::graph::doubled_edges(xy, agents, point_stride, first_step, patch_len, eps, rows,
+                                                            neighbours, slope, intercept);
   int src, dst;
   float w;
   while (walk.next(&src, &dst, &w)) axpy8(agg + dst * width, w, y + src * width, width);

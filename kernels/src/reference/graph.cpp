@@ -77,8 +77,8 @@ void edge_scatter(const float* y, int width, const float* xy, int agents, int po
                   const float* intercept, float* agg) {
   const int nodes = agents * patch_len;
   for (int i = 0; i < nodes * width; ++i) agg[i] = 0.0f;
-  graph::DoubledEdges walk{{rows, neighbours}, {rows, neighbours},    xy, slope, intercept, point_stride, first_step,
-                           patch_len,          as_index(rows[nodes]), 0,  eps};
+  graph::DoubledEdges walk =
+      graph::doubled_edges(xy, agents, point_stride, first_step, patch_len, eps, rows, neighbours, slope, intercept);
   int src, dst;
   float w;
   while (walk.next(&src, &dst, &w)) {

@@ -244,10 +244,26 @@ struct EdgeWalk {
 struct DoubledEdges {
   EdgeWalk doubled, halved;
   const float *xy, *slope, *intercept;
-  int point_stride, first_step, patch_len, edges, r = 0;
-  float eps, length = 0.0f;
+  int point_stride, first_step, patch_len, edges, r;
+  float eps, length;
   bool next(int* src, int* dst, float* weight);
 };
+inline DoubledEdges doubled_edges(const float* xy, int agents, int point_stride, int first_step, int patch_len,
+                                  float eps, const float* rows, const float* neighbours, const float* slope,
+                                  const float* intercept) {
+  return DoubledEdges{EdgeWalk{rows, neighbours},
+                      EdgeWalk{rows, neighbours},
+                      xy,
+                      slope,
+                      intercept,
+                      point_stride,
+                      first_step,
+                      patch_len,
+                      as_index(rows[agents * patch_len]),
+                      0,
+                      eps,
+                      0.0f};
+}
 }  // namespace graph
 
 // Directed edges src -> dst for every ordered pair src != dst with edge_length < threshold
