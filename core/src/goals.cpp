@@ -200,7 +200,8 @@ Status kmeans(const Point* points, int count, const KMeansOptions& options, Poin
   return Status::kOk;
 }
 
-void matching_feature(const Point* positions, int steps, Point* feature) {
+Status matching_feature(const Point* positions, int steps, Point* feature) {
+  if (positions == nullptr || feature == nullptr || steps < 2 || steps > kMaxSequence) return Status::kInvalidArgument;
   float dx[kMaxSequence] = {}, dy[kMaxSequence] = {};  // d[0] = 0
   for (int t = 1; t < steps; ++t) {
     dx[t] = positions[t].x - positions[t - 1].x;
@@ -216,6 +217,7 @@ void matching_feature(const Point* positions, int steps, Point* feature) {
       feature[t] = Point{(dx[t + 1] - dx[t - 1]) / 1.2f, (dy[t + 1] - dy[t - 1]) / 1.2f};
     }
   }
+  return Status::kOk;
 }
 
 Status nearest_entries(const GoalDatabase& db, const Point* feature, int count, int* nearest) {

@@ -231,18 +231,21 @@ TEST(GoalRetrieval, MatchingFeatureIsNumpysGradientOfTheDisplacements) {
   Point track[20];
   for (int t = 0; t < 20; ++t) track[t] = Point{0.5f * static_cast<float>(t), -0.25f * static_cast<float>(t)};
   Point f[goals::kFeatureSteps];
-  goals::matching_feature(track, 8, f);
+  ASSERT_EQ(goals::matching_feature(track, 8, f), Status::kOk);
   EXPECT_EQ(f[0].x, 0.5f / 0.6f);
   EXPECT_EQ(f[1].x, 0.5f / 1.2f);  // (d[2] - d[0]) / 1.2
   for (int t = 2; t < 8; ++t) EXPECT_EQ(f[t].x, 0.0f) << t;
   EXPECT_EQ(f[0].y, -0.25f / 0.6f);
   // Published (20 steps): step 7 is a central difference reading step 8.
   track[8].x += 1.0f;
-  goals::matching_feature(track, 20, f);
+  ASSERT_EQ(goals::matching_feature(track, 20, f), Status::kOk);
   EXPECT_GT(f[7].x, 0.0f);
   Point observed[goals::kFeatureSteps];
-  goals::matching_feature(track, 8, observed);
+  ASSERT_EQ(goals::matching_feature(track, 8, observed), Status::kOk);
   EXPECT_EQ(observed[7].x, 0.0f);  // the deployable feature never sees it
+  EXPECT_EQ(goals::matching_feature(track, 1, observed), Status::kInvalidArgument);
+  EXPECT_EQ(goals::matching_feature(track, goals::kMaxSequence + 1, observed), Status::kInvalidArgument);
+  EXPECT_EQ(goals::matching_feature(nullptr, 8, observed), Status::kInvalidArgument);
 }
 
 struct RandomDatabase {

@@ -61,8 +61,10 @@ inline constexpr int kMaxRetrieved = 128;      // nearest entries kept (the rele
 // gradient, spacing 0.6, of its displacements d (d[0] = 0, d[t] = p[t] - p[t-1]):
 // g[0] = (d[1] - d[0]) / 0.6, g[t] = (d[t + 1] - d[t - 1]) / 1.2, g[steps - 1] = (d[steps - 1] -
 // d[steps - 2]) / 0.6; feature = g[0 .. min(steps, 8)). Deployable: the 8 observed positions.
-// Published (host only): all 20, so g[7] reads the first future step.
-void matching_feature(const Point* positions, int steps, Point* feature);
+// Published (host only): all 20, so g[7] reads the first future step. Null pointers or steps
+// outside [2, kMaxSequence] give kInvalidArgument (feature untouched); non-finite positions give a
+// non-finite feature, which nearest_entries refuses.
+Status matching_feature(const Point* positions, int steps, Point* feature);
 
 // A goal database: per entry an 8-step matching feature, its soft-DTW self term
 // soft_dtw(feature, feature, kGoalGamma) (precomputed) and the entry's final-step displacement.
