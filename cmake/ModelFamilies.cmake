@@ -15,7 +15,8 @@
 #                    `const Family& <family>_family()`); a family without it is not offered;
 #   TESTS            GoogleTest sources added to trajmicro_tests;
 #   TEST_MODELS      models the tests generate (trajmicro_add_model, fast kernels) and link, where the
-#                    generator is native; the tests include "<target>.hpp";
+#                    generator is native and the spec's weights exist; the tests include "<target>.hpp"
+#                    under #ifdef TRAJMICRO_HAVE_MODEL_<target>;
 #   MODEL_TESTS      GoogleTest sources that use them (added where they are generated).
 function(trajmicro_model_family family)
   cmake_parse_arguments(PARSE_ARGV 1 ARG "" "RUNTIME" "MODELS;HOST_SOURCES;CODEGEN_SOURCES;TESTS;MODEL_TESTS;TEST_MODELS")
@@ -47,8 +48,8 @@ function(trajmicro_model_family family)
   set(rest ${ARG_TEST_MODELS})
   while(rest)
     list(POP_FRONT rest model_target model_spec model_agents)
-    set_property(GLOBAL APPEND PROPERTY TRAJMICRO_FAMILY_TEST_MODELS
-                 "${model_target}|${CMAKE_CURRENT_SOURCE_DIR}/${model_spec}|${model_agents}")
+    get_filename_component(model_spec ${model_spec} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+    set_property(GLOBAL APPEND PROPERTY TRAJMICRO_FAMILY_TEST_MODELS "${model_target}|${model_spec}|${model_agents}")
   endwhile()
   foreach(kind CODEGEN TESTS MODEL_TESTS)
     set(absolute)

@@ -18,6 +18,15 @@
 # Our trained models are registered from weights/<stem>.json: the split is the folder name of the
 # spec's "dataset" and the CLI name the stem without "_<split>" (weights/bp_sgcn_eth.json is
 # model bp_sgcn on split eth, whatever its underscores).
+# trajmicro_spec_weights(<out> <spec.json>): the absolute path of the spec's "weights".
+function(trajmicro_spec_weights out spec)
+  file(READ ${spec} spec_json)
+  string(JSON weights GET "${spec_json}" weights)
+  get_filename_component(spec_dir ${spec} DIRECTORY)
+  get_filename_component(weights ${weights} ABSOLUTE BASE_DIR ${spec_dir})
+  set(${out} ${weights} PARENT_SCOPE)
+endfunction()
+
 function(trajmicro_register_model id)
   cmake_parse_arguments(PARSE_ARGV 1 ARG "" "SPEC;CLI_NAME;KIND;SPLIT;SOURCE" "")
   if(NOT ARG_SPEC OR NOT ARG_CLI_NAME OR NOT ARG_KIND OR ARG_UNPARSED_ARGUMENTS)
@@ -25,9 +34,7 @@ function(trajmicro_register_model id)
   endif()
   file(READ ${ARG_SPEC} spec_json)
   string(JSON model GET "${spec_json}" model)
-  string(JSON weights GET "${spec_json}" weights)
-  get_filename_component(spec_dir ${ARG_SPEC} DIRECTORY)
-  get_filename_component(weights ${weights} ABSOLUTE BASE_DIR ${spec_dir})
+  trajmicro_spec_weights(weights ${ARG_SPEC})
   get_property(family GLOBAL PROPERTY TRAJMICRO_FAMILY_OF_${model})
   if(NOT family)
     message(FATAL_ERROR "trajmicro_register_model(${id}): no model family reads model '${model}' (${ARG_SPEC})")

@@ -131,6 +131,7 @@ class BodyPrinter {
       case Arg::Kind::kWeightValue: return weight_name(a.name) + "[" + a.value.cxx() + "]";
       case Arg::Kind::kBool: return a.flag ? "true" : "false";
       case Arg::Kind::kScene: return "scene";
+      case Arg::Kind::kConditions: return "conditions";
       case Arg::Kind::kHeadSlot: return "head[" + a.value.cxx() + "][" + a.agent.cxx() + "]";
     }
     throw CodegenError("unknown argument kind");
@@ -286,6 +287,10 @@ Emission analyse(const ModelSource& source, const EmitOptions& options) {
   return e;
 }
 
+// The forward's entry point: predict (the scene alone) or predict_given (the scene and the caller's
+// ForwardConditions: goal-conditioned families).
+std::string predict_name(const Emission& e) { return e.model.facts.conditioned ? "predict_given" : "predict"; }
+
 // <name>.hpp: sizes, FLOPs and the C++ entry points.
 std::string header_text(const Emission& e) {
   const EmitOptions& options = e.options;
@@ -294,7 +299,7 @@ std::string header_text(const Emission& e) {
   std::ostringstream h;
   h << e.banner << "#pragma once\n\n"
     << "#include <cstddef>\n\n"
-    << "#include \"trajmicro/prediction.hpp\"\n"
+    << (facts.conditioned ? "#include \"trajmicro/conditions.hpp\"\n" : "") << "#include \"trajmicro/prediction.hpp\"\n"
     << "#include \"trajmicro/sampling.hpp\"\n"
     << "#include \"trajmicro/scene.hpp\"\n"
     << "#include \"trajmicro/status.hpp\"\n"
@@ -302,6 +307,8 @@ std::string header_text(const Emission& e) {
     << "namespace " << e.ns << " {\n\n"
     << "inline constexpr int kMaxAgents = " << options.max_agents << ";\n"
     << "inline constexpr bool kClassFeatures = " << (facts.class_features ? "true" : "false") << ";\n"
+    << "// Does the forward read ForwardConditions (each agent's goal and the forward's key)?\n"
+    << "inline constexpr bool kConditioned = " << (facts.conditioned ? "true" : "false") << ";\n"
     << "// Scene coordinates are model units: source units divided by this (10 for SDD pixels).\n"
     << "inline constexpr float kCoordinateDivisor = " << hex_float(facts.coordinate_divisor) << ";\n"
     << "// The longest observed step (|dx| or |dy| between consecutive observed points, model units) the\n"
@@ -325,7 +332,8 @@ std::string header_text(const Emission& e) {
     << "inline constexpr char kFamily[] = \"" << facts.family << "\";\n"
     << "inline constexpr char kProtocol[] = \"" << facts.protocol << "\";\n"
     << "inline constexpr char kSampler[] = \"" << facts.sampler << "\";\n\n"
-    << "using Input = Scene<kMaxAgents>;\n\n"
+    << "using Input = Scene<kMaxAgents>;\n"
+    << (facts.conditioned ? "using Conditions = ForwardConditions<kMaxAgents>;\n" : "") << "\n"
     << "// Every intermediate of the forward pass lives here; its contents on entry do not matter. It must\n"
     << "// sit at a multiple of kWorkspaceAlignment bytes (the type says so; a Workspace placed in raw\n"
     << "// memory by hand must keep it): predict() refuses a misaligned one with kMisalignedBuffer.\n"
@@ -341,21 +349,33 @@ std::string header_text(const Emission& e) {
     << "  if (status != Status::kOk) return status;\n"
     << "  return validate_step_range(scene, kMaxStepDisplacement);\n"
     << "}\n"
-    << "// The forward pass (predict() and the C API's " << options.name << "_predict run it; not for callers).\n"
-    << "Status forward_into(const Input& scene, StepGaussian (&head)[kPredLen][kMaxAgents], Workspace& workspace);\n"
+    << "// The forward pass (" << predict_name(e) << "() and the C API's " << options.name << "_" << predict_name(e)
+    << " run it; not for callers).\n"
+    << "Status forward_into(const Input& scene, " << (facts.conditioned ? "const Conditions& conditions, " : "")
+    << "StepGaussian (&head)[kPredLen][kMaxAgents],\n"
+    << "                    Workspace& workspace);\n"
     << "}  // namespace detail\n\n"
-    << "// For callers, two entry points (C: " << options.name << "_predict and " << options.name << "_sample).\n"
+    << "// For callers, two entry points (C: " << options.name << "_" << predict_name(e) << " and " << options.name
+    << "_sample).\n"
     << "//\n"
-    << "// predict: checks the workspace's alignment (kMisalignedBuffer), validates the scene\n"
+    << "// " << predict_name(e) << ": checks the workspace's alignment (kMisalignedBuffer), validates the scene\n"
     << "// (validate_scene: kNoAgents, kTooManyAgents, kNonFiniteInput, kCoordinateOutOfRange, kTrackGap,\n"
     << "// kDuplicateAgentId, kInvalidClassId), refuses observed steps beyond kMaxStepDisplacement\n"
-    << "// (kOutsideModelRange) and, when all holds,\n"
+    << "// (kOutsideModelRange)"
+    << (facts.conditioned ? ", validates the conditions (validate_conditions: kInvalidArgument,\n"
+                            "// kNonFiniteInput, kCoordinateOutOfRange)"
+                          : "")
+    << " and, when all holds,\n"
     << "// writes prediction.head[p][i] for every future step p and live agent i, num_agents, and\n"
     << "// num_samples = 0. On an error the prediction is untouched. No heap, no libm, no exceptions;\n"
     << "// bit-identical to the float reference on every target.\n"
     << "template <int MaxSamples>\n"
-    << "Status predict(const Input& scene, Prediction<kMaxAgents, MaxSamples>& prediction, Workspace& workspace) {\n"
-    << "  const Status status = detail::forward_into(scene, prediction.head, workspace);\n"
+    << "Status " << predict_name(e) << "(const Input& scene, "
+    << (facts.conditioned ? "const Conditions& conditions, " : "")
+    << "Prediction<kMaxAgents, MaxSamples>& prediction,\n"
+    << "              Workspace& workspace) {\n"
+    << "  const Status status = detail::forward_into(scene, " << (facts.conditioned ? "conditions, " : "")
+    << "prediction.head, workspace);\n"
     << "  if (status == Status::kOk) {\n"
     << "    prediction.num_agents = scene.num_agents;\n"
     << "    prediction.num_samples = 0;\n"
@@ -407,17 +427,22 @@ void forward_function(const Emission& e, std::ostringstream& c) {
   const Graph& graph = e.model.graph;
   const MemoryPlan& plan = e.plan;
   const BuiltModel& model = e.model;
+  const bool conditioned = model.facts.conditioned;
   c << "\n// True when p sits at a multiple of `alignment` bytes; checked before anything is read through p.\n"
     << "bool aligned(const void* p, std::size_t alignment) {\n"
     << "  return reinterpret_cast<std::uintptr_t>(p) % alignment == 0;\n"
     << "}\n"
     << "\n// The forward pass over a caller's arena (kArenaFloats, 16-byte aligned): detail::forward_into and the C\n"
-    << "// API's " << options.name << "_predict both run this.\n"
-    << "Status run_forward(const Input& scene, StepGaussian (&head)[kPredLen][kMaxAgents], float* const arena) {\n"
+    << "// API's " << options.name << "_" << predict_name(e) << " both run this.\n"
+    << "Status run_forward(const Input& scene, " << (conditioned ? "const Conditions& conditions, " : "")
+    << "StepGaussian (&head)[kPredLen][kMaxAgents], float* const arena) {\n"
     << "  // The kernels load the arena in 16-byte vectors: a misaligned one is refused, not run.\n"
     << "  if (!aligned(arena, kWorkspaceAlignment)) return Status::kMisalignedBuffer;\n"
     << "  const Status status = detail::check_scene(scene);\n"
     << "  if (status != Status::kOk) return status;\n"
+    << (conditioned ? "  const Status given = validate_conditions(conditions, scene.live_agents());\n"
+                      "  if (given != Status::kOk) return given;\n"
+                    : "")
     << "  const int n = scene.live_agents();\n"
     << "  // Arena tensors by offset: offset and capacity in floats, shape, the ops during which it is live.\n";
   std::vector<const Tensor*> by_offset;
@@ -442,6 +467,7 @@ void forward_function(const Emission& e, std::ostringstream& c) {
 // C++ type, then run_forward or the sampler.
 void c_entry_points(const Emission& e, std::ostringstream& c) {
   const EmitOptions& options = e.options;
+  const bool conditioned = e.model.facts.conditioned;
   c << "// The C API's scene, copied into the C++ one (same member types; the copy is the C entry\n"
     << "// points' only stack cost beyond the C++ forward's).\n"
     << "void copy_scene(const " << options.name << "_scene& from, Input& to) {\n"
@@ -455,27 +481,48 @@ void c_entry_points(const Emission& e, std::ostringstream& c) {
     << "  std::memcpy(to.observed_mask, from.observed_mask, sizeof to.observed_mask);\n"
     << "  std::memcpy(to.agent_ids, from.agent_ids, sizeof to.agent_ids);\n"
     << "  std::memcpy(to.class_ids, from.class_ids, sizeof to.class_ids);\n"
-    << "}\n\n"
-    << "}  // namespace\n\n"
-    << "Status detail::forward_into(const Input& scene, StepGaussian (&head)[kPredLen][kMaxAgents], Workspace& "
-       "workspace) {\n"
-    << "  return run_forward(scene, head, workspace.arena);\n"
+    << "}\n\n";
+  if (conditioned) {
+    c << "// The C API's conditions, copied into the C++ ones.\n"
+      << "void copy_conditions(const " << options.name << "_conditions& from, Conditions& to) {\n"
+      << "  static_assert(sizeof to.goals == sizeof from.goals, \"C and C++ goal layouts differ\");\n"
+      << "  std::memcpy(to.goals, from.goals, sizeof to.goals);\n"
+      << "  to.key = SampleKey{from.seed, from.window};\n"
+      << "  to.forward = from.forward;\n"
+      << "}\n\n";
+  }
+  c << "}  // namespace\n\n"
+    << "Status detail::forward_into(const Input& scene, " << (conditioned ? "const Conditions& conditions, " : "")
+    << "StepGaussian (&head)[kPredLen][kMaxAgents],\n"
+    << "                            Workspace& workspace) {\n"
+    << "  return run_forward(scene, " << (conditioned ? "conditions, " : "") << "head, workspace.arena);\n"
     << "}\n\n"
     << "}  // namespace " << e.ns << "\n\n"
-    << "extern \"C\" trajmicro_status " << options.name << "_predict(const " << options.name << "_scene* scene,\n"
-    << "                                   " << options.name << "_prediction* prediction, " << options.name
+    << "extern \"C\" trajmicro_status " << options.name << "_" << predict_name(e) << "(const " << options.name
+    << "_scene* scene,\n";
+  if (conditioned) c << "                                   const " << options.name << "_conditions* conditions,\n";
+  c << "                                   " << options.name << "_prediction* prediction, " << options.name
     << "_workspace* workspace) {\n"
     << "  using namespace ::trajmicro;\n"
     << "  using namespace " << e.ns << ";\n"
-    << "  if (scene == nullptr || prediction == nullptr || workspace == nullptr) return TRAJMICRO_INVALID_ARGUMENT;\n"
+    << "  if (scene == nullptr || prediction == nullptr || workspace == nullptr"
+    << (conditioned ? " || conditions == nullptr" : "") << ") {\n"
+    << "    return TRAJMICRO_INVALID_ARGUMENT;\n"
+    << "  }\n"
     << "  if (!aligned(scene, alignof(" << options.name << "_scene)) || !aligned(prediction, alignof(" << options.name
     << "_prediction)) ||\n"
-    << "      !aligned(workspace, kWorkspaceAlignment)) {\n"
+    << "      !aligned(workspace, kWorkspaceAlignment)"
+    << (conditioned ? " || !aligned(conditions, alignof(" + options.name + "_conditions))" : "") << ") {\n"
     << "    return TRAJMICRO_MISALIGNED_BUFFER;\n"
     << "  }\n"
     << "  Input cxx_scene;\n"
-    << "  copy_scene(*scene, cxx_scene);\n"
-    << "  const Status status = run_forward(cxx_scene, prediction->head, workspace->arena);\n"
+    << "  copy_scene(*scene, cxx_scene);\n";
+  if (conditioned) {
+    c << "  Conditions cxx_conditions;\n"
+      << "  copy_conditions(*conditions, cxx_conditions);\n";
+  }
+  c << "  const Status status = run_forward(cxx_scene, " << (conditioned ? "cxx_conditions, " : "")
+    << "prediction->head, workspace->arena);\n"
     << "  if (status == Status::kOk) {\n"
     << "    prediction->num_agents = cxx_scene.num_agents;\n"
     << "    prediction->num_samples = 0;\n"
@@ -581,14 +628,32 @@ std::string c_header_text(const Emission& e) {
      << " * addresses with TRAJMICRO_MISALIGNED_BUFFER before reading anything. */\n"
      << "typedef struct " << cn << "_workspace {\n"
      << "  TRAJMICRO_ALIGN16 float arena[" << upper << "_ARENA_FLOATS];\n"
-     << "} " << cn << "_workspace;\n\n"
-     << "/* Validates the scene and writes prediction->head, num_agents, and num_samples = 0. Errors: a null\n"
-     << " * pointer -> TRAJMICRO_INVALID_ARGUMENT; a misaligned struct -> TRAJMICRO_MISALIGNED_BUFFER; an\n"
+     << "} " << cn << "_workspace;\n\n";
+  if (facts.conditioned) {
+    ch << "/* What the forward is conditioned on: goals[i] the displacement from agent i's last observed position\n"
+       << " * to its goal (model units); seed, window and forward key the forward's own random draws (forward:\n"
+       << " * the goal hypothesis' index, below 2^31). */\n"
+       << "typedef struct " << cn << "_conditions {\n"
+       << "  trajmicro_point goals[" << upper << "_MAX_AGENTS];\n"
+       << "  uint64_t seed;\n"
+       << "  uint32_t window;\n"
+       << "  uint32_t forward;\n"
+       << "} " << cn << "_conditions;\n\n";
+  }
+  ch << "/* Validates the scene" << (facts.conditioned ? " and the conditions" : "")
+     << " and writes prediction->head, num_agents, and num_samples = 0. Errors: a\n"
+     << " * null pointer -> TRAJMICRO_INVALID_ARGUMENT; a misaligned struct -> TRAJMICRO_MISALIGNED_BUFFER; an\n"
      << " * invalid scene -> its status (NO_AGENTS, TOO_MANY_AGENTS,\n"
      << " * NON_FINITE_INPUT, COORDINATE_OUT_OF_RANGE, TRACK_GAP, DUPLICATE_AGENT_ID, INVALID_CLASS_ID); a step\n"
-     << " * beyond " << upper << "_MAX_STEP_DISPLACEMENT -> TRAJMICRO_OUTSIDE_MODEL_RANGE; the\n"
+     << " * beyond " << upper << "_MAX_STEP_DISPLACEMENT -> TRAJMICRO_OUTSIDE_MODEL_RANGE; "
+     << (facts.conditioned ? "a goal that is not finite\n * -> NON_FINITE_INPUT, one too far out -> "
+                             "COORDINATE_OUT_OF_RANGE, forward >= 2^31 -> INVALID_ARGUMENT; "
+                           : "")
+     << "the\n"
      << " * prediction is then untouched. */\n"
-     << "trajmicro_status " << cn << "_predict(const " << cn << "_scene* scene, " << cn << "_prediction* prediction,\n"
+     << "trajmicro_status " << cn << "_" << predict_name(e) << "(const " << cn << "_scene* scene, "
+     << (facts.conditioned ? "const " + cn + "_conditions* conditions,\n                                   " : "") << cn
+     << "_prediction* prediction,\n"
      << "                                   " << cn << "_workspace* workspace);\n\n"
      << "/* Draws num_samples (1.." << upper << "_MAX_SAMPLES) futures per agent from prediction->head (the\n"
      << " * counter-based sampler: the same seed and window give the same bits on every target). Errors: a\n"

@@ -31,6 +31,7 @@ Arg null() { return arg_of(Arg::Kind::kNull); }
 Arg size(const Size& value) { return arg_of(Arg::Kind::kSize, {}, value); }
 Arg weight_value(const std::string& name, const Size& index) { return arg_of(Arg::Kind::kWeightValue, name, index); }
 Arg scene() { return arg_of(Arg::Kind::kScene); }
+Arg conditions() { return arg_of(Arg::Kind::kConditions); }
 
 Arg real(float value) {
   Arg a = arg_of(Arg::Kind::kReal);
@@ -69,6 +70,7 @@ bool accepts(Param param, Arg::Kind kind) {
     case Param::kFloat: return kind == K::kReal || kind == K::kWeightValue;
     case Param::kBool: return kind == K::kBool;
     case Param::kScene: return kind == K::kScene;
+    case Param::kConditions: return kind == K::kConditions;
     case Param::kHeadSlot: return kind == K::kHeadSlot;
   }
   return false;

@@ -200,6 +200,90 @@ KernelTable shared_kernels() {
   t.add("mean_of", {"k::mean_of",
                     {{"v", P::kIn}, {"count", P::kSize}, {"stride", P::kSize}, {"len", P::kSize}, {"y", P::kOut}},
                     [](const CallArgs& a) { return ref::mean_of_flops(a.size("count"), a.size("len")); }});
+  // Graph models (UniEdge): a patch graph's compressed rows, over agent-step nodes. The FLOPs of the
+  // kernels that walk its edges are counted at the worst case, every ordered node pair an edge.
+  t.add("patch_graph",
+        {"k::patch_graph",
+         {{"xy", P::kIn},
+          {"agents", P::kSize},
+          {"point_stride", P::kSize},
+          {"first_step", P::kSize},
+          {"patch_len", P::kSize},
+          {"threshold", P::kFloat},
+          {"eps", P::kFloat},
+          {"rows", P::kOut},
+          {"neighbours", P::kOut}},
+         [](const CallArgs& a) { return ref::patch_graph_flops(a.size("agents"), a.size("patch_len")); }});
+  t.add("gatv2", {"k::gatv2",
+                  {{"xl", P::kIn},
+                   {"xr_h", P::kInOut},
+                   {"nodes", P::kSize},
+                   {"width", P::kSize},
+                   {"rows", P::kIn},
+                   {"neighbours", P::kIn},
+                   {"att", P::kIn},
+                   {"bias", P::kIn},
+                   {"slope", P::kFloat},
+                   {"scores", P::kOut}},
+                  [](const CallArgs& a) {
+                    const Size nodes = a.size("nodes");
+                    return ref::gatv2_flops(nodes, nodes * (nodes - 1), a.size("width"));
+                  }});
+  t.add("edge_scatter", {"k::edge_scatter",
+                         {{"y", P::kIn},
+                          {"width", P::kSize},
+                          {"xy", P::kIn},
+                          {"agents", P::kSize},
+                          {"point_stride", P::kSize},
+                          {"first_step", P::kSize},
+                          {"patch_len", P::kSize},
+                          {"eps", P::kFloat},
+                          {"rows", P::kIn},
+                          {"neighbours", P::kIn},
+                          {"slope", P::kIn},
+                          {"intercept", P::kIn},
+                          {"agg", P::kOut}},
+                         [](const CallArgs& a) {
+                           const Size nodes = a.size("agents") * a.size("patch_len");
+                           return ref::edge_scatter_flops(nodes * (nodes - 1), a.size("width"));
+                         }});
+  t.add("fusion_combine",
+        {"k::fusion_combine",
+         {{"z", P::kInOut}, {"y", P::kIn}, {"bias", P::kIn}, {"rows", P::kSize}, {"width", P::kSize}},
+         [](const CallArgs& a) { return ref::fusion_combine_flops(a.size("rows"), a.size("width")); }});
+  t.add("layer_norm", {"k::layer_norm",
+                       {{"x", P::kIn},
+                        {"rows", P::kSize},
+                        {"width", P::kSize},
+                        {"gamma", P::kIn},
+                        {"beta", P::kIn},
+                        {"eps", P::kFloat},
+                        {"y", P::kOut}},
+                       [](const CallArgs& a) { return ref::layer_norm_flops(a.size("rows"), a.size("width")); }});
+  t.add("layer_norm_all",
+        {"k::layer_norm_all",
+         {{"x", P::kInOut}, {"rows", P::kSize}, {"width", P::kSize}, {"eps", P::kFloat}},
+         [](const CallArgs& a) { return ref::layer_norm_all_flops(a.size("rows"), a.size("width")); }});
+  t.add("gelu_erf", {"k::gelu_erf", {{"x", P::kInOut}, {"count", P::kSize}}, [](const CallArgs& a) {
+                       return ref::gelu_erf_flops(a.size("count"));
+                     }});
+  t.add("attention_context", {"k::attention_context",
+                              {{"probs", P::kIn},
+                               {"v", P::kIn},
+                               {"len", P::kSize},
+                               {"heads", P::kSize},
+                               {"head_dim", P::kSize},
+                               {"out", P::kOut}},
+                              [](const CallArgs& a) {
+                                return ref::attention_context_flops(a.size("len"), a.size("heads"), a.size("head_dim"));
+                              }});
+  t.add("linear_in_place",
+        {"k::linear_in_place",
+         {{"x", P::kInOut}, {"rows", P::kSize}, {"width", P::kSize}, {"w", P::kLinearWeight}, {"b", P::kIn}},
+         [](const CallArgs& a) { return ref::linear_in_place_flops(a.size("rows"), a.size("width"), a.present("b")); },
+         fast::kLinearInPlaceScratchBytes,
+         false,
+         {{"width", ref::kMaxInPlaceWidth}}});
   KernelDecl store{
       "::trajmicro::step_gaussian", {{"v", P::kIn}, {"slot", P::kHeadSlot}}, [](const CallArgs&) { return Size(0); }};
   store.returns_head_entry = true;

@@ -1,8 +1,13 @@
 # UniEdge (docs/models.md "UniEdge"): the patch graph, GATv2, the fusion GCN and the per-agent
-# transformer. The op graph for the generator (src/family.cpp) is not written yet: until it is, the
-# family has its spec reader, float reference and their tests, and the generator does not offer it.
+# transformer, goal-conditioned (the forward reads ForwardConditions).
 trajmicro_model_family(uniedge
   MODELS uniedge
-  RUNTIME runtime                                 # nodes.hpp: goal-relative motion, node features
+  RUNTIME runtime                                 # nodes.hpp: motion, node features, input builders
   HOST_SOURCES src/spec.cpp src/reference.cpp     # spec and weights reader, float reference
-  TESTS tests/reference_test.cpp)                 # the float reference against the PyTorch goldens
+  CODEGEN_SOURCES src/family.cpp                  # the op graph
+  TESTS tests/reference_test.cpp                  # the float reference against the PyTorch goldens
+  MODEL_TESTS tests/generated_test.cpp            # generated == float reference, bit for bit
+  # The authors' ETH checkpoint at the three capacities of issue 16 (skipped where ../shared lacks it).
+  TEST_MODELS uniedge_official_16 ../../specs/uniedge_eth_official.json 16
+              uniedge_official_32 ../../specs/uniedge_eth_official.json 32
+              uniedge_official_64 ../../specs/uniedge_eth_official.json 64)

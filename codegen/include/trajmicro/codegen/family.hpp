@@ -38,6 +38,7 @@ struct ModelFacts {
   std::string sampler;              // how sample() draws futures, one line
   std::string description;          // one line for the banner, e.g. "class features, adaptive head-mean mask"
   bool class_features = false;      // does the forward read Scene::class_ids?
+  bool conditioned = false;         // does the forward read ForwardConditions (goals, forward key)?
   float coordinate_divisor = 1.0f;  // model units = source units / divisor (10 for SDD pixels)
   float max_step = 0.0f;            // the longest observed |dx|, |dy| (model units) the forward accepts
 };

@@ -41,8 +41,9 @@ struct Arg {
     kReal,         // a float literal
     kWeightValue,  // one float of weight tensor `name`, at index `value`
     kBool,
-    kScene,     // the validated input scene
-    kHeadSlot,  // head[value][agent]: one step and agent of the output
+    kScene,       // the validated input scene
+    kConditions,  // its validated ForwardConditions (goal-conditioned families)
+    kHeadSlot,    // head[value][agent]: one step and agent of the output
   };
   Kind kind = Kind::kNull;
   std::string name;
@@ -60,6 +61,7 @@ Arg real(float value);
 Arg weight_value(const std::string& name, const Size& index = 0);
 Arg flag(bool value);
 Arg scene();
+Arg conditions();
 Arg head_slot(const Size& step, const Size& agent);
 
 struct Call {

@@ -24,8 +24,9 @@ enum class Param {
   kSize,          // int
   kFloat,         // float: a literal or one weight value
   kBool,
-  kScene,     // the input scene (const Scene<MaxAgents>&)
-  kHeadSlot,  // StepGaussian&: one entry of the output head
+  kScene,       // the input scene (const Scene<MaxAgents>&)
+  kConditions,  // the forward's conditions (const ForwardConditions<MaxAgents>&)
+  kHeadSlot,    // StepGaussian&: one entry of the output head
 };
 
 // The arguments of one call by parameter name, for the FLOP formulas.

@@ -20,6 +20,7 @@ class Size {
 
   friend Size operator+(const Size& a, const Size& b);
   friend Size operator*(const Size& a, const Size& b);
+  friend Size operator-(const Size& a, const Size& b) { return a + b * Size(-1); }
   Size& operator+=(const Size& other) { return *this = *this + other; }
   friend bool operator==(const Size& a, const Size& b) { return a.terms_ == b.terms_; }
 

@@ -7,11 +7,14 @@
 //     one patch's steps, node (agent i, step s) in row i * patch_len + s;
 //   uniedge_placeholder: the per-forward standard-normal placeholder of one agent (⚑: the released
 //     code draws it afresh at every forward), from the counter-based generator.
+//   uniedge_inputs / uniedge_conditioned_placeholder: the generated forward's input builders (a
+//     validated scene and its ForwardConditions into arena rows).
 // Every operation is the released PyTorch code's, in its order (float32, no fused multiply-add).
 #pragma once
 
 #include <cstdint>
 
+#include "trajmicro/conditions.hpp"
 #include "trajmicro/kernels/det_math.hpp"
 #include "trajmicro/sampling.hpp"
 #include "trajmicro/scene.hpp"
@@ -91,6 +94,34 @@ inline void uniedge_placeholder(std::uint64_t seed, std::uint32_t window, std::u
     const Philox4x32Block block = draw_block(seed, SampleCounter{window, agent, kUniEdgePlaceholderTag | forward, j});
     standard_normal_pair(block, &out[2 * j], &out[2 * j + 1]);
   }
+}
+
+template <class N>
+constexpr N uniedge_inputs_flops(N) {
+  return N(0);
+}
+
+// xy: the live agents' observed positions (agents, kObsLen, 2); goals: their goals (agents, 2).
+template <int MaxAgents>
+void uniedge_inputs(const Scene<MaxAgents>& scene, const ForwardConditions<MaxAgents>& conditions, float* xy,
+                    float* goals) {
+  const int agents = scene.live_agents();
+  for (int i = 0; i < agents; ++i) {
+    for (int t = 0; t < kObsLen; ++t) {
+      xy[2 * (i * kObsLen + t)] = scene.positions[i][t].x;
+      xy[2 * (i * kObsLen + t) + 1] = scene.positions[i][t].y;
+    }
+    goals[2 * i] = conditions.goals[i].x;
+    goals[2 * i + 1] = conditions.goals[i].y;
+  }
+}
+
+// Agent `agent`'s placeholder (kUniEdgeWidth floats) for this forward: uniedge_placeholder keyed by
+// the conditions' seed, window and forward number.
+template <int MaxAgents>
+void uniedge_conditioned_placeholder(const ForwardConditions<MaxAgents>& conditions, int agent, float* out) {
+  uniedge_placeholder(conditions.key.seed, conditions.key.window, static_cast<std::uint32_t>(agent), conditions.forward,
+                      out);
 }
 
 }  // namespace trajmicro
