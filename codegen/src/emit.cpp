@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "trajmicro/codegen/emit.hpp"
+#include "trajmicro/goals.hpp"
 
 #ifndef TRAJMICRO_CODEGEN_VERSION
 #error "the build defines TRAJMICRO_CODEGEN_VERSION (the project version)"
@@ -241,8 +242,13 @@ std::string banner_text(const Emission& e) {
          << "// Footprint: weights " << e.weight_floats * sizeof(float) << " bytes (" << e.weight_floats
          << " const floats), arena " << plan.arena_floats * sizeof(float) << " bytes ("
          << plan.unshared_floats * sizeof(float) << " without reuse), kernel scratch " << e.kernel_scratch
-         << " bytes of stack.\n"
-         << "// The arena is held by the live set of \"" << plan.peak_op << "\":\n//  ";
+         << " bytes of stack.\n";
+  if (e.model.facts.conditioned) {
+    const GoalDatabaseTables& g = e.model.goal_database;
+    banner << "// Goal database: " << (g.features.size() + g.self_terms.size() + g.finals.size()) * sizeof(float)
+           << " bytes (" << g.entries() << " entries).\n";
+  }
+  banner << "// The arena is held by the live set of \"" << plan.peak_op << "\":\n//  ";
   for (const auto& t : plan.peak_tensors)
     banner << " " << t << " (" << e.model.graph.tensor(t).floats * sizeof(float) << " B)";
   banner << "\n// FLOPs of one forward with n live agents: " << polynomial_text(e.flop_terms, false) << ".\n";
@@ -291,6 +297,179 @@ Emission analyse(const ModelSource& source, const EmitOptions& options) {
 // ForwardConditions: goal-conditioned families).
 std::string predict_name(const Emission& e) { return e.model.facts.conditioned ? "predict_given" : "predict"; }
 
+// The goal database's sizes and accessor (goal-conditioned models).
+void goal_database_declarations(const Emission& e, std::ostringstream& h) {
+  const GoalDatabaseTables& g = e.model.goal_database;
+  h << "// The goal database in flash: " << g.source << ". Per entry the 8-step matching feature, its\n"
+    << "// soft-DTW self term and the final step's displacement (goals::GoalDatabase); each agent's goals\n"
+    << "// are the k-means centres of its kRetrieved nearest entries (goals::goal_hypotheses).\n"
+    << "inline constexpr int kGoalEntries = " << g.entries() << ";\n"
+    << "inline constexpr std::size_t kGoalDatabaseBytes = kGoalEntries * (goals::kFeatureSteps * 2 + 1 + 2) * "
+       "sizeof(float);\n"
+    << "inline constexpr int kRetrieved = " << g.retrieved << ";\n"
+    << "inline constexpr int kPredictHypotheses = " << g.hypotheses
+    << ";  // predict(): the largest of these clusters\n"
+    << "inline constexpr int kMaxHypotheses = goals::kMaxCentres;   // sample(): one per sample, at most this many\n"
+    << "// The k-means seed of goal retrieval (fixed: the hypotheses depend on the scene alone).\n"
+    << "inline constexpr std::uint64_t kGoalSeed = 0;\n"
+    << "const goals::GoalDatabase& goal_database();\n\n";
+}
+
+// What the conditioned entry points share: the goal hypotheses of every live agent.
+void conditioned_detail(const Emission& e, std::ostringstream& h) {
+  const float bound = e.model.facts.head_bound;
+  if (!(bound > 0.0f && bound <= 80.0f)) {
+    throw CodegenError("a goal-conditioned model needs a proven head bound in (0, 80] (kMaxLogSigma), not " +
+                       std::to_string(bound));
+  }
+  h << "// The forward pass over a caller's arena (kArenaFloats floats, 16-byte aligned).\n"
+    << "Status forward_arena(const Input& scene, const Conditions& conditions, StepGaussian "
+       "(&head)[kPredLen][kMaxAgents],\n"
+    << "                     float* arena);\n"
+    << "// Goal retrieval for every live agent of a checked scene: its matching feature over the 8\n"
+    << "// observed steps, its kRetrieved nearest entries, `count` k-means centres ordered by cluster size\n"
+    << "// -> hypotheses[h][agent]. kInvalidArgument for count outside 1..kMaxHypotheses.\n"
+    << "Status goal_hypotheses_into(const Input& scene, int count, Point (&hypotheses)[kMaxHypotheses][kMaxAgents]);\n"
+    << "// The deployable sample over the prediction's arrays and the workspace's parts (sample() and the\n"
+    << "// C API's run it).\n"
+    << "template <int MaxSamples>\n"
+    << "Status sample_hypotheses(const Input& scene, StepGaussian (&head)[kPredLen][kMaxAgents],\n"
+    << "                         Point (&samples)[MaxSamples][kMaxAgents][kPredLen], int num_samples, SampleKey key,\n"
+    << "                         Point (&hypotheses)[kMaxHypotheses][kMaxAgents], Conditions& conditions,\n"
+    << "                         StepGaussian (&hypothesis_head)[kPredLen][kMaxAgents], float* arena) {\n"
+    << "  Status status = check_scene(scene);\n"
+    << "  if (status != Status::kOk) return status;\n"
+    << "  if (num_samples < 1 || num_samples > MaxSamples || num_samples > kMaxHypotheses || num_samples > kRetrieved) "
+       "{\n"
+    << "    return Status::kInvalidArgument;\n"
+    << "  }\n"
+    << "  status = goal_hypotheses_into(scene, num_samples, hypotheses);\n"
+    << "  if (status != Status::kOk) return status;\n"
+    << "  const int n = scene.live_agents();\n"
+    << "  // Last hypothesis first, so that the head left in the workspace is hypothesis 0's. The heads are\n"
+    << "  // finite, every output within +-" << float_literal(bound) << " by construction (the family's bound:\n"
+    << "  // ModelFacts::head_bound), so the sampler's check cannot fail after samples were written: an error\n"
+    << "  // leaves the prediction as it was.\n"
+    << "  for (int h = num_samples - 1; h >= 0; --h) {\n"
+    << "    for (int i = 0; i < n; ++i) conditions.goals[i] = hypotheses[h][i];\n"
+    << "    conditions.key = key;\n"
+    << "    conditions.forward = static_cast<std::uint32_t>(h);\n"
+    << "    status = forward_arena(scene, conditions, hypothesis_head, arena);\n"
+    << "    if (status != Status::kOk) return status;\n"
+    << "    status = sample_futures_range(scene, hypothesis_head, n, samples, h, 1, key);\n"
+    << "    if (status != Status::kOk) return status;\n"
+    << "  }\n"
+    << "  // The last forward was hypothesis 0's: its head is the prediction's.\n"
+    << "  for (int p = 0; p < kPredLen; ++p) {\n"
+    << "    for (int i = 0; i < n; ++i) head[p][i] = hypothesis_head[p][i];\n"
+    << "  }\n"
+    << "  return Status::kOk;\n"
+    << "}\n";
+}
+// The checks every forward entry point makes, for its comment.
+std::string forward_checks_text(bool conditioned) {
+  return std::string(
+             "checks the workspace's alignment (kMisalignedBuffer), validates the scene\n"
+             "// (validate_scene: kNoAgents, kTooManyAgents, kNonFiniteInput, kCoordinateOutOfRange, kTrackGap,\n"
+             "// kDuplicateAgentId, kInvalidClassId), refuses observed steps beyond kMaxStepDisplacement\n"
+             "// (kOutsideModelRange)") +
+         (conditioned ? ", validates the conditions (validate_conditions: kInvalidArgument,\n"
+                        "// kNonFiniteInput, kCoordinateOutOfRange)"
+                      : "");
+}
+
+// predict (the head from the scene alone) and sample (futures from that head): models whose forward
+// reads only the scene.
+void plain_entry_points(const Emission& e, std::ostringstream& h) {
+  h << "// For callers, two entry points (C: " << e.options.name << "_predict and " << e.options.name << "_sample).\n"
+    << "//\n"
+    << "// predict: " << forward_checks_text(false) << " and, when all holds,\n"
+    << "// writes prediction.head[p][i] for every future step p and live agent i, num_agents, and\n"
+    << "// num_samples = 0. On an error the prediction is untouched. No heap, no libm, no exceptions;\n"
+    << "// bit-identical to the float reference on every target.\n"
+    << "template <int MaxSamples>\n"
+    << "Status predict(const Input& scene, Prediction<kMaxAgents, MaxSamples>& prediction, Workspace& workspace) {\n"
+    << "  const Status status = detail::forward_into(scene, prediction.head, workspace);\n"
+    << "  if (status == Status::kOk) {\n"
+    << "    prediction.num_agents = scene.num_agents;\n"
+    << "    prediction.num_samples = 0;\n"
+    << "  }\n"
+    << "  return status;\n"
+    << "}\n\n"
+    << "// sample: draws num_samples (1..MaxSamples) futures per agent from the head predict() wrote, as\n"
+    << "// kSampler says; the same key gives the same bits on every target. The workspace is not used (every\n"
+    << "// model's sample takes one: a goal-conditioned model's runs a forward per sample). Errors\n"
+    << "// (prediction untouched): predict()'s scene errors, kOutsideModelRange included, then those of\n"
+    << "// sample_futures (trajmicro/sampling.hpp).\n"
+    << "template <int MaxSamples>\n"
+    << "Status sample(const Input& scene, Prediction<kMaxAgents, MaxSamples>& prediction, int num_samples, SampleKey "
+       "key,\n"
+    << "              Workspace& /*workspace*/) {\n"
+    << "  const Status status = detail::check_scene(scene);\n"
+    << "  if (status != Status::kOk) return status;\n"
+    << "  return sample_futures(scene, prediction, num_samples, key);\n"
+    << "}\n\n";
+}
+
+// A goal-conditioned model: predict_given (the caller's goals), predict and sample (the deployable
+// protocol: goals from the goal database).
+void conditioned_entry_points(const Emission& e, std::ostringstream& h) {
+  const std::string& cn = e.options.name;
+  h << "// For callers, three entry points (C: " << cn << "_predict_given, " << cn << "_predict, " << cn
+    << "_sample).\n"
+    << "//\n"
+    << "// predict_given: " << forward_checks_text(true) << " and, when all holds,\n"
+    << "// writes prediction.head[p][i] for every future step p and live agent i, num_agents, and\n"
+    << "// num_samples = 0: one forward with the caller's goals (the published protocol gives the goal\n"
+    << "// from the true future). On an error the prediction is untouched. No heap, no libm, no exceptions;\n"
+    << "// bit-identical to the float reference on every target.\n"
+    << "template <int MaxSamples>\n"
+    << "Status predict_given(const Input& scene, const Conditions& conditions, Prediction<kMaxAgents, MaxSamples>& "
+       "prediction,\n"
+    << "                     Workspace& workspace) {\n"
+    << "  const Status status = detail::forward_into(scene, conditions, prediction.head, workspace);\n"
+    << "  if (status == Status::kOk) {\n"
+    << "    prediction.num_agents = scene.num_agents;\n"
+    << "    prediction.num_samples = 0;\n"
+    << "  }\n"
+    << "  return status;\n"
+    << "}\n\n"
+    << "// predict (deployable): every agent's goal is the centre of the largest of kPredictHypotheses\n"
+    << "// clusters of its kRetrieved nearest goal-database entries (matched on its 8 observed steps);\n"
+    << "// one forward, its placeholder keyed (seed 0, window 0, forward 0). Errors as predict_given's scene\n"
+    << "// errors; the prediction is then untouched.\n"
+    << "template <int MaxSamples>\n"
+    << "Status predict(const Input& scene, Prediction<kMaxAgents, MaxSamples>& prediction, Workspace& workspace) {\n"
+    << "  Status status = detail::check_scene(scene);\n"
+    << "  if (status != Status::kOk) return status;\n"
+    << "  status = detail::goal_hypotheses_into(scene, kPredictHypotheses, workspace.hypotheses);\n"
+    << "  if (status != Status::kOk) return status;\n"
+    << "  for (int i = 0; i < scene.live_agents(); ++i) workspace.conditions.goals[i] = workspace.hypotheses[0][i];\n"
+    << "  workspace.conditions.key = SampleKey{0, 0};\n"
+    << "  workspace.conditions.forward = 0;\n"
+    << "  return predict_given(scene, workspace.conditions, prediction, workspace);\n"
+    << "}\n\n"
+    << "// sample (deployable): num_samples goal hypotheses per agent (1..min(MaxSamples, kMaxHypotheses):\n"
+    << "// the centres of that many clusters, largest first), one forward each, its placeholder keyed\n"
+    << "// (key.seed, key.window, h), and one future drawn from each (sample h, as kSampler says). Leaves\n"
+    << "// hypothesis 0's head in prediction.head; needs no predict() before it. Errors (prediction\n"
+    << "// untouched): the scene errors, num_samples out of range -> kInvalidArgument.\n"
+    << "template <int MaxSamples>\n"
+    << "Status sample(const Input& scene, Prediction<kMaxAgents, MaxSamples>& prediction, int num_samples, SampleKey "
+       "key,\n"
+    << "              Workspace& workspace) {\n"
+    << "  const Status status = detail::sample_hypotheses(scene, prediction.head, prediction.samples, num_samples, "
+       "key,\n"
+    << "                                                  workspace.hypotheses, workspace.conditions, workspace.head,\n"
+    << "                                                  workspace.arena);\n"
+    << "  if (status == Status::kOk) {\n"
+    << "    prediction.num_agents = scene.num_agents;\n"
+    << "    prediction.num_samples = num_samples;\n"
+    << "  }\n"
+    << "  return status;\n"
+    << "}\n\n";
+}
+
 // <name>.hpp: sizes, FLOPs and the C++ entry points.
 std::string header_text(const Emission& e) {
   const EmitOptions& options = e.options;
@@ -298,8 +477,10 @@ std::string header_text(const Emission& e) {
   const ModelFacts& facts = e.model.facts;
   std::ostringstream h;
   h << e.banner << "#pragma once\n\n"
-    << "#include <cstddef>\n\n"
-    << (facts.conditioned ? "#include \"trajmicro/conditions.hpp\"\n" : "") << "#include \"trajmicro/prediction.hpp\"\n"
+    << "#include <cstddef>\n"
+    << "#include <cstdint>\n\n"
+    << (facts.conditioned ? "#include \"trajmicro/conditions.hpp\"\n#include \"trajmicro/goals.hpp\"\n" : "")
+    << "#include \"trajmicro/prediction.hpp\"\n"
     << "#include \"trajmicro/sampling.hpp\"\n"
     << "#include \"trajmicro/scene.hpp\"\n"
     << "#include \"trajmicro/status.hpp\"\n"
@@ -333,14 +514,22 @@ std::string header_text(const Emission& e) {
     << "inline constexpr char kProtocol[] = \"" << facts.protocol << "\";\n"
     << "inline constexpr char kSampler[] = \"" << facts.sampler << "\";\n\n"
     << "using Input = Scene<kMaxAgents>;\n"
-    << (facts.conditioned ? "using Conditions = ForwardConditions<kMaxAgents>;\n" : "") << "\n"
-    << "// Every intermediate of the forward pass lives here; its contents on entry do not matter. It must\n"
+    << (facts.conditioned ? "using Conditions = ForwardConditions<kMaxAgents>;\n" : "") << "\n";
+  if (facts.conditioned) goal_database_declarations(e, h);
+  h << "// Every intermediate of the forward pass lives here; its contents on entry do not matter. It must\n"
     << "// sit at a multiple of kWorkspaceAlignment bytes (the type says so; a Workspace placed in raw\n"
     << "// memory by hand must keep it): predict() refuses a misaligned one with kMisalignedBuffer.\n"
     << "inline constexpr std::size_t kWorkspaceAlignment = 16;\n"
     << "struct Workspace {\n"
-    << "  alignas(kWorkspaceAlignment) float arena[kArenaFloats];\n"
-    << "};\n\n"
+    << "  alignas(kWorkspaceAlignment) float arena[kArenaFloats];\n";
+  if (facts.conditioned) {
+    h << "  // The deployable entry points' own state: every live agent's goal hypotheses, one forward's\n"
+      << "  // conditions and its head.\n"
+      << "  Point hypotheses[kMaxHypotheses][kMaxAgents];\n"
+      << "  Conditions conditions;\n"
+      << "  StepGaussian head[kPredLen][kMaxAgents];\n";
+  }
+  h << "};\n\n"
     << "namespace detail {\n"
     << "// The scene checks of predict() and sample() and their C mirrors, in this order, so that all give\n"
     << "// one verdict for one scene: validate_scene, then the model's input range.\n"
@@ -353,48 +542,15 @@ std::string header_text(const Emission& e) {
     << " run it; not for callers).\n"
     << "Status forward_into(const Input& scene, " << (facts.conditioned ? "const Conditions& conditions, " : "")
     << "StepGaussian (&head)[kPredLen][kMaxAgents],\n"
-    << "                    Workspace& workspace);\n"
-    << "}  // namespace detail\n\n"
-    << "// For callers, two entry points (C: " << options.name << "_" << predict_name(e) << " and " << options.name
-    << "_sample).\n"
-    << "//\n"
-    << "// " << predict_name(e) << ": checks the workspace's alignment (kMisalignedBuffer), validates the scene\n"
-    << "// (validate_scene: kNoAgents, kTooManyAgents, kNonFiniteInput, kCoordinateOutOfRange, kTrackGap,\n"
-    << "// kDuplicateAgentId, kInvalidClassId), refuses observed steps beyond kMaxStepDisplacement\n"
-    << "// (kOutsideModelRange)"
-    << (facts.conditioned ? ", validates the conditions (validate_conditions: kInvalidArgument,\n"
-                            "// kNonFiniteInput, kCoordinateOutOfRange)"
-                          : "")
-    << " and, when all holds,\n"
-    << "// writes prediction.head[p][i] for every future step p and live agent i, num_agents, and\n"
-    << "// num_samples = 0. On an error the prediction is untouched. No heap, no libm, no exceptions;\n"
-    << "// bit-identical to the float reference on every target.\n"
-    << "template <int MaxSamples>\n"
-    << "Status " << predict_name(e) << "(const Input& scene, "
-    << (facts.conditioned ? "const Conditions& conditions, " : "")
-    << "Prediction<kMaxAgents, MaxSamples>& prediction,\n"
-    << "              Workspace& workspace) {\n"
-    << "  const Status status = detail::forward_into(scene, " << (facts.conditioned ? "conditions, " : "")
-    << "prediction.head, workspace);\n"
-    << "  if (status == Status::kOk) {\n"
-    << "    prediction.num_agents = scene.num_agents;\n"
-    << "    prediction.num_samples = 0;\n"
-    << "  }\n"
-    << "  return status;\n"
-    << "}\n\n"
-    << "// sample: draws num_samples (1..MaxSamples) futures per agent from the head predict() wrote, as\n"
-    << "// kSampler says; the same key gives the same bits on every target. Errors (prediction untouched):\n"
-    << "// predict()'s scene errors, kOutsideModelRange included, then those of sample_futures\n"
-    << "// (trajmicro/sampling.hpp).\n"
-    << "template <int MaxSamples>\n"
-    << "Status sample(const Input& scene, Prediction<kMaxAgents, MaxSamples>& prediction, int num_samples, SampleKey "
-       "key) {\n"
-    << "  const Status status = detail::check_scene(scene);\n"
-    << "  if (status != Status::kOk) return status;\n"
-    << "  return sample_futures(scene, prediction, num_samples, key);\n"
-    << "}\n\n"
-    << "}  // namespace " << e.ns << "\n";
-
+    << "                    Workspace& workspace);\n";
+  if (facts.conditioned) conditioned_detail(e, h);
+  h << "}  // namespace detail\n\n";
+  if (facts.conditioned) {
+    conditioned_entry_points(e, h);
+  } else {
+    plain_entry_points(e, h);
+  }
+  h << "}  // namespace " << e.ns << "\n";
   return h.str();
 }
 
@@ -463,6 +619,92 @@ void forward_function(const Emission& e, std::ostringstream& c) {
     << "}\n\n";
 }
 
+// A goal-conditioned model's goal database as const tables (flash), in the anonymous namespace.
+void goal_database_arrays(const Emission& e, std::ostringstream& c) {
+  const GoalDatabaseTables& g = e.model.goal_database;
+  const auto points = [&](const char* name, const std::vector<float>& v) {
+    c << "alignas(16) const Point " << name << "[" << v.size() / 2 << "] = {";
+    for (std::size_t i = 0; i < v.size(); i += 2) {
+      c << (i % 6 == 0 ? "\n    " : " ") << "{" << hex_float(v[i]) << ", " << hex_float(v[i + 1]) << "}"
+        << (i + 2 < v.size() ? "," : "");
+    }
+    c << "\n};\n";
+  };
+  c << "// The goal database: " << g.source << ".\n";
+  points("kGoalFeatureTable", g.features);
+  c << "alignas(16) const float kGoalSelfTermTable[" << g.self_terms.size() << "] = {";
+  for (std::size_t i = 0; i < g.self_terms.size(); ++i) {
+    c << (i % 6 == 0 ? "\n    " : " ") << hex_float(g.self_terms[i]) << (i + 1 < g.self_terms.size() ? "," : "");
+  }
+  c << "\n};\n";
+  points("kGoalFinalTable", g.finals);
+  c << "const goals::GoalDatabase kGoalDatabaseView = {kGoalEntries, kGoalFeatureTable, kGoalSelfTermTable, "
+       "kGoalFinalTable};\n";
+}
+
+// The model namespace's definitions behind goal_database() and goal retrieval.
+void goal_retrieval_definitions(std::ostringstream& c) {
+  c << "const goals::GoalDatabase& goal_database() { return kGoalDatabaseView; }\n\n"
+    << "Status detail::forward_arena(const Input& scene, const Conditions& conditions,\n"
+    << "                             StepGaussian (&head)[kPredLen][kMaxAgents], float* arena) {\n"
+    << "  return run_forward(scene, conditions, head, arena);\n"
+    << "}\n\n"
+    << "Status detail::goal_hypotheses_into(const Input& scene, int count,\n"
+    << "                                    Point (&hypotheses)[kMaxHypotheses][kMaxAgents]) {\n"
+    << "  if (count < 1 || count > kMaxHypotheses || count > kRetrieved) return Status::kInvalidArgument;\n"
+    << "  goals::KMeansOptions options;\n"
+    << "  options.centres = count;\n"
+    << "  options.seed = kGoalSeed;\n"
+    << "  for (int i = 0; i < scene.live_agents(); ++i) {\n"
+    << "    Point feature[goals::kFeatureSteps];\n"
+    << "    Status status = goals::matching_feature(scene.positions[i], kObsLen, feature);\n"
+    << "    if (status != Status::kOk) return status;\n"
+    << "    int nearest[kRetrieved];\n"
+    << "    status = goals::nearest_entries(kGoalDatabaseView, feature, kRetrieved, nearest);\n"
+    << "    if (status != Status::kOk) return status;\n"
+    << "    Point centres[kMaxHypotheses];\n"
+    << "    status = goals::goal_hypotheses(kGoalDatabaseView, nearest, kRetrieved, options, centres, nullptr);\n"
+    << "    if (status != Status::kOk) return status;\n"
+    << "    for (int h = 0; h < count; ++h) hypotheses[h][i] = centres[h];\n"
+    << "  }\n"
+    << "  return Status::kOk;\n"
+    << "}\n\n";
+}
+
+// <name>_predict of a goal-conditioned model: the deployable predict over the C structs.
+void deployable_c_predict(const Emission& e, std::ostringstream& c) {
+  const std::string& cn = e.options.name;
+  c << "extern \"C\" trajmicro_status " << cn << "_predict(const " << cn << "_scene* scene, " << cn
+    << "_prediction* prediction,\n"
+    << "                                   " << cn << "_workspace* workspace) {\n"
+    << "  using namespace ::trajmicro;\n"
+    << "  using namespace " << e.ns << ";\n"
+    << "  if (scene == nullptr || prediction == nullptr || workspace == nullptr) return TRAJMICRO_INVALID_ARGUMENT;\n"
+    << "  if (!aligned(scene, alignof(" << cn << "_scene)) || !aligned(prediction, alignof(" << cn
+    << "_prediction)) ||\n"
+    << "      !aligned(workspace, kWorkspaceAlignment)) {\n"
+    << "    return TRAJMICRO_MISALIGNED_BUFFER;\n"
+    << "  }\n"
+    << "  Input cxx_scene;\n"
+    << "  copy_scene(*scene, cxx_scene);\n"
+    << "  Status status = ::" << e.ns << "::detail::check_scene(cxx_scene);\n"
+    << "  if (status != Status::kOk) return static_cast<trajmicro_status>(status);\n"
+    << "  status = ::" << e.ns
+    << "::detail::goal_hypotheses_into(cxx_scene, kPredictHypotheses, workspace->hypotheses);\n"
+    << "  if (status != Status::kOk) return static_cast<trajmicro_status>(status);\n"
+    << "  Conditions conditions;\n"
+    << "  for (int i = 0; i < cxx_scene.live_agents(); ++i) conditions.goals[i] = workspace->hypotheses[0][i];\n"
+    << "  conditions.key = SampleKey{0, 0};\n"
+    << "  conditions.forward = 0;\n"
+    << "  status = run_forward(cxx_scene, conditions, prediction->head, workspace->arena);\n"
+    << "  if (status == Status::kOk) {\n"
+    << "    prediction->num_agents = cxx_scene.num_agents;\n"
+    << "    prediction->num_samples = 0;\n"
+    << "  }\n"
+    << "  return static_cast<trajmicro_status>(status);\n"
+    << "}\n";
+}
+
 // The C entry points <name>_predict and <name>_sample over the C structs: the scene copied into the
 // C++ type, then run_forward or the sampler.
 void c_entry_points(const Emission& e, std::ostringstream& c) {
@@ -496,8 +738,9 @@ void c_entry_points(const Emission& e, std::ostringstream& c) {
     << "StepGaussian (&head)[kPredLen][kMaxAgents],\n"
     << "                            Workspace& workspace) {\n"
     << "  return run_forward(scene, " << (conditioned ? "conditions, " : "") << "head, workspace.arena);\n"
-    << "}\n\n"
-    << "}  // namespace " << e.ns << "\n\n"
+    << "}\n\n";
+  if (conditioned) goal_retrieval_definitions(c);
+  c << "}  // namespace " << e.ns << "\n\n"
     << "extern \"C\" trajmicro_status " << options.name << "_" << predict_name(e) << "(const " << options.name
     << "_scene* scene,\n";
   if (conditioned) c << "                                   const " << options.name << "_conditions* conditions,\n";
@@ -532,17 +775,32 @@ void c_entry_points(const Emission& e, std::ostringstream& c) {
     << "extern \"C\" trajmicro_status " << options.name << "_sample(const " << options.name << "_scene* scene,\n"
     << "                                  " << options.name
     << "_prediction* prediction, int num_samples, uint64_t seed,\n"
-    << "                                  uint32_t window) {\n"
+    << "                                  uint32_t window, " << options.name << "_workspace* workspace) {\n"
     << "  using namespace ::trajmicro;\n"
     << "  using namespace " << e.ns << ";\n"
-    << "  if (scene == nullptr || prediction == nullptr) return TRAJMICRO_INVALID_ARGUMENT;\n"
+    << "  if (scene == nullptr || prediction == nullptr || workspace == nullptr) return TRAJMICRO_INVALID_ARGUMENT;\n"
     << "  if (!aligned(scene, alignof(" << options.name << "_scene)) || !aligned(prediction, alignof(" << options.name
-    << "_prediction))) {\n"
+    << "_prediction)) ||\n"
+    << "      !aligned(workspace, kWorkspaceAlignment)) {\n"
     << "    return TRAJMICRO_MISALIGNED_BUFFER;\n"
     << "  }\n"
     << "  Input cxx_scene;\n"
-    << "  copy_scene(*scene, cxx_scene);\n"
-    << "  const Status checked = ::" << e.ns << "::detail::check_scene(cxx_scene);\n"
+    << "  copy_scene(*scene, cxx_scene);\n";
+  if (conditioned) {
+    c << "  Conditions cxx_conditions;\n"
+      << "  const Status status = ::" << e.ns << "::detail::sample_hypotheses(\n"
+      << "      cxx_scene, prediction->head, prediction->samples, num_samples, SampleKey{seed, window},\n"
+      << "      workspace->hypotheses, cxx_conditions, workspace->head, workspace->arena);\n"
+      << "  if (status == Status::kOk) {\n"
+      << "    prediction->num_agents = cxx_scene.num_agents;\n"
+      << "    prediction->num_samples = num_samples;\n"
+      << "  }\n"
+      << "  return static_cast<trajmicro_status>(status);\n"
+      << "}\n\n";
+    deployable_c_predict(e, c);
+    return;
+  }
+  c << "  const Status checked = ::" << e.ns << "::detail::check_scene(cxx_scene);\n"
     << "  if (checked != Status::kOk) return static_cast<trajmicro_status>(checked);\n"
     << "  const Status status = sample_futures_into(cxx_scene, prediction->head, prediction->num_agents, "
        "prediction->samples,\n"
@@ -569,6 +827,7 @@ std::string source_text(const Emission& e) {
     << "namespace {\n\n"
     << "namespace k = ::trajmicro::kernels::" << options.kernels << ";\n\n";
   weight_arrays(e, c);
+  if (model.facts.conditioned) goal_database_arrays(e, c);
   forward_function(e, c);
   c_entry_points(e, c);
   return c.str();
@@ -598,6 +857,7 @@ std::string c_header_text(const Emission& e) {
      << "#endif\n\n"
      << "#define " << upper << "_MAX_AGENTS " << options.max_agents << "\n"
      << "#define " << upper << "_MAX_SAMPLES " << options.c_max_samples << "\n"
+     << (facts.conditioned ? "#define " + upper + "_MAX_HYPOTHESES " + std::to_string(goals::kMaxCentres) + "\n" : "")
      << "#define " << upper << "_ARENA_FLOATS " << plan.arena_floats << "\n"
      << "#define " << upper << "_CLASS_FEATURES " << (facts.class_features ? 1 : 0) << "\n"
      << "/* Scene coordinates are model units: source units divided by this (10 for SDD pixels). */\n"
@@ -627,8 +887,13 @@ std::string c_header_text(const Emission& e) {
      << " * and the prediction at a multiple of 4: " << cn << "_predict and " << cn << "_sample refuse other\n"
      << " * addresses with TRAJMICRO_MISALIGNED_BUFFER before reading anything. */\n"
      << "typedef struct " << cn << "_workspace {\n"
-     << "  TRAJMICRO_ALIGN16 float arena[" << upper << "_ARENA_FLOATS];\n"
-     << "} " << cn << "_workspace;\n\n";
+     << "  TRAJMICRO_ALIGN16 float arena[" << upper << "_ARENA_FLOATS];\n";
+  if (facts.conditioned) {
+    ch << "  /* The deployable entry points' own state: goal hypotheses, one hypothesis' head. */\n"
+       << "  trajmicro_point hypotheses[" << upper << "_MAX_HYPOTHESES][" << upper << "_MAX_AGENTS];\n"
+       << "  trajmicro_step_gaussian head[TRAJMICRO_PRED_LEN][" << upper << "_MAX_AGENTS];\n";
+  }
+  ch << "} " << cn << "_workspace;\n\n";
   if (facts.conditioned) {
     ch << "/* What the forward is conditioned on: goals[i] the displacement from agent i's last observed position\n"
        << " * to its goal (model units); seed, window and forward key the forward's own random draws (forward:\n"
@@ -655,15 +920,42 @@ std::string c_header_text(const Emission& e) {
      << (facts.conditioned ? "const " + cn + "_conditions* conditions,\n                                   " : "") << cn
      << "_prediction* prediction,\n"
      << "                                   " << cn << "_workspace* workspace);\n\n"
-     << "/* Draws num_samples (1.." << upper << "_MAX_SAMPLES) futures per agent from prediction->head (the\n"
-     << " * counter-based sampler: the same seed and window give the same bits on every target). Errors: a\n"
-     << " * null pointer, num_samples out of range or a prediction not made for this scene ->\n"
-     << " * TRAJMICRO_INVALID_ARGUMENT; a misaligned scene or prediction -> TRAJMICRO_MISALIGNED_BUFFER; an\n"
-     << " * invalid scene -> its status; a step beyond " << upper << "_MAX_STEP_DISPLACEMENT ->\n"
-     << " * TRAJMICRO_OUTSIDE_MODEL_RANGE; a non-finite head ->\n"
-     << " * TRAJMICRO_NON_FINITE_INPUT; the prediction is then untouched. */\n"
+     << (facts.conditioned
+             ? "/* The deployable protocol: every agent's goal is the centre of the largest cluster of its nearest\n"
+               " * goal-database entries; one forward (placeholder seed 0, window 0, forward 0). Errors as\n"
+               " * " +
+                   cn +
+                   "_predict_given's scene errors. */\n"
+                   "trajmicro_status " +
+                   cn + "_predict(const " + cn + "_scene* scene, " + cn +
+                   "_prediction* prediction,\n"
+                   "                                   " +
+                   cn +
+                   "_workspace* workspace);\n\n"
+                   "/* Draws num_samples (1.." +
+                   upper + "_MAX_SAMPLES, at most " + upper +
+                   "_MAX_HYPOTHESES) futures per\n"
+                   " * agent, one per goal hypothesis (a forward each, keyed by seed, window and the hypothesis'\n"
+                   " * index), and leaves hypothesis 0's head in prediction->head. Errors: a null pointer or\n"
+                   " * num_samples out of range -> TRAJMICRO_INVALID_ARGUMENT; a misaligned struct ->\n"
+                   " * TRAJMICRO_MISALIGNED_BUFFER; an invalid scene -> its status; a step beyond\n"
+                   " * " +
+                   upper +
+                   "_MAX_STEP_DISPLACEMENT -> TRAJMICRO_OUTSIDE_MODEL_RANGE; the prediction is then\n"
+                   " * untouched. */\n"
+             : "/* Draws num_samples (1.." + upper +
+                   "_MAX_SAMPLES) futures per agent from prediction->head (the\n"
+                   " * counter-based sampler: the same seed and window give the same bits on every target; the\n"
+                   " * workspace is not used). Errors: a null pointer, num_samples out of range or a prediction not\n"
+                   " * made for this scene -> TRAJMICRO_INVALID_ARGUMENT; a misaligned struct ->\n"
+                   " * TRAJMICRO_MISALIGNED_BUFFER; an invalid scene -> its status; a step beyond\n"
+                   " * " +
+                   upper +
+                   "_MAX_STEP_DISPLACEMENT -> TRAJMICRO_OUTSIDE_MODEL_RANGE; a non-finite head ->\n"
+                   " * TRAJMICRO_NON_FINITE_INPUT; the prediction is then untouched. */\n")
      << "trajmicro_status " << cn << "_sample(const " << cn << "_scene* scene, " << cn << "_prediction* prediction,\n"
-     << "                                  int num_samples, uint64_t seed, uint32_t window);\n\n"
+     << "                                  int num_samples, uint64_t seed, uint32_t window, " << cn
+     << "_workspace* workspace);\n\n"
      << "#ifdef __cplusplus\n"
      << "}\n"
      << "#endif\n\n"
@@ -683,7 +975,13 @@ std::string report_text(const Emission& e) {
     << "  weights " << e.weight_floats * sizeof(float) << " B (" << e.weight_floats << " floats)\n"
     << "  arena   " << e.plan.arena_floats * sizeof(float) << " B planned, " << plan.unshared_floats * sizeof(float)
     << " B without reuse\n"
-    << "  kernel scratch " << e.kernel_scratch << " B of stack\n"
+    << "  kernel scratch " << e.kernel_scratch << " B of stack\n";
+  if (facts.conditioned) {
+    const GoalDatabaseTables& g = e.model.goal_database;
+    r << "  goal database " << (g.features.size() + g.self_terms.size() + g.finals.size()) * sizeof(float) << " B ("
+      << g.entries() << " entries; " << g.retrieved << " retrieved, " << g.hypotheses << " hypotheses for predict)\n";
+  }
+  r << ""
     << "  largest live set at: " << plan.peak_op << "\n";
   for (const auto& t : plan.peak_tensors) r << "    " << t << " " << graph.tensor(t).floats * sizeof(float) << " B\n";
   r << "  FLOPs(n) = " << polynomial_text(e.flop_terms, false) << ":";

@@ -202,10 +202,19 @@ Status kmeans(const Point* points, int count, const KMeansOptions& options, Poin
 
 Status matching_feature(const Point* positions, int steps, Point* feature) {
   if (positions == nullptr || feature == nullptr || steps < 2 || steps > kMaxSequence) return Status::kInvalidArgument;
-  float dx[kMaxSequence] = {}, dy[kMaxSequence] = {};  // d[0] = 0
-  for (int t = 1; t < steps; ++t) {
-    dx[t] = positions[t].x - positions[t - 1].x;
-    dy[t] = positions[t].y - positions[t - 1].y;
+  Point d[kMaxSequence] = {};  // d[0] = 0
+  for (int t = 1; t < steps; ++t)
+    d[t] = Point{positions[t].x - positions[t - 1].x, positions[t].y - positions[t - 1].y};
+  return displacement_feature(d, steps, feature);
+}
+
+Status displacement_feature(const Point* displacements, int steps, Point* feature) {
+  if (displacements == nullptr || feature == nullptr || steps < 2 || steps > kMaxSequence)
+    return Status::kInvalidArgument;
+  float dx[kMaxSequence], dy[kMaxSequence];
+  for (int t = 0; t < steps; ++t) {
+    dx[t] = displacements[t].x;
+    dy[t] = displacements[t].y;
   }
   const int kept = steps < kFeatureSteps ? steps : kFeatureSteps;
   for (int t = 0; t < kept; ++t) {

@@ -248,6 +248,27 @@ TEST(GoalRetrieval, MatchingFeatureIsNumpysGradientOfTheDisplacements) {
   EXPECT_EQ(goals::matching_feature(nullptr, 8, observed), Status::kInvalidArgument);
 }
 
+// From stored displacements: the same bits as from the positions they were taken of.
+TEST(GoalRetrieval, DisplacementFeatureEqualsTheFeatureOfThePositions) {
+  Point track[20], d[20];
+  for (int t = 0; t < 20; ++t) {
+    track[t] = Point{0.37f * static_cast<float>(t * t % 7), -0.21f * static_cast<float>(t % 5)};
+    d[t] = t == 0 ? Point{0.0f, 0.0f} : Point{track[t].x - track[t - 1].x, track[t].y - track[t - 1].y};
+  }
+  for (int steps : {2, 8, 20}) {
+    Point from_positions[goals::kFeatureSteps], from_displacements[goals::kFeatureSteps];
+    ASSERT_EQ(goals::matching_feature(track, steps, from_positions), Status::kOk);
+    ASSERT_EQ(goals::displacement_feature(d, steps, from_displacements), Status::kOk);
+    for (int t = 0; t < (steps < 8 ? steps : 8); ++t) {
+      EXPECT_EQ(from_positions[t].x, from_displacements[t].x) << steps << " " << t;
+      EXPECT_EQ(from_positions[t].y, from_displacements[t].y) << steps << " " << t;
+    }
+  }
+  Point f[goals::kFeatureSteps];
+  EXPECT_EQ(goals::displacement_feature(d, 1, f), Status::kInvalidArgument);
+  EXPECT_EQ(goals::displacement_feature(nullptr, 8, f), Status::kInvalidArgument);
+}
+
 struct RandomDatabase {
   std::vector<Point> features, finals;
   std::vector<float> self_terms;

@@ -147,7 +147,7 @@ void run_model(const Scene<kCap>& scene, float max_step, Api api) {
   {
     trajmicro::test::NoAllocationScope guard;
     status = api.predict(scene, b.fast, *ws);
-    if (status == Status::kOk) sample_status = api.sample(scene, b.fast, kSamples, SampleKey{3u, 4u});
+    if (status == Status::kOk) sample_status = api.sample(scene, b.fast, kSamples, SampleKey{3u, 4u}, *ws);
     allocations = guard.allocations();
   }
   TRAJMICRO_FUZZ_CHECK(status == expected);
@@ -174,7 +174,8 @@ void run_model(const Scene<kCap>& scene, float max_step, Api api) {
     for (int i = 0; i < n; ++i)
       for (int t = 0; t < kPredLen; ++t)
         TRAJMICRO_FUZZ_CHECK(std::isfinite(b.fast.samples[k][i][t].x) && std::isfinite(b.fast.samples[k][i][t].y));
-  TRAJMICRO_FUZZ_CHECK(api.c_sample(c_scene.get(), c_prediction.get(), kSamples, 3u, 4u) == TRAJMICRO_OK);
+  TRAJMICRO_FUZZ_CHECK(api.c_sample(c_scene.get(), c_prediction.get(), kSamples, 3u, 4u, c_workspace.get()) ==
+                       TRAJMICRO_OK);
   for (int k = 0; k < kSamples; ++k) {
     TRAJMICRO_FUZZ_CHECK(std::memcmp(c_prediction->samples[k], b.fast.samples[k],
                                      sizeof(Point) * kPredLen * static_cast<std::size_t>(n)) == 0);
@@ -201,8 +202,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       Status predict(const Scene<kCap>& s, Prediction<kCap, kSamples>& p, models::ns::Workspace& w) {         \
         return models::ns::predict(s, p, w);                                                                  \
       }                                                                                                       \
-      Status sample(const Scene<kCap>& s, Prediction<kCap, kSamples>& p, int k, SampleKey key) {              \
-        return models::ns::sample(s, p, k, key);                                                              \
+      Status sample(const Scene<kCap>& s, Prediction<kCap, kSamples>& p, int k, SampleKey key,                \
+                    models::ns::Workspace& w) {                                                               \
+        return models::ns::sample(s, p, k, key, w);                                                           \
       }                                                                                                       \
       Status ref_predict(const Scene<kCap>& s, Prediction<kCap, kSamples>& p, models::ref_ns::Workspace& w) { \
         return models::ref_ns::predict(s, p, w);                                                              \
@@ -211,8 +213,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         return ns##_predict(s, p, w);                                                                         \
       }                                                                                                       \
       trajmicro_status c_sample(const ns##_scene* s, ns##_prediction* p, int k, std::uint64_t seed,           \
-                                std::uint32_t window) {                                                       \
-        return ns##_sample(s, p, k, seed, window);                                                            \
+                                std::uint32_t window, ns##_workspace* w) {                                    \
+        return ns##_sample(s, p, k, seed, window, w);                                                         \
       }                                                                                                       \
     };                                                                                                        \
     run_model<models::ns::Workspace, models::ref_ns::Workspace, ns##_scene, ns##_prediction, ns##_workspace>( \

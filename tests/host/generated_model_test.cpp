@@ -315,7 +315,8 @@ TEST(GeneratedModelCApi, SameBitsAsCxx) {
     const Scene<16> scene = test::make_pseudo_random_scene<16>(n, &state);
     test::copy_to_c_scene(scene, *c_scene);
     ASSERT_EQ(sgcn_eth_16_predict(c_scene.get(), c_prediction.get(), c_workspace.get()), TRAJMICRO_OK);
-    ASSERT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), kSamples, 5u, static_cast<std::uint32_t>(n)),
+    ASSERT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), kSamples, 5u, static_cast<std::uint32_t>(n),
+                                 c_workspace.get()),
               TRAJMICRO_OK);
     ASSERT_EQ(SgcnEth16::predict(scene, *cxx_prediction, *cxx_workspace), Status::kOk);
     ASSERT_EQ(sample_futures(scene, *cxx_prediction, kSamples, SampleKey{5u, static_cast<std::uint32_t>(n)}),
@@ -341,8 +342,9 @@ TEST(GeneratedModelCApi, BadInputIsAStatusAndLeavesThePredictionUntouched) {
   EXPECT_EQ(sgcn_eth_16_predict(nullptr, c_prediction.get(), c_workspace.get()), TRAJMICRO_INVALID_ARGUMENT);
   EXPECT_EQ(sgcn_eth_16_predict(c_scene.get(), nullptr, c_workspace.get()), TRAJMICRO_INVALID_ARGUMENT);
   EXPECT_EQ(sgcn_eth_16_predict(c_scene.get(), c_prediction.get(), nullptr), TRAJMICRO_INVALID_ARGUMENT);
-  EXPECT_EQ(sgcn_eth_16_sample(nullptr, c_prediction.get(), 20, 1u, 0u), TRAJMICRO_INVALID_ARGUMENT);
-  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), nullptr, 20, 1u, 0u), TRAJMICRO_INVALID_ARGUMENT);
+  EXPECT_EQ(sgcn_eth_16_sample(nullptr, c_prediction.get(), 20, 1u, 0u, c_workspace.get()), TRAJMICRO_INVALID_ARGUMENT);
+  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), nullptr, 20, 1u, 0u, c_workspace.get()), TRAJMICRO_INVALID_ARGUMENT);
+  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), 20, 1u, 0u, nullptr), TRAJMICRO_INVALID_ARGUMENT);
   c_scene->num_agents = 17;
   EXPECT_EQ(sgcn_eth_16_predict(c_scene.get(), c_prediction.get(), c_workspace.get()), TRAJMICRO_TOO_MANY_AGENTS);
   c_scene->num_agents = 0;
@@ -351,15 +353,19 @@ TEST(GeneratedModelCApi, BadInputIsAStatusAndLeavesThePredictionUntouched) {
   c_scene->positions[1][2].y = std::nanf("");
   EXPECT_EQ(sgcn_eth_16_predict(c_scene.get(), c_prediction.get(), c_workspace.get()), TRAJMICRO_NON_FINITE_INPUT);
   // Sampling: the invalid scene first, then a head never predicted for it (num_agents 0xabababab).
-  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), 20, 1u, 0u), TRAJMICRO_NON_FINITE_INPUT);
+  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), 20, 1u, 0u, c_workspace.get()),
+            TRAJMICRO_NON_FINITE_INPUT);
   c_scene->positions[1][2].y = 0.0f;
-  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), 20, 1u, 0u), TRAJMICRO_INVALID_ARGUMENT);
+  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), 20, 1u, 0u, c_workspace.get()),
+            TRAJMICRO_INVALID_ARGUMENT);
   EXPECT_TRUE(untouched());
   // A valid prediction, then sample counts outside [1, 20].
   ASSERT_EQ(sgcn_eth_16_predict(c_scene.get(), c_prediction.get(), c_workspace.get()), TRAJMICRO_OK);
-  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), 0, 1u, 0u), TRAJMICRO_INVALID_ARGUMENT);
-  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), SGCN_ETH_16_MAX_SAMPLES + 1, 1u, 0u),
+  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), 0, 1u, 0u, c_workspace.get()),
             TRAJMICRO_INVALID_ARGUMENT);
+  EXPECT_EQ(
+      sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), SGCN_ETH_16_MAX_SAMPLES + 1, 1u, 0u, c_workspace.get()),
+      TRAJMICRO_INVALID_ARGUMENT);
   EXPECT_EQ(c_prediction->num_samples, 0);
   EXPECT_STREQ(trajmicro_status_name(TRAJMICRO_TRACK_GAP), "track_gap");
   // (C code may pass any int; C++ may only name values within the enum's bit range.)
@@ -410,13 +416,17 @@ TEST(GeneratedModelCApi, MisalignedBuffersAreRefusedBeforeAnythingIsRead) {
         << "scene +" << off;
     EXPECT_EQ(sgcn_eth_16_predict(scene_at(0), prediction_at(off), workspace_at(0)), TRAJMICRO_MISALIGNED_BUFFER)
         << "prediction +" << off;
-    EXPECT_EQ(sgcn_eth_16_sample(scene_at(off), prediction_at(0), 20, 1u, 0u), TRAJMICRO_MISALIGNED_BUFFER);
-    EXPECT_EQ(sgcn_eth_16_sample(scene_at(0), prediction_at(off), 20, 1u, 0u), TRAJMICRO_MISALIGNED_BUFFER);
+    EXPECT_EQ(sgcn_eth_16_sample(scene_at(off), prediction_at(0), 20, 1u, 0u, workspace_at(0)),
+              TRAJMICRO_MISALIGNED_BUFFER);
+    EXPECT_EQ(sgcn_eth_16_sample(scene_at(0), prediction_at(off), 20, 1u, 0u, workspace_at(0)),
+              TRAJMICRO_MISALIGNED_BUFFER);
+    EXPECT_EQ(sgcn_eth_16_sample(scene_at(0), prediction_at(0), 20, 1u, 0u, workspace_at(off)),
+              TRAJMICRO_MISALIGNED_BUFFER);
   }
   EXPECT_TRUE(prediction_untouched());
   // The same buffers at their alignment work.
   ASSERT_EQ(sgcn_eth_16_predict(scene_at(0), prediction_at(0), workspace_at(0)), TRAJMICRO_OK);
-  EXPECT_EQ(sgcn_eth_16_sample(scene_at(0), prediction_at(0), 20, 1u, 0u), TRAJMICRO_OK);
+  EXPECT_EQ(sgcn_eth_16_sample(scene_at(0), prediction_at(0), 20, 1u, 0u, workspace_at(0)), TRAJMICRO_OK);
 }
 
 // Issue 15, item 11: at +-1e6 coordinates the forward returned OK with log sigmas near 8.7e5 and
@@ -433,7 +443,7 @@ TEST(GeneratedModel, StepsBeyondTheTrainedRangeAreRefusedByPredictAndSample) {
   std::memset(static_cast<void*>(prediction.get()), 0xab, sizeof *prediction);
   const auto before = std::make_unique<Prediction<16, 20>>(*prediction);
   EXPECT_EQ(m::predict(s, *prediction, *ws), Status::kOutsideModelRange);
-  EXPECT_EQ(m::sample(s, *prediction, 20, SampleKey{1, 0}), Status::kOutsideModelRange);
+  EXPECT_EQ(m::sample(s, *prediction, 20, SampleKey{1, 0}, *ws), Status::kOutsideModelRange);
   EXPECT_EQ(std::memcmp(prediction.get(), before.get(), sizeof *prediction), 0);
   ValidationDetail d;
   EXPECT_EQ(validate_step_range(s, m::kMaxStepDisplacement, &d), Status::kOutsideModelRange);
@@ -443,7 +453,7 @@ TEST(GeneratedModel, StepsBeyondTheTrainedRangeAreRefusedByPredictAndSample) {
   s = test::make_linear_scene<16>(3);
   for (int t = 0; t < kObsLen; ++t) s.positions[2][t] = Point{0.0f, t == 0 ? 0.0f : m::kMaxStepDisplacement};
   ASSERT_EQ(m::predict(s, *prediction, *ws), Status::kOk);
-  EXPECT_EQ(m::sample(s, *prediction, 20, SampleKey{1, 0}), Status::kOk);
+  EXPECT_EQ(m::sample(s, *prediction, 20, SampleKey{1, 0}, *ws), Status::kOk);
   s.positions[2][1].y = std::nextafter(m::kMaxStepDisplacement, 1e9f);
   EXPECT_EQ(m::predict(s, *prediction, *ws), Status::kOutsideModelRange);
   // The C entry points agree.
@@ -452,7 +462,8 @@ TEST(GeneratedModel, StepsBeyondTheTrainedRangeAreRefusedByPredictAndSample) {
   auto c_workspace = std::make_unique<sgcn_eth_16_workspace>();
   test::copy_to_c_scene(s, *c_scene);
   EXPECT_EQ(sgcn_eth_16_predict(c_scene.get(), c_prediction.get(), c_workspace.get()), TRAJMICRO_OUTSIDE_MODEL_RANGE);
-  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), 20, 1u, 0u), TRAJMICRO_OUTSIDE_MODEL_RANGE);
+  EXPECT_EQ(sgcn_eth_16_sample(c_scene.get(), c_prediction.get(), 20, 1u, 0u, c_workspace.get()),
+            TRAJMICRO_OUTSIDE_MODEL_RANGE);
   EXPECT_EQ(SGCN_ETH_16_MAX_STEP_DISPLACEMENT, m::kMaxStepDisplacement);
 }
 

@@ -138,8 +138,8 @@ std::uint32_t entry_guards(unsigned char* workspace_bytes, Predict predict, Samp
   add(predict(scene_at(0), prediction_at(0), workspace_at(4)));
   add(predict(scene_at(2), prediction_at(0), workspace_at(0)));
   add(predict(scene_at(0), prediction_at(2), workspace_at(0)));
-  add(sample(scene_at(2), prediction_at(0)));
-  add(sample(scene_at(0), prediction_at(2)));
+  add(sample(scene_at(2), prediction_at(0), workspace_at(0)));
+  add(sample(scene_at(0), prediction_at(2), workspace_at(0)));
   add(predict(scene_at(0), prediction_at(0), workspace_at(0)));  // aligned: TRAJMICRO_OK
   return h.value();
 }
@@ -149,15 +149,15 @@ std::uint32_t entry_guards(unsigned char* workspace_bytes, Predict predict, Samp
 std::uint32_t entry_guards_digest() {
   std::uint32_t first = 0;
   bool have_first = false;
-#define TRAJMICRO_TARGET_MODEL(ns, label, digest)                                                         \
-  {                                                                                                       \
-    const std::uint32_t d = entry_guards<ns##_scene, ns##_prediction, ns##_workspace>(                    \
-        reinterpret_cast<unsigned char*>(&g_##ns##_workspace),                                            \
-        [](const ns##_scene* s, ns##_prediction* p, ns##_workspace* w) { return ns##_predict(s, p, w); }, \
-        [](const ns##_scene* s, ns##_prediction* p) { return ns##_sample(s, p, 1, 1u, 0u); });            \
-    if (have_first && d != first) return 0;                                                               \
-    first = d;                                                                                            \
-    have_first = true;                                                                                    \
+#define TRAJMICRO_TARGET_MODEL(ns, label, digest)                                                                    \
+  {                                                                                                                  \
+    const std::uint32_t d = entry_guards<ns##_scene, ns##_prediction, ns##_workspace>(                               \
+        reinterpret_cast<unsigned char*>(&g_##ns##_workspace),                                                       \
+        [](const ns##_scene* s, ns##_prediction* p, ns##_workspace* w) { return ns##_predict(s, p, w); },            \
+        [](const ns##_scene* s, ns##_prediction* p, ns##_workspace* w) { return ns##_sample(s, p, 1, 1u, 0u, w); }); \
+    if (have_first && d != first) return 0;                                                                          \
+    first = d;                                                                                                       \
+    have_first = true;                                                                                               \
   }
 #include "target_models.inc"
 #undef TRAJMICRO_TARGET_MODEL

@@ -40,7 +40,7 @@ int main(void) {
   }
 
   trajmicro_status status = firmware_sgcn_predict(&scene, &prediction, &workspace);
-  if (status == TRAJMICRO_OK) status = firmware_sgcn_sample(&scene, &prediction, 20, 2026u, 0u);
+  if (status == TRAJMICRO_OK) status = firmware_sgcn_sample(&scene, &prediction, 20, 2026u, 0u, &workspace);
   if (status != TRAJMICRO_OK) {
     printf("prediction failed: %s\n", trajmicro_status_name(status));
     return 1;

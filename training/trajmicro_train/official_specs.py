@@ -86,7 +86,11 @@ def uniedge_spec_text() -> str:
         "config": {"obs_len": uniedge.OBS_LEN, "pred_len": uniedge.PRED_LEN, "patch_len": uniedge.PATCH_LEN,
                    "patch_stride": uniedge.PATCH_STRIDE, "dist_threshold": int(uniedge.DIST_THRESHOLD),
                    "width": uniedge.WIDTH, "heads": uniedge.HEADS, "ffn_width": uniedge.FFN_WIDTH,
-                   "layers": uniedge.LAYERS, "hodge_k": 1},
+                   "layers": uniedge.LAYERS, "hodge_k": 1,
+                   # The device's goal database (codegen/models/uniedge: derived from the expert set at
+                   # build time): 862 entries of 76 bytes fit 64 KiB.
+                   "goal_database": {"experts": "../../../shared/data/eth-ucy/eth/train", "entries": 862,
+                                     "retrieved": 100, "hypotheses": 20}},
         "coordinate_divisor": 1.0,
         "dataset": "data/eth-ucy/eth",
         "weights": "../../../shared/checkpoints/uniedge-eth/val_best.safetensors",

@@ -74,8 +74,7 @@ std::string quoted(std::string_view field) {
 bool is_integral(double v) { return std::nearbyint(v) == v; }
 constexpr double kMaxExactInteger = 9007199254740992.0;  // 2^53: every integer up to it is a double
 
-// numpy.round(x, 4): round-half-even of x * 10^4, divided back.
-double round4(double v) { return std::nearbyint(v * 10000.0) / 10000.0; }
+double round4(double v) { return numpy_round4(v); }
 
 constexpr const char* kClassNames[kNumAgentClasses] = {"Cart", "Skater", "Bus", "Car", "Pedestrian", "Biker"};
 
@@ -400,5 +399,7 @@ SplitData load_split(const std::filesystem::path& dir, const std::string& name, 
   }
   return split;
 }
+
+double numpy_round4(double v) { return std::nearbyint(v * 10000.0) / 10000.0; }
 
 }  // namespace trajmicro::host

@@ -65,6 +65,9 @@ inline constexpr int kMaxRetrieved = 128;      // nearest entries kept (the rele
 // outside [2, kMaxSequence] give kInvalidArgument (feature untouched); non-finite positions give a
 // non-finite feature, which nearest_entries refuses.
 Status matching_feature(const Point* positions, int steps, Point* feature);
+// The same feature from the displacements d[0 .. steps) themselves (d[0] as given: 0 for a track's
+// first step), for a goal database built from stored displacements. Errors as matching_feature.
+Status displacement_feature(const Point* displacements, int steps, Point* feature);
 
 // A goal database: per entry an 8-step matching feature, its soft-DTW self term
 // soft_dtw(feature, feature, kGoalGamma) (precomputed) and the entry's final-step displacement.

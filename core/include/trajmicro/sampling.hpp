@@ -62,10 +62,19 @@ inline bool head_entry_valid(const StepGaussian& g) {
 template <int MaxAgents, int MaxSamples>
 Status sample_futures_into(const Scene<MaxAgents>& scene, const StepGaussian (&head)[kPredLen][MaxAgents],
                            int head_agents, Point (&samples)[MaxSamples][MaxAgents][kPredLen], int num_samples,
-                           SampleKey key) {
+                           SampleKey key);
+
+// Samples first .. first + count - 1 only (each drawn with its own index k in the counter, so they
+// are the samples sample_futures_into draws at those indices): a goal-conditioned model draws each
+// hypothesis' sample from that hypothesis' head. Errors as sample_futures_into, with first >= 0 and
+// first + count <= MaxSamples.
+template <int MaxAgents, int MaxSamples>
+Status sample_futures_range(const Scene<MaxAgents>& scene, const StepGaussian (&head)[kPredLen][MaxAgents],
+                            int head_agents, Point (&samples)[MaxSamples][MaxAgents][kPredLen], int first, int count,
+                            SampleKey key) {
   const Status scene_status = validate_scene(scene);
   if (scene_status != Status::kOk) return scene_status;
-  if (num_samples < 1 || num_samples > MaxSamples) return Status::kInvalidArgument;
+  if (first < 0 || count < 1 || count > MaxSamples - first) return Status::kInvalidArgument;
   const int n = scene.live_agents();
   if (head_agents != n) return Status::kInvalidArgument;
   for (int t = 0; t < kPredLen; ++t) {
@@ -84,7 +93,7 @@ Status sample_futures_into(const Scene<MaxAgents>& scene, const StepGaussian (&h
       rho_c[t] = __builtin_sqrtf(1.0f - rho[t] * rho[t]);
     }
     const Point last = scene.positions[i][kObsLen - 1];
-    for (int k = 0; k < num_samples; ++k) {
+    for (int k = first; k < first + count; ++k) {
       float x = last.x;
       float y = last.y;
       for (int t = 0; t < kPredLen; ++t) {
@@ -103,6 +112,13 @@ Status sample_futures_into(const Scene<MaxAgents>& scene, const StepGaussian (&h
     }
   }
   return Status::kOk;
+}
+
+template <int MaxAgents, int MaxSamples>
+Status sample_futures_into(const Scene<MaxAgents>& scene, const StepGaussian (&head)[kPredLen][MaxAgents],
+                           int head_agents, Point (&samples)[MaxSamples][MaxAgents][kPredLen], int num_samples,
+                           SampleKey key) {
+  return sample_futures_range(scene, head, head_agents, samples, 0, num_samples, key);
 }
 
 // Fills prediction.samples[0..num_samples) for the scene's agents from prediction.head and sets

@@ -32,15 +32,31 @@ struct WeightTensor {
 
 // What the generated header states about the model, beyond its sizes.
 struct ModelFacts {
-  std::string model;                // the spec's "model" field, e.g. "multiclass-sgcn"
-  std::string family;               // the family's folder name, e.g. "sgcn"
-  std::string protocol;             // which evaluation protocol the forward satisfies, one line
-  std::string sampler;              // how sample() draws futures, one line
-  std::string description;          // one line for the banner, e.g. "class features, adaptive head-mean mask"
-  bool class_features = false;      // does the forward read Scene::class_ids?
-  bool conditioned = false;         // does the forward read ForwardConditions (goals, forward key)?
+  std::string model;            // the spec's "model" field, e.g. "multiclass-sgcn"
+  std::string family;           // the family's folder name, e.g. "sgcn"
+  std::string protocol;         // which evaluation protocol the forward satisfies, one line
+  std::string sampler;          // how sample() draws futures, one line
+  std::string description;      // one line for the banner, e.g. "class features, adaptive head-mean mask"
+  bool class_features = false;  // does the forward read Scene::class_ids?
+  bool conditioned = false;     // does the forward read ForwardConditions (goals, forward key)?
+  // The largest |head output| any valid input can give, proven from the weights by the family (0:
+  // none). A conditioned model's sample() relies on it (<= kMaxLogSigma) to write samples as it goes.
+  float head_bound = 0.0f;
   float coordinate_divisor = 1.0f;  // model units = source units / divisor (10 for SDD pixels)
   float max_step = 0.0f;            // the longest observed |dx|, |dy| (model units) the forward accepts
+};
+
+// The goal database of a goal-conditioned model's deployable entry points (predict and sample find
+// each agent's goals in it: core's goals::nearest_entries and goals::goal_hypotheses), emitted as
+// const tables beside the weights.
+struct GoalDatabaseTables {
+  std::vector<float> features;    // entries x goals::kFeatureSteps x 2
+  std::vector<float> self_terms;  // entries
+  std::vector<float> finals;      // entries x 2
+  int retrieved = 0;              // nearest entries clustered per agent
+  int hypotheses = 0;             // predict()'s k-means centres (its goal: the largest cluster's)
+  std::string source;             // one line for the banner: what the entries were made from
+  int entries() const { return static_cast<int>(self_terms.size()); }
 };
 
 struct BuiltModel {
@@ -49,6 +65,7 @@ struct BuiltModel {
   std::vector<WeightTensor> weights;
   ModelFacts facts;
   std::vector<std::string> includes;  // headers of the family's own kernels, for the generated source
+  GoalDatabaseTables goal_database;   // conditioned models only (then entries() > 0)
 };
 
 // One spec and its weights, read and checked by its family.

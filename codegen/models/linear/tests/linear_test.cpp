@@ -96,11 +96,12 @@ TEST_F(LinearFamily, SampleDrawsTheSamplersFutures) {
   Prediction<model::kMaxAgents, 3> got, want;
   ASSERT_EQ(model::predict(scene, got, workspace_), Status::kOk);
   want = got;
-  ASSERT_EQ(model::sample(scene, got, 3, SampleKey{11u, 2u}), Status::kOk);
+  ASSERT_EQ(model::sample(scene, got, 3, SampleKey{11u, 2u}, workspace_), Status::kOk);
   ASSERT_EQ(sample_futures(scene, want, 3, SampleKey{11u, 2u}), Status::kOk);
   EXPECT_EQ(got.num_samples, 3);
   EXPECT_EQ(std::memcmp(got.samples, want.samples, sizeof got.samples), 0);
-  EXPECT_EQ(model::sample(scene, got, 4, SampleKey{11u, 2u}), Status::kInvalidArgument);  // above MaxSamples
+  EXPECT_EQ(model::sample(scene, got, 4, SampleKey{11u, 2u}, workspace_),
+            Status::kInvalidArgument);  // above MaxSamples
   EXPECT_STREQ(model::kSampler, kSampleFuturesSampler);
   EXPECT_STREQ(model::kFamily, "linear");
 }

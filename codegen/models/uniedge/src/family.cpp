@@ -10,6 +10,10 @@
 // agent, so only one agent's 18 tokens and their attention buffers are live.
 #include "trajmicro/codegen/family.hpp"
 
+#include <algorithm>
+#include <cmath>
+
+#include "trajmicro/models/uniedge/experts.hpp"
 #include "trajmicro/models/uniedge/spec.hpp"
 #include "trajmicro/prediction.hpp"
 #include "trajmicro/sampling.hpp"
@@ -136,8 +140,8 @@ Op transformer_op(const KernelTable& k) {
 
 class UniEdgeSource : public ModelSource {
  public:
-  UniEdgeSource(host::UniEdgeSpec spec, host::UniEdgeWeights weights)
-      : spec_(std::move(spec)), weights_(std::move(weights)) {}
+  UniEdgeSource(host::UniEdgeSpec spec, host::UniEdgeWeights weights, GoalDatabaseTables goals)
+      : spec_(std::move(spec)), weights_(std::move(weights)), goals_(std::move(goals)) {}
 
   BuiltModel build(int max_agents, bool) const override {
     BuiltModel model;
@@ -152,10 +156,12 @@ class UniEdgeSource : public ModelSource {
     model.facts.sampler = kSampleFuturesSampler;
     model.facts.description = "patch graph, GATv2, folded edge branch, per-agent transformer";
     model.facts.conditioned = true;
+    model.facts.head_bound = head_bound();
     model.facts.coordinate_divisor = spec_.coordinate_divisor;
     model.facts.max_step = spec_.max_step;
     model.weights = weights();
     model.graph = graph(max_agents, model.kernels);
+    model.goal_database = goals_;
     return model;
   }
 
@@ -190,6 +196,34 @@ class UniEdgeSource : public ModelSource {
     k.add("uniedge.placeholder", {"::trajmicro::uniedge_conditioned_placeholder",
                                   {{"conditions", Param::kConditions}, {"agent", Param::kSize}, {"out", Param::kOut}},
                                   [](const CallArgs&) { return Size(0); }});
+  }
+
+  // The head is Lin(128 -> 5) of the final LayerNorm's output y = gamma * z + beta, where a
+  // normalised row z of width w (biased variance) has sum z = 0 and sum z^2 <= w. So output c is
+  // b_c + W_c . beta + a . z with a = W_c * gamma, and over every such z, |a . z| <= sqrt(w) |a - mean(a)|
+  // (Cauchy-Schwarz on the zero-sum rows). The largest bound of the five outputs, in double, with a
+  // margin of 1e-3 for the float sums: whatever the input, no head entry is larger.
+  float head_bound() const {
+    const float* w = weights_.data("output.weight");
+    const float* b = weights_.data("output.bias");
+    const float* gamma = weights_.data("encoder.norm.weight");
+    const float* beta = weights_.data("encoder.norm.bias");
+    double most = 0.0;
+    for (int c = 0; c < kStepGaussianFloats; ++c) {
+      double offset = b[c], mean = 0.0;
+      for (int k = 0; k < kW; ++k) {
+        offset += static_cast<double>(w[c * kW + k]) * beta[k];
+        mean += static_cast<double>(w[c * kW + k]) * gamma[k];
+      }
+      mean /= kW;
+      double squares = 0.0;
+      for (int k = 0; k < kW; ++k) {
+        const double centred = static_cast<double>(w[c * kW + k]) * gamma[k] - mean;
+        squares += centred * centred;
+      }
+      most = std::max(most, std::fabs(offset) + std::sqrt(static_cast<double>(kW) * squares));
+    }
+    return static_cast<float>(most * 1.001);
   }
 
   // The stored tensors the forward reads (the folded ones replaced by their two derived tensors),
@@ -239,13 +273,43 @@ class UniEdgeSource : public ModelSource {
 
   host::UniEdgeSpec spec_;
   host::UniEdgeWeights weights_;
+  GoalDatabaseTables goals_;
 };
+
+// The deployable goal database of the spec's config.goal_database: evenly spaced entries of the
+// expert set (experts.hpp), their 8-step features, self terms and final steps.
+GoalDatabaseTables goal_database(const host::UniEdgeSpec& spec) {
+  const host::GoalDatabaseConfig& c = spec.goal_database;
+  std::vector<host::ExpertTrack> experts;
+  try {
+    experts = host::read_expert_set(c.experts);
+  } catch (const std::exception& e) {
+    throw CodegenError(std::string("the goal database's expert set: ") + e.what());
+  }
+  const auto kept = host::database_experts(experts.size(), static_cast<std::size_t>(c.entries));
+  if (kept.size() < static_cast<std::size_t>(c.retrieved)) {
+    throw CodegenError("the expert set has " + std::to_string(experts.size()) + " trajectories, fewer than the " +
+                       std::to_string(c.retrieved) + " retrieved");
+  }
+  const host::GoalTables t = host::goal_tables(experts, kept, host::GoalProtocol::kDeployable);
+  GoalDatabaseTables out;
+  for (const Point& f : t.features) out.features.insert(out.features.end(), {f.x, f.y});
+  out.self_terms = t.self_terms;
+  for (const Point& f : t.finals) out.finals.insert(out.finals.end(), {f.x, f.y});
+  out.retrieved = c.retrieved;
+  out.hypotheses = c.hypotheses;
+  out.source = std::to_string(t.entries()) + " of the " + std::to_string(experts.size()) +
+               " expert trajectories (evenly spaced) of " + c.experts.filename().string() + "/ of " +
+               c.experts.parent_path().filename().string() + ", 8-step features";
+  return out;
+}
 
 std::unique_ptr<ModelSource> load_uniedge(const std::filesystem::path& spec_path,
                                           const std::filesystem::path& weights_path) {
   host::UniEdgeSpec spec = host::UniEdgeSpec::load(spec_path);
   host::UniEdgeWeights weights = host::load_uniedge_weights(spec, host::SafetensorsFile::load(weights_path));
-  return std::make_unique<UniEdgeSource>(std::move(spec), std::move(weights));
+  GoalDatabaseTables goals = goal_database(spec);
+  return std::make_unique<UniEdgeSource>(std::move(spec), std::move(weights), std::move(goals));
 }
 
 }  // namespace

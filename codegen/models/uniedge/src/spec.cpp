@@ -1,6 +1,9 @@
 #include "trajmicro/models/uniedge/spec.hpp"
 
+#include <algorithm>
 #include <cmath>
+
+#include "trajmicro/goals.hpp"
 
 #include "trajmicro/prediction.hpp"
 
@@ -73,6 +76,24 @@ UniEdgeSpec UniEdgeSpec::load(const std::filesystem::path& path) {
     }
   }
   if (spec.config_int("dist_threshold") != 2) spec.fail("config.dist_threshold must be 2 (metres, as released)");
+  const nlohmann::json& db = spec.config.contains("goal_database") ? spec.config["goal_database"] : nlohmann::json();
+  if (!db.is_object() || !db.contains("experts") || !db["experts"].is_string()) {
+    spec.fail("config.goal_database needs a string 'experts' (the training track folder)");
+  }
+  spec.goal_database.experts = spec.path.parent_path() / db["experts"].get<std::string>();
+  const auto count = [&](const char* key, int low, int high) {
+    if (!db.contains(key) || !db[key].is_number_integer())
+      spec.fail(std::string("config.goal_database.") + key + " must be an integer");
+    const auto v = db[key].get<long long>();
+    if (v < low || v > high) {
+      spec.fail(std::string("config.goal_database.") + key + " must be in [" + std::to_string(low) + ", " +
+                std::to_string(high) + "]");
+    }
+    return static_cast<int>(v);
+  };
+  spec.goal_database.retrieved = count("retrieved", 1, goals::kMaxRetrieved);
+  spec.goal_database.entries = count("entries", spec.goal_database.retrieved, 1 << 20);
+  spec.goal_database.hypotheses = count("hypotheses", 1, std::min(goals::kMaxCentres, spec.goal_database.retrieved));
   spec.expect_tensors(uniedge_parameters());
   return spec;
 }

@@ -3,6 +3,8 @@
 // issue 16 (an agent with no edges, every node within 2 m of every other, coincident agents, a full
 // scene) and on the golden ETH windows; the same scene gives the same bits at every capacity; no
 // heap; bad conditions are refused with the prediction untouched; the C entry point is the C++ one.
+// The deployable entry points: the generated goal database is the host's derivation, predict is
+// the forward with the largest cluster's goals, sample one forward and one draw per hypothesis.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -11,6 +13,8 @@
 #include "support/alloc_guard.hpp"
 #include "support/golden.hpp"
 #include "support/scene_builders.hpp"
+#include "trajmicro/goals.hpp"
+#include "trajmicro/models/uniedge/experts.hpp"
 #include "trajmicro/models/uniedge/reference.hpp"
 
 #if defined(TRAJMICRO_HAVE_MODEL_uniedge_official_16) && defined(TRAJMICRO_HAVE_MODEL_uniedge_official_32) && \
@@ -281,6 +285,155 @@ TEST(GeneratedUniEdge, TheCEntryPointIsTheCxxOne) {
   EXPECT_EQ(std::memcmp(c_prediction->head, cxx->head, sizeof cxx->head), 0);
   EXPECT_EQ(uniedge_official_16_predict_given(c_scene.get(), nullptr, c_prediction.get(), c_workspace.get()),
             TRAJMICRO_INVALID_ARGUMENT);
+}
+
+// ---- The deployable protocol: goals from the generated goal database --------------------------
+
+// The host's derivation of the spec's database (experts.hpp), for the checks below.
+const host::GoalTables& host_database() {
+  static const host::GoalTables tables = [] {
+    const host::UniEdgeSpec spec =
+        host::UniEdgeSpec::load(test::source_dir() / "codegen/specs/uniedge_eth_official.json");
+    const auto experts = host::read_expert_set(spec.goal_database.experts);
+    return host::goal_tables(
+        experts, host::database_experts(experts.size(), static_cast<std::size_t>(spec.goal_database.entries)),
+        host::GoalProtocol::kDeployable);
+  }();
+  return tables;
+}
+
+// Every live agent's `count` goal hypotheses, computed here from the host tables with core's
+// retrieval, hypothesis-major.
+std::vector<std::vector<Point>> expected_hypotheses(const Scene<16>& scene, int count) {
+  namespace m = models::uniedge_official_16;
+  std::vector<std::vector<Point>> out(static_cast<std::size_t>(count), std::vector<Point>(16));
+  goals::KMeansOptions options;
+  options.centres = count;
+  options.seed = m::kGoalSeed;
+  for (int i = 0; i < scene.num_agents; ++i) {
+    Point feature[goals::kFeatureSteps], centres[goals::kMaxCentres];
+    int nearest[goals::kMaxRetrieved];
+    EXPECT_EQ(goals::matching_feature(scene.positions[i], kObsLen, feature), Status::kOk);
+    EXPECT_EQ(goals::nearest_entries(host_database().view(), feature, m::kRetrieved, nearest), Status::kOk);
+    EXPECT_EQ(goals::goal_hypotheses(host_database().view(), nearest, m::kRetrieved, options, centres, nullptr),
+              Status::kOk);
+    for (int h = 0; h < count; ++h) out[static_cast<std::size_t>(h)][static_cast<std::size_t>(i)] = centres[h];
+  }
+  return out;
+}
+
+TEST(GeneratedUniEdge, TheGoalDatabaseIsTheHostsDerivationAndFits64KiB) {
+  namespace m = models::uniedge_official_16;
+  const goals::GoalDatabase& db = m::goal_database();
+  const host::GoalTables& want = host_database();
+  ASSERT_EQ(db.entries, want.entries());
+  EXPECT_LE(m::kGoalDatabaseBytes, 64u * 1024u);
+  EXPECT_EQ(std::memcmp(db.features, want.features.data(), want.features.size() * sizeof(Point)), 0);
+  EXPECT_EQ(std::memcmp(db.self_terms, want.self_terms.data(), want.self_terms.size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(db.finals, want.finals.data(), want.finals.size() * sizeof(Point)), 0);
+  EXPECT_EQ(models::uniedge_official_64::goal_database().entries, db.entries);
+}
+
+// predict: one forward whose goals are hypothesis 0 of kPredictHypotheses, keyed (0, 0, 0).
+TEST(GeneratedUniEdge, PredictIsTheForwardWithTheLargestClustersGoals) {
+  namespace m = models::uniedge_official_16;
+  std::uint32_t state = 31;
+  auto workspace = std::make_unique<m::Workspace>();
+  auto got = std::make_unique<Prediction<16, 1>>();
+  auto want = std::make_unique<Prediction<16, 1>>();
+  for (int n : {1, 4, 16}) {
+    const Case c = random_case(n, 0.1f, &state, "predict");
+    Scene<16> scene;
+    ForwardConditions<16> conditions;
+    narrow(c, scene, conditions);
+    const auto hypotheses = expected_hypotheses(scene, m::kPredictHypotheses);
+    for (int i = 0; i < n; ++i) conditions.goals[i] = hypotheses[0][static_cast<std::size_t>(i)];
+    conditions.key = SampleKey{0, 0};
+    conditions.forward = 0;
+    ASSERT_EQ(m::predict_given(scene, conditions, *want, *workspace), Status::kOk);
+    std::size_t allocations;
+    {
+      test::NoAllocationScope guard;
+      ASSERT_EQ(m::predict(scene, *got, *workspace), Status::kOk);
+      allocations = guard.allocations();
+    }
+    EXPECT_EQ(allocations, 0u);
+    EXPECT_EQ(got->num_agents, n);
+    EXPECT_EQ(std::memcmp(got->head, want->head, sizeof got->head), 0) << "n " << n;
+  }
+}
+
+// sample: hypothesis h's forward (goals h of K, keyed (seed, window, h)) gives sample h; the head
+// left is hypothesis 0's; bad counts are refused with the prediction untouched.
+TEST(GeneratedUniEdge, SampleDrawsOneFuturePerGoalHypothesis) {
+  namespace m = models::uniedge_official_16;
+  constexpr int kK = 6;
+  std::uint32_t state = 41;
+  const Case c = random_case(5, 0.1f, &state, "sample");
+  Scene<16> scene;
+  ForwardConditions<16> conditions;
+  narrow(c, scene, conditions);
+  const SampleKey key{99u, 7u};
+  auto workspace = std::make_unique<m::Workspace>();
+  auto got = std::make_unique<Prediction<16, 20>>();
+  std::size_t allocations;
+  {
+    test::NoAllocationScope guard;
+    ASSERT_EQ(m::sample(scene, *got, kK, key, *workspace), Status::kOk);
+    allocations = guard.allocations();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(got->num_samples, kK);
+  EXPECT_EQ(got->num_agents, 5);
+  const auto hypotheses = expected_hypotheses(scene, kK);
+  auto one = std::make_unique<Prediction<16, 20>>();
+  for (int h = kK - 1; h >= 0; --h) {
+    for (int i = 0; i < 5; ++i)
+      conditions.goals[i] = hypotheses[static_cast<std::size_t>(h)][static_cast<std::size_t>(i)];
+    conditions.key = key;
+    conditions.forward = static_cast<std::uint32_t>(h);
+    ASSERT_EQ(m::predict_given(scene, conditions, *one, *workspace), Status::kOk);
+    ASSERT_EQ(sample_futures_range(scene, one->head, 5, one->samples, h, 1, key), Status::kOk);
+    EXPECT_EQ(std::memcmp(got->samples[h], one->samples[h], sizeof got->samples[h]), 0) << "hypothesis " << h;
+  }
+  EXPECT_EQ(std::memcmp(got->head, one->head, sizeof got->head), 0);  // hypothesis 0's, run last here too
+  // The hypotheses differ, so the samples do.
+  EXPECT_NE(std::memcmp(got->samples[0], got->samples[1], sizeof got->samples[0]), 0);
+  const auto before = std::make_unique<Prediction<16, 20>>(*got);
+  EXPECT_EQ(m::sample(scene, *got, 0, key, *workspace), Status::kInvalidArgument);
+  EXPECT_EQ(m::sample(scene, *got, 21, key, *workspace), Status::kInvalidArgument);  // above MaxSamples
+  auto wide = std::make_unique<Prediction<16, 40>>();
+  EXPECT_EQ(m::sample(scene, *wide, m::kMaxHypotheses + 1, key, *workspace), Status::kInvalidArgument);
+  Scene<16> bad = scene;
+  bad.positions[2][3].x = __builtin_nanf("");
+  EXPECT_EQ(m::sample(bad, *got, kK, key, *workspace), Status::kNonFiniteInput);
+  EXPECT_EQ(std::memcmp(got.get(), before.get(), sizeof *got), 0);
+}
+
+TEST(GeneratedUniEdge, TheDeployableCEntryPointsAreTheCxxOnes) {
+  namespace m = models::uniedge_official_16;
+  std::uint32_t state = 53;
+  const Case c = random_case(7, 0.1f, &state, "C API deployable");
+  Scene<16> scene;
+  ForwardConditions<16> conditions;
+  narrow(c, scene, conditions);
+  auto workspace = std::make_unique<m::Workspace>();
+  auto cxx = std::make_unique<Prediction<16, 20>>();
+  auto c_scene = std::make_unique<uniedge_official_16_scene>();
+  auto c_prediction = std::make_unique<uniedge_official_16_prediction>();
+  auto c_workspace = std::make_unique<uniedge_official_16_workspace>();
+  test::copy_to_c_scene(scene, *c_scene);
+  ASSERT_EQ(m::predict(scene, *cxx, *workspace), Status::kOk);
+  ASSERT_EQ(uniedge_official_16_predict(c_scene.get(), c_prediction.get(), c_workspace.get()), TRAJMICRO_OK);
+  EXPECT_EQ(std::memcmp(c_prediction->head, cxx->head, sizeof cxx->head), 0);
+  ASSERT_EQ(m::sample(scene, *cxx, 20, SampleKey{3u, 4u}, *workspace), Status::kOk);
+  ASSERT_EQ(uniedge_official_16_sample(c_scene.get(), c_prediction.get(), 20, 3u, 4u, c_workspace.get()), TRAJMICRO_OK);
+  EXPECT_EQ(c_prediction->num_samples, 20);
+  EXPECT_EQ(std::memcmp(c_prediction->samples, cxx->samples, sizeof cxx->samples), 0);
+  EXPECT_EQ(std::memcmp(c_prediction->head, cxx->head, sizeof cxx->head), 0);
+  EXPECT_EQ(uniedge_official_16_sample(c_scene.get(), c_prediction.get(), 20, 3u, 4u, nullptr),
+            TRAJMICRO_INVALID_ARGUMENT);
+  EXPECT_EQ(uniedge_official_16_predict(c_scene.get(), nullptr, c_workspace.get()), TRAJMICRO_INVALID_ARGUMENT);
 }
 
 #else

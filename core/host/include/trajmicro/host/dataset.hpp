@@ -69,6 +69,9 @@ ReadResult read_track_file(const std::filesystem::path& path, DatasetFormat form
 ReadResult parse_track_text(std::string_view text, const std::string& file_label, DatasetFormat format,
                             MalformedPolicy policy);
 
+// numpy.round(x, 4): round-half-even of x * 10^4, divided back (the loaders' rounding).
+double numpy_round4(double v);
+
 struct Point2d {
   double x;
   double y;

@@ -28,9 +28,20 @@ inline constexpr int kUniEdgeLayers = 2;
 // the released multiply).
 inline constexpr float kUniEdgeScoreDivisor = 5.65685424949238019520f;
 
+// config.goal_database: the device's goal database, derived at build time from the expert set of
+// the split's training files (experts.hpp).
+struct GoalDatabaseConfig {
+  std::filesystem::path experts;  // the training track files, resolved against the spec's folder
+  int entries = 0;                // entries kept (database_experts), >= retrieved
+  int retrieved = 0;              // nearest entries clustered per agent, 1 .. goals::kMaxRetrieved
+  int hypotheses = 0;             // k-means centres of predict(), 1 .. min(goals::kMaxCentres, retrieved)
+};
+
 struct UniEdgeSpec : ModelSpec {
+  GoalDatabaseConfig goal_database;
   // Reads and validates ("model" is uniedge, the config is the one architecture, the tensors are
-  // uniedge_parameters()); throws SpecError naming the file and the field.
+  // uniedge_parameters(), the goal database's sizes in range); throws SpecError naming the file
+  // and the field.
   static UniEdgeSpec load(const std::filesystem::path& path);
 };
 
