@@ -1,4 +1,5 @@
-# trajmicro_model_family(<family> MODELS <spec model>... [RUNTIME <dir>] [HOST_SOURCES <src>...] [CODEGEN_SOURCES <src>...]
+# trajmicro_model_family(<family> MODELS <spec model>... [CONDITIONED] [RUNTIME <dir>] [HOST_SOURCES <src>...]
+#                        [CODEGEN_SOURCES <src>...]
 #                        [TESTS <src>...] [MODEL_TESTS <src>...]
 #                        [TEST_MODELS <target> <spec> <max agents> [<target> <spec> <max agents> ...]])
 #
@@ -6,6 +7,8 @@
 # with no edit elsewhere (docs/architecture.md):
 #   MODELS           the spec "model" values the family reads (the model registry, cmake/models.cmake,
 #                    maps each spec to its family by them);
+#   CONDITIONED      its forward is goal-conditioned (ModelFacts::conditioned: predict_given and the
+#                    published protocol's goals; the tool builds its published predictor);
 #   RUNTIME          firmware-safe headers the generated code includes (C++17, no heap): on
 #                    trajmicro::core's include path and installed with it;
 #   HOST_SOURCES     the family's spec reader and float reference: library trajmicro_<family>_host
@@ -19,13 +22,14 @@
 #                    under #ifdef TRAJMICRO_HAVE_MODEL_<target>;
 #   MODEL_TESTS      GoogleTest sources that use them (added where they are generated).
 function(trajmicro_model_family family)
-  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "RUNTIME" "MODELS;HOST_SOURCES;CODEGEN_SOURCES;TESTS;MODEL_TESTS;TEST_MODELS")
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "CONDITIONED" "RUNTIME" "MODELS;HOST_SOURCES;CODEGEN_SOURCES;TESTS;MODEL_TESTS;TEST_MODELS")
   if(NOT ARG_MODELS)
     message(FATAL_ERROR "trajmicro_model_family(${family}): MODELS names the spec models it reads")
   endif()
   foreach(model ${ARG_MODELS})
     set_property(GLOBAL PROPERTY TRAJMICRO_FAMILY_OF_${model} ${family})
   endforeach()
+  set_property(GLOBAL PROPERTY TRAJMICRO_FAMILY_${family}_CONDITIONED ${ARG_CONDITIONED})
   if(ARG_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "trajmicro_model_family(${family}): unknown arguments ${ARG_UNPARSED_ARGUMENTS}")
   endif()

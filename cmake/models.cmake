@@ -87,6 +87,9 @@ endfunction()
 trajmicro_register_model(mcsgcn_sdd_official SPEC ${PROJECT_SOURCE_DIR}/codegen/specs/mcsgcn_sdd_official.json
                          CLI_NAME mcsgcn-sdd-official KIND official SPLIT sdd
                          SOURCE "codegen/specs/mcsgcn_sdd_official.json + the authors' SDD checkpoint")
+trajmicro_register_model(uniedge_eth_official SPEC ${PROJECT_SOURCE_DIR}/codegen/specs/uniedge_eth_official.json
+                         CLI_NAME uniedge-eth-official KIND official SPLIT eth
+                         SOURCE "codegen/specs/uniedge_eth_official.json + the UniEdge authors' ETH checkpoint")
 foreach(split eth hotel univ zara1 zara2)
   trajmicro_register_model(sgcn_${split}_official SPEC ${PROJECT_SOURCE_DIR}/codegen/specs/sgcn_${split}_official.json
                            CLI_NAME sgcn-official KIND official SPLIT ${split}

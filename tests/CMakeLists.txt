@@ -130,6 +130,16 @@ if(TARGET trajmicro-codegen)
   # `trajmicro eval` through the generated code on the ETH test split (70 windows, under a second):
   # our SGCN ETH weights reproduce PyTorch's mean-trajectory error to the printed digits (the
   # forward is bit-exact; the mean trajectory is seed free) and a best-of-20 ADE near its 0.749 m.
+  # UniEdge's deployable protocol through the generated code (goal database, one forward per
+  # hypothesis), end to end on the ETH test split: every window evaluated, none refused.
+  trajmicro_model_field(uniedge_spec uniedge_eth_official SPEC)
+  if(uniedge_spec AND EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/eth-ucy/eth/test)
+    add_test(NAME cli.eval_generated_uniedge_deployable
+             COMMAND trajmicro eval --model uniedge-eth-official --data ${PROJECT_SOURCE_DIR}/../shared/data/eth-ucy
+                     --split eth --goals 5 --json)
+    set_tests_properties(cli.eval_generated_uniedge_deployable PROPERTIES
+      PASS_REGULAR_EXPRESSION "\"protocol\": \"deployable: goals from the model's goal database[^\n]*\n.*\"windows\": 70,[^}]*\"agents\": 181,[^}]*\"rejected_windows\": 0,")
+  endif()
   if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/eth-ucy/eth/test)
     add_test(NAME cli.eval_generated_sgcn_eth
              COMMAND trajmicro eval --model sgcn --data ${PROJECT_SOURCE_DIR}/../shared/data/eth-ucy --split eth --json)

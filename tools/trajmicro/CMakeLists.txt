@@ -22,9 +22,15 @@ function(trajmicro_add_eval_model target id)
   endforeach()
   trajmicro_add_registered_model(${target} ${id} 128 eval_model_headers)
   target_link_libraries(trajmicro PRIVATE ${target})
+  trajmicro_model_field(family ${id} FAMILY)
+  get_property(conditioned GLOBAL PROPERTY TRAJMICRO_FAMILY_${family}_CONDITIONED)
+  set(macro TRAJMICRO_GENERATED)
+  if(conditioned)
+    set(macro TRAJMICRO_GENERATED_CONDITIONED)
+  endif()
   set(eval_model_headers "${eval_model_headers}" PARENT_SCOPE)
   set(eval_model_entries
-      "${eval_model_entries}  list.push_back(TRAJMICRO_GENERATED(${target}, \"${CLI_NAME}\", \"${SPLIT}\", \"${SOURCE}\"));\n"
+      "${eval_model_entries}  list.push_back(${macro}(${target}, \"${CLI_NAME}\", \"${SPLIT}\", \"${SOURCE}\"));\n"
       PARENT_SCOPE)
 endfunction()
 if(TARGET trajmicro-codegen)

@@ -1,6 +1,10 @@
 #include "generated_models.hpp"
 
+#include <map>
 #include <memory>
+#include <mutex>
+
+#include "trajmicro/models/uniedge/experts.hpp"
 
 // One #include per model built into the tool (written by CMakeLists.txt).
 #include "eval_model_headers.inc"
@@ -11,25 +15,117 @@ namespace {
 // A generated model as a firmware-style predictor for PredictorAdapter (the one adapter every
 // model of the tool goes through). The tool generates every model at kHostMaxAgents, so the
 // harness's scene and prediction are the model's own Input and Prediction: nothing is copied.
-template <typename Workspace, Status (*Predict)(const host::HostScene&, host::HostPrediction&, Workspace&)>
+template <typename Workspace, Status (*Predict)(const host::HostScene&, host::HostPrediction&, Workspace&),
+          Status (*Sample)(const host::HostScene&, host::HostPrediction&, int, SampleKey, Workspace&)>
 class GeneratedPredictor {
  public:
   Status predict(const host::HostScene& scene, host::HostPrediction& prediction) const {
     return Predict(scene, prediction, *workspace_);
   }
+  Status sample(const host::HostScene& scene, host::HostPrediction& prediction, int num_samples, SampleKey key) const {
+    return Sample(scene, prediction, num_samples, key, *workspace_);
+  }
 
  private:
-  std::unique_ptr<Workspace> workspace_ = std::make_unique<Workspace>();  // the arena: megabytes at 128 agents
+  std::shared_ptr<Workspace> workspace_ = std::make_shared<Workspace>();  // the arena: megabytes at 128 agents
 };
 
-#define TRAJMICRO_GENERATED(ns, model_name, split_name, source_text)                                              \
-  GeneratedModel {                                                                                                \
-    model_name, split_name, models::ns::kModel, models::ns::kFamily, models::ns::kCoordinateDivisor, source_text, \
-        models::ns::kProtocol, models::ns::kSampler, [] {                                                         \
-          static_assert(models::ns::kMaxAgents == host::kHostMaxAgents, "the tool's models take host scenes");    \
-          using Model = GeneratedPredictor<models::ns::Workspace, &models::ns::predict<host::kHostMaxSamples>>;   \
-          return std::unique_ptr<host::HostPredictor>(new host::PredictorAdapter<Model>(Model()));                \
-        }                                                                                                         \
+// The published protocol's expert tables of a training folder (every expert, the 20-step feature),
+// built once per folder and shared.
+std::shared_ptr<const host::GoalTables> published_tables(const std::filesystem::path& train_dir) {
+  static std::mutex mutex;
+  static std::map<std::filesystem::path, std::shared_ptr<const host::GoalTables>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto& entry = cache[train_dir];
+  if (!entry) {
+    const auto experts = host::read_expert_set(train_dir);
+    entry = std::make_shared<const host::GoalTables>(
+        host::goal_tables(experts, host::database_experts(experts.size(), 0), host::GoalProtocol::kPublished));
+  }
+  return entry;
+}
+
+// A goal-conditioned model under the published protocol (for comparison with the paper only: it
+// reads the true future). Each agent's goal is host::published_goal of its observed and true
+// positions; one forward per window, its placeholder keyed (seed, window, 0), and K futures drawn
+// from that one head by the sampler.
+template <typename Workspace, typename Conditions, int Retrieved, int Centres,
+          Status (*PredictGiven)(const host::HostScene&, const Conditions&, host::HostPrediction&, Workspace&)>
+class PublishedPredictor {
+ public:
+  explicit PublishedPredictor(std::shared_ptr<const host::GoalTables> tables) : tables_(std::move(tables)) {}
+
+  void see_truth(const host::HostTruth& truth) { *truth_ = truth; }
+
+  // The head of the forward keyed (0, 0, 0); sample() runs the keyed one.
+  Status predict(const host::HostScene& scene, host::HostPrediction& prediction) const {
+    const Status status = goals_of(scene);
+    if (status != Status::kOk) return status;
+    conditions_->key = SampleKey{0, 0};
+    return PredictGiven(scene, *conditions_, prediction, *workspace_);
+  }
+  Status sample(const host::HostScene& scene, host::HostPrediction& prediction, int num_samples, SampleKey key) const {
+    conditions_->key = key;
+    const Status status = PredictGiven(scene, *conditions_, prediction, *workspace_);
+    if (status != Status::kOk) return status;
+    return sample_futures(scene, prediction, num_samples, key);
+  }
+
+ private:
+  Status goals_of(const host::HostScene& scene) const {
+    if (truth_->num_agents != scene.num_agents) return Status::kInvalidArgument;
+    for (int i = 0; i < scene.live_agents(); ++i) {
+      Point track[host::kSeqLen];
+      for (int t = 0; t < kObsLen; ++t) track[t] = scene.positions[i][t];
+      for (int t = 0; t < kPredLen; ++t) track[kObsLen + t] = truth_->future[i][t];
+      const Status status = host::published_goal(*tables_, track, Retrieved, Centres, &conditions_->goals[i]);
+      if (status != Status::kOk) return status;
+    }
+    conditions_->forward = 0;
+    return Status::kOk;
+  }
+
+  std::shared_ptr<const host::GoalTables> tables_;
+  std::shared_ptr<host::HostTruth> truth_ = std::make_shared<host::HostTruth>();
+  std::shared_ptr<Conditions> conditions_ = std::make_shared<Conditions>();
+  std::shared_ptr<Workspace> workspace_ = std::make_shared<Workspace>();
+};
+
+template <typename Model>
+std::unique_ptr<host::HostPredictor> adapt(Model model) {
+  return std::unique_ptr<host::HostPredictor>(new host::PredictorAdapter<Model>(std::move(model)));
+}
+
+#define TRAJMICRO_GENERATED_FIELDS(ns, model_name, split_name, source_text)                                     \
+  model_name, split_name, models::ns::kModel, models::ns::kFamily, models::ns::kCoordinateDivisor, source_text, \
+      models::ns::kProtocol, models::ns::kSampler, models::ns::kConditioned
+
+#define TRAJMICRO_DEPLOYABLE(ns)                                                                            \
+  static_assert(models::ns::kMaxAgents == host::kHostMaxAgents, "the tool's models take host scenes");      \
+  using Deployable = GeneratedPredictor<models::ns::Workspace, &models::ns::predict<host::kHostMaxSamples>, \
+                                        &models::ns::sample<host::kHostMaxSamples>>;
+
+// A model whose forward reads only the scene: both protocols are the same predictor.
+#define TRAJMICRO_GENERATED(ns, model_name, split_name, source_text)                                   \
+  GeneratedModel {                                                                                     \
+    TRAJMICRO_GENERATED_FIELDS(ns, model_name, split_name, source_text), [](const PredictorRequest&) { \
+      TRAJMICRO_DEPLOYABLE(ns)                                                                         \
+      return adapt(Deployable());                                                                      \
+    }                                                                                                  \
+  }
+
+// A goal-conditioned model: the deployable protocol runs its predict and sample; the published one
+// takes its goals from the true future.
+#define TRAJMICRO_GENERATED_CONDITIONED(ns, model_name, split_name, source_text)                                 \
+  GeneratedModel {                                                                                               \
+    TRAJMICRO_GENERATED_FIELDS(ns, model_name, split_name, source_text), [](const PredictorRequest& request) {   \
+      TRAJMICRO_DEPLOYABLE(ns)                                                                                   \
+      if (request.protocol != "published") return adapt(Deployable());                                           \
+      using Published =                                                                                          \
+          PublishedPredictor<models::ns::Workspace, models::ns::Conditions, models::ns::kRetrieved,              \
+                             models::ns::kPredictHypotheses, &models::ns::predict_given<host::kHostMaxSamples>>; \
+      return adapt(Published(published_tables(request.train_dir)));                                              \
+    }                                                                                                            \
   }
 
 std::vector<GeneratedModel> build_list() {

@@ -3,6 +3,7 @@
 // kHostMaxAgents = 128, which covers every test window of ETH/UCY (at most 57 agents) and SDD (26).
 #pragma once
 
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -11,6 +12,13 @@
 #include "trajmicro/host/evaluate.hpp"
 
 namespace trajmicro::tool {
+
+// How a predictor is asked to run: the evaluation protocol, and for a goal-conditioned model's
+// published protocol the split's training tracks (its expert set).
+struct PredictorRequest {
+  std::string protocol = "deployable";  // or "published"
+  std::filesystem::path train_dir;
+};
 
 struct GeneratedModel {
   std::string name;          // the --model value
@@ -21,7 +29,9 @@ struct GeneratedModel {
   std::string source;        // spec file and weights, for the output
   std::string protocol;      // the generated model's kProtocol
   std::string sampler;       // its kSampler
-  std::function<std::unique_ptr<host::HostPredictor>()> make;
+  bool conditioned = false;  // its kConditioned: a goal-conditioned forward (both protocols differ)
+  // Throws std::runtime_error when the request cannot be met (the published expert set unreadable).
+  std::function<std::unique_ptr<host::HostPredictor>(const PredictorRequest&)> make;
 };
 
 // Every model built into this binary (none when it was built without the code generator).

@@ -221,6 +221,10 @@ struct CommonArgs {
   bool json = false;
   bool strict = false;
   double sdd_divisor = 10.0;
+  // The evaluation protocol (every model takes it; only a goal-conditioned model's numbers differ)
+  // and the sampler ("" = the model's own).
+  std::string protocol = "deployable";
+  std::string sampler;
 };
 
 std::string available_models() {
@@ -276,8 +280,14 @@ SplitData load_part(const SplitSource& src, const char* part, const WindowOption
 // any split; its coordinate divisor must match the data's), cv, or cv-gauss (its spread fitted on
 // the split's train/ windows).
 SplitPredictor make_predictor(const std::string& model, const SplitSource& src, const WindowOptions& wopt,
-                              MalformedPolicy policy) {
+                              MalformedPolicy policy, const CommonArgs& args) {
   SplitPredictor p;
+  if (!args.sampler.empty() && args.sampler != "iid") {
+    // The released trajectory-coherent sampler (k-means of 1000 normal draws) is in the PyTorch
+    // reference only so far (issue 16).
+    p.error = "sampler '" + args.sampler + "' is not built into the C++ tool yet; it has: iid";
+    return p;
+  }
   if (model == "cv" || model == "cv-gauss") {
     p.protocol = "deployable = published: constant velocity reads only the observed tracks";
     p.sampler = kSampleFuturesSampler;
@@ -311,9 +321,20 @@ SplitPredictor make_predictor(const std::string& model, const SplitSource& src, 
     return p;
   }
   p.source = m->source;
-  p.protocol = m->protocol;
+  p.protocol = args.protocol + (m->conditioned ? (args.protocol == "published"
+                                                      ? ": each agent's goal from its true future (comparison with "
+                                                        "the paper only)"
+                                                      : ": goals from the model's goal database, one per sample")
+                                               : std::string(": ") + m->protocol);
   p.sampler = m->sampler;
-  p.predictor = m->make();
+  tool::PredictorRequest request;
+  request.protocol = args.protocol;
+  request.train_dir = src.dir / "train";
+  try {
+    p.predictor = m->make(request);
+  } catch (const std::exception& e) {
+    p.error = std::string("model '") + model + "', " + args.protocol + " protocol: " + e.what();
+  }
   return p;
 }
 
@@ -339,7 +360,7 @@ int evaluate_splits(const CommonArgs& args, const DataSelection& sel, const std:
                    src.name.c_str(), test.files.size());
       return 1;
     }
-    SplitPredictor p = make_predictor(model, src, wopt, policy);
+    SplitPredictor p = make_predictor(model, src, wopt, policy, args);
     if (!p.predictor) {
       std::fprintf(stderr, "eval: %s\n", p.error.c_str());
       return 2;
@@ -493,17 +514,20 @@ int predict_window(const char* command, const CommonArgs& args, const std::strin
                  test.windows.size(), out.src.name.c_str());
     return 2;
   }
-  out.predictor = make_predictor(model, out.src, out.wopt, policy);
+  out.predictor = make_predictor(model, out.src, out.wopt, policy, args);
   if (!out.predictor.predictor) {
     std::fprintf(stderr, "%s: %s\n", command, out.predictor.error.c_str());
     return 2;
   }
   out.window = test.windows[static_cast<std::size_t>(index)];
   out.status = window_to_scene(out.window, *out.scene, *out.truth);
-  if (out.status == Status::kOk) out.status = out.predictor.predictor->predict(*out.scene, *out.prediction);
   if (out.status == Status::kOk) {
-    out.status =
-        sample_futures(*out.scene, *out.prediction, samples, SampleKey{seed, static_cast<std::uint32_t>(index)});
+    out.predictor.predictor->see_truth(*out.truth);
+    out.status = out.predictor.predictor->predict(*out.scene, *out.prediction);
+  }
+  if (out.status == Status::kOk) {
+    out.status = out.predictor.predictor->sample(*out.scene, *out.prediction, samples,
+                                                 SampleKey{seed, static_cast<std::uint32_t>(index)});
   }
   return 0;
 }
@@ -707,7 +731,7 @@ int run_models(const std::string& root, int samples, std::uint64_t seed, bool js
     eopt.seed = seed;
     eopt.metric_scale = m.coordinate_divisor;
     eopt.progress = [&bar](std::size_t done, std::size_t total) { bar.update(done, total); };
-    auto predictor = m.make();
+    auto predictor = m.make(tool::PredictorRequest{});  // deployable
     rows.push_back(ModelRow{&m, evaluate_split(*predictor, test, eopt), m.split == "sdd" && !synthetic ? "px" : "m"});
   }
   if (json) {
@@ -865,11 +889,24 @@ int main(int argc, char** argv) {
     sub->add_option("--sdd-divisor", common.sdd_divisor, "SDD coordinate divisor (published protocol: 10)")
         ->check(CLI::PositiveNumber);
   };
+  auto add_protocol = [&](CLI::App* sub) {
+    sub->add_option("--protocol", common.protocol,
+                    "deployable (goals from the observed tracks) or published (a goal-conditioned model's goal "
+                    "from the true future, for comparison with its paper); the SGCN family reads only the "
+                    "observed tracks, so both give its same numbers")
+        ->check(CLI::IsMember({"deployable", "published"}))
+        ->capture_default_str();
+    sub->add_option("--sampler", common.sampler, "iid (per-step i.i.d. draws of the head; the default) or released")
+        ->check(CLI::IsMember({"iid", "released"}));
+  };
 
   CLI::App* eval = app.add_subcommand("eval", "evaluate a model on benchmark test splits");
   add_common(eval, true);
+  add_protocol(eval);
   eval->add_option("--model", model, "one of: " + available_models())->required();
-  eval->add_option("--samples", samples, "K futures per agent")->capture_default_str();
+  eval->add_option("--samples,--goals", samples,
+                   "K futures per agent (a goal-conditioned model, deployable: K goal hypotheses, one future each)")
+      ->capture_default_str();
   eval->add_option("--seed", seed, "sampling seed (first seed with --seeds)")->capture_default_str();
   eval->add_option("--seeds", num_seeds, "evaluate seeds seed..seed+N-1, report mean and std")->capture_default_str();
   eval->add_flag("--no-progress", no_progress, "never draw the progress bar");
@@ -882,6 +919,7 @@ int main(int argc, char** argv) {
 
   CLI::App* plot = app.add_subcommand("plot", "draw one test window with a model's predicted distribution");
   add_common(plot, false);  // the numbers of a window: `predict --json`
+  add_protocol(plot);
   std::string out_path;
   long window_index = 0;
   plot->add_option("--model", model, "one of: " + available_models())->required();
@@ -892,6 +930,7 @@ int main(int argc, char** argv) {
 
   CLI::App* predict = app.add_subcommand("predict", "print a model's raw head, samples and status for one test window");
   add_common(predict, true);
+  add_protocol(predict);
   predict->add_option("--model", model, "one of: " + available_models())->required();
   predict->add_option("--window", window_index, "test window index (as `windows --dump` counts)")->required();
   predict->add_option("--samples", samples, "K futures per agent")->capture_default_str();

@@ -5,6 +5,7 @@ namespace {
 
 constexpr char kSgcnPaper[] = "SGCN paper (Shi et al., CVPR 2021), ETH/UCY";
 constexpr char kMulticlassPaper[] = "Multiclass-SGCN paper, SDD";
+constexpr char kUniEdgePaper[] = "UniEdge (the thesis), ETH/UCY, published protocol";
 
 constexpr PublishedResult kPublished[] = {
     {"sgcn", "eth", 0.63, 1.03, "m", kSgcnPaper},
@@ -14,6 +15,8 @@ constexpr PublishedResult kPublished[] = {
     {"sgcn", "zara2", 0.25, 0.45, "m", kSgcnPaper},
     {"sgcn", "avg", 0.37, 0.65, "m", kSgcnPaper},
     {"multiclass-sgcn", "sdd", 14.36, 25.99, "px", kMulticlassPaper},
+    {"uniedge", "eth", 0.36, 0.46, "m", kUniEdgePaper},
+    {"uniedge", "avg", 0.18, 0.25, "m", kUniEdgePaper},
 };
 
 }  // namespace

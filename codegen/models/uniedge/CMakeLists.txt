@@ -2,6 +2,7 @@
 # transformer, goal-conditioned (the forward reads ForwardConditions).
 trajmicro_model_family(uniedge
   MODELS uniedge
+  CONDITIONED                                     # the forward reads each agent's goal
   RUNTIME runtime                                 # nodes.hpp: motion, node features, input builders
   HOST_SOURCES src/spec.cpp src/reference.cpp src/experts.cpp  # spec, float reference, expert set
   CODEGEN_SOURCES src/family.cpp                  # the op graph

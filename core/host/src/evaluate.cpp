@@ -59,10 +59,13 @@ SplitMetrics evaluate_split(HostPredictor& predictor, const SplitData& split, co
       if (options.progress) options.progress(w + 1, total);
       continue;
     }
-    if (status == Status::kOk) status = predictor.predict(scene, buffers->prediction);
     if (status == Status::kOk) {
-      status = sample_futures(scene, buffers->prediction, options.samples,
-                              SampleKey{options.seed, static_cast<std::uint32_t>(w)});
+      predictor.see_truth(buffers->truth);
+      status = predictor.predict(scene, buffers->prediction);
+    }
+    if (status == Status::kOk) {
+      status = predictor.sample(scene, buffers->prediction, options.samples,
+                                SampleKey{options.seed, static_cast<std::uint32_t>(w)});
     }
     if (status == Status::kOk) status = mean_trajectory(scene, buffers->prediction, buffers->mean_traj);
     if (status == Status::kOk) {

@@ -122,4 +122,32 @@ GoalTables goal_tables(const std::vector<ExpertTrack>& experts, const std::vecto
   return out;
 }
 
+Status published_goal(const GoalTables& published, const Point* positions, int retrieved, int centres, Point* goal) {
+  Point feature[goals::kFeatureSteps];
+  Status status = goals::matching_feature(positions, kSeqLen, feature);
+  if (status != Status::kOk) return status;
+  std::vector<int> nearest(static_cast<std::size_t>(retrieved));
+  status = goals::nearest_entries(published.view(), feature, retrieved, nearest.data());
+  if (status != Status::kOk) return status;
+  goals::KMeansOptions options;
+  options.centres = centres;
+  Point found[goals::kMaxCentres];
+  status = goals::goal_hypotheses(published.view(), nearest.data(), retrieved, options, found, nullptr);
+  if (status != Status::kOk) return status;
+  const Point final_step{positions[kSeqLen - 1].x - positions[kSeqLen - 2].x,
+                         positions[kSeqLen - 1].y - positions[kSeqLen - 2].y};
+  int best = 0;
+  float best_distance = 0.0f;
+  for (int c = 0; c < centres; ++c) {
+    const float dx = found[c].x - final_step.x, dy = found[c].y - final_step.y;
+    const float distance = dx * dx + dy * dy;
+    if (c == 0 || distance < best_distance) {
+      best = c;
+      best_distance = distance;
+    }
+  }
+  *goal = found[best];
+  return Status::kOk;
+}
+
 }  // namespace trajmicro::host

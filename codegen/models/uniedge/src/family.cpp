@@ -153,7 +153,9 @@ class UniEdgeSource : public ModelSource {
     model.facts.protocol =
         "goal-conditioned: the caller gives each agent's goal (published: from the true future; "
         "deployable: from a goal database)";
-    model.facts.sampler = kSampleFuturesSampler;
+    model.facts.sampler =
+        "one future per goal hypothesis: per-step i.i.d. bivariate normal of that hypothesis' head, Philox4x32-10 "
+        "keyed by (seed, window, agent, step, hypothesis)";
     model.facts.description = "patch graph, GATv2, folded edge branch, per-agent transformer";
     model.facts.conditioned = true;
     model.facts.head_bound = head_bound();

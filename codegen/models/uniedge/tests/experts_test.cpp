@@ -80,5 +80,31 @@ TEST(UniEdgeExperts, TablesHoldTheFeatureTheSelfTermAndTheFinalStep) {
             host::goal_tables(experts, {2}, host::GoalProtocol::kDeployable).features[7].x);
 }
 
+// The published goal: of the k-means centres of the retrieved entries' final steps, the one nearest
+// to the agent's own true final step. Two groups of experts ending in (1, 0) and (-1, 0).
+TEST(UniEdgeExperts, ThePublishedGoalIsTheCentreNearestTheTrueFinalStep) {
+  std::vector<host::ExpertTrack> experts(40);
+  for (int e = 0; e < 40; ++e) {
+    const float end = e % 2 == 0 ? 1.0f : -1.0f;
+    for (int t = 1; t < host::kSeqLen; ++t) {
+      experts[static_cast<std::size_t>(e)][static_cast<std::size_t>(t)] =
+          Point{t == host::kSeqLen - 1 ? end : 0.1f * static_cast<float>(e % 5), 0.01f * static_cast<float>(t)};
+    }
+  }
+  const host::GoalTables tables =
+      host::goal_tables(experts, host::database_experts(experts.size(), 0), host::GoalProtocol::kPublished);
+  Point track[host::kSeqLen];
+  for (int t = 0; t < host::kSeqLen; ++t) track[t] = Point{0.1f * static_cast<float>(t), 0.0f};
+  for (const float truth : {1.0f, -1.0f}) {
+    track[host::kSeqLen - 1] = Point{track[host::kSeqLen - 2].x + truth * 0.9f, 0.0f};
+    Point goal{};
+    ASSERT_EQ(host::published_goal(tables, track, 30, 2, &goal), Status::kOk);
+    EXPECT_EQ(goal.x, truth) << "true final step " << truth;
+    EXPECT_NEAR(goal.y, 0.19f, 1e-6f);
+  }
+  Point goal{};
+  EXPECT_EQ(host::published_goal(tables, track, 41, 2, &goal), Status::kInvalidArgument);  // more than the entries
+}
+
 }  // namespace
 }  // namespace trajmicro

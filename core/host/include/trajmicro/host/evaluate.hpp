@@ -21,6 +21,7 @@
 #include "trajmicro/host/dataset.hpp"
 #include "trajmicro/metrics.hpp"
 #include "trajmicro/prediction.hpp"
+#include "trajmicro/sampling.hpp"
 #include "trajmicro/scene.hpp"
 #include "trajmicro/status.hpp"
 
@@ -40,6 +41,16 @@ class HostPredictor {
  public:
   virtual ~HostPredictor() = default;
   virtual Status predict(const HostScene& scene, HostPrediction& prediction) = 0;
+  // K futures after predict(): by default sample_futures from the head predict() wrote; a
+  // predictor with its own sampler (a goal-conditioned model: one forward per goal hypothesis)
+  // overrides it, and may leave another head (the mean trajectory is taken from it afterwards).
+  virtual Status sample(const HostScene& scene, HostPrediction& prediction, int num_samples, SampleKey key) {
+    return sample_futures(scene, prediction, num_samples, key);
+  }
+  // The published protocol of a goal-conditioned model takes each agent's goal from the true
+  // future: the harness hands every window's truth to the predictor before predict(). Predictors
+  // that read only the observed tracks ignore it.
+  virtual void see_truth(const HostTruth& /*truth*/) {}
 };
 
 template <typename Model>
@@ -48,6 +59,16 @@ class PredictorAdapter final : public HostPredictor {
   explicit PredictorAdapter(Model model) : model_(std::move(model)) {}
   Status predict(const HostScene& scene, HostPrediction& prediction) override {
     return model_.predict(scene, prediction);
+  }
+  Status sample(const HostScene& scene, HostPrediction& prediction, int num_samples, SampleKey key) override {
+    if constexpr (requires { model_.sample(scene, prediction, num_samples, key); }) {
+      return model_.sample(scene, prediction, num_samples, key);
+    } else {
+      return sample_futures(scene, prediction, num_samples, key);
+    }
+  }
+  void see_truth(const HostTruth& truth) override {
+    if constexpr (requires { model_.see_truth(truth); }) model_.see_truth(truth);
   }
 
  private:

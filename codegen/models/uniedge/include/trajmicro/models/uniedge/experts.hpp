@@ -58,4 +58,11 @@ std::vector<std::size_t> database_experts(std::size_t count, std::size_t size);
 GoalTables goal_tables(const std::vector<ExpertTrack>& experts, const std::vector<std::size_t>& kept,
                        GoalProtocol protocol);
 
+// The published protocol's goal of one agent (docs/models.md "Goals and protocols"): the matching
+// feature over its 20 positions (8 observed, then the 12 true future ones), its `retrieved` nearest
+// entries of a kPublished table, `centres` k-means centres of their final steps (seed 0), and of
+// those the one nearest to its true final step's displacement (positions[19] - positions[18]; ties
+// to the lower index). Errors as goals::nearest_entries and goals::goal_hypotheses.
+Status published_goal(const GoalTables& published, const Point* positions, int retrieved, int centres, Point* goal);
+
 }  // namespace trajmicro::host
