@@ -11,7 +11,7 @@ set_target_properties(trajmicro_core PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQ
 # The goal math keeps its tables in Eigen, which needs the hosted C++ headers (<cstdlib>, <cmath>);
 # a toolchain with only the freestanding ones (toolchains/aarch64-virt.cmake) builds core without it.
 if(NOT TRAJMICRO_FREESTANDING_CXX)
-  target_sources(trajmicro_core PRIVATE src/goals.cpp)
+  target_sources(trajmicro_core PRIVATE src/goals.cpp src/released_sampler.cpp)
   trajmicro_use_eigen(trajmicro_core)
   target_compile_definitions(trajmicro_core PUBLIC TRAJMICRO_HAVE_GOALS=1)
 endif()

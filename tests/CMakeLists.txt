@@ -10,6 +10,7 @@ add_executable(trajmicro_tests
   core/metrics_cv_test.cpp
   core/no_allocation_test.cpp
   core/goals_test.cpp
+  core/released_sampler_test.cpp
   kernels/det_math_test.cpp
   kernels/fast_kernels_test.cpp
   kernels/kernel_sweep_fast_test.cpp

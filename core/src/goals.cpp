@@ -13,10 +13,17 @@ namespace {
 
 using CostTable =
     Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxSequence + 1, kMaxSequence + 1>;
-using PointTable = Eigen::Matrix<float, Eigen::Dynamic, 2, Eigen::RowMajor, kMaxPoints, 2>;
-using CentreTable = Eigen::Matrix<float, Eigen::Dynamic, 2, Eigen::RowMajor, kMaxCentres, 2>;
 
 constexpr float kInfinity = __builtin_inff();
+
+// k-means' per-point working arrays (kmeans: on the stack, kMaxPoints each; kmeans_large: the
+// caller's KMeansLargeScratch).
+struct KMeansScratch {
+  float* nearest;
+  float* candidate_nearest;
+  float* best_nearest;
+  int* owner;
+};
 
 bool is_finite(float v) { return v - v == 0.0f; }
 
@@ -74,11 +81,11 @@ Status check_soft_dtw(const Point* a, int len_a, const Point* b, int len_b, floa
 }
 
 // Index of the centre nearest to point i (ties to the lower index).
-int nearest_centre(const PointTable& points, int i, const CentreTable& centres) {
+int nearest_centre(const Point& point, const Point* centres, int count) {
   int best = 0;
   float best_distance = kInfinity;
-  for (int c = 0; c < centres.rows(); ++c) {
-    const float d = squared_distance(points(i, 0), points(i, 1), centres(c, 0), centres(c, 1));
+  for (int c = 0; c < count; ++c) {
+    const float d = squared_distance(point.x, point.y, centres[c].x, centres[c].y);
     if (d < best_distance) {
       best_distance = d;
       best = c;
@@ -91,24 +98,23 @@ int nearest_centre(const PointTable& points, int i, const CentreTable& centres) 
 // uniform draw; for each next centre, 2 + floor(ln k) candidates drawn with probability d^2 / sum
 // of d^2 (d: the distance to the nearest chosen centre; the candidate is the first point whose
 // running sum in index order reaches the draw), and the one leaving the least total d^2 is kept
-// (the first on ties).
-void seed_centres(const PointTable& points, const KMeansOptions& options, CentreTable& centres) {
-  const int count = static_cast<int>(points.rows());
+// (the first on ties). Draws: Philox keyed by the seed, counter (centre, trial, init, 0).
+void seed_centres(const Point* points, int count, const KMeansOptions& options, int init, Point* centres,
+                  KMeansScratch& s) {
   int trials = 2;
   const int ln_thresholds[] = {3, 8, 21, 55};  // e^1..e^4 rounded up: trials = 2 + floor(ln k)
   for (int threshold : ln_thresholds) trials += options.centres >= threshold ? 1 : 0;
-  float nearest[kMaxPoints], candidate_nearest[kMaxPoints], best_nearest[kMaxPoints];
-  auto draw = [&options](int centre, int trial) {
-    return draw_block(options.seed,
-                      SampleCounter{static_cast<std::uint32_t>(centre), static_cast<std::uint32_t>(trial), 0u, 0u});
+  auto draw = [&options, init](int centre, int trial) {
+    return draw_block(options.seed, SampleCounter{static_cast<std::uint32_t>(centre), static_cast<std::uint32_t>(trial),
+                                                  static_cast<std::uint32_t>(init), 0u});
   };
   const int first =
       static_cast<int>((static_cast<std::uint64_t>(draw(0, 0).v[0] >> 8) * static_cast<std::uint64_t>(count)) >> 24);
-  centres.row(0) = points.row(first);
+  centres[0] = points[first];
   float total = 0.0f;
   for (int i = 0; i < count; ++i) {
-    nearest[i] = squared_distance(points(i, 0), points(i, 1), centres(0, 0), centres(0, 1));
-    total += nearest[i];
+    s.nearest[i] = squared_distance(points[i].x, points[i].y, centres[0].x, centres[0].y);
+    total += s.nearest[i];
   }
   for (int c = 1; c < options.centres; ++c) {
     int best = -1;
@@ -118,7 +124,7 @@ void seed_centres(const PointTable& points, const KMeansOptions& options, Centre
       int candidate = count - 1;
       float running = 0.0f;
       for (int i = 0; i < count; ++i) {
-        running += nearest[i];
+        running += s.nearest[i];
         if (running >= target) {
           candidate = i;
           break;
@@ -126,20 +132,84 @@ void seed_centres(const PointTable& points, const KMeansOptions& options, Centre
       }
       float candidate_total = 0.0f;
       for (int i = 0; i < count; ++i) {
-        const float d = squared_distance(points(i, 0), points(i, 1), points(candidate, 0), points(candidate, 1));
-        candidate_nearest[i] = d < nearest[i] ? d : nearest[i];
-        candidate_total += candidate_nearest[i];
+        const float d = squared_distance(points[i].x, points[i].y, points[candidate].x, points[candidate].y);
+        s.candidate_nearest[i] = d < s.nearest[i] ? d : s.nearest[i];
+        candidate_total += s.candidate_nearest[i];
       }
       if (candidate_total < best_total || best < 0) {
         best = candidate;
         best_total = candidate_total;
-        for (int i = 0; i < count; ++i) best_nearest[i] = candidate_nearest[i];
+        for (int i = 0; i < count; ++i) s.best_nearest[i] = s.candidate_nearest[i];
       }
     }
-    centres.row(c) = points.row(best);
-    for (int i = 0; i < count; ++i) nearest[i] = best_nearest[i];
+    centres[c] = points[best];
+    for (int i = 0; i < count; ++i) s.nearest[i] = s.best_nearest[i];
     total = best_total;
   }
+}
+
+// One k-means run (seeding `init`, then Lloyd iterations) into centres; returns its inertia, the
+// sum in index order of each point's squared distance to its nearest centre.
+float kmeans_run(const Point* points, int count, const KMeansOptions& options, int init, Point* centres,
+                 KMeansScratch& s) {
+  seed_centres(points, count, options, init, centres, s);
+  Point sums[kMaxCentres];
+  int members[kMaxCentres];
+  for (int i = 0; i < count; ++i) s.owner[i] = -1;
+  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    bool changed = false;
+    for (int i = 0; i < count; ++i) {
+      const int nearest = nearest_centre(points[i], centres, options.centres);
+      changed = changed || nearest != s.owner[i];
+      s.owner[i] = nearest;
+    }
+    if (!changed) break;
+    for (int k = 0; k < options.centres; ++k) {
+      sums[k] = Point{0.0f, 0.0f};
+      members[k] = 0;
+    }
+    for (int i = 0; i < count; ++i) {  // the sums run in index order
+      sums[s.owner[i]].x += points[i].x;
+      sums[s.owner[i]].y += points[i].y;
+      ++members[s.owner[i]];
+    }
+    for (int k = 0; k < options.centres; ++k) {
+      if (members[k] > 0) {
+        const float m = static_cast<float>(members[k]);
+        centres[k] = Point{sums[k].x / m, sums[k].y / m};
+      }
+    }
+  }
+  float inertia = 0.0f;
+  for (int i = 0; i < count; ++i) {
+    const Point& c = centres[nearest_centre(points[i], centres, options.centres)];
+    inertia += squared_distance(points[i].x, points[i].y, c.x, c.y);
+  }
+  return inertia;
+}
+
+Status kmeans_checked(const Point* points, int count, int max_points, const KMeansOptions& options, Point* centres,
+                      int* assignment, KMeansScratch& s) {
+  if (points == nullptr || centres == nullptr) return Status::kInvalidArgument;
+  if (count < 1 || count > max_points || options.centres < 1 || options.centres > kMaxCentres ||
+      options.centres > count || options.max_iterations < 1 || options.inits < 1)
+    return Status::kInvalidArgument;
+  const Status status = check_points(points, count);
+  if (status != Status::kOk) return status;
+  Point best[kMaxCentres], run[kMaxCentres];
+  float best_inertia = kInfinity;
+  for (int init = 0; init < options.inits; ++init) {
+    const float inertia = kmeans_run(points, count, options, init, run, s);
+    if (init == 0 || inertia < best_inertia) {
+      best_inertia = inertia;
+      for (int k = 0; k < options.centres; ++k) best[k] = run[k];
+    }
+  }
+  for (int k = 0; k < options.centres; ++k) centres[k] = best[k];
+  if (assignment != nullptr) {
+    for (int i = 0; i < count; ++i) assignment[i] = nearest_centre(points[i], best, options.centres);
+  }
+  return Status::kOk;
 }
 
 }  // namespace
@@ -162,42 +232,16 @@ Status soft_dtw_divergence(const Point* a, int len_a, const Point* b, int len_b,
 }
 
 Status kmeans(const Point* points, int count, const KMeansOptions& options, Point* centres, int* assignment) {
-  if (points == nullptr || centres == nullptr) return Status::kInvalidArgument;
-  if (count < 1 || count > kMaxPoints || options.centres < 1 || options.centres > kMaxCentres ||
-      options.centres > count || options.max_iterations < 1)
-    return Status::kInvalidArgument;
-  const Status status = check_points(points, count);
-  if (status != Status::kOk) return status;
+  float nearest[kMaxPoints], candidate_nearest[kMaxPoints], best_nearest[kMaxPoints];  // on the stack
+  int owner[kMaxPoints];
+  KMeansScratch s{nearest, candidate_nearest, best_nearest, owner};
+  return kmeans_checked(points, count, kMaxPoints, options, centres, assignment, s);
+}
 
-  PointTable p(count, 2);
-  for (int i = 0; i < count; ++i) p.row(i) << points[i].x, points[i].y;
-  CentreTable c(options.centres, 2), sums(options.centres, 2);
-  seed_centres(p, options, c);
-  int owner[kMaxPoints], members[kMaxCentres];
-  for (int i = 0; i < count; ++i) owner[i] = -1;
-  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
-    bool changed = false;
-    for (int i = 0; i < count; ++i) {
-      const int nearest = nearest_centre(p, i, c);
-      changed = changed || nearest != owner[i];
-      owner[i] = nearest;
-    }
-    if (!changed) break;
-    sums.setZero();
-    for (int k = 0; k < options.centres; ++k) members[k] = 0;
-    for (int i = 0; i < count; ++i) {
-      sums.row(owner[i]) += p.row(i);  // element-wise: the sums run in index order
-      ++members[owner[i]];
-    }
-    for (int k = 0; k < options.centres; ++k) {
-      if (members[k] > 0) c.row(k) = sums.row(k) / static_cast<float>(members[k]);
-    }
-  }
-  for (int k = 0; k < options.centres; ++k) centres[k] = Point{c(k, 0), c(k, 1)};
-  if (assignment != nullptr) {
-    for (int i = 0; i < count; ++i) assignment[i] = nearest_centre(p, i, c);
-  }
-  return Status::kOk;
+Status kmeans_large(const Point* points, int count, const KMeansOptions& options, Point* centres,
+                    KMeansLargeScratch& scratch) {
+  KMeansScratch s{scratch.nearest, scratch.candidate_nearest, scratch.best_nearest, scratch.owner};
+  return kmeans_checked(points, count, kMaxLargePoints, options, centres, nullptr, s);
 }
 
 Status matching_feature(const Point* positions, int steps, Point* feature) {

@@ -16,17 +16,19 @@ namespace {
 // model of the tool goes through). The tool generates every model at kHostMaxAgents, so the
 // harness's scene and prediction are the model's own Input and Prediction: nothing is copied.
 template <typename Workspace, Status (*Predict)(const host::HostScene&, host::HostPrediction&, Workspace&),
-          Status (*Sample)(const host::HostScene&, host::HostPrediction&, int, SampleKey, Workspace&)>
+          Status (*Sample)(const host::HostScene&, host::HostPrediction&, int, SampleKey, Workspace&, Sampler)>
 class GeneratedPredictor {
  public:
+  explicit GeneratedPredictor(Sampler sampler) : sampler_(sampler) {}
   Status predict(const host::HostScene& scene, host::HostPrediction& prediction) const {
     return Predict(scene, prediction, *workspace_);
   }
   Status sample(const host::HostScene& scene, host::HostPrediction& prediction, int num_samples, SampleKey key) const {
-    return Sample(scene, prediction, num_samples, key, *workspace_);
+    return Sample(scene, prediction, num_samples, key, *workspace_, sampler_);
   }
 
  private:
+  Sampler sampler_;
   std::shared_ptr<Workspace> workspace_ = std::make_shared<Workspace>();  // the arena: megabytes at 128 agents
 };
 
@@ -53,7 +55,8 @@ template <typename Workspace, typename Conditions, int Retrieved, int Centres,
           Status (*PredictGiven)(const host::HostScene&, const Conditions&, host::HostPrediction&, Workspace&)>
 class PublishedPredictor {
  public:
-  explicit PublishedPredictor(std::shared_ptr<const host::GoalTables> tables) : tables_(std::move(tables)) {}
+  PublishedPredictor(std::shared_ptr<const host::GoalTables> tables, Sampler sampler)
+      : tables_(std::move(tables)), sampler_(sampler) {}
 
   void see_truth(const host::HostTruth& truth) { *truth_ = truth; }
 
@@ -66,9 +69,17 @@ class PublishedPredictor {
   }
   Status sample(const host::HostScene& scene, host::HostPrediction& prediction, int num_samples, SampleKey key) const {
     conditions_->key = key;
-    const Status status = PredictGiven(scene, *conditions_, prediction, *workspace_);
+    Status status = PredictGiven(scene, *conditions_, prediction, *workspace_);
+    if (status != Status::kOk || sampler_ == Sampler::kIid) {
+      return status != Status::kOk ? status : sample_futures(scene, prediction, num_samples, key);
+    }
+    Point points[goals::kMaxCentres];
+    status = released_sampler_points(key, num_samples, points, *scratch_);
     if (status != Status::kOk) return status;
-    return sample_futures(scene, prediction, num_samples, key);
+    status = sample_futures_points(scene, prediction.head, prediction.num_agents, prediction.samples, 0, num_samples,
+                                   points);
+    if (status == Status::kOk) prediction.num_samples = num_samples;
+    return status;
   }
 
  private:
@@ -86,6 +97,8 @@ class PublishedPredictor {
   }
 
   std::shared_ptr<const host::GoalTables> tables_;
+  Sampler sampler_;
+  std::shared_ptr<ReleasedSamplerScratch> scratch_ = std::make_shared<ReleasedSamplerScratch>();
   std::shared_ptr<host::HostTruth> truth_ = std::make_shared<host::HostTruth>();
   std::shared_ptr<Conditions> conditions_ = std::make_shared<Conditions>();
   std::shared_ptr<Workspace> workspace_ = std::make_shared<Workspace>();
@@ -106,12 +119,12 @@ std::unique_ptr<host::HostPredictor> adapt(Model model) {
                                         &models::ns::sample<host::kHostMaxSamples>>;
 
 // A model whose forward reads only the scene: both protocols are the same predictor.
-#define TRAJMICRO_GENERATED(ns, model_name, split_name, source_text)                                   \
-  GeneratedModel {                                                                                     \
-    TRAJMICRO_GENERATED_FIELDS(ns, model_name, split_name, source_text), [](const PredictorRequest&) { \
-      TRAJMICRO_DEPLOYABLE(ns)                                                                         \
-      return adapt(Deployable());                                                                      \
-    }                                                                                                  \
+#define TRAJMICRO_GENERATED(ns, model_name, split_name, source_text)                                           \
+  GeneratedModel {                                                                                             \
+    TRAJMICRO_GENERATED_FIELDS(ns, model_name, split_name, source_text), [](const PredictorRequest& request) { \
+      TRAJMICRO_DEPLOYABLE(ns)                                                                                 \
+      return adapt(Deployable(request.sampler));                                                               \
+    }                                                                                                          \
   }
 
 // A goal-conditioned model: the deployable protocol runs its predict and sample; the published one
@@ -120,11 +133,11 @@ std::unique_ptr<host::HostPredictor> adapt(Model model) {
   GeneratedModel {                                                                                               \
     TRAJMICRO_GENERATED_FIELDS(ns, model_name, split_name, source_text), [](const PredictorRequest& request) {   \
       TRAJMICRO_DEPLOYABLE(ns)                                                                                   \
-      if (request.protocol != "published") return adapt(Deployable());                                           \
+      if (request.protocol != "published") return adapt(Deployable(request.sampler));                            \
       using Published =                                                                                          \
           PublishedPredictor<models::ns::Workspace, models::ns::Conditions, models::ns::kRetrieved,              \
                              models::ns::kPredictHypotheses, &models::ns::predict_given<host::kHostMaxSamples>>; \
-      return adapt(Published(published_tables(request.train_dir)));                                              \
+      return adapt(Published(published_tables(request.train_dir), request.sampler));                             \
     }                                                                                                            \
   }
 

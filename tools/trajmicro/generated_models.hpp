@@ -18,6 +18,7 @@ namespace trajmicro::tool {
 struct PredictorRequest {
   std::string protocol = "deployable";  // or "published"
   std::filesystem::path train_dir;
+  Sampler sampler = Sampler::kIid;  // kReleased: goal-conditioned models only
 };
 
 struct GeneratedModel {

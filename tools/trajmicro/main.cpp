@@ -27,6 +27,7 @@
 #include "trajmicro/constant_velocity.hpp"
 #include "trajmicro/host/dataset.hpp"
 #include "trajmicro/host/evaluate.hpp"
+#include "trajmicro/released_sampler.hpp"
 #include "trajmicro/sampling.hpp"
 
 namespace fs = std::filesystem;
@@ -282,13 +283,12 @@ SplitData load_part(const SplitSource& src, const char* part, const WindowOption
 SplitPredictor make_predictor(const std::string& model, const SplitSource& src, const WindowOptions& wopt,
                               MalformedPolicy policy, const CommonArgs& args) {
   SplitPredictor p;
-  if (!args.sampler.empty() && args.sampler != "iid") {
-    // The released trajectory-coherent sampler (k-means of 1000 normal draws) is in the PyTorch
-    // reference only so far (issue 16).
-    p.error = "sampler '" + args.sampler + "' is not built into the C++ tool yet; it has: iid";
-    return p;
-  }
+  const bool released = args.sampler == "released";
   if (model == "cv" || model == "cv-gauss") {
+    if (released) {
+      p.error = "model '" + model + "' samples i.i.d. per step only; the released sampler is UniEdge's";
+      return p;
+    }
     p.protocol = "deployable = published: constant velocity reads only the observed tracks";
     p.sampler = kSampleFuturesSampler;
     if (model == "cv") {
@@ -320,15 +320,20 @@ SplitPredictor make_predictor(const std::string& model, const SplitSource& src, 
     p.error = text;
     return p;
   }
+  if (released && !m->conditioned) {
+    p.error = "model '" + model + "' samples its head i.i.d. per step only; the released sampler is UniEdge's";
+    return p;
+  }
   p.source = m->source;
   p.protocol = args.protocol + (m->conditioned ? (args.protocol == "published"
                                                       ? ": each agent's goal from its true future (comparison with "
                                                         "the paper only)"
                                                       : ": goals from the model's goal database, one per sample")
                                                : std::string(": ") + m->protocol);
-  p.sampler = m->sampler;
+  p.sampler = released ? kReleasedSamplerName : m->sampler;
   tool::PredictorRequest request;
   request.protocol = args.protocol;
+  request.sampler = released ? Sampler::kReleased : Sampler::kIid;
   request.train_dir = src.dir / "train";
   try {
     p.predictor = m->make(request);

@@ -36,10 +36,14 @@ Status soft_dtw(const Point* a, int len_a, const Point* b, int len_b, float gamm
 // a == b, the matching score of goal retrieval (gamma = 2 as released).
 Status soft_dtw_divergence(const Point* a, int len_a, const Point* b, int len_b, float gamma, float* value);
 
+inline constexpr int kMaxLargePoints = 1024;  // kmeans_large inputs
+
 struct KMeansOptions {
   int centres = 20;          // 1 ..kMaxCentres, at most the number of points
   int max_iterations = 100;  // Lloyd iterations, 1 ..; stops early once no assignment changes
   std::uint64_t seed = 0;    // the k-means++ draws (Philox, rng.hpp)
+  int inits = 1;             // runs from different seedings (init r draws with counter word 2 = r);
+                             // the one of least inertia is kept (the first on ties)
 };
 
 // k-means on `count` points (1 <= count <= kMaxPoints): greedy k-means++ seeding (scikit-learn's
@@ -50,6 +54,16 @@ struct KMeansOptions {
 // place). centres: options.centres points; assignment (may be null): count indices. Outputs
 // written only on kOk.
 Status kmeans(const Point* points, int count, const KMeansOptions& options, Point* centres, int* assignment);
+
+// The same on up to kMaxLargePoints points, its per-point arrays in the caller's scratch (about 16
+// KiB: too much for every caller's stack). Inertia: the sum in index order of each point's squared
+// distance to its nearest centre.
+struct KMeansLargeScratch {
+  float nearest[kMaxLargePoints], candidate_nearest[kMaxLargePoints], best_nearest[kMaxLargePoints];
+  int owner[kMaxLargePoints];
+};
+Status kmeans_large(const Point* points, int count, const KMeansOptions& options, Point* centres,
+                    KMeansLargeScratch& scratch);
 
 // ---- Goal retrieval (UniEdge, docs/models.md "Goal retrieval as released") ------------------------
 

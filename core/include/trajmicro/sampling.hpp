@@ -25,6 +25,10 @@ namespace trajmicro {
 inline constexpr char kSampleFuturesSampler[] =
     "per-step i.i.d. bivariate normal of the head, Philox4x32-10 keyed by (seed, window, agent, step, sample)";
 
+// Which sampler a model's sample() uses: per-step i.i.d. draws of the head (every model), or
+// UniEdge's released trajectory-coherent one (released_sampler.hpp; goal-conditioned models).
+enum class Sampler : std::uint8_t { kIid = 0, kReleased = 1 };
+
 struct SampleKey {
   std::uint64_t seed = 0;
   std::uint32_t window = 0;  // index of the scene in its evaluation set (or a frame counter)

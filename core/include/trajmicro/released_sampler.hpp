@@ -1,0 +1,79 @@
+// UniEdge's released sampler, in our deterministic form (docs/models.md "Samplers"): per scene, the
+// K centres of k-means over 1000 standard-normal 2-D draws, times 0.8, shared by every agent and
+// every step; sample k = mean + chol(Sigma) r_k at each step, so each sample is one coherent shift
+// of the whole predicted trajectory. The released code draws with numpy's Mersenne Twister and
+// clusters with scikit-learn (10 inits); ours draws Philox normals keyed by (seed; window, agent
+// word 0xFFFFFFFF, kReleasedSamplerTag, draw) and clusters with goals::kmeans_large (10 inits), so
+// every target computes the same points, and they are not the released code's points.
+#pragma once
+
+#include <cstdint>
+
+#include "trajmicro/goals.hpp"
+#include "trajmicro/prediction.hpp"
+#include "trajmicro/sampling.hpp"
+#include "trajmicro/validate.hpp"
+
+namespace trajmicro {
+
+inline constexpr int kReleasedSamplerDraws = 1000;
+inline constexpr float kReleasedSamplerScale = 0.8f;
+inline constexpr int kReleasedSamplerInits = 10;
+inline constexpr int kReleasedSamplerIterations = 300;             // scikit-learn's default cap
+inline constexpr std::uint32_t kReleasedSamplerTag = 0x40000000u;  // step word: apart from samples and placeholders
+
+inline constexpr char kReleasedSamplerName[] =
+    "released (trajectory-coherent): k-means centres of 1000 Philox standard normals x 0.8, shared by all agents "
+    "and steps";
+
+struct ReleasedSamplerScratch {
+  Point draws[kReleasedSamplerDraws];
+  goals::KMeansLargeScratch kmeans;
+};
+
+// The `count` points r_0 .. r_{count-1} of one scene (1 <= count <= goals::kMaxCentres, else
+// kInvalidArgument; points written only on kOk).
+Status released_sampler_points(SampleKey key, int count, Point* points, ReleasedSamplerScratch& scratch);
+
+// Samples first .. first + count - 1 from head with the points (points[k] for sample k): per agent
+// and step, dx = mean_dx + sx r.x, dy = mean_dy + sy (rho r.x + sqrt(1 - rho^2) r.y), positions
+// accumulated from the last observed one. Errors as sample_futures_range.
+template <int MaxAgents, int MaxSamples>
+Status sample_futures_points(const Scene<MaxAgents>& scene, const StepGaussian (&head)[kPredLen][MaxAgents],
+                             int head_agents, Point (&samples)[MaxSamples][MaxAgents][kPredLen], int first, int count,
+                             const Point* points) {
+  const Status scene_status = validate_scene(scene);
+  if (scene_status != Status::kOk) return scene_status;
+  if (points == nullptr || first < 0 || count < 1 || count > MaxSamples - first) return Status::kInvalidArgument;
+  const int n = scene.live_agents();
+  if (head_agents != n) return Status::kInvalidArgument;
+  for (int t = 0; t < kPredLen; ++t) {
+    for (int i = 0; i < n; ++i) {
+      if (!detail::head_entry_valid(head[t][i])) return Status::kNonFiniteInput;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    float sx[kPredLen], sy[kPredLen], rho[kPredLen], rho_c[kPredLen];
+    for (int t = 0; t < kPredLen; ++t) {
+      const StepGaussian& g = head[t][i];
+      sx[t] = det::exp(g.log_sx);
+      sy[t] = det::exp(g.log_sy);
+      rho[t] = det::tanh(g.rho_raw);
+      rho_c[t] = __builtin_sqrtf(1.0f - rho[t] * rho[t]);
+    }
+    const Point last = scene.positions[i][kObsLen - 1];
+    for (int k = first; k < first + count; ++k) {
+      const Point r = points[k];
+      float x = last.x, y = last.y;
+      for (int t = 0; t < kPredLen; ++t) {
+        const StepGaussian& g = head[t][i];
+        x = x + (g.mean_dx + sx[t] * r.x);
+        y = y + (g.mean_dy + sy[t] * (rho[t] * r.x + rho_c[t] * r.y));
+        samples[k][i][t] = Point{x, y};
+      }
+    }
+  }
+  return Status::kOk;
+}
+
+}  // namespace trajmicro

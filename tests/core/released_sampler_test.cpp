@@ -1,0 +1,111 @@
+// The released sampler in our deterministic form (released_sampler.hpp) and k-means' inits.
+#include "trajmicro/released_sampler.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+
+#include "support/scene_builders.hpp"
+
+namespace trajmicro {
+namespace {
+
+float inertia(const Point* points, int count, const Point* centres, int k) {
+  float total = 0.0f;
+  for (int i = 0; i < count; ++i) {
+    float best = INFINITY;
+    for (int c = 0; c < k; ++c) {
+      const float dx = points[i].x - centres[c].x, dy = points[i].y - centres[c].y;
+      best = std::fmin(best, dx * dx + dy * dy);
+    }
+    total += best;
+  }
+  return total;
+}
+
+// More inits never end worse than the first alone, and one init is the plain k-means.
+TEST(KMeansInits, TheBestOfSeveralInitsIsKept) {
+  std::uint32_t state = 3;
+  Point points[300];
+  for (Point& p : points) p = Point{test::xorshift_value(&state, 2000u), test::xorshift_value(&state, 2000u)};
+  auto scratch = std::make_unique<goals::KMeansLargeScratch>();
+  goals::KMeansOptions one;
+  one.centres = 12;
+  goals::KMeansOptions ten = one;
+  ten.inits = 10;
+  Point a[goals::kMaxCentres], b[goals::kMaxCentres], c[goals::kMaxCentres];
+  ASSERT_EQ(goals::kmeans_large(points, 300, one, a, *scratch), Status::kOk);
+  ASSERT_EQ(goals::kmeans(points, 256, one, c, nullptr), Status::kOk);  // the stack variant, its limit
+  ASSERT_EQ(goals::kmeans_large(points, 300, ten, b, *scratch), Status::kOk);
+  EXPECT_LE(inertia(points, 300, b, 12), inertia(points, 300, a, 12));
+  Point d[goals::kMaxCentres];
+  ASSERT_EQ(goals::kmeans_large(points, 256, one, d, *scratch), Status::kOk);
+  EXPECT_EQ(std::memcmp(c, d, sizeof(Point) * 12), 0);  // the same algorithm and bits
+  ten.inits = 0;
+  EXPECT_EQ(goals::kmeans_large(points, 300, ten, b, *scratch), Status::kInvalidArgument);
+  EXPECT_EQ(goals::kmeans(points, 257, one, c, nullptr), Status::kInvalidArgument);
+  EXPECT_EQ(goals::kmeans_large(points, goals::kMaxLargePoints + 1, one, c, *scratch), Status::kInvalidArgument);
+}
+
+// K points of standard-normal scale (k-means centres of N(0, I) draws, x 0.8): deterministic in the
+// key, spread around the origin, different for another window.
+TEST(ReleasedSampler, PointsAreCentresOfNormalDrawsAndDependOnTheKey) {
+  auto scratch = std::make_unique<ReleasedSamplerScratch>();
+  Point p[20], q[20], r[20];
+  ASSERT_EQ(released_sampler_points(SampleKey{5, 9}, 20, p, *scratch), Status::kOk);
+  ASSERT_EQ(released_sampler_points(SampleKey{5, 9}, 20, q, *scratch), Status::kOk);
+  ASSERT_EQ(released_sampler_points(SampleKey{5, 10}, 20, r, *scratch), Status::kOk);
+  EXPECT_EQ(std::memcmp(p, q, sizeof p), 0);
+  EXPECT_NE(std::memcmp(p, r, sizeof p), 0);
+  float mx = 0.0f, my = 0.0f, spread = 0.0f;
+  for (const Point& v : p) {
+    mx += v.x / 20.0f;
+    my += v.y / 20.0f;
+    spread += (v.x * v.x + v.y * v.y) / 20.0f;
+    EXPECT_LT(std::fabs(v.x), 0.8f * 4.0f);
+  }
+  EXPECT_LT(std::fabs(mx), 0.2f);
+  EXPECT_LT(std::fabs(my), 0.2f);
+  // Mean squared radius: scikit-learn's centres of 1000 numpy normals (K = 20, 10 inits, x 0.8)
+  // give 1.52, 1.71 and 1.72 for seeds 0, 1, 2; collapsed centres would give about 0.
+  EXPECT_GT(spread, 1.0f);
+  EXPECT_LT(spread, 2.5f);
+  EXPECT_EQ(released_sampler_points(SampleKey{5, 9}, 0, p, *scratch), Status::kInvalidArgument);
+  EXPECT_EQ(released_sampler_points(SampleKey{5, 9}, goals::kMaxCentres + 1, p, *scratch), Status::kInvalidArgument);
+}
+
+// A sample is the mean trajectory shifted by chol(Sigma) r at every step: with rho = 0 and a unit
+// spread, step t moves by mean + r, so sample k's position after t + 1 steps is the mean
+// trajectory's plus (t + 1) r_k.
+TEST(ReleasedSampler, EachSampleIsOneCoherentShiftOfTheMeanTrajectory) {
+  const Scene<4> scene = test::make_linear_scene<4>(2);
+  auto prediction = std::make_unique<Prediction<4, 3>>();
+  prediction->num_agents = 2;
+  for (int t = 0; t < kPredLen; ++t) {
+    for (int i = 0; i < 2; ++i) prediction->head[t][i] = StepGaussian{0.5f, -0.25f, 0.0f, 0.0f, 0.0f};
+  }
+  const Point points[3] = {{1.0f, 0.0f}, {0.0f, 2.0f}, {-0.5f, 0.5f}};
+  ASSERT_EQ(sample_futures_points(scene, prediction->head, 2, prediction->samples, 0, 3, points), Status::kOk);
+  for (int k = 0; k < 3; ++k) {
+    for (int i = 0; i < 2; ++i) {
+      const Point last = scene.positions[i][kObsLen - 1];
+      for (int t = 0; t < kPredLen; ++t) {
+        const float steps = static_cast<float>(t + 1);
+        EXPECT_FLOAT_EQ(prediction->samples[k][i][t].x, last.x + steps * (0.5f + points[k].x));
+        EXPECT_FLOAT_EQ(prediction->samples[k][i][t].y, last.y + steps * (-0.25f + points[k].y));
+      }
+    }
+  }
+  EXPECT_EQ(sample_futures_points(scene, prediction->head, 2, prediction->samples, 1, 3, points),
+            Status::kInvalidArgument);  // past MaxSamples
+  EXPECT_EQ(sample_futures_points(scene, prediction->head, 3, prediction->samples, 0, 1, points),
+            Status::kInvalidArgument);  // a head of another scene
+  prediction->head[4][1].mean_dx = NAN;
+  EXPECT_EQ(sample_futures_points(scene, prediction->head, 2, prediction->samples, 0, 1, points),
+            Status::kNonFiniteInput);
+}
+
+}  // namespace
+}  // namespace trajmicro
