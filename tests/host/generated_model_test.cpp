@@ -467,6 +467,20 @@ TEST(GeneratedModel, StepsBeyondTheTrainedRangeAreRefusedByPredictAndSample) {
   EXPECT_EQ(SGCN_ETH_16_MAX_STEP_DISPLACEMENT, m::kMaxStepDisplacement);
 }
 
+// An SGCN-family model samples its head i.i.d. per step only: the released sampler is refused, the
+// prediction left as it was.
+TEST(GeneratedModel, TheReleasedSamplerIsRefusedByIidModels) {
+  namespace m = models::sgcn_eth_16;
+  auto ws = std::make_unique<m::Workspace>();
+  auto prediction = std::make_unique<Prediction<16, 20>>();
+  const Scene<16> s = test::make_linear_scene<16>(3);
+  ASSERT_EQ(m::predict(s, *prediction, *ws), Status::kOk);
+  const auto before = std::make_unique<Prediction<16, 20>>(*prediction);
+  EXPECT_EQ(m::sample(s, *prediction, 20, SampleKey{1, 0}, *ws, Sampler::kReleased), Status::kInvalidArgument);
+  EXPECT_EQ(std::memcmp(prediction.get(), before.get(), sizeof *prediction), 0);
+  EXPECT_EQ(m::sample(s, *prediction, 20, SampleKey{1, 0}, *ws, Sampler::kIid), Status::kOk);
+}
+
 #if defined(__SANITIZE_ADDRESS__)
 #define TRAJMICRO_SANITIZED 1
 #elif defined(__has_feature)

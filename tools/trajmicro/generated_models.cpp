@@ -3,6 +3,8 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <string>
+#include <vector>
 
 #include "trajmicro/models/uniedge/experts.hpp"
 
@@ -83,8 +85,21 @@ class PublishedPredictor {
   }
 
  private:
+  // Retrieval over the whole expert set is the slow part (one soft-DTW per expert and agent), and a
+  // window's goals do not depend on the seed: they are kept per window, keyed by the bytes of its
+  // observed and true positions.
   Status goals_of(const host::HostScene& scene) const {
     if (truth_->num_agents != scene.num_agents) return Status::kInvalidArgument;
+    const int n = scene.live_agents();
+    std::string key(reinterpret_cast<const char*>(scene.positions),
+                    sizeof(Point) * kObsLen * static_cast<std::size_t>(n));
+    key.append(reinterpret_cast<const char*>(truth_->future), sizeof(Point) * kPredLen * static_cast<std::size_t>(n));
+    auto& known = (*known_goals_)[key];
+    if (!known.empty()) {
+      for (int i = 0; i < n; ++i) conditions_->goals[i] = known[static_cast<std::size_t>(i)];
+      conditions_->forward = 0;
+      return Status::kOk;
+    }
     for (int i = 0; i < scene.live_agents(); ++i) {
       Point track[host::kSeqLen];
       for (int t = 0; t < kObsLen; ++t) track[t] = scene.positions[i][t];
@@ -92,6 +107,7 @@ class PublishedPredictor {
       const Status status = host::published_goal(*tables_, track, Retrieved, Centres, &conditions_->goals[i]);
       if (status != Status::kOk) return status;
     }
+    known.assign(conditions_->goals, conditions_->goals + n);
     conditions_->forward = 0;
     return Status::kOk;
   }
@@ -102,6 +118,8 @@ class PublishedPredictor {
   std::shared_ptr<host::HostTruth> truth_ = std::make_shared<host::HostTruth>();
   std::shared_ptr<Conditions> conditions_ = std::make_shared<Conditions>();
   std::shared_ptr<Workspace> workspace_ = std::make_shared<Workspace>();
+  std::shared_ptr<std::map<std::string, std::vector<Point>>> known_goals_ =
+      std::make_shared<std::map<std::string, std::vector<Point>>>();
 };
 
 template <typename Model>

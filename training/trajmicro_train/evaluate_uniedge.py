@@ -53,11 +53,12 @@ DATABASE_ENTRY_FLOATS = 8 * 2 + 1 + 2
 
 
 def database_subset(count: int, size: int) -> np.ndarray:
-    """Rows of the expert set kept in a database of `size` entries (0: all): a uniform draw without
-    replacement (numpy, seed 0), in expert order."""
+    """Rows of the expert set kept in a database of `size` entries (0: all): entry j is expert
+    floor(j * count / size), evenly spaced in expert order, the rule the generator's device database
+    follows (codegen/models/uniedge: database_experts)."""
     if size <= 0 or size >= count:
         return np.arange(count)
-    return np.sort(np.random.default_rng(0).choice(count, size, replace=False))
+    return np.arange(size, dtype=np.int64) * count // size
 
 
 def retrieve_goals(windows: List[tdata.Window], train_dir: str, protocol: str, k: int,

@@ -7,6 +7,7 @@
 // the forward with the largest cluster's goals, sample one forward and one draw per hypothesis.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
 #include <memory>
 
@@ -332,6 +333,12 @@ TEST(GeneratedUniEdge, TheGoalDatabaseIsTheHostsDerivationAndFits64KiB) {
   EXPECT_EQ(std::memcmp(db.self_terms, want.self_terms.data(), want.self_terms.size() * sizeof(float)), 0);
   EXPECT_EQ(std::memcmp(db.finals, want.finals.data(), want.finals.size() * sizeof(Point)), 0);
   EXPECT_EQ(models::uniedge_official_64::goal_database().entries, db.entries);
+  // The whole workspace: the arena, then the deployable entry points' own state (docs/results.md).
+  std::printf("UniEdge workspace bytes: MaxAgents 16 %zu (arena %zu), 32 %zu (arena %zu), 64 %zu (arena %zu)\n",
+              sizeof(models::uniedge_official_16::Workspace), models::uniedge_official_16::kArenaBytes,
+              sizeof(models::uniedge_official_32::Workspace), models::uniedge_official_32::kArenaBytes,
+              sizeof(models::uniedge_official_64::Workspace), models::uniedge_official_64::kArenaBytes);
+  EXPECT_LE(models::uniedge_official_32::kArenaBytes, 256u * 1024u);  // issue 16's footprint target
 }
 
 // predict: one forward whose goals are hypothesis 0 of kPredictHypotheses, keyed (0, 0, 0).
