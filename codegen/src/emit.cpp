@@ -639,6 +639,26 @@ void forward_function(const Emission& e, std::ostringstream& c) {
     << "}\n\n";
 }
 
+// The start of every C entry point: the null and alignment checks of its structs (the conditions'
+// too where it takes them), then the scene copied into the C++ type.
+void c_entry_prelude(const Emission& e, bool with_conditions, std::ostringstream& c) {
+  const std::string& cn = e.options.name;
+  c << "  using namespace ::trajmicro;\n"
+    << "  using namespace " << e.ns << ";\n"
+    << "  if (scene == nullptr || prediction == nullptr || workspace == nullptr"
+    << (with_conditions ? " || conditions == nullptr" : "") << ") {\n"
+    << "    return TRAJMICRO_INVALID_ARGUMENT;\n"
+    << "  }\n"
+    << "  if (!aligned(scene, alignof(" << cn << "_scene)) || !aligned(prediction, alignof(" << cn
+    << "_prediction)) ||\n"
+    << "      !aligned(workspace, kWorkspaceAlignment)"
+    << (with_conditions ? " || !aligned(conditions, alignof(" + cn + "_conditions))" : "") << ") {\n"
+    << "    return TRAJMICRO_MISALIGNED_BUFFER;\n"
+    << "  }\n"
+    << "  Input cxx_scene;\n"
+    << "  copy_scene(*scene, cxx_scene);\n";
+}
+
 // A goal-conditioned model's goal database as const tables (flash), in the anonymous namespace.
 void goal_database_arrays(const Emission& e, std::ostringstream& c) {
   const GoalDatabaseTables& g = e.model.goal_database;
@@ -696,18 +716,9 @@ void deployable_c_predict(const Emission& e, std::ostringstream& c) {
   const std::string& cn = e.options.name;
   c << "extern \"C\" trajmicro_status " << cn << "_predict(const " << cn << "_scene* scene, " << cn
     << "_prediction* prediction,\n"
-    << "                                   " << cn << "_workspace* workspace) {\n"
-    << "  using namespace ::trajmicro;\n"
-    << "  using namespace " << e.ns << ";\n"
-    << "  if (scene == nullptr || prediction == nullptr || workspace == nullptr) return TRAJMICRO_INVALID_ARGUMENT;\n"
-    << "  if (!aligned(scene, alignof(" << cn << "_scene)) || !aligned(prediction, alignof(" << cn
-    << "_prediction)) ||\n"
-    << "      !aligned(workspace, kWorkspaceAlignment)) {\n"
-    << "    return TRAJMICRO_MISALIGNED_BUFFER;\n"
-    << "  }\n"
-    << "  Input cxx_scene;\n"
-    << "  copy_scene(*scene, cxx_scene);\n"
-    << "  Status status = ::" << e.ns << "::detail::check_scene(cxx_scene);\n"
+    << "                                   " << cn << "_workspace* workspace) {\n";
+  c_entry_prelude(e, false, c);
+  c << "  Status status = ::" << e.ns << "::detail::check_scene(cxx_scene);\n"
     << "  if (status != Status::kOk) return static_cast<trajmicro_status>(status);\n"
     << "  status = ::" << e.ns
     << "::detail::goal_hypotheses_into(cxx_scene, kPredictHypotheses, workspace->hypotheses);\n"
@@ -765,21 +776,8 @@ void c_entry_points(const Emission& e, std::ostringstream& c) {
     << "_scene* scene,\n";
   if (conditioned) c << "                                   const " << options.name << "_conditions* conditions,\n";
   c << "                                   " << options.name << "_prediction* prediction, " << options.name
-    << "_workspace* workspace) {\n"
-    << "  using namespace ::trajmicro;\n"
-    << "  using namespace " << e.ns << ";\n"
-    << "  if (scene == nullptr || prediction == nullptr || workspace == nullptr"
-    << (conditioned ? " || conditions == nullptr" : "") << ") {\n"
-    << "    return TRAJMICRO_INVALID_ARGUMENT;\n"
-    << "  }\n"
-    << "  if (!aligned(scene, alignof(" << options.name << "_scene)) || !aligned(prediction, alignof(" << options.name
-    << "_prediction)) ||\n"
-    << "      !aligned(workspace, kWorkspaceAlignment)"
-    << (conditioned ? " || !aligned(conditions, alignof(" + options.name + "_conditions))" : "") << ") {\n"
-    << "    return TRAJMICRO_MISALIGNED_BUFFER;\n"
-    << "  }\n"
-    << "  Input cxx_scene;\n"
-    << "  copy_scene(*scene, cxx_scene);\n";
+    << "_workspace* workspace) {\n";
+  c_entry_prelude(e, conditioned, c);
   if (conditioned) {
     c << "  Conditions cxx_conditions;\n"
       << "  copy_conditions(*conditions, cxx_conditions);\n";
@@ -795,17 +793,8 @@ void c_entry_points(const Emission& e, std::ostringstream& c) {
     << "extern \"C\" trajmicro_status " << options.name << "_sample(const " << options.name << "_scene* scene,\n"
     << "                                  " << options.name
     << "_prediction* prediction, int num_samples, uint64_t seed,\n"
-    << "                                  uint32_t window, " << options.name << "_workspace* workspace) {\n"
-    << "  using namespace ::trajmicro;\n"
-    << "  using namespace " << e.ns << ";\n"
-    << "  if (scene == nullptr || prediction == nullptr || workspace == nullptr) return TRAJMICRO_INVALID_ARGUMENT;\n"
-    << "  if (!aligned(scene, alignof(" << options.name << "_scene)) || !aligned(prediction, alignof(" << options.name
-    << "_prediction)) ||\n"
-    << "      !aligned(workspace, kWorkspaceAlignment)) {\n"
-    << "    return TRAJMICRO_MISALIGNED_BUFFER;\n"
-    << "  }\n"
-    << "  Input cxx_scene;\n"
-    << "  copy_scene(*scene, cxx_scene);\n";
+    << "                                  uint32_t window, " << options.name << "_workspace* workspace) {\n";
+  c_entry_prelude(e, false, c);
   if (conditioned) {
     c << "  Conditions cxx_conditions;\n"
       << "  const Status status = ::" << e.ns << "::detail::sample_hypotheses(\n"

@@ -42,33 +42,19 @@ template <int MaxAgents, int MaxSamples>
 Status sample_futures_points(const Scene<MaxAgents>& scene, const StepGaussian (&head)[kPredLen][MaxAgents],
                              int head_agents, Point (&samples)[MaxSamples][MaxAgents][kPredLen], int first, int count,
                              const Point* points) {
-  const Status scene_status = validate_scene(scene);
-  if (scene_status != Status::kOk) return scene_status;
-  if (points == nullptr || first < 0 || count < 1 || count > MaxSamples - first) return Status::kInvalidArgument;
-  const int n = scene.live_agents();
-  if (head_agents != n) return Status::kInvalidArgument;
-  for (int t = 0; t < kPredLen; ++t) {
-    for (int i = 0; i < n; ++i) {
-      if (!detail::head_entry_valid(head[t][i])) return Status::kNonFiniteInput;
-    }
-  }
-  for (int i = 0; i < n; ++i) {
-    float sx[kPredLen], sy[kPredLen], rho[kPredLen], rho_c[kPredLen];
-    for (int t = 0; t < kPredLen; ++t) {
-      const StepGaussian& g = head[t][i];
-      sx[t] = det::exp(g.log_sx);
-      sy[t] = det::exp(g.log_sy);
-      rho[t] = det::tanh(g.rho_raw);
-      rho_c[t] = __builtin_sqrtf(1.0f - rho[t] * rho[t]);
-    }
+  if (points == nullptr) return Status::kInvalidArgument;
+  const Status status = detail::check_sampling(scene, head, head_agents, first, count, MaxSamples);
+  if (status != Status::kOk) return status;
+  for (int i = 0; i < head_agents; ++i) {
+    const detail::StepFactors f = detail::step_factors(head, i);
     const Point last = scene.positions[i][kObsLen - 1];
     for (int k = first; k < first + count; ++k) {
       const Point r = points[k];
       float x = last.x, y = last.y;
       for (int t = 0; t < kPredLen; ++t) {
         const StepGaussian& g = head[t][i];
-        x = x + (g.mean_dx + sx[t] * r.x);
-        y = y + (g.mean_dy + sy[t] * (rho[t] * r.x + rho_c[t] * r.y));
+        x = x + (g.mean_dx + f.sx[t] * r.x);
+        y = y + (g.mean_dy + f.sy[t] * (f.rho[t] * r.x + f.rho_c[t] * r.y));
         samples[k][i][t] = Point{x, y};
       }
     }

@@ -56,6 +56,41 @@ inline bool head_entry_valid(const StepGaussian& g) {
   return is_finite_bits(g.mean_dx) && is_finite_bits(g.mean_dy) && is_finite_bits(g.rho_raw) &&
          log_sigma_valid(g.log_sx) && log_sigma_valid(g.log_sy);
 }
+
+// What every sampler checks before it draws: the scene, the range [first, first + count) of
+// MaxSamples, a head made for the scene (head_agents live rows), every live entry valid.
+template <int MaxAgents>
+Status check_sampling(const Scene<MaxAgents>& scene, const StepGaussian (&head)[kPredLen][MaxAgents], int head_agents,
+                      int first, int count, int max_samples) {
+  const Status scene_status = validate_scene(scene);
+  if (scene_status != Status::kOk) return scene_status;
+  if (first < 0 || count < 1 || count > max_samples - first) return Status::kInvalidArgument;
+  if (head_agents != scene.live_agents()) return Status::kInvalidArgument;
+  for (int t = 0; t < kPredLen; ++t) {
+    for (int i = 0; i < head_agents; ++i) {
+      if (!head_entry_valid(head[t][i])) return Status::kNonFiniteInput;
+    }
+  }
+  return Status::kOk;
+}
+
+// One agent's per-step Cholesky factors: sx, sy, rho and sqrt(1 - rho^2) (they do not depend on
+// the sample, so a sampler computes them once per agent).
+struct StepFactors {
+  float sx[kPredLen], sy[kPredLen], rho[kPredLen], rho_c[kPredLen];
+};
+template <int MaxAgents>
+StepFactors step_factors(const StepGaussian (&head)[kPredLen][MaxAgents], int agent) {
+  StepFactors f;
+  for (int t = 0; t < kPredLen; ++t) {
+    const StepGaussian& g = head[t][agent];
+    f.sx[t] = det::exp(g.log_sx);
+    f.sy[t] = det::exp(g.log_sy);
+    f.rho[t] = det::tanh(g.rho_raw);
+    f.rho_c[t] = __builtin_sqrtf(1.0f - f.rho[t] * f.rho[t]);
+  }
+  return f;
+}
 }  // namespace detail
 
 // Fills samples[0..num_samples) for the scene's agents from head (head_agents of its rows live):
@@ -76,26 +111,10 @@ template <int MaxAgents, int MaxSamples>
 Status sample_futures_range(const Scene<MaxAgents>& scene, const StepGaussian (&head)[kPredLen][MaxAgents],
                             int head_agents, Point (&samples)[MaxSamples][MaxAgents][kPredLen], int first, int count,
                             SampleKey key) {
-  const Status scene_status = validate_scene(scene);
-  if (scene_status != Status::kOk) return scene_status;
-  if (first < 0 || count < 1 || count > MaxSamples - first) return Status::kInvalidArgument;
-  const int n = scene.live_agents();
-  if (head_agents != n) return Status::kInvalidArgument;
-  for (int t = 0; t < kPredLen; ++t) {
-    for (int i = 0; i < n; ++i) {
-      if (!detail::head_entry_valid(head[t][i])) return Status::kNonFiniteInput;
-    }
-  }
-  for (int i = 0; i < n; ++i) {
-    // Per-step Cholesky factors do not depend on k: compute them once per agent.
-    float sx[kPredLen], sy[kPredLen], rho[kPredLen], rho_c[kPredLen];
-    for (int t = 0; t < kPredLen; ++t) {
-      const StepGaussian& g = head[t][i];
-      sx[t] = det::exp(g.log_sx);
-      sy[t] = det::exp(g.log_sy);
-      rho[t] = det::tanh(g.rho_raw);
-      rho_c[t] = __builtin_sqrtf(1.0f - rho[t] * rho[t]);
-    }
+  const Status status = detail::check_sampling(scene, head, head_agents, first, count, MaxSamples);
+  if (status != Status::kOk) return status;
+  for (int i = 0; i < head_agents; ++i) {
+    const detail::StepFactors f = detail::step_factors(head, i);
     const Point last = scene.positions[i][kObsLen - 1];
     for (int k = first; k < first + count; ++k) {
       float x = last.x;
@@ -107,8 +126,8 @@ Status sample_futures_range(const Scene<MaxAgents>& scene, const StepGaussian (&
             draw_block(key.seed, SampleCounter{key.window, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(t),
                                                static_cast<std::uint32_t>(k)}),
             &z0, &z1);
-        const float dx = g.mean_dx + sx[t] * z0;
-        const float dy = g.mean_dy + sy[t] * (rho[t] * z0 + rho_c[t] * z1);
+        const float dx = g.mean_dx + f.sx[t] * z0;
+        const float dy = g.mean_dy + f.sy[t] * (f.rho[t] * z0 + f.rho_c[t] * z1);
         x = x + dx;
         y = y + dy;
         samples[k][i][t] = Point{x, y};
