@@ -151,7 +151,7 @@ void run_model(const Scene<kCap>& scene, float max_step, Api api) {
     // sample() of a goal-conditioned model runs its own forwards and leaves another head: keep
     // predict()'s for the comparisons below.
     std::memcpy(b.predicted, b.fast.head, sizeof b.predicted);
-    if (status == Status::kOk) sample_status = api.sample(scene, b.fast, api.samples, SampleKey{3u, 4u}, *ws);
+    if (status == Status::kOk) sample_status = api.sample(scene, b.fast, api.samples(), SampleKey{3u, 4u}, *ws);
     allocations = guard.allocations();
   }
   TRAJMICRO_FUZZ_CHECK(status == expected);
@@ -174,13 +174,13 @@ void run_model(const Scene<kCap>& scene, float max_step, Api api) {
   }
   // Forward and sample agree: an accepted scene samples, finitely.
   TRAJMICRO_FUZZ_CHECK(sample_status == Status::kOk);
-  for (int k = 0; k < api.samples; ++k)
+  for (int k = 0; k < api.samples(); ++k)
     for (int i = 0; i < n; ++i)
       for (int t = 0; t < kPredLen; ++t)
         TRAJMICRO_FUZZ_CHECK(std::isfinite(b.fast.samples[k][i][t].x) && std::isfinite(b.fast.samples[k][i][t].y));
-  TRAJMICRO_FUZZ_CHECK(api.c_sample(c_scene.get(), c_prediction.get(), api.samples, 3u, 4u, c_workspace.get()) ==
+  TRAJMICRO_FUZZ_CHECK(api.c_sample(c_scene.get(), c_prediction.get(), api.samples(), 3u, 4u, c_workspace.get()) ==
                        TRAJMICRO_OK);
-  for (int k = 0; k < api.samples; ++k) {
+  for (int k = 0; k < api.samples(); ++k) {
     TRAJMICRO_FUZZ_CHECK(std::memcmp(c_prediction->samples[k], b.fast.samples[k],
                                      sizeof(Point) * kPredLen * static_cast<std::size_t>(n)) == 0);
   }
@@ -204,7 +204,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (index++ == chosen) {                                                                                    \
     struct Api {                                                                                              \
       /* A goal-conditioned model's sample runs a forward per sample: two keep the harness fast. */           \
-      static constexpr int samples = models::ns::kConditioned ? 2 : kSamples;                                 \
+      static int samples() { return models::ns::kConditioned ? 2 : kSamples; }                                \
       Status predict(const Scene<kCap>& s, Prediction<kCap, kSamples>& p, models::ns::Workspace& w) {         \
         return models::ns::predict(s, p, w);                                                                  \
       }                                                                                                       \
