@@ -160,6 +160,17 @@ Case random_case(int n, float scale, std::uint32_t* state, const std::string& wh
   return c;
 }
 
+// A random_case in a 3 m box at the 16-agent capacity (the entry-point tests below).
+struct Case16 {
+  Scene<16> scene;
+  ForwardConditions<16> conditions;
+};
+Case16 case16(int n, std::uint32_t* state, const std::string& what) {
+  Case16 out;
+  narrow(random_case(n, 0.1f, state, what), out.scene, out.conditions);
+  return out;
+}
+
 TEST(GeneratedUniEdge, BitExactWithTheFloatReferenceOnPseudoRandomScenes) {
   std::uint32_t state = 2026;
   for (int n = 1; n <= 16; ++n) check_case(random_case(n, 1.0f, &state, "sparse scene"));
@@ -236,10 +247,9 @@ TEST(GeneratedUniEdge, BitExactOnTheGoldenScenes) {
 TEST(GeneratedUniEdge, RefusesBadConditionsAndLeavesThePredictionUntouched) {
   namespace m = models::uniedge_official_16;
   std::uint32_t state = 5;
-  const Case c = random_case(4, 0.1f, &state, "bad conditions");
-  Scene<16> scene;
-  ForwardConditions<16> conditions;
-  narrow(c, scene, conditions);
+  Case16 setup = case16(4, &state, "bad conditions");
+  Scene<16>& scene = setup.scene;
+  ForwardConditions<16>& conditions = setup.conditions;
   auto workspace = std::make_unique<m::Workspace>();
   auto prediction = std::make_unique<Prediction<16, 1>>();
   prediction->num_agents = -7;
@@ -265,10 +275,9 @@ TEST(GeneratedUniEdge, RefusesBadConditionsAndLeavesThePredictionUntouched) {
 TEST(GeneratedUniEdge, TheCEntryPointIsTheCxxOne) {
   namespace m = models::uniedge_official_16;
   std::uint32_t state = 11;
-  const Case c = random_case(12, 0.1f, &state, "C API");
-  Scene<16> scene;
-  ForwardConditions<16> conditions;
-  narrow(c, scene, conditions);
+  Case16 setup = case16(12, &state, "C API");
+  Scene<16>& scene = setup.scene;
+  ForwardConditions<16>& conditions = setup.conditions;
   auto workspace = std::make_unique<m::Workspace>();
   auto cxx = std::make_unique<Prediction<16, 1>>();
   ASSERT_EQ(m::predict_given(scene, conditions, *cxx, *workspace), Status::kOk);
@@ -349,10 +358,9 @@ TEST(GeneratedUniEdge, PredictIsTheForwardWithTheLargestClustersGoals) {
   auto got = std::make_unique<Prediction<16, 1>>();
   auto want = std::make_unique<Prediction<16, 1>>();
   for (int n : {1, 4, 16}) {
-    const Case c = random_case(n, 0.1f, &state, "predict");
-    Scene<16> scene;
-    ForwardConditions<16> conditions;
-    narrow(c, scene, conditions);
+    Case16 setup = case16(n, &state, "predict");
+    Scene<16>& scene = setup.scene;
+    ForwardConditions<16>& conditions = setup.conditions;
     const auto hypotheses = expected_hypotheses(scene, m::kPredictHypotheses);
     for (int i = 0; i < n; ++i) conditions.goals[i] = hypotheses[0][static_cast<std::size_t>(i)];
     conditions.key = SampleKey{0, 0};
@@ -376,10 +384,9 @@ TEST(GeneratedUniEdge, SampleDrawsOneFuturePerGoalHypothesis) {
   namespace m = models::uniedge_official_16;
   constexpr int kK = 6;
   std::uint32_t state = 41;
-  const Case c = random_case(5, 0.1f, &state, "sample");
-  Scene<16> scene;
-  ForwardConditions<16> conditions;
-  narrow(c, scene, conditions);
+  Case16 setup = case16(5, &state, "sample");
+  Scene<16>& scene = setup.scene;
+  ForwardConditions<16>& conditions = setup.conditions;
   const SampleKey key{99u, 7u};
   auto workspace = std::make_unique<m::Workspace>();
   auto got = std::make_unique<Prediction<16, 20>>();
@@ -420,10 +427,7 @@ TEST(GeneratedUniEdge, SampleDrawsOneFuturePerGoalHypothesis) {
 TEST(GeneratedUniEdge, TheDeployableCEntryPointsAreTheCxxOnes) {
   namespace m = models::uniedge_official_16;
   std::uint32_t state = 53;
-  const Case c = random_case(7, 0.1f, &state, "C API deployable");
-  Scene<16> scene;
-  ForwardConditions<16> conditions;
-  narrow(c, scene, conditions);
+  const Scene<16> scene = case16(7, &state, "C API deployable").scene;
   auto workspace = std::make_unique<m::Workspace>();
   auto cxx = std::make_unique<Prediction<16, 20>>();
   auto c_scene = std::make_unique<uniedge_official_16_scene>();
