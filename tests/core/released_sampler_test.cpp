@@ -7,6 +7,13 @@
 #include <cstring>
 #include <memory>
 
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "support/golden.hpp"
 #include "support/scene_builders.hpp"
 
 namespace trajmicro {
@@ -105,6 +112,70 @@ TEST(ReleasedSampler, EachSampleIsOneCoherentShiftOfTheMeanTrajectory) {
   prediction->head[4][1].mean_dx = NAN;
   EXPECT_EQ(sample_futures_points(scene, prediction->head, 2, prediction->samples, 0, 1, points),
             Status::kNonFiniteInput);
+}
+
+// The PyTorch side's port of our k-means (training/trajmicro_train/ours_kmeans.py, which lets the
+// reference pick the C++'s goals) gives these bits: tests/golden/kmeans/cases.json.
+TEST(CoreKMeans, EqualsTheNumpyPort) {
+  std::ifstream file(test::source_dir() / "tests/golden/kmeans/cases.json");
+  ASSERT_TRUE(file) << "tests/golden/kmeans/cases.json";
+  const nlohmann::json golden = nlohmann::json::parse(file);
+  const auto floats = [](const nlohmann::json& list) {
+    std::vector<float> out;
+    for (const auto& v : list) out.push_back(static_cast<float>(std::strtod(v.get<std::string>().c_str(), nullptr)));
+    return out;
+  };
+  auto scratch = std::make_unique<goals::KMeansLargeScratch>();
+  int checked = 0;
+  for (const auto& c : golden["cases"]) {
+    const std::vector<float> xy = floats(c["points"]), want = floats(c["centres"]);
+    std::vector<Point> points;
+    for (std::size_t i = 0; i < xy.size(); i += 2) points.push_back(Point{xy[i], xy[i + 1]});
+    goals::KMeansOptions options;
+    options.centres = c["k"].get<int>();
+    options.inits = c["inits"].get<int>();
+    options.seed = c["seed"].get<std::uint64_t>();
+    options.max_iterations = c["max_iterations"].get<int>();
+    Point got[goals::kMaxCentres];
+    const int n = static_cast<int>(points.size());
+    ASSERT_EQ(n <= goals::kMaxPoints ? goals::kmeans(points.data(), n, options, got, nullptr)
+                                     : goals::kmeans_large(points.data(), n, options, got, *scratch),
+              Status::kOk);
+    for (int k = 0; k < options.centres; ++k) {
+      EXPECT_EQ(got[k].x, want[static_cast<std::size_t>(2 * k)]) << "case " << checked << " centre " << k;
+      EXPECT_EQ(got[k].y, want[static_cast<std::size_t>(2 * k + 1)]) << "case " << checked << " centre " << k;
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4);
+}
+
+// The float32 retrieval of the PyTorch side (philox.det_exp, uniedge_goals.soft_dtw_f32) is core's:
+// det::exp over a sweep and soft-DTW on random 8-step pairs, bit for bit.
+TEST(CoreKMeans, RetrievalArithmeticEqualsTheNumpyPort) {
+  std::ifstream file(test::source_dir() / "tests/golden/kmeans/cases.json");
+  ASSERT_TRUE(file);
+  const nlohmann::json golden = nlohmann::json::parse(file);
+  const auto floats = [](const nlohmann::json& list) {
+    std::vector<float> out;
+    for (const auto& v : list) out.push_back(static_cast<float>(std::strtod(v.get<std::string>().c_str(), nullptr)));
+    return out;
+  };
+  const std::vector<float> x = floats(golden["det_exp"]["x"]), y = floats(golden["det_exp"]["y"]);
+  ASSERT_EQ(x.size(), y.size());
+  for (std::size_t i = 0; i < x.size(); ++i) EXPECT_EQ(det::exp(x[i]), y[i]) << "exp(" << x[i] << ")";
+  const std::vector<float> a = floats(golden["soft_dtw"]["a"]), b = floats(golden["soft_dtw"]["b"]);
+  const std::vector<float> value = floats(golden["soft_dtw"]["value"]);
+  for (std::size_t m = 0; m < value.size(); ++m) {
+    Point pa[8], pb[8];
+    for (int t = 0; t < 8; ++t) {
+      pa[t] = Point{a[(m * 8 + static_cast<std::size_t>(t)) * 2], a[(m * 8 + static_cast<std::size_t>(t)) * 2 + 1]};
+      pb[t] = Point{b[(m * 8 + static_cast<std::size_t>(t)) * 2], b[(m * 8 + static_cast<std::size_t>(t)) * 2 + 1]};
+    }
+    float got = 0.0f;
+    ASSERT_EQ(goals::soft_dtw(pa, 8, pb, 8, 2.0f, &got), Status::kOk);
+    EXPECT_EQ(got, value[m]) << "pair " << m;
+  }
 }
 
 }  // namespace

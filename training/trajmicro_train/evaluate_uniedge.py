@@ -36,7 +36,7 @@ from . import data as tdata
 from . import philox, safetensors_io
 from .evaluate import agent_errors, sample_futures
 from .uniedge import UniEdge, load_official
-from .uniedge_goals import GoalRetriever, expert_set, query_features
+from .uniedge_goals import GoalRetriever, expert_set, query_features, query_features_f32
 
 METRICS = ("best_of_k.ade", "best_of_k.fde", "mean_of_k.ade", "mean_of_k.fde", "mean_traj.ade", "mean_traj.fde")
 
@@ -62,21 +62,30 @@ def database_subset(count: int, size: int) -> np.ndarray:
 
 
 def retrieve_goals(windows: List[tdata.Window], train_dir: str, protocol: str, k: int,
-                   cache_dir: str, progress: bool, database: int = 0) -> List[np.ndarray]:
+                   cache_dir: str, progress: bool, database: int = 0, kmeans: str = "sklearn") -> List[np.ndarray]:
     """Per window (N, H, 2) goals: H = 1 (published) or k (deployable). The 100 nearest experts of
     every agent (the slow part: soft-DTW against every expert) are cached per split, protocol and
-    database size (database: keep that many experts, database_subset; 0 keeps all)."""
+    database size (database: keep that many experts, database_subset; 0 keeps all). kmeans "ours"
+    clusters as the C++ does (ours_kmeans.py) and picks the published goal as the C++ tool does: the
+    centre nearest, in float32, to the float32 difference of the last two true positions."""
     experts = expert_set(train_dir)
-    retriever = GoalRetriever(experts[database_subset(len(experts), database)], protocol)
-    retriever.cache_tag = f"db{database}" if database else ""
+    arithmetic = "float32" if kmeans == "ours" else "float64"
+    retriever = GoalRetriever(experts[database_subset(len(experts), database)], protocol, arithmetic)
+    retriever.cache_tag = (f"db{database}" if database else "") + ("f32" if arithmetic == "float32" else "")
     nearest = _nearest_experts(windows, retriever, train_dir, cache_dir, progress)
     goals = []
     for w, near in zip(windows, nearest):
         truth_final = w.displacements()[:, -1].astype(np.float32).astype(np.float64)
+        positions32 = w.positions.astype(np.float32)
+        final32 = positions32[:, -1] - positions32[:, -2]
         per_agent = []
         for i in range(w.num_agents):
-            centres, sizes = retriever.centres(near[i], 20 if protocol == "published" else k)
-            if protocol == "published":
+            centres, sizes = retriever.centres(near[i], 20 if protocol == "published" else k, kmeans)
+            if protocol == "published" and kmeans == "ours":
+                d = centres - final32[i]
+                choice = int(np.argmin(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]))
+                per_agent.append(centres[choice:choice + 1])
+            elif protocol == "published":
                 choice = int(np.argmin(np.linalg.norm(centres - truth_final[i], axis=1)))
                 per_agent.append(centres[choice:choice + 1])
             else:
@@ -96,7 +105,10 @@ def _nearest_experts(windows: List[tdata.Window], retriever: GoalRetriever, trai
             return [f[str(i)] for i in range(len(windows))]
     nearest, began = [], time.time()
     for wi, w in enumerate(windows):
-        features = query_features(w.displacements(), retriever.protocol)
+        if retriever.arithmetic == "float32":
+            features = query_features_f32(w.positions, retriever.protocol)
+        else:
+            features = query_features(w.displacements(), retriever.protocol)
         nearest.append(np.stack([retriever.nearest(f) for f in features]))
         if progress:
             print(f"\rretrieval {wi + 1}/{len(windows)} windows, {time.time() - began:.0f} s", end="", file=sys.stderr)
@@ -106,6 +118,21 @@ def _nearest_experts(windows: List[tdata.Window], retriever: GoalRetriever, trai
     np.savez(path + ".tmp.npz", **{str(i): n for i, n in enumerate(nearest)})
     os.replace(path + ".tmp.npz", path)
     return nearest
+
+
+def ours_released_points(seed: int, window: int, k: int) -> np.ndarray:
+    """The C++'s released sampler (core/include/trajmicro/released_sampler.hpp) bit for bit: 1000
+    Philox normals keyed (seed; window, 0xFFFFFFFF, 0x40000000, j), our k-means (10 inits, 300
+    iterations, seed = the sampling seed), x 0.8."""
+    from .ours_kmeans import kmeans
+    counter = np.zeros((1000, 4), dtype=np.uint32)
+    counter[:, 0] = window
+    counter[:, 1] = 0xFFFFFFFF
+    counter[:, 2] = 0x40000000
+    counter[:, 3] = np.arange(1000, dtype=np.uint32)
+    z0, z1 = philox.standard_normal_pairs(philox.philox4x32_10(counter, seed))
+    centres, _ = kmeans(np.stack([z0, z1], axis=1), k, seed, max_iterations=300, inits=10)
+    return centres * np.float32(0.8)
 
 
 def released_sampler_points(rng: np.random.RandomState, k: int) -> np.ndarray:
@@ -127,7 +154,7 @@ def sample_with_points(head: torch.Tensor, last_obs: torch.Tensor, points: np.nd
 
 @torch.no_grad()
 def evaluate(model: UniEdge, windows: List[tdata.Window], goals: List[np.ndarray], protocol: str, sampler: str,
-             k: int, seed: int) -> Dict[str, float]:
+             k: int, seed: int, kmeans: str = "sklearn") -> Dict[str, float]:
     began = time.time()
     rng = np.random.RandomState(seed)
     generator = torch.Generator().manual_seed(seed)
@@ -140,7 +167,12 @@ def evaluate(model: UniEdge, windows: List[tdata.Window], goals: List[np.ndarray
         hypotheses = goals[wi].shape[1]
         heads = [model(observed, torch.from_numpy(goals[wi][:, h]),
                        torch.from_numpy(philox.placeholder(seed, wi, n, forward=h))) for h in range(hypotheses)]
-        points = released_sampler_points(rng, k) if sampler == "released" else None
+        if sampler != "released":
+            points = None
+        elif kmeans == "ours":
+            points = ours_released_points(seed, wi, k)
+        else:
+            points = released_sampler_points(rng, k)
         if protocol == "published":  # one head, k samples
             pred = sample_with_points(heads[0], last_obs, points) if points is not None else \
                 sample_futures(heads[0], last_obs, k, generator)
@@ -178,6 +210,9 @@ def main(argv=None) -> int:
     parser.add_argument("--database", type=int, default=0,
                         help=f"keep this many experts (a device goal database: {DATABASE_ENTRY_FLOATS * 4} bytes each; "
                              "0: the whole expert set)")
+    parser.add_argument("--kmeans", default="sklearn", choices=("sklearn", "ours"),
+                        help="sklearn: the released test's clustering (goals and released sampler); ours: the C++'s, "
+                             "bit for bit (ours_kmeans.py), to compare with trajmicro eval")
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--seed", type=int, default=0, help="first seed")
     parser.add_argument("--cache", default="cache", help="folder for retrieved goals")
@@ -195,11 +230,11 @@ def main(argv=None) -> int:
     if args.limit:
         windows = windows[:args.limit]
     goals = retrieve_goals(windows, os.path.join(args.data, "train"), args.protocol, args.goals, args.cache,
-                           progress=not args.json, database=args.database)
-    runs = [evaluate(model, windows, goals, args.protocol, args.sampler, args.goals, args.seed + s)
+                           progress=not args.json, database=args.database, kmeans=args.kmeans)
+    runs = [evaluate(model, windows, goals, args.protocol, args.sampler, args.goals, args.seed + s, args.kmeans)
             for s in range(args.seeds)]
     summary = summarize(runs)
-    summary.update({"protocol": args.protocol, "sampler": args.sampler, "goals": args.goals,
+    summary.update({"protocol": args.protocol, "sampler": args.sampler, "goals": args.goals, "kmeans": args.kmeans,
                     "database_entries": args.database, "per_seed": runs,
                     "unused_checkpoint_tensors": unused})
     if args.json:

@@ -76,6 +76,36 @@ def det_log(x: np.ndarray) -> np.ndarray:
     return np.where(e == 0, log_m, ef * _LN2_HI + (ef * _LN2_LO + log_m))
 
 
+_LOG2E = f32(1.44269502162933349609375)
+# exp_reduced's Horner coefficients after 1/5040: 1/720, 1/120, 1/24, 1/6 (float32 quotients, as the
+# C++'s 1.0f / 720.0f), then 0.5, 1, 1 (exact).
+_EXP_COEFFICIENTS = tuple(f32(1.0) / f32(d) for d in (720.0, 120.0, 24.0, 6.0)) + (f32(0.5), f32(1.0), f32(1.0))
+
+
+def _pow2(k: np.ndarray) -> np.ndarray:
+    return _float((k.astype(np.int64) + 127).astype(np.uint32) << np.uint32(23))
+
+
+def det_exp(x: np.ndarray) -> np.ndarray:
+    """det::exp (kernels/src/det_math.cpp) for float32 x without NaN: the same reduction,
+    polynomial and scaling, every operation float32."""
+    x = np.asarray(x, dtype=f32)
+    big, tiny = x > f32(88.72283935546875), x < f32(-103.97208404541015625)
+    x = np.where(big | tiny, f32(0.0), x)
+    kf = x * _LOG2E
+    k = (kf + np.where(kf >= 0, f32(0.5), f32(-0.5))).astype(np.int32)
+    kk = k.astype(f32)
+    r = (x - kk * _LN2_HI) - kk * _LN2_LO
+    p = np.full_like(r, f32(1.0) / f32(5040.0))
+    for c in _EXP_COEFFICIENTS:
+        p = p * r + c
+    high = (p * _pow2(np.full_like(k, 127))) * _pow2(np.clip(k - 127, -126, 127))
+    low = (p * _pow2(np.clip(k + 100, -126, 127))) * _pow2(np.full_like(k, -100))
+    mid = p * _pow2(np.clip(k, -126, 127))
+    out = np.where(k > 127, high, np.where(k < -126, low, mid))
+    return np.where(big, f32(np.inf), np.where(tiny, f32(0.0), out)).astype(f32)
+
+
 def _round_small(v: np.ndarray) -> np.ndarray:
     shifter = f32(12582912.0)
     return (v + shifter) - shifter

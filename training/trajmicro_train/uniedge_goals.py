@@ -107,6 +107,41 @@ def _soft_dtw(ax: np.ndarray, ay: np.ndarray, bx: np.ndarray, by: np.ndarray, ga
     return r[la, lb]
 
 
+def _softmin3_f32(x: np.ndarray, y: np.ndarray, z: np.ndarray, gamma: np.float32) -> np.ndarray:
+    """core's softmin3 (goals.cpp) in float32: m the least, the finite terms' det::exp summed in
+    argument order, m - gamma * det::log(sum); +inf when all three are."""
+    from .philox import det_exp, det_log
+    f32 = np.float32
+    low = np.minimum(np.minimum(x, y), z)
+    total = np.zeros_like(low)
+    with np.errstate(invalid="ignore"):
+        for v in (x, y, z):
+            total = total + np.where(v != np.inf, det_exp(np.where(v != np.inf, (low - v) / gamma, f32(0.0))), f32(0.0))
+        finite = low != np.inf
+        out = low - gamma * det_log(np.where(finite, total, f32(1.0)))
+    return np.where(finite, out, f32(np.inf)).astype(f32)
+
+
+def soft_dtw_f32(a: np.ndarray, b: np.ndarray, gamma: float) -> np.ndarray:
+    """core's goals::soft_dtw between a (La, 2) and each of b (M, Lb, 2), float32 bit for bit (the
+    C++'s cell order, cost dx * dx + dy * dy, det::exp / det::log)."""
+    f32 = np.float32
+    g = f32(gamma)
+    # a: one sequence (La, 2) against every b, or one per b (M, La, 2).
+    ax = (a[:, 0] if a.ndim == 2 else np.ascontiguousarray(a[..., 0].T)).astype(f32)
+    ay = (a[:, 1] if a.ndim == 2 else np.ascontiguousarray(a[..., 1].T)).astype(f32)
+    bx, by = np.ascontiguousarray(b[..., 0].T, dtype=f32), np.ascontiguousarray(b[..., 1].T, dtype=f32)
+    la, lb, m = ax.shape[0], bx.shape[0], bx.shape[1]
+    r = np.full((la + 1, lb + 1, m), np.inf, dtype=f32)
+    r[0, 0] = 0.0
+    for i in range(1, la + 1):
+        for j in range(1, lb + 1):
+            dx = ax[i - 1] - bx[j - 1]
+            dy = ay[i - 1] - by[j - 1]
+            r[i, j] = (dx * dx + dy * dy) + _softmin3_f32(r[i - 1, j - 1], r[i - 1, j], r[i, j - 1], g)
+    return r[la, lb]
+
+
 def _components(seqs: np.ndarray):
     """(M, L, 2) -> two contiguous (L, M) arrays."""
     return np.ascontiguousarray(seqs[..., 0].T), np.ascontiguousarray(seqs[..., 1].T)
@@ -148,26 +183,54 @@ def expert_features(experts: np.ndarray, protocol: str) -> np.ndarray:
     return gradient_features(experts if protocol == "published" else experts[:, :OBS_LEN])
 
 
-class GoalRetriever:
-    """The expert set's features and soft-DTW self terms, computed once per split and protocol."""
+def query_features_f32(positions: np.ndarray, protocol: str) -> np.ndarray:
+    """core's goals::matching_feature of (N, 20, 2) positions in float32 (displacements of the
+    float32 positions), the C++ tool's query features: over 8 steps (deployable) or 20 (published)."""
+    p = positions.astype(np.float32)
+    if protocol != "published":
+        p = p[:, :OBS_LEN]
+    rel = np.zeros_like(p)
+    rel[:, 1:] = p[:, 1:] - p[:, :-1]
+    return gradient_features(rel)
 
-    def __init__(self, experts: np.ndarray, protocol: str):
+
+class GoalRetriever:
+    """The expert set's features and soft-DTW self terms, computed once per split and protocol.
+    arithmetic "float64": the released test's (numpy float64); "float32": core's goal retrieval bit
+    for bit (float32 features, soft-DTW with det::exp / det::log), the C++ tool's neighbours."""
+
+    def __init__(self, experts: np.ndarray, protocol: str, arithmetic: str = "float64"):
         if protocol not in PROTOCOLS:
             raise ValueError(f"protocol must be one of {PROTOCOLS}, not {protocol!r}")
         self.protocol = protocol
+        self.arithmetic = arithmetic
         self.finals = experts[:, -1]
-        self.features = expert_features(experts, protocol)
-        self.self_terms = soft_dtw_self_batch(self.features, GAMMA)
+        if arithmetic == "float32":
+            self.features = expert_features(experts.astype(np.float32), protocol)
+            self.self_terms = soft_dtw_f32(self.features, self.features, GAMMA)
+        else:
+            self.features = expert_features(experts, protocol)
+            self.self_terms = soft_dtw_self_batch(self.features, GAMMA)
 
     def nearest(self, feature: np.ndarray, count: int = RETRIEVED) -> np.ndarray:
         """Indices of the `count` experts nearest to one (8, 2) feature, nearest first (ties in
         expert order)."""
-        divergence = soft_dtw_divergence_batch(feature, self.features, GAMMA, self.self_terms)
+        if self.arithmetic == "float32":
+            f = feature.astype(np.float32)
+            own = soft_dtw_f32(f, f[None], GAMMA)[0]
+            divergence = soft_dtw_f32(f, self.features, GAMMA) - np.float32(0.5) * (own + self.self_terms)
+        else:
+            divergence = soft_dtw_divergence_batch(feature, self.features, GAMMA, self.self_terms)
         return np.argsort(divergence, kind="stable")[:count]
 
-    def centres(self, nearest: np.ndarray, k: int):
+    def centres(self, nearest: np.ndarray, k: int, kmeans: str = "sklearn"):
         """k-means of the retrieved experts' final-step displacements: (centres (k, 2), cluster
-        sizes (k,)), as scikit-learn returns them."""
+        sizes (k,)). kmeans "sklearn": as scikit-learn returns them (the released test); "ours":
+        core's goals::goal_hypotheses bit for bit (ours_kmeans.py: the C++'s goals from the same
+        retrieved entries), ordered by cluster size."""
+        if kmeans == "ours":
+            from .ours_kmeans import goal_hypotheses
+            return goal_hypotheses(self.finals[nearest].astype(np.float32), k)
         import warnings
         from sklearn.cluster import KMeans
         from sklearn.exceptions import ConvergenceWarning
