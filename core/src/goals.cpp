@@ -1,6 +1,7 @@
-// Soft-DTW and k-means (goals.hpp). Tables are Eigen matrices of fixed maximum size on the stack:
-// resize() within the maximum never allocates (EIGEN_NO_MALLOC; the allocation trap in
+// Soft-DTW and k-means (goals.hpp). Soft-DTW's table is an Eigen matrix of fixed maximum size on
+// the stack: resize() within the maximum never allocates (EIGEN_NO_MALLOC; the allocation trap in
 // tests/core/goals_test.cpp proves it in release builds, where Eigen's own assertion is off).
+// k-means' per-point arrays are plain arrays (kmeans: the stack; kmeans_large: the caller's).
 #include "trajmicro/goals.hpp"
 
 #include <Eigen/Core>
