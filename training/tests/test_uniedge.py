@@ -272,3 +272,31 @@ def test_retriever_finds_the_query_itself_and_clusters_final_displacements():
     changed[:, 8:] += 1.0
     assert np.array_equal(query_features(changed, "deployable"), query_features(experts[5:6], "deployable"))
     assert not np.array_equal(query_features(changed, "published"), query_features(experts[5:6], "published"))
+
+
+def test_the_goldens_of_our_kmeans_and_retrieval_ports_are_current():
+    """tests/golden/kmeans holds what ours_kmeans.py, philox.det_exp and soft_dtw_f32 compute now (the
+    C++ tests CoreKMeans.* check core against the same file)."""
+    from trajmicro_train import ours_kmeans
+    assert ours_kmeans.main(["--check"]) == 0
+
+
+@pytest.mark.skipif(not os.path.isdir(os.path.join(SHARED, "data", "eth-ucy", "eth", "train")), reason="no ETH data")
+def test_the_expert_set_goldens_are_current():
+    """tests/golden/uniedge-experts holds what expert_set gives now (the C++ reader is checked against it)."""
+    from trajmicro_train import expert_goldens
+    assert expert_goldens.main(["--check"]) == 0
+
+
+def test_the_float32_retriever_finds_the_query_and_orders_clusters_by_size():
+    from trajmicro_train.uniedge_goals import GoalRetriever, soft_dtw_f32
+    rng = np.random.default_rng(3)
+    experts = np.zeros((40, 20, 2))
+    experts[:, 1:] = rng.normal(size=(40, 19, 2)) * 0.3
+    experts = experts.astype(np.float32).astype(np.float64)
+    retriever = GoalRetriever(experts, "deployable", "float32")
+    near = retriever.nearest(retriever.features[7], count=10)
+    assert near[0] == 7
+    assert soft_dtw_f32(retriever.features[7], retriever.features[7:8], 2.0).dtype == np.float32
+    centres, sizes = retriever.centres(near, 3, kmeans="ours")
+    assert centres.shape == (3, 2) and sizes.sum() == 10 and list(sizes) == sorted(sizes, reverse=True)
