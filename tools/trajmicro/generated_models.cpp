@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "trajmicro/models/uniedge/experts.hpp"
+#include "trajmicro/released_sampler.hpp"
 
 // One #include per model built into the tool (written by CMakeLists.txt).
 #include "eval_model_headers.inc"
