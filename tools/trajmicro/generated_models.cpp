@@ -37,7 +37,8 @@ class GeneratedPredictor {
 
 // The published protocol's expert tables of a training folder (every expert, the 20-step feature),
 // built once per folder and shared.
-std::shared_ptr<const host::GoalTables> published_tables(const std::filesystem::path& train_dir) {
+// [[maybe_unused]]: a build whose tool has no goal-conditioned model (a cross build has none) never calls it.
+[[maybe_unused]] std::shared_ptr<const host::GoalTables> published_tables(const std::filesystem::path& train_dir) {
   static std::mutex mutex;
   static std::map<std::filesystem::path, std::shared_ptr<const host::GoalTables>> cache;
   const std::lock_guard<std::mutex> lock(mutex);
