@@ -30,20 +30,9 @@ add_library(trajmicro::firmware_flags ALIAS trajmicro_firmware_flags)
 set_target_properties(trajmicro_firmware_flags PROPERTIES EXPORT_NAME firmware_flags)
 include(cmake/TrajmicroModel.cmake)
 
-# Eigen is header-only: firmware code uses it with fixed maximum sizes or Map over caller
-# buffers, never with heap storage (EIGEN_NO_MALLOC: Eigen asserts on a hidden allocation in
-# debug builds; the allocation trap of the tests catches one in every build), and without its
-# stream output (EIGEN_NO_IO). Only source files include it, so it is a compile-time dependency
-# of the static libraries and not one of the installed package.
 if(CMAKE_CROSSCOMPILING)
   include(cmake/CrossDependencies.cmake)
-else()
-  find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 endif()
-function(trajmicro_use_eigen target)
-  target_include_directories(${target} SYSTEM PRIVATE $<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>)
-  target_compile_definitions(${target} PRIVATE EIGEN_NO_MALLOC EIGEN_NO_IO)
-endfunction()
 
 add_subdirectory(kernels)
 add_subdirectory(core)

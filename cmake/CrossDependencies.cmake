@@ -1,5 +1,5 @@
 # Dependencies of a cross build. Debian's -dev packages install host (x86-64) libraries, so:
-#  - header-only Eigen, nlohmann-json and CLI11 are used from the host's headers, but through
+#  - header-only nlohmann-json and CLI11 are used from the host's headers, but through
 #    include directories that hold nothing else (putting /usr/include itself on a cross compiler's
 #    path would shadow the target's libc headers with the host's);
 #  - GoogleTest is built from the sources Debian's googletest package ships in /usr/src/googletest.
@@ -11,13 +11,7 @@ foreach(dir nlohmann CLI)
   endif()
   file(CREATE_LINK /usr/include/${dir} ${TRAJMICRO_HOST_HEADERS}/${dir} SYMBOLIC)
 endforeach()
-if(NOT EXISTS /usr/include/eigen3/Eigen/Core)
-  message(FATAL_ERROR "Eigen headers missing: run scripts/install-deps.sh")
-endif()
 
-add_library(trajmicro_cross_eigen INTERFACE)
-target_include_directories(trajmicro_cross_eigen SYSTEM INTERFACE /usr/include/eigen3)
-add_library(Eigen3::Eigen ALIAS trajmicro_cross_eigen)
 add_library(trajmicro_cross_json INTERFACE)
 target_include_directories(trajmicro_cross_json SYSTEM INTERFACE ${TRAJMICRO_HOST_HEADERS})
 add_library(nlohmann_json::nlohmann_json ALIAS trajmicro_cross_json)

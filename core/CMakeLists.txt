@@ -1,17 +1,10 @@
 # Firmware-safe public API: Scene, Prediction, Status, validation, RNG, sampling, metrics, goal
 # retrieval's soft-DTW and k-means, and the constant-velocity baseline. C++17, no exceptions, no
 # RTTI, no heap.
-add_library(trajmicro_core STATIC src/status.cpp src/firmware_instantiation.cpp)
+add_library(trajmicro_core STATIC src/status.cpp src/firmware_instantiation.cpp src/goals.cpp src/released_sampler.cpp)
 add_library(trajmicro::core ALIAS trajmicro_core)
 target_include_directories(trajmicro_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                  $<INSTALL_INTERFACE:include>)
 target_link_libraries(trajmicro_core PUBLIC trajmicro_kernels PRIVATE trajmicro_firmware_flags)
 target_compile_features(trajmicro_core PUBLIC cxx_std_17)
 set_target_properties(trajmicro_core PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON EXPORT_NAME core)
-# The goal math keeps its tables in Eigen, which needs the hosted C++ headers (<cstdlib>, <cmath>);
-# a toolchain with only the freestanding ones (toolchains/aarch64-virt.cmake) builds core without it.
-if(NOT TRAJMICRO_FREESTANDING_CXX)
-  target_sources(trajmicro_core PRIVATE src/goals.cpp src/released_sampler.cpp)
-  trajmicro_use_eigen(trajmicro_core)
-  target_compile_definitions(trajmicro_core PUBLIC TRAJMICRO_HAVE_GOALS=1)
-endif()

@@ -15,12 +15,12 @@ for line in sys.stdin:
     key, data = line.split(" ", 1)
     rows[key] = json.loads(data)
 keys = sorted(rows, key=lambda k: (k.rsplit("_", 1)[0], int(k.rsplit("_", 1)[1])))
-print("| model | MaxAgents | flash | weights | trajmicro code | other flash | arena | other static RAM | stack measured | stack .su chain |")
-print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+print("| model | MaxAgents | flash | weights | goal database | trajmicro code | other flash | arena | other static RAM | stack measured | stack .su chain |")
+print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
 for k in keys:
     r = rows[k]
     model, m = k.rsplit("_", 1)
-    print(f"| {model} | {m} | " + " | ".join(f"{r[f]:,}" for f in ("flash_bytes", "weights_bytes", "trajmicro_code_bytes",
+    print(f"| {model} | {m} | " + " | ".join(f"{r[f]:,}" for f in ("flash_bytes", "weights_bytes", "goal_database_bytes", "trajmicro_code_bytes",
           "other_flash_bytes", "arena_bytes", "other_static_ram_bytes", "stack_measured_bytes", "stack_su_chain_bytes")) + " |")
 print()
 print(json.dumps({k: rows[k] for k in keys}, indent=2))

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Footprint of one generated model in a linked bare-metal image (issue 5).
 
-Flash: weights (the model's const w_* arrays), trajmicro code (functions of the trajmicro
-namespaces and the model's C entry points), everything else (startup, C library, printf).
+Flash: weights (the model's const w_* arrays), the goal database (a goal-conditioned model's
+kGoal*Table arrays; 0 for the others), trajmicro code (functions of the trajmicro namespaces and
+the model's C entry points), everything else (startup, C library, printf).
 RAM: the arena (footprint_workspace), other static data (.data + .bss besides the arena: the
 prediction, the scene, C library state). Stack: the high-water mark the image measures on the
 board (painted at reset), and the .su frames of forward_into -> run_forward -> deepest kernel ->
@@ -85,10 +86,12 @@ def main():
     sections = section_sizes(args.size, args.elf)
     syms = symbols(args.nm, args.elf)
     flash = sum(sections.get(s, 0) for s in FLASH_SECTIONS)
-    weights = sum(size for name, _, size in syms if re.search(r"::w_\w+$", name))
-    # (The weights count as text symbols too: the linker script puts .rodata in .text.)
+    weight_symbol, goal_symbol = r"::w_\w+$", r"::kGoal\w+Table$"
+    weights = sum(size for name, _, size in syms if re.search(weight_symbol, name))
+    goal_database = sum(size for name, _, size in syms if re.search(goal_symbol, name))
+    # (Weights and tables count as text symbols too: the linker script puts .rodata in .text.)
     code = sum(size for name, kind, size in syms
-               if kind in "tTW" and not re.search(r"::w_\w+$", name) and
+               if kind in "tTW" and not re.search(weight_symbol, name) and not re.search(goal_symbol, name) and
                (name.startswith("trajmicro::") or re.match(r"^\w+_(predict|sample)$", name)))
     arena = sum(size for name, _, size in syms if name == "footprint_workspace")
     static_ram = sum(sections.get(s, 0) for s in RAM_SECTIONS)
@@ -102,8 +105,9 @@ def main():
     row = {
         "flash_bytes": flash,
         "weights_bytes": weights,
+        "goal_database_bytes": goal_database,
         "trajmicro_code_bytes": code,
-        "other_flash_bytes": flash - weights - code,
+        "other_flash_bytes": flash - weights - goal_database - code,
         "arena_bytes": arena,
         "other_static_ram_bytes": static_ram - arena,
         "stack_measured_bytes": int(m.group(1)),

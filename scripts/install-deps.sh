@@ -4,7 +4,6 @@
 #   cmake, ninja-build, g++  - the build (ninja keeps incremental rebuilds fast on 2 cores)
 #   clang                    - second host compiler: the tests prove both give the same bits
 #   clang-format             - the formatting check (scripts/check-format.sh, .clang-format)
-#   libeigen3-dev            - fixed-size / Map linear algebra inside kernels (EIGEN_NO_MALLOC)
 #   googletest, libgtest-dev - unit tests
 #   libbenchmark-dev         - bench/ (Google Benchmark)
 #   nlohmann-json3-dev       - JSON: --json output of the CLI, later spec and safetensors headers
@@ -14,7 +13,7 @@
 #   binutils                 - nm, for the firmware symbol check
 set -euo pipefail
 
-packages=(cmake ninja-build g++ clang libclang-rt-14-dev clang-format libeigen3-dev googletest libgtest-dev libbenchmark-dev
+packages=(cmake ninja-build g++ clang libclang-rt-14-dev clang-format googletest libgtest-dev libbenchmark-dev
           nlohmann-json3-dev libcli11-dev libssl-dev libcairo2-dev pkg-config binutils)
 
 source "$(dirname "$0")/lib/apt-install.sh"

@@ -25,7 +25,7 @@ get_property(family_tests GLOBAL PROPERTY TRAJMICRO_FAMILY_TESTS_SOURCES)
 target_sources(trajmicro_tests PRIVATE ${family_tests})
 target_include_directories(trajmicro_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(trajmicro_tests PRIVATE trajmicro_host trajmicro_models_host trajmicro_kernels_scalar_blocks GTest::gtest
-                                              GTest::gtest_main Eigen3::Eigen)
+                                              GTest::gtest_main)
 target_compile_features(trajmicro_tests PRIVATE cxx_std_20)
 target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET trajmicro-codegen)

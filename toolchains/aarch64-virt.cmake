@@ -7,9 +7,8 @@ set(TRAJMICRO_CROSS_ROOT /usr/lib/picolibc/aarch64-linux-gnu)
 # picolibc.specs puts picolibc's headers first and links its crt0 and libc instead of glibc's.
 set(TRAJMICRO_CPU_FLAGS "-mcpu=cortex-a53 --specs=picolibc.specs")
 # Debian's libstdc++ for this compiler is configured for glibc: with picolibc only its freestanding
-# headers work (<cstdint>, <cstddef>, <cstring>, <cstdio>), not <cstdlib> or <cmath>, which Eigen
-# needs. Parts that use Eigen (core's goal math) are left out of this preset.
-set(TRAJMICRO_FREESTANDING_CXX ON)
+# headers work (<cstdint>, <cstddef>, <cstring>, <cstdio>), not <cstdlib> or <cmath>. Core, kernels
+# and generated code use only those.
 include(${CMAKE_CURRENT_LIST_DIR}/bare-metal.cmake)
 
 set(TRAJMICRO_BOARD qemu-virt-aarch64 CACHE STRING "bare-metal board")

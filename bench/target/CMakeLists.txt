@@ -16,3 +16,11 @@ if(official_spec)
   target_link_libraries(trajmicro_target_bench PRIVATE target_bench_mcsgcn_32)
   target_compile_definitions(trajmicro_target_bench PRIVATE TRAJMICRO_BENCH_MCSGCN=1)
 endif()
+
+# The generated UniEdge (authors' ETH checkpoint, MaxAgents 32), likewise.
+trajmicro_model_field(uniedge_spec uniedge_eth_official SPEC)
+if(uniedge_spec)
+  trajmicro_add_model(target_bench_uniedge_32 SPEC ${uniedge_spec} MAX_AGENTS 32)
+  target_link_libraries(trajmicro_target_bench PRIVATE target_bench_uniedge_32)
+  target_compile_definitions(trajmicro_target_bench PRIVATE TRAJMICRO_BENCH_UNIEDGE=1)
+endif()

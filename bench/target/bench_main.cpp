@@ -1,7 +1,7 @@
 // Instructions per call on a bare-metal target (run under QEMU with `-icount shift=0`, see
 // instruction_counter.hpp): the deterministic math, validation and the sampler. First a
 // calibration loop of known length checks the counter itself; the exit status is nonzero if it
-// is off by more than 1%. Then the hand-tuned kernels one by one, and (with the generated model
+// is off by more than 1%. Then the hand-tuned kernels one by one, and (with the generated models
 // linked) whole forward passes.
 #include <cstdint>
 #include <cstdio>
@@ -13,9 +13,14 @@
 #include "trajmicro/kernels/fast.hpp"
 #include "trajmicro/sampling.hpp"
 #include "trajmicro/validate.hpp"
-#ifdef TRAJMICRO_BENCH_MCSGCN
+#if defined(TRAJMICRO_BENCH_MCSGCN) || defined(TRAJMICRO_BENCH_UNIEDGE)
 #include "../../tests/support/scene_builders.hpp"
+#endif
+#ifdef TRAJMICRO_BENCH_MCSGCN
 #include "target_bench_mcsgcn_32.hpp"
+#endif
+#ifdef TRAJMICRO_BENCH_UNIEDGE
+#include "target_bench_uniedge_32.hpp"
 #endif
 
 namespace {
@@ -61,6 +66,12 @@ namespace mcsgcn = models::target_bench_mcsgcn_32;
 static_assert(mcsgcn::kMaxAgents == kCap, "the benchmark scene and the model share a capacity");
 mcsgcn::Workspace g_mcsgcn_workspace;
 #endif
+#ifdef TRAJMICRO_BENCH_UNIEDGE
+namespace uniedge = models::target_bench_uniedge_32;
+static_assert(uniedge::kMaxAgents == kCap, "the benchmark scene and the model share a capacity");
+uniedge::Workspace g_uniedge_workspace;
+uniedge::Conditions g_uniedge_conditions;
+#endif
 
 void make_scene(int n) {
   g_scene = Scene<kCap>{};
@@ -79,8 +90,9 @@ void make_scene(int n) {
 float input(int i) { return -4.0f + 0.0078125f * static_cast<float>(i % 1024); }  // [-4, 4)
 
 // Operands of the kernel measurements, filled by the case list's generator for each case.
-// The input holds the fusion's 8 steps of 4 heads of 32 x 32 maps.
-constexpr int kInputFloats = 8 * 4 * kCap * kCap, kOperandFloats = 8192;
+// The input holds the fusion's 8 steps of 4 heads of 32 x 32 maps; the others UniEdge's 96 nodes
+// of 128 features (and 256-wide FFN weights).
+constexpr int kInputFloats = 8 * 4 * kCap * kCap, kOperandFloats = 32768;
 float g_x[kInputFloats], g_x2[kOperandFloats], g_w[kOperandFloats], g_w_packed[kOperandFloats], g_w2[kOperandFloats],
     g_bias[kOperandFloats], g_y[kOperandFloats];
 TRAJMICRO_TUNED_KERNELS(FastKernels, kernels::fast);
@@ -126,8 +138,8 @@ int main() {
            det::sincos_turns(input(i), &s, &c);
            g_sink = s + c;
          }));
-  // Every kernel of the case list (tests/support/kernel_cases.hpp) at the shape the generated
-  // SGCN family spends most time in, MaxAgents 32 scenes.
+  // Every kernel of the case list (tests/support/kernel_cases.hpp) at the shape its generated
+  // model spends most time in, MaxAgents 32 scenes.
   std::printf("kernels: %s\n", kernels::fast::variant_name());
   bool kernels_fit = true;
 #define TRAJMICRO_REPORT_CASE(Case) kernels_fit = report_kernel<test::Case>(loop) && kernels_fit;
@@ -164,6 +176,30 @@ int main() {
     if (status != Status::kOk) return 3;
     std::printf("%-28s %10.0f  (%.2f MFLOP, %.2f instr/FLOP)\n", name, per_call - loop, mcsgcn::forward_flops(n) / 1e6,
                 (per_call - loop) / mcsgcn::forward_flops(n));
+  }
+#endif
+#ifdef TRAJMICRO_BENCH_UNIEDGE
+  // UniEdge, deployable: predict = goal retrieval (soft-DTW against the goal database, k-means)
+  // + one forward; the forward alone is predict_given with the goals predict chose.
+  constexpr int kUniEdgeCounts[] = {2, 8, 32};
+  for (const int n : kUniEdgeCounts) {
+    std::uint32_t state = 2026u;
+    g_scene = test::make_pseudo_random_scene<kCap>(n, &state);
+    Status status = Status::kOk;
+    const double whole = instructions_per_call(
+        1, [&status](int) { status = uniedge::predict(g_scene, g_prediction, g_uniedge_workspace); });
+    if (status != Status::kOk) return 3;
+    g_uniedge_conditions = g_uniedge_workspace.conditions;
+    const double forward = instructions_per_call(1, [&status](int) {
+      status = uniedge::predict_given(g_scene, g_uniedge_conditions, g_prediction, g_uniedge_workspace);
+    });
+    if (status != Status::kOk) return 3;
+    char name[40];
+    std::snprintf(name, sizeof name, "uniedge forward n=%d", n);
+    std::printf("%-28s %10.0f  (%.2f MFLOP, %.2f instr/FLOP)\n", name, forward - loop, uniedge::forward_flops(n) / 1e6,
+                (forward - loop) / uniedge::forward_flops(n));
+    std::snprintf(name, sizeof name, "uniedge predict n=%d", n);
+    std::printf("%-28s %10.0f  (retrieval %.0f)\n", name, whole - loop, whole - forward);
   }
 #endif
   std::printf("done\n");

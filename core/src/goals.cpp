@@ -1,19 +1,13 @@
-// Soft-DTW and k-means (goals.hpp). Soft-DTW's table is an Eigen matrix of fixed maximum size on
-// the stack: resize() within the maximum never allocates (EIGEN_NO_MALLOC; the allocation trap in
-// tests/core/goals_test.cpp proves it in release builds, where Eigen's own assertion is off).
-// k-means' per-point arrays are plain arrays (kmeans: the stack; kmeans_large: the caller's).
+// Soft-DTW and k-means (goals.hpp). Soft-DTW's table is a plain array of the maximum size on the
+// stack; k-means' per-point arrays likewise (kmeans: the stack; kmeans_large: the caller's). Only
+// freestanding headers are used, so the goal math builds on every preset (aarch64-virt included).
 #include "trajmicro/goals.hpp"
-
-#include <Eigen/Core>
 
 #include "trajmicro/kernels/det_math.hpp"
 #include "trajmicro/rng.hpp"
 
 namespace trajmicro::goals {
 namespace {
-
-using CostTable =
-    Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxSequence + 1, kMaxSequence + 1>;
 
 constexpr float kInfinity = __builtin_inff();
 
@@ -60,17 +54,17 @@ float softmin3(float r0, float r1, float r2, float gamma) {
 }
 
 float soft_dtw_checked(const Point* a, int len_a, const Point* b, int len_b, float gamma) {
-  CostTable r(len_a + 1, len_b + 1);
-  r.row(0).setConstant(kInfinity);
-  r.col(0).setConstant(kInfinity);
-  r(0, 0) = 0.0f;
+  float r[kMaxSequence + 1][kMaxSequence + 1];
+  for (int j = 0; j <= len_b; ++j) r[0][j] = kInfinity;
+  for (int i = 0; i <= len_a; ++i) r[i][0] = kInfinity;
+  r[0][0] = 0.0f;
   for (int i = 1; i <= len_a; ++i) {
     for (int j = 1; j <= len_b; ++j) {
       const float cost = squared_distance(a[i - 1].x, a[i - 1].y, b[j - 1].x, b[j - 1].y);
-      r(i, j) = cost + softmin3(r(i - 1, j - 1), r(i - 1, j), r(i, j - 1), gamma);
+      r[i][j] = cost + softmin3(r[i - 1][j - 1], r[i - 1][j], r[i][j - 1], gamma);
     }
   }
-  return r(len_a, len_b);
+  return r[len_a][len_b];
 }
 
 Status check_soft_dtw(const Point* a, int len_a, const Point* b, int len_b, float gamma, const float* value) {

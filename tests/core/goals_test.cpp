@@ -4,9 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
@@ -181,19 +181,6 @@ TEST(KMeans, RefusesBadInput) {
   p[50].x = -3.0e6f;
   EXPECT_EQ(goals::kmeans(p.data(), 100, {2, 10, 0}, centres, nullptr), Status::kCoordinateOutOfRange);
   EXPECT_EQ(centres[0].x, 9.0f);
-}
-
-float* volatile g_escape;
-
-// The trap sees Eigen's heap (malloc: not under AddressSanitizer, which owns it), so a
-// dynamic-size Eigen matrix in the library could not hide from the test below.
-TEST(GoalsNoAllocation, TrapSeesEigenHeap) {
-  if (!test::malloc_family_trapped()) GTEST_SKIP() << "AddressSanitizer owns malloc in this build";
-  test::NoAllocationScope guard;
-  Eigen::MatrixXf heap(16, 16);
-  heap.setZero();
-  g_escape = heap.data();  // escapes, so the compiler may not elide the allocation (clang does otherwise)
-  EXPECT_GE(guard.allocations(), 1u);
 }
 
 // The goal math at its largest sizes allocates nothing.

@@ -713,17 +713,6 @@ struct AttentionContextCase {
   }
 };
 
-// clang-format off
-#define TRAJMICRO_UNIEDGE_KERNEL_CASES(X) \
-  X(LinearInPlaceCase) \
-  X(Gatv2Case) \
-  X(EdgeScatterCase) \
-  X(FusionCombineCase) \
-  X(LayerNormCase) \
-  X(LayerNormAllCase) \
-  X(AttentionContextCase)
-// clang-format on
-
 // The list: X(Case) for every hand-tuned kernel, in fast.hpp's order.
 // clang-format off
 #define TRAJMICRO_KERNEL_CASES(X) \
@@ -738,7 +727,14 @@ struct AttentionContextCase {
   X(ZeroSoftmaxCase) \
   X(MaskAdaptiveCase) \
   X(AggregateCase) \
-  X(Conv3x3PreluCase)
+  X(Conv3x3PreluCase) \
+  X(LinearInPlaceCase) \
+  X(Gatv2Case) \
+  X(EdgeScatterCase) \
+  X(FusionCombineCase) \
+  X(LayerNormCase) \
+  X(LayerNormAllCase) \
+  X(AttentionContextCase)
 // clang-format on
 
 }  // namespace trajmicro::test

@@ -1,5 +1,6 @@
 // One generated model's footprint image (Cortex-M boards): a worst-case forward (n = MaxAgents,
-// a pseudo-random scene) and 20 samples, then the measured stack high-water mark since reset.
+// a pseudo-random scene) and 20 samples through the model's sample (a goal-conditioned model: 2,
+// each one more forward, which adds no stack), then the measured stack high-water mark since reset.
 // scripts/footprint.py reads flash and RAM from the linked image and this line from QEMU.
 // TRAJMICRO_FOOTPRINT_MODEL names the generated model (its header and namespace).
 #include <cstdio>
@@ -7,13 +8,13 @@
 #include "../support/scene_builders.hpp"
 #include "cortex-m-board.h"
 #include "trajmicro/prediction.hpp"
-#include "trajmicro/sampling.hpp"
 
 #define TRAJMICRO_STRINGIFY_(x) #x
 #define TRAJMICRO_STRINGIFY(x) TRAJMICRO_STRINGIFY_(x)
 #include TRAJMICRO_STRINGIFY(TRAJMICRO_FOOTPRINT_MODEL.hpp)
 
 namespace model = trajmicro::models::TRAJMICRO_FOOTPRINT_MODEL;
+constexpr int kFootprintSamples = model::kConditioned ? 2 : 20;
 
 // Global names so the footprint script finds them in the symbol table.
 // Static, like a firmware's model state: the stack then holds only the model's own frames.
@@ -33,7 +34,7 @@ int main() {
   trajmicro_stack_repaint();
   trajmicro::Status status = model::predict(footprint_scene, footprint_prediction, footprint_workspace);
   if (status == trajmicro::Status::kOk) {
-    status = trajmicro::sample_futures(footprint_scene, footprint_prediction, 20, {1u, 0u});
+    status = model::sample(footprint_scene, footprint_prediction, kFootprintSamples, {1u, 0u}, footprint_workspace);
   }
   // Read before printf, whose own frames are not the model's.
   const unsigned high_water = static_cast<unsigned>(trajmicro_stack_high_water_bytes());

@@ -21,8 +21,10 @@ constexpr int kTrials = 12;
 
 // Static: far too large for a firmware stack. Sized for the case list's random shapes at
 // kMaxSide; a case that would not fit fails the check.
-constexpr int kMaxInput = 8192, kMaxSecond = 4 * kMaxSide * kMaxSide, kMaxWeights = 64 * 64, kMaxBias = 64;
-constexpr int kMaxOutput = 8192;
+// UniEdge's cases bound the sizes: layer norms of 99 x 160 nodes, GATv2 over 24 agents' patch
+// graphs (11,520 node floats), in-place linears up to 256 wide (a 256 x 256 weight).
+constexpr int kMaxInput = 16384, kMaxSecond = 12288, kMaxWeights = 256 * 256, kMaxBias = 256;
+constexpr int kMaxOutput = 16384;
 float g_x[kMaxInput], g_x2[kMaxSecond], g_w[kMaxWeights], g_w_packed[kMaxWeights], g_w2[kMaxWeights], g_bias[kMaxBias];
 float g_want[kMaxOutput], g_got[kMaxOutput];
 

@@ -56,19 +56,26 @@ class ModelDigest {
   Fnv1a hash_;
 };
 
-// Runs every scene of the set through Model (a generated namespace's predict + Workspace); a
-// Status other than kOk enters the digest too, so a failure cannot go unnoticed.
-template <typename Workspace, typename Predict>
-std::uint32_t digest_scene_set(Workspace& workspace, Predict predict) {
+// Runs every scene of the set through a generated model's predict and sample; a Status other
+// than kOk enters the digest too, so a failure cannot go unnoticed. A goal-conditioned model runs
+// one forward per sample, too slow on an emulated board for the whole set: it takes the live
+// counts 1, 2, 3 and 16 (the others are still drawn, so every model sees the same scenes) with 3
+// samples each, from the released sampler at even counts and the i.i.d. one at odd counts. Every
+// other model: all counts, 20 i.i.d. samples.
+template <typename Workspace, typename Predict, typename Sample>
+std::uint32_t digest_scene_set(Workspace& workspace, bool conditioned, Predict predict, Sample sample) {
   ModelDigest h;
   std::uint32_t state = 2026u;
   for (int n = 1; n <= kCap; ++n) {
     const Scene<kCap> scene = test::make_pseudo_random_scene<kCap>(n, &state);
+    if (conditioned && n > 3 && n < kCap) continue;
     Prediction<kCap, kSamples>& p = g_model_prediction;
     p = Prediction<kCap, kSamples>{};
     Status status = predict(scene, p, workspace);
+    const int samples = conditioned ? 3 : kSamples;
+    const Sampler sampler = conditioned && n % 2 == 0 ? Sampler::kReleased : Sampler::kIid;
     if (status == Status::kOk)
-      status = sample_futures(scene, p, kSamples, SampleKey{7u, static_cast<std::uint32_t>(n)});
+      status = sample(scene, p, samples, SampleKey{7u, static_cast<std::uint32_t>(n)}, workspace, sampler);
     h.add_u32(static_cast<std::uint32_t>(status));
     if (status == Status::kOk) h.add(p);
   }
@@ -166,9 +173,12 @@ std::uint32_t entry_guards_digest() {
 
 #define TRAJMICRO_TARGET_MODEL(ns, label, digest)                                                                  \
   std::uint32_t ns##_digest() {                                                                                    \
-    return digest_scene_set(g_##ns##_workspace, [](const Scene<kCap>& s, Prediction<kCap, kSamples>& p, auto& w) { \
-      return models::ns::predict(s, p, w);                                                                         \
-    });                                                                                                            \
+    return digest_scene_set(                                                                                       \
+        g_##ns##_workspace, models::ns::kConditioned,                                                              \
+        [](const Scene<kCap>& s, Prediction<kCap, kSamples>& p, auto& w) { return models::ns::predict(s, p, w); }, \
+        [](const Scene<kCap>& s, Prediction<kCap, kSamples>& p, int k, SampleKey key, auto& w, Sampler sampler) {  \
+          return models::ns::sample(s, p, k, key, w, sampler);                                                     \
+        });                                                                                                        \
   }
 #include "target_models.inc"
 #undef TRAJMICRO_TARGET_MODEL

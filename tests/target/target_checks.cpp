@@ -8,9 +8,7 @@
 #include "kernel_checks.hpp"
 #include "model_checks.hpp"
 #include "trajmicro/constant_velocity.hpp"
-#ifdef TRAJMICRO_HAVE_GOALS
 #include "trajmicro/goals.hpp"
-#endif
 #include "trajmicro/kernels/det_math.hpp"
 #include "trajmicro/prediction.hpp"
 #include "trajmicro/sampling.hpp"
@@ -28,11 +26,9 @@ using test::Fnv1a;
 constexpr std::uint32_t kDetMathDigest = 0x4e854fbcu;
 constexpr std::uint32_t kSamplingDigest = 0x86deeefbu;
 constexpr std::uint32_t kValidationDigest = 0x43eeb066u;
-constexpr std::uint32_t kFastKernelsDigest = 0xb647a649u;  // cases of tests/support/kernel_cases.hpp
+constexpr std::uint32_t kFastKernelsDigest = 0xf0c29226u;  // cases of tests/support/kernel_cases.hpp
 constexpr std::uint32_t kEntryGuardsDigest = 0xeb11353du;  // misaligned C calls: model_checks.cpp
-#ifdef TRAJMICRO_HAVE_GOALS
 constexpr std::uint32_t kGoalMathDigest = 0xeb9bd6dcu;
-#endif
 
 float from_bits(std::uint32_t b) {
   float f;
@@ -126,7 +122,6 @@ std::uint32_t validation_digest() {
   return h.value();
 }
 
-#ifdef TRAJMICRO_HAVE_GOALS  // core's goal math (not on freestanding-only toolchains)
 std::uint32_t goal_math_digest() {
   test::CaseRng rng(2026u);
   Fnv1a h;
@@ -165,7 +160,6 @@ std::uint32_t goal_math_digest() {
   for (int o : owner) h.add_u32(static_cast<std::uint32_t>(o));
   return h.value();
 }
-#endif
 
 const Check* all_checks(int* count) {
   static const Check kChecks[] = {
@@ -174,9 +168,7 @@ const Check* all_checks(int* count) {
       {"validation", validation_digest, kValidationDigest},
       {"fast_kernels", fast_kernels_digest, kFastKernelsDigest},
       {"entry_guards", entry_guards_digest, kEntryGuardsDigest},
-#ifdef TRAJMICRO_HAVE_GOALS
       {"goal_math", goal_math_digest, kGoalMathDigest},
-#endif
 #define TRAJMICRO_TARGET_MODEL(ns, label, digest) {label, ns##_digest, digest},
 #include "target_models.inc"
 #undef TRAJMICRO_TARGET_MODEL

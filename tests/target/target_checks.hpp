@@ -25,7 +25,7 @@ std::uint32_t sampling_digest();
 // The Status of every bad-input class of validate_scene (DESIGN "bad input"), in a fixed order.
 std::uint32_t validation_digest();
 // Goal retrieval's soft-DTW divergences and k-means (core/goals.hpp) on pseudo-random walks and
-// points (where core has them: TRAJMICRO_HAVE_GOALS).
+// points.
 std::uint32_t goal_math_digest();
 
 // All checks, in a fixed order; `count` receives their number.

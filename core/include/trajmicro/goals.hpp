@@ -6,9 +6,8 @@
 //
 // Bits: every sum runs in the order stated per function, with det::exp / det::log for the
 // transcendentals, so each target computes the same bits (tests/target: the goal_math digest).
-// Soft-DTW keeps its table in an Eigen matrix of fixed maximum size (storage only; the reductions
-// are written out, since Eigen may reorder a vectorised sum); k-means works on plain per-point
-// arrays (the caller's for kmeans_large).
+// Soft-DTW keeps its table in a plain array of the maximum size on the stack; k-means works on
+// plain per-point arrays (the caller's for kmeans_large).
 #pragma once
 
 #include <cstdint>
