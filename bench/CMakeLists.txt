@@ -14,9 +14,21 @@ if(TARGET trajmicro-codegen AND official_spec)
     trajmicro_add_model(bench_mcsgcn_${m} SPEC ${official_spec} MAX_AGENTS ${m})
   endforeach()
   trajmicro_add_model(bench_mcsgcn_64_ref SPEC ${official_spec} MAX_AGENTS 64 KERNELS ref)
-  add_executable(trajmicro_bench_models bench_models.cpp)
+  add_executable(trajmicro_bench_models bench_models.cpp peak_flops.cpp)
   target_link_libraries(trajmicro_bench_models PRIVATE trajmicro_host trajmicro_models_host bench_mcsgcn_16 bench_mcsgcn_32 bench_mcsgcn_64
                                                        bench_mcsgcn_64_ref benchmark::benchmark)
   target_compile_features(trajmicro_bench_models PRIVATE cxx_std_20)
   target_compile_definitions(trajmicro_bench_models PRIVATE TRAJMICRO_OFFICIAL_SPEC="${official_spec}")
+endif()
+
+# Generated UniEdge from the authors' ETH checkpoint: fast and reference kernels at MaxAgents 64.
+trajmicro_model_field(uniedge_spec uniedge_eth_official SPEC)
+if(TARGET trajmicro-codegen AND uniedge_spec)
+  trajmicro_add_model(bench_uniedge_64 SPEC ${uniedge_spec} MAX_AGENTS 64)
+  trajmicro_add_model(bench_uniedge_64_ref SPEC ${uniedge_spec} MAX_AGENTS 64 KERNELS ref)
+  add_executable(trajmicro_bench_uniedge bench_uniedge.cpp peak_flops.cpp)
+  target_link_libraries(trajmicro_bench_uniedge PRIVATE trajmicro_host trajmicro_models_host bench_uniedge_64
+                                                        bench_uniedge_64_ref benchmark::benchmark)
+  target_compile_features(trajmicro_bench_uniedge PRIVATE cxx_std_20)
+  target_compile_definitions(trajmicro_bench_uniedge PRIVATE TRAJMICRO_UNIEDGE_SPEC="${uniedge_spec}")
 endif()

@@ -1,7 +1,7 @@
 // Google Benchmark: the generated Multiclass-SGCN (official SDD checkpoint, MaxAgents 64) with the
 // hand-tuned kernels and with the reference kernels, against the C++ float reference, on the same
 // pseudo-random scenes, for n = 2 .. 64 live agents; plus this core's peak FLOP rate (so the
-// forward's FLOP/s can be read as a fraction of it) and the generated footprints (arena, weights,
+// forward's FLOP/s can be read as a fraction of it: peak_flops.cpp) and the generated footprints (arena, weights,
 // measured stack).
 //
 // Read ratios measured in one run (shared machines drift); scripts/bench-models.sh prints them next
@@ -78,58 +78,6 @@ void BM_FloatReference(benchmark::State& state) {
   set_counters(state, n);
 }
 
-// Peak FLOP rates of this core. Each loop runs kChains independent chains a = a * x + y, enough to
-// cover the pipelines' latency, with the accumulators in registers for the whole timed loop (a
-// memory clobber inside it would store and reload them every round and measure store forwarding
-// instead: an earlier version of these loops did that and read about a third of the real peak).
-constexpr int kPeakIters = 1 << 16;
-
-// What the default x86-64 build's kernels can issue: SSE2 4-wide multiply, then add (no FMA: the
-// numeric contract forbids contraction).
-void BM_PeakMulAdd(benchmark::State& state) {
-  constexpr int kChains = 12;
-  const __m128 x = _mm_set1_ps(0.999f), y = _mm_set1_ps(1e-7f);
-  for (auto _ : state) {
-    __m128 acc[kChains];
-    for (int c = 0; c < kChains; ++c) acc[c] = _mm_set1_ps(1.0f + static_cast<float>(c));
-    for (int i = 0; i < kPeakIters; ++i) {
-#pragma GCC unroll 16
-      for (int c = 0; c < kChains; ++c) acc[c] = _mm_add_ps(_mm_mul_ps(acc[c], x), y);
-    }
-    __m128 sum = acc[0];
-    for (int c = 1; c < kChains; ++c) sum = _mm_add_ps(sum, acc[c]);
-    benchmark::DoNotOptimize(sum);
-  }
-  state.counters["FLOP/s"] =
-      benchmark::Counter(kPeakIters * kChains * 4.0 * 2, benchmark::Counter::kIsIterationInvariantRate);
-}
-
-// The core's arithmetic peak: 8-wide AVX2 fused multiply-adds.
-__attribute__((target("avx2,fma"))) void peak_fma(benchmark::State& state) {
-  constexpr int kChains = 12;
-  const __m256 x = _mm256_set1_ps(0.999f), y = _mm256_set1_ps(1e-7f);
-  for (auto _ : state) {
-    __m256 acc[kChains];
-    for (int c = 0; c < kChains; ++c) acc[c] = _mm256_set1_ps(1.0f + static_cast<float>(c));
-    for (int i = 0; i < kPeakIters; ++i) {
-#pragma GCC unroll 16
-      for (int c = 0; c < kChains; ++c) acc[c] = _mm256_fmadd_ps(acc[c], x, y);
-    }
-    __m256 sum = acc[0];
-    for (int c = 1; c < kChains; ++c) sum = _mm256_add_ps(sum, acc[c]);
-    benchmark::DoNotOptimize(sum);
-  }
-  state.counters["FLOP/s"] =
-      benchmark::Counter(kPeakIters * kChains * 8.0 * 2, benchmark::Counter::kIsIterationInvariantRate);
-}
-void BM_PeakFma(benchmark::State& state) {
-  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) {
-    state.SkipWithError("no AVX2/FMA on this core");
-    return;
-  }
-  peak_fma(state);
-}
-
 // Bytes of a thread's stack that fn(arg) touched: the stack is painted first, then scanned from
 // its low end for the first byte the thread wrote.
 std::size_t painted_stack_use(void* (*fn)(void*), void* arg) {
@@ -200,8 +148,6 @@ void BM_Footprint(benchmark::State& state) {
 
 const std::vector<std::int64_t> kAgents = {2, 4, 8, 16, 32, 64};
 
-BENCHMARK(BM_PeakMulAdd);
-BENCHMARK(BM_PeakFma);
 BENCHMARK(BM_GeneratedFast)->ArgsProduct({kAgents});
 BENCHMARK(BM_GeneratedReferenceKernels)->ArgsProduct({kAgents});
 BENCHMARK(BM_FloatReference)->ArgsProduct({kAgents});

@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
-# Speed of the generated Multiclass-SGCN (official SDD checkpoint, MaxAgents 64) against the C++
-# float reference and PyTorch eager (one thread), measured in one session on this machine, plus
-# this core's peak FLOP rates and the generated footprints. Prints one table of times and ratios
-# per build directory given.
+# Speed of the generated models against the C++ float reference and our PyTorch reference (eager,
+# one thread), measured in one session on this machine, plus this core's peak FLOP rates and the
+# generated footprints. One table of times and ratios per model family and build directory:
+#   mcsgcn   the generated Multiclass-SGCN (official SDD checkpoint, MaxAgents 64), bench/bench_models.cpp
+#   uniedge  the generated UniEdge (official ETH checkpoint, MaxAgents 64), bench/bench_uniedge.cpp,
+#            with the deployable protocol's whole cost per scene (retrieval + K forwards + sampling)
 #   scripts/bench-models.sh [build dir ...]   (default: build/release, and build/release-v3 when
 #                                             this CPU has AVX2)
+#   BENCH_FAMILIES="uniedge" scripts/bench-models.sh   (only some families; default: both)
+#   BENCH_ROUNDS=1 ...                                 (a quick try of the script itself)
 # The machine's speed drifts (a VM: one process's median moves by up to 40% from one launch to
 # the next), so the measurements run in 4 interleaved rounds — each a fresh PyTorch process, then
 # each build's benchmarks — and every number is the fastest of its 4 round medians, the same
@@ -15,75 +19,33 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/bench-builds.sh
+read -r -a families <<< "${BENCH_FAMILIES:-mcsgcn uniedge}"
+declare -A binary=([mcsgcn]=trajmicro_bench_models [uniedge]=trajmicro_bench_uniedge)
 out=$(mktemp -d)
 for build in "${builds[@]}"; do
   [ -d "$build" ] || cmake --preset "$(basename "$build")" >/dev/null
-  cmake --build "$build" --target trajmicro_bench_models >/dev/null
+  for family in "${families[@]}"; do cmake --build "$build" --target "${binary[$family]}" >/dev/null; done
 done
-torch_timing() {
-  (cd training && /usr/bin/python3 -m trajmicro_train.timing --json --one-thread --repeats 200) > "$1"
-}
-rounds=4
+rounds=${BENCH_ROUNDS:-4}  # fewer only to try the script: the statistics assume 4
 for r in $(seq 0 $((rounds - 1))); do
-  torch_timing "$out/torch$r.json"
-  for i in "${!builds[@]}"; do
-    "${builds[$i]}/bench/trajmicro_bench_models" --benchmark_format=json --benchmark_min_time=0.2 \
-        --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > "$out/cpp${i}_$r.json"
+  for family in "${families[@]}"; do
+    # UniEdge's forward is ~20x Multiclass-SGCN's: fewer PyTorch repeats keep a round short.
+    repeats=200
+    [ "$family" = mcsgcn ] || repeats=30
+    (cd training && /usr/bin/python3 -m trajmicro_train.timing --model "$family" --json --one-thread \
+        --repeats "$repeats") > "$out/torch_${family}_$r.json"
+    for i in "${!builds[@]}"; do
+      "${builds[$i]}/bench/${binary[$family]}" --benchmark_format=json --benchmark_min_time=0.2 \
+          --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > "$out/cpp_${family}_${i}_$r.json"
+    done
   done
 done
-for i in "${!builds[@]}"; do
-flags=$(grep -m1 -E '^CMAKE_CXX_FLAGS:' "${builds[$i]}/CMakeCache.txt" | cut -d= -f2-)
-echo "=== ${builds[$i]}: CMAKE_CXX_FLAGS='${flags}', Release (-O3), -ffp-contract=off"
-/usr/bin/python3 - "$rounds" "$out"/cpp${i}_*.json "$out"/torch*.json <<'PY'
-import json, sys
-rounds = int(sys.argv[1])
-cpp_runs = [json.load(open(a)) for a in sys.argv[2:2 + rounds]]
-torch_runs = [json.load(open(a)) for a in sys.argv[2 + rounds:2 + 2 * rounds]]
-torch = torch_runs[0]
-def cpp_round(run):
-    ms, rate, counters = {}, {}, {}
-    for b in run["benchmarks"]:
-        if b.get("aggregate_name") != "median":
-            continue
-        name = b["run_name"]
-        ms[name] = b["real_time"] / 1e6 if b["time_unit"] == "ns" else b["real_time"]
-        rate[name] = b.get("FLOP/s", 0.0)
-        counters[name] = b
-    return ms, rate, counters
-per_round = [cpp_round(run) for run in cpp_runs]
-ms = {k: min(r[0][k] for r in per_round) for k in per_round[0][0]}
-rate = {k: max(r[1][k] for r in per_round) for k in per_round[0][1]}
-counters = per_round[0][2]
-py_rounds = [{r["agents"]: r["median_ms"] for r in run["results"] if r["threads"] == 1} for run in torch_runs]
-py = {n: min(run[n] for run in py_rounds) for n in py_rounds[0]}
-ctx = cpp_runs[0]["context"]
-print(f"machine: {ctx.get('host_name')}, {ctx.get('num_cpus')} CPUs @ {ctx.get('mhz_per_cpu')} MHz; {rounds} interleaved rounds, "
-      f"each number the fastest of its {rounds} round medians (C++: median of 3 repetitions; PyTorch {torch['torch']}, 1 thread: "
-      f"median of {torch['repeats']} forwards in a fresh process)")
-print("round medians, generated (ms) / PyTorch (ms): "
-      + "; ".join(f"n={n}: " + "/".join(f"{r[0][f'BM_GeneratedFast/{n}']:.3f}" for r in per_round) + " | "
-                  + "/".join(f"{run[n]:.2f}" for run in py_rounds) for n in (4, 32)))
-peak_fma, peak_muladd = rate.get("BM_PeakFma", 0.0), rate.get("BM_PeakMulAdd", 0.0)
-print(f"peak FLOP/s (fastest round): AVX2 FMA {peak_fma/1e9:.1f} G, SSE2 mul+add {peak_muladd/1e9:.1f} G")
-print(f"{'n':>3} {'MFLOP':>7} {'generated ms':>12} {'ref-kernels ms':>14} {'float ref ms':>12} {'PyTorch ms':>10}"
-      f" {'vs float ref':>12} {'vs PyTorch':>10} {'paired rounds':>13} {'GFLOP/s':>8} {'% FMA peak':>10} {'TSC Mcycles':>11}")
-for n in (2, 4, 8, 16, 32, 64):
-    g = ms[f"BM_GeneratedFast/{n}"]
-    r = ms[f"BM_GeneratedReferenceKernels/{n}"]
-    f = ms[f"BM_FloatReference/{n}"]
-    mflop = counters[f"BM_GeneratedFast/{n}"]["MFLOP"]
-    gf = mflop * 1e6 / (g * 1e-3)
-    p = py[n]
-    paired = [run[n] / rr[0][f"BM_GeneratedFast/{n}"] for run, rr in zip(py_rounds, per_round)]
-    tsc = min(rr[2][f"BM_GeneratedFast/{n}"]["tsc_cycles"] for rr in per_round)
-    print(f"{n:3d} {mflop:7.2f} {g:12.3f} {r:14.3f} {f:12.3f} {p:10.3f} {f/g:11.2f}x"
-          f" {p/g:9.2f}x {min(paired):6.1f}-{max(paired):4.1f}x {gf/1e9:8.2f} {100*gf/peak_fma if peak_fma else float('nan'):9.1f}%"
-          f" {tsc/1e6:11.3f}")
-fp = counters["BM_Footprint/iterations:1"]
-print(f"arena bytes: MaxAgents 16: {fp['arena16_B']:.0f}, 32: {fp['arena32_B']:.0f}, 64: {fp['arena64_B']:.0f}; "
-      f"weights: {fp['weights_B']:.0f} bytes")
-print(f"max stack bytes (measured, forward + 20 samples at n = MaxAgents): MaxAgents 16: {fp['stack16_B']:.0f}, "
-      f"32: {fp['stack32_B']:.0f}, 64: {fp['stack64_B']:.0f}")
-PY
+for family in "${families[@]}"; do
+  for i in "${!builds[@]}"; do
+    flags=$(grep -m1 -E '^CMAKE_CXX_FLAGS:' "${builds[$i]}/CMakeCache.txt" | cut -d= -f2-)
+    echo "=== ${family}, ${builds[$i]}: CMAKE_CXX_FLAGS='${flags}', Release (-O3), -ffp-contract=off"
+    /usr/bin/python3 scripts/lib/bench_models_table.py "$family" "$rounds" "$out"/cpp_"${family}"_"${i}"_*.json \
+        "$out"/torch_"${family}"_*.json
+  done
 done
 rm -rf "$out"

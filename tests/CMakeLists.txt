@@ -168,6 +168,20 @@ if(TARGET trajmicro-codegen)
              COMMAND trajmicro plot --model sgcn --data ${PROJECT_SOURCE_DIR}/../shared/data/eth-ucy --split eth
                      --window 70 --out ${CMAKE_CURRENT_BINARY_DIR}/none.png)
     set_tests_properties(cli.plot_rejects_missing_window PROPERTIES PASS_REGULAR_EXPRESSION "out of range")
+    # A goal-conditioned model's picture draws its goal hypotheses: one per sample (deployable), the
+    # one goal of the true future (published).
+    if(uniedge_spec)
+      add_test(NAME cli.plot_goal_hypotheses
+               COMMAND trajmicro plot --model uniedge-eth-official --data ${PROJECT_SOURCE_DIR}/../shared/data/eth-ucy
+                       --split eth --window 20 --samples 5 --out ${CMAKE_CURRENT_BINARY_DIR}/uniedge_window_20.svg)
+      set_tests_properties(cli.plot_goal_hypotheses PROPERTIES PASS_REGULAR_EXPRESSION
+                           "wrote .*uniedge_window_20\\.svg \\(5 goal hypotheses per agent\\)")
+      add_test(NAME cli.plot_published_goal
+               COMMAND trajmicro plot --model uniedge-eth-official --protocol published
+                       --data ${PROJECT_SOURCE_DIR}/../shared/data/eth-ucy --split eth --window 20 --samples 5
+                       --out ${CMAKE_CURRENT_BINARY_DIR}/uniedge_window_20_published.png)
+      set_tests_properties(cli.plot_published_goal PROPERTIES PASS_REGULAR_EXPRESSION "\\(1 goal hypothesis per agent\\)")
+    endif()
   endif()
   foreach(m ${generated_models})
     list(APPEND firmware_libraries $<TARGET_FILE:${m}>)

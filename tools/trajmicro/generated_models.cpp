@@ -24,15 +24,30 @@ class GeneratedPredictor {
  public:
   explicit GeneratedPredictor(Sampler sampler) : sampler_(sampler) {}
   Status predict(const host::HostScene& scene, host::HostPrediction& prediction) const {
+    *hypotheses_used_ = 1;  // a goal-conditioned predict runs the largest cluster's goal only
     return Predict(scene, prediction, *workspace_);
   }
   Status sample(const host::HostScene& scene, host::HostPrediction& prediction, int num_samples, SampleKey key) const {
+    *hypotheses_used_ = num_samples;  // one hypothesis per sample
     return Sample(scene, prediction, num_samples, key, *workspace_, sampler_);
+  }
+  // A goal-conditioned model's workspace keeps the hypotheses its last call ran.
+  int goals(int agents, std::vector<Point>& goals) const {
+    if constexpr (requires { workspace_->hypotheses; }) {
+      goals.clear();
+      for (int h = 0; h < *hypotheses_used_; ++h) {
+        for (int i = 0; i < agents; ++i) goals.push_back(workspace_->hypotheses[h][i]);
+      }
+      return *hypotheses_used_;
+    } else {
+      return 0;
+    }
   }
 
  private:
   Sampler sampler_;
   std::shared_ptr<Workspace> workspace_ = std::make_shared<Workspace>();  // the arena: megabytes at 128 agents
+  std::shared_ptr<int> hypotheses_used_ = std::make_shared<int>(0);
 };
 
 // The published protocol's expert tables of a training folder (every expert, the 20-step feature),
@@ -63,6 +78,11 @@ class PublishedPredictor {
       : tables_(std::move(tables)), sampler_(sampler) {}
 
   void see_truth(const host::HostTruth& truth) { *truth_ = truth; }
+  // One goal per agent: the centre nearest its true final displacement.
+  int goals(int agents, std::vector<Point>& goals) const {
+    goals.assign(conditions_->goals, conditions_->goals + agents);
+    return 1;
+  }
 
   // The head of the forward keyed (0, 0, 0); sample() runs the keyed one.
   Status predict(const host::HostScene& scene, host::HostPrediction& prediction) const {

@@ -493,6 +493,8 @@ struct WindowPrediction {
   std::unique_ptr<HostTruth> truth = std::make_unique<HostTruth>();
   std::unique_ptr<HostPrediction> prediction = std::make_unique<HostPrediction>();
   Status status = Status::kOk;  // validation of the window's scene, then the forward, then sampling
+  std::vector<Point> goals;     // a goal-conditioned model's: goal_count x agents, hypothesis-major
+  int goal_count = 0;
 };
 
 // Loads window `index`, builds the model's predictor and runs it with `samples` futures (sampler
@@ -534,6 +536,7 @@ int predict_window(const char* command, const CommonArgs& args, const std::strin
     out.status = out.predictor.predictor->sample(*out.scene, *out.prediction, samples,
                                                  SampleKey{seed, static_cast<std::uint32_t>(index)});
   }
+  if (out.status == Status::kOk) out.goal_count = out.predictor.predictor->goals(out.scene->live_agents(), out.goals);
   return 0;
 }
 
@@ -551,6 +554,8 @@ int run_plot(const CommonArgs& args, const std::string& model, long index, const
   const bool sdd = w.src.format == DatasetFormat::kSdd;
   request.unit = sdd ? "px" : "m";
   request.unit_scale = static_cast<float>(w.wopt.coordinate_divisor);
+  request.goals = w.goals;
+  request.goal_count = w.goal_count;
   request.title = model + " | " + w.src.name + " test window " + std::to_string(index) + " (" + w.window.file + ", " +
                   std::to_string(w.window.num_agents()) + " agents) | K = " + std::to_string(samples) + ", seed " +
                   std::to_string(seed);
@@ -563,7 +568,12 @@ int run_plot(const CommonArgs& args, const std::string& model, long index, const
     std::fprintf(stderr, "plot: %s\n", error.c_str());
     return 1;
   }
-  std::printf("wrote %s\n", out_path.c_str());
+  if (w.goal_count > 0) {
+    std::printf("wrote %s (%d goal %s per agent)\n", out_path.c_str(), w.goal_count,
+                w.goal_count == 1 ? "hypothesis" : "hypotheses");
+  } else {
+    std::printf("wrote %s\n", out_path.c_str());
+  }
   return 0;
 }
 

@@ -132,7 +132,20 @@ void shaded_ellipse(cairo_t* cr, double x, double y, double a, double b, double 
 
 constexpr double kWidth = 1240, kHeight = 960, kHeader = 64, kMargin = 24, kLegendWidth = 300;
 
-void draw_legend(cairo_t* cr, const host::HostScene& scene, double x0, double y0) {
+// A thin arrow from (x0, y0) to (x1, y1) in pixels, its head `head` pixels long.
+void arrow(cairo_t* cr, double x0, double y0, double x1, double y1, double head) {
+  const double angle = std::atan2(y1 - y0, x1 - x0);
+  cairo_move_to(cr, x0, y0);
+  cairo_line_to(cr, x1, y1);
+  cairo_stroke(cr);
+  cairo_move_to(cr, x1, y1);
+  cairo_line_to(cr, x1 - head * std::cos(angle - 0.45), y1 - head * std::sin(angle - 0.45));
+  cairo_line_to(cr, x1 - head * std::cos(angle + 0.45), y1 - head * std::sin(angle + 0.45));
+  cairo_close_path(cr);
+  cairo_fill(cr);
+}
+
+void draw_legend(cairo_t* cr, const host::HostScene& scene, bool goals, double x0, double y0) {
   const Rgb ink{0.15, 0.15, 0.15};
   cairo_set_font_size(cr, 14);
   double y = y0;
@@ -162,7 +175,20 @@ void draw_legend(cairo_t* cr, const host::HostScene& scene, double x0, double y0
   cairo_move_to(cr, x0 + 56, y + 5);
   cairo_set_source_rgb(cr, ink.r, ink.g, ink.b);
   cairo_show_text(cr, "1-sigma position, each step");
-  y += 40;
+  y += 26;
+  if (goals) {
+    cairo_set_source_rgba(cr, ink.r, ink.g, ink.b, 0.6);
+    cairo_set_line_width(cr, 1.2);
+    arrow(cr, x0, y, x0 + 44, y, 8);
+    cairo_set_source_rgb(cr, ink.r, ink.g, ink.b);
+    cairo_move_to(cr, x0 + 56, y + 5);
+    cairo_show_text(cr, "goal: final-step displacement,");
+    y += 18;
+    cairo_move_to(cr, x0 + 56, y + 5);
+    cairo_show_text(cr, "at the end of its future");
+    y += 26;
+  }
+  y += 14;
 
   // The classes present (markers at the observed steps).
   bool present[kNumAgentClasses + 1] = {};
@@ -224,6 +250,23 @@ std::string plot_scene(const host::HostScene& scene, const host::HostTruth& trut
     }
   }
   all = core;
+  // Goal hypothesis h of agent i as an arrow of its final-step displacement, from the end of the
+  // future drawn from it: sample h when every sample has its own hypothesis, else the mean's end.
+  const int goal_count =
+      request.goals.size() == static_cast<std::size_t>(request.goal_count) * static_cast<std::size_t>(n)
+          ? request.goal_count
+          : 0;
+  const bool goal_per_sample = goal_count == prediction.num_samples;
+  const auto goal_base = [&](int h, int i) {
+    if (goal_per_sample) return prediction.samples[h][i][kPredLen - 1];
+    const Ellipse& end = mean_path[static_cast<std::size_t>(i)].back();
+    return Point{static_cast<float>(end.cx / u), static_cast<float>(end.cy / u)};
+  };
+  const auto goal_tip = [&](int h, int i) {
+    const Point base = goal_base(h, i);
+    const Point& g = request.goals[static_cast<std::size_t>(h * n + i)];
+    return Point{base.x + g.x, base.y + g.y};
+  };
   for (int k = 0; k < prediction.num_samples; ++k) {
     for (int i = 0; i < n; ++i) {
       for (int t = 0; t < kPredLen; ++t)
@@ -274,6 +317,15 @@ std::string plot_scene(const host::HostScene& scene, const host::HostTruth& trut
       move(scene.positions[i][kObsLen - 1].x, scene.positions[i][kObsLen - 1].y);
       for (int t = 0; t < kPredLen; ++t) line(prediction.samples[k][i][t].x, prediction.samples[k][i][t].y);
       cairo_stroke(cr);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    const Rgb c = darker(agent_colour(i), 0.8);
+    cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.8);
+    cairo_set_line_width(cr, 1.6);
+    for (int h = 0; h < goal_count; ++h) {
+      const Point base = goal_base(h, i), tip = goal_tip(h, i);
+      arrow(cr, view.px(base.x * u), view.py(base.y * u), view.px(tip.x * u), view.py(tip.y * u), 8);
     }
   }
   for (int i = 0; i < n; ++i) {
@@ -330,11 +382,17 @@ std::string plot_scene(const host::HostScene& scene, const host::HostTruth& trut
   cairo_set_font_size(cr, 13);
   cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
   char subtitle[200];
-  std::snprintf(subtitle, sizeof subtitle, "%d agents, %d sampled futures each; positions in %s", n,
-                prediction.num_samples, request.unit.c_str());
+  if (goal_count > 0) {
+    std::snprintf(subtitle, sizeof subtitle,
+                  "%d agents, %d sampled futures and %d goal hypotheses each; positions in %s", n,
+                  prediction.num_samples, goal_count, request.unit.c_str());
+  } else {
+    std::snprintf(subtitle, sizeof subtitle, "%d agents, %d sampled futures each; positions in %s", n,
+                  prediction.num_samples, request.unit.c_str());
+  }
   cairo_move_to(cr, kMargin, 50);
   cairo_show_text(cr, subtitle);
-  draw_legend(cr, scene, kWidth - kLegendWidth + 20, kHeader + kMargin + 20);
+  draw_legend(cr, scene, goal_count > 0, kWidth - kLegendWidth + 20, kHeader + kMargin + 20);
 
   cairo_destroy(cr);
   std::string error;

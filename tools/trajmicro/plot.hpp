@@ -4,20 +4,26 @@
 // distinct ones); per agent class one marker shape at the observed steps; observed track solid
 // and thick, true future dashed, predicted mean solid, K sampled futures thin and translucent,
 // shaded 1-sigma ellipses of each future step's position (the sum of the step covariances up to
-// that step: the model's steps are independent); a scale bar in the data's units.
+// that step: the model's steps are independent); a scale bar in the data's units. A goal-conditioned
+// model's goal hypotheses (each a final-step displacement) are arrows of that displacement from the
+// end of the future each one produced: its sample (deployable), or the predicted mean's end when
+// one goal serves every sample (published).
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "trajmicro/host/evaluate.hpp"
 
 namespace trajmicro::tool {
 
 struct PlotRequest {
-  std::string out_path;     // .png or .svg
-  std::string title;        // model, split, window
-  std::string unit;         // "m" or "px"
-  float unit_scale = 1.0f;  // model units -> drawn units (10 for SDD pixels)
+  std::string out_path;      // .png or .svg
+  std::string title;         // model, split, window
+  std::string unit;          // "m" or "px"
+  float unit_scale = 1.0f;   // model units -> drawn units (10 for SDD pixels)
+  std::vector<Point> goals;  // goal_count x agents goal displacements, hypothesis-major (model units)
+  int goal_count = 0;
 };
 
 // Draws scene + truth + a prediction with its samples. Returns an empty string on success, else

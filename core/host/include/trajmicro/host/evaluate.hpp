@@ -51,6 +51,10 @@ class HostPredictor {
   // future: the harness hands every window's truth to the predictor before predict(). Predictors
   // that read only the observed tracks ignore it.
   virtual void see_truth(const HostTruth& /*truth*/) {}
+  // For pictures: the goals a goal-conditioned predictor conditioned its last predict() and
+  // sample() on. `goals` receives count x agents points, hypothesis-major (hypothesis h of agent i
+  // at h * agents + i); returns count, 0 for a predictor that reads no goals.
+  virtual int goals(int /*agents*/, std::vector<Point>& /*goals*/) const { return 0; }
 };
 
 template <typename Model>
@@ -69,6 +73,13 @@ class PredictorAdapter final : public HostPredictor {
   }
   void see_truth(const HostTruth& truth) override {
     if constexpr (requires { model_.see_truth(truth); }) model_.see_truth(truth);
+  }
+  int goals(int agents, std::vector<Point>& goals) const override {
+    if constexpr (requires { model_.goals(agents, goals); }) {
+      return model_.goals(agents, goals);
+    } else {
+      return 0;
+    }
   }
 
  private:
