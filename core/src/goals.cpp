@@ -48,7 +48,9 @@ float softmin3(float r0, float r1, float r2, float gamma) {
   if (m == kInfinity) return kInfinity;
   float sum = 0.0f;
   for (float v : r) {
-    if (v != kInfinity) sum += det::exp((m - v) / gamma);
+    // A least value's term is det::exp(+0), exactly 1 (det_math_test pins it): no call, a third
+    // of soft-DTW's exps.
+    if (v != kInfinity) sum += v == m ? 1.0f : det::exp((m - v) / gamma);
   }
   return m - gamma * det::log(sum);
 }
