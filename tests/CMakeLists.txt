@@ -13,6 +13,7 @@ add_executable(trajmicro_tests
   core/released_sampler_test.cpp
   kernels/det_math_test.cpp
   kernels/fast_kernels_test.cpp
+  kernels/hodge_laguerre_test.cpp
   kernels/kernel_sweep_fast_test.cpp
   kernels/kernel_sweep_scalar_blocks_test.cpp
   host/dataset_test.cpp

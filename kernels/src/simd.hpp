@@ -106,7 +106,9 @@ struct F8 {
   void store(float* p) const { simd::store(p, v); }
   friend F8 operator+(F8 a, F8 b) { return {a.v + b.v}; }
   friend F8 operator-(F8 a, F8 b) { return {a.v - b.v}; }
+  friend F8 operator-(F8 a) { return {-a.v}; }  // a sign flip, as scalar negation
   friend F8 operator*(F8 a, F8 b) { return {a.v * b.v}; }
+  friend F8 operator/(F8 a, F8 b) { return {a.v / b.v}; }
   friend F8 prelu8(F8 x, F8 slope) { return {prelu_lanes(x.v, slope.v)}; }
   friend F8 relu8(F8 x) { return {select(x.v > V8{}, x.v, V8{})}; }
 #else
@@ -119,7 +121,9 @@ struct F8 {
   }
   friend F8 operator+(F8 a, F8 b) { return {a.lo + b.lo, a.hi + b.hi}; }
   friend F8 operator-(F8 a, F8 b) { return {a.lo - b.lo, a.hi - b.hi}; }
+  friend F8 operator-(F8 a) { return {-a.lo, -a.hi}; }  // a sign flip, as scalar negation
   friend F8 operator*(F8 a, F8 b) { return {a.lo * b.lo, a.hi * b.hi}; }
+  friend F8 operator/(F8 a, F8 b) { return {a.lo / b.lo, a.hi / b.hi}; }
   friend F8 prelu8(F8 x, F8 slope) { return {prelu_lanes(x.lo, slope.lo), prelu_lanes(x.hi, slope.hi)}; }
   friend F8 relu8(F8 x) {
 #if defined(TRAJMICRO_FLOAT_SIMD)

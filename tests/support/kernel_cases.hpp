@@ -94,42 +94,42 @@ struct ReferenceKernels {
   static constexpr auto mask_adaptive = &kernels::ref::mask_adaptive;
   static constexpr auto aggregate = &kernels::ref::aggregate;
   static constexpr auto conv3x3_prelu = &kernels::ref::conv3x3_prelu;
-  [[maybe_unused]] static constexpr auto linear_in_place = &kernels::ref::linear_in_place;
-  [[maybe_unused]] static constexpr auto gatv2 = &kernels::ref::gatv2;
-  [[maybe_unused]] static constexpr auto edge_scatter = &kernels::ref::edge_scatter;
-  [[maybe_unused]] static constexpr auto fusion_combine = &kernels::ref::fusion_combine;
-  [[maybe_unused]] static constexpr auto layer_norm = &kernels::ref::layer_norm;
-  [[maybe_unused]] static constexpr auto layer_norm_all = &kernels::ref::layer_norm_all;
-  [[maybe_unused]] static constexpr auto attention_context = &kernels::ref::attention_context;
+  static constexpr auto linear_in_place = &kernels::ref::linear_in_place;
+  static constexpr auto gatv2 = &kernels::ref::gatv2;
+  static constexpr auto edge_scatter = &kernels::ref::edge_scatter;
+  static constexpr auto fusion_combine = &kernels::ref::fusion_combine;
+  static constexpr auto layer_norm = &kernels::ref::layer_norm;
+  static constexpr auto layer_norm_all = &kernels::ref::layer_norm_all;
+  static constexpr auto attention_context = &kernels::ref::attention_context;
+  static constexpr auto hodge_laguerre = &kernels::ref::hodge_laguerre;
 };
 
 // A variant struct for the tuned kernels of namespace `ns` (fast.hpp included with
-// TRAJMICRO_FAST_NAMESPACE = ns), named by the library (fast.hpp, variant_name). UniEdge's kernels
-// are [[maybe_unused]]: only the host sweeps take their list so far (the target check and the
-// benchmarks iterate TRAJMICRO_KERNEL_CASES).
-#define TRAJMICRO_TUNED_KERNELS(Struct, ns)                                            \
-  struct Struct {                                                                      \
-    static const char* name() { return ns::variant_name(); }                           \
-    static constexpr bool kPackedLinearWeights = true;                                 \
-    static constexpr auto linear = &ns::linear;                                        \
-    static constexpr auto linear_prelu = &ns::linear_prelu;                            \
-    static constexpr auto attention_scores = &ns::attention_scores;                    \
-    static constexpr auto conv1x1 = &ns::conv1x1;                                      \
-    static constexpr auto fusion_channel = &ns::fusion_channel;                        \
-    static constexpr auto asymmetric_conv = &ns::asymmetric_conv;                      \
-    static constexpr auto softmax_rows = &ns::softmax_rows;                            \
-    static constexpr auto sigmoid = &ns::sigmoid;                                      \
-    static constexpr auto zero_softmax = &ns::zero_softmax;                            \
-    static constexpr auto mask_adaptive = &ns::mask_adaptive;                          \
-    static constexpr auto aggregate = &ns::aggregate;                                  \
-    static constexpr auto conv3x3_prelu = &ns::conv3x3_prelu;                          \
-    [[maybe_unused]] static constexpr auto linear_in_place = &ns::linear_in_place;     \
-    [[maybe_unused]] static constexpr auto gatv2 = &ns::gatv2;                         \
-    [[maybe_unused]] static constexpr auto edge_scatter = &ns::edge_scatter;           \
-    [[maybe_unused]] static constexpr auto fusion_combine = &ns::fusion_combine;       \
-    [[maybe_unused]] static constexpr auto layer_norm = &ns::layer_norm;               \
-    [[maybe_unused]] static constexpr auto layer_norm_all = &ns::layer_norm_all;       \
-    [[maybe_unused]] static constexpr auto attention_context = &ns::attention_context; \
+// TRAJMICRO_FAST_NAMESPACE = ns), named by the library (fast.hpp, variant_name).
+#define TRAJMICRO_TUNED_KERNELS(Struct, ns)                           \
+  struct Struct {                                                     \
+    static const char* name() { return ns::variant_name(); }          \
+    static constexpr bool kPackedLinearWeights = true;                \
+    static constexpr auto linear = &ns::linear;                       \
+    static constexpr auto linear_prelu = &ns::linear_prelu;           \
+    static constexpr auto attention_scores = &ns::attention_scores;   \
+    static constexpr auto conv1x1 = &ns::conv1x1;                     \
+    static constexpr auto fusion_channel = &ns::fusion_channel;       \
+    static constexpr auto asymmetric_conv = &ns::asymmetric_conv;     \
+    static constexpr auto softmax_rows = &ns::softmax_rows;           \
+    static constexpr auto sigmoid = &ns::sigmoid;                     \
+    static constexpr auto zero_softmax = &ns::zero_softmax;           \
+    static constexpr auto mask_adaptive = &ns::mask_adaptive;         \
+    static constexpr auto aggregate = &ns::aggregate;                 \
+    static constexpr auto conv3x3_prelu = &ns::conv3x3_prelu;         \
+    static constexpr auto linear_in_place = &ns::linear_in_place;     \
+    static constexpr auto gatv2 = &ns::gatv2;                         \
+    static constexpr auto edge_scatter = &ns::edge_scatter;           \
+    static constexpr auto fusion_combine = &ns::fusion_combine;       \
+    static constexpr auto layer_norm = &ns::layer_norm;               \
+    static constexpr auto layer_norm_all = &ns::layer_norm_all;       \
+    static constexpr auto attention_context = &ns::attention_context; \
+    static constexpr auto hodge_laguerre = &ns::hodge_laguerre;       \
   }
 
 namespace kernel_cases {
@@ -686,6 +686,48 @@ struct LayerNormAllCase {
   void describe(char* text, int size) const { std::snprintf(text, size, "layer_norm_all %dx%d", rows, width); }
 };
 
+// The Hodge-Laguerre basis over a random sparse edge graph (x, the graph's rows and sources in
+// w2, its weights in w): up to kMaxDegree entries per row, sources drawn with repeats.
+struct HodgeLaguerreCase {
+  static constexpr const char* kName = "hodge_laguerre";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  static constexpr int kMaxDegree = 8;
+  int count, width, terms;
+  static HodgeLaguerreCase model(int n, int) { return {2 * n, 128, 3}; }
+  static HodgeLaguerreCase random(CaseRng& rng, int max_side) {
+    return {rng.size(1, max_side), 8 * rng.size(1, 8), rng.size(1, 4)};
+  }
+  KernelExtents extents() const {
+    return {count * width, 0, count * kMaxDegree, (count + 1) + count * kMaxDegree, 0, terms * count * width};
+  }
+  int output_count() const { return terms * count * width; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    rng.fill(o.x, count * width, 5, 2);
+    float* rows = o.w2;
+    float* sources = o.w2 + count + 1;
+    int entries = 0;
+    rows[0] = 0.0f;
+    for (int e = 0; e < count; ++e) {
+      const int degree = rng.size(0, kernel_cases::min_int(count, kMaxDegree));
+      for (int j = 0; j < degree; ++j) sources[entries++] = static_cast<float>(rng.size(0, count - 1));
+      rows[e + 1] = static_cast<float>(entries);
+    }
+    rng.fill(o.w, entries);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    V::hodge_laguerre(o.x, count, width, o.w2, o.w2 + count + 1, o.w, terms, y);
+  }
+  double flops() const {
+    // The hot shape's expected entries (half the maximum degree per row) for scale.
+    return kernels::ref::hodge_laguerre_flops<double>(count, count * kMaxDegree / 2, width, terms);
+  }
+  void describe(char* text, int size) const {
+    std::snprintf(text, size, "hodge_laguerre %d edges, width %d, K = %d", count, width, terms);
+  }
+};
+
 // Attention's weighted values (probs = x, values = x2).
 struct AttentionContextCase {
   static constexpr const char* kName = "attention_context";
@@ -734,7 +776,8 @@ struct AttentionContextCase {
   X(FusionCombineCase) \
   X(LayerNormCase) \
   X(LayerNormAllCase) \
-  X(AttentionContextCase)
+  X(AttentionContextCase) \
+  X(HodgeLaguerreCase)
 // clang-format on
 
 }  // namespace trajmicro::test

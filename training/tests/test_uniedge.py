@@ -300,3 +300,23 @@ def test_the_float32_retriever_finds_the_query_and_orders_clusters_by_size():
     assert soft_dtw_f32(retriever.features[7], retriever.features[7:8], 2.0).dtype == np.float32
     centres, sizes = retriever.centres(near, 3, kmeans="ours")
     assert centres.shape == (3, 2) and sizes.sum() == 10 and list(sizes) == sorted(sizes, reverse=True)
+
+
+def test_the_hodge_laguerre_goldens_are_current():
+    """tests/golden/hodge-laguerre holds what laguerre_basis computes now (the C++ kernel is checked against it)."""
+    from trajmicro_train import hodge_goldens
+    assert hodge_goldens.main(["--check"]) == 0
+
+
+def test_hodge_gcn_at_k_1_ignores_the_edge_graph_and_at_k_3_sums_three_terms():
+    from trajmicro_train.uniedge import HodgeGCN, laguerre_basis
+    torch.manual_seed(0)
+    e = torch.randn(4, 128)
+    graph = (torch.tensor([0, 1, 2, 3]), torch.tensor([1, 0, 3, 2]), torch.ones(4))
+    one = HodgeGCN(1)
+    assert torch.equal(one(e), one(e, graph))
+    three = HodgeGCN(3)
+    basis = laguerre_basis(e, graph, 3)
+    want = three.lins[0](basis[0]) + three.lins[1](basis[1]) + three.lins[2](basis[2]) + three.bias
+    assert torch.allclose(three(e, graph), want)
+    assert torch.equal(basis[1], e - e[[1, 0, 3, 2]])

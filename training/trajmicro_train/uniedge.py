@@ -154,16 +154,43 @@ class Encoder(nn.Module):
         return self.norm(x)
 
 
-class HodgeGCN(nn.Module):
-    """The edge graph convolution at K = 1: Lin_nobias + bias (the edge-of-edges graph unused)."""
+def laguerre_basis(x: torch.Tensor, edge_graph, terms: int) -> List[torch.Tensor]:
+    """[T_0, ..., T_{terms-1}], the Laguerre basis of the edge features x (E, C) under the edge graph's
+    propagation P(v)[d] = sum of weight * v[src] over the graph's (dst, src, weight) entries (thesis
+    Alg. 1, in the released HodgeLaguerreConv's order): T_0 = x, T_1 = x - P(x),
+    T_{k+1} = (-P(T_k) + (2k + 1) T_k - k T_{k-1}) / (k + 1). The C++ kernel is
+    kernels::ref::hodge_laguerre (tests/golden/hodge-laguerre, written by hodge_goldens.py)."""
+    dst, src, weight = edge_graph
 
-    def __init__(self):
+    def propagate(v: torch.Tensor) -> torch.Tensor:
+        return torch.zeros_like(v).index_add_(0, dst, weight[:, None] * v[src])
+
+    basis = [x]
+    if terms > 1:
+        basis.append(x - propagate(x))
+    for k in range(1, terms - 1):
+        previous, current = basis[-2], basis[-1]
+        basis.append((-propagate(current) + (2 * k + 1) * current - k * previous) / (k + 1))
+    return basis
+
+
+class HodgeGCN(nn.Module):
+    """The edge graph convolution: sum over k < K of Lin_nobias_k(T_k) + bias, T_k the Laguerre basis
+    (laguerre_basis). The released checkpoint has K = 1: Lin_nobias + bias, the edge-of-edges graph
+    unused (and the branch folds); K >= 2 is for models we train ourselves."""
+
+    def __init__(self, k: int = 1):
         super().__init__()
-        self.lins = nn.ModuleList([nn.Linear(WIDTH, WIDTH, bias=False)])
+        self.lins = nn.ModuleList([nn.Linear(WIDTH, WIDTH, bias=False) for _ in range(k)])
         self.bias = nn.Parameter(torch.zeros(WIDTH))
 
-    def forward(self, e: torch.Tensor) -> torch.Tensor:
-        return self.lins[0](e) + self.bias
+    def forward(self, e: torch.Tensor, edge_graph=None) -> torch.Tensor:
+        if len(self.lins) == 1:
+            return self.lins[0](e) + self.bias
+        out = None
+        for lin, t in zip(self.lins, laguerre_basis(e, edge_graph, len(self.lins))):
+            out = lin(t) if out is None else out + lin(t)
+        return out + self.bias
 
 
 class NodeGCN(nn.Module):

@@ -1,6 +1,7 @@
-// Hand-tuned graph kernels (fast.hpp): UniEdge's GATv2, doubled-edge scatter and fusion combine,
-// eight channels at a time (F8: one AVX2 vector or two 4-lane ones). Every channel's sum keeps the
-// reference's term order; the GATv2 scores are the reference's striped sums, lane l holding p_l.
+// Hand-tuned graph kernels (fast.hpp): UniEdge's GATv2, doubled-edge scatter, fusion combine and
+// the Hodge-Laguerre basis, eight channels at a time (F8: one AVX2 vector or two 4-lane ones).
+// Every channel's sum keeps the reference's term order; the GATv2 scores are the reference's
+// striped sums, lane l holding p_l.
 #include "trajmicro/kernels/fast.hpp"
 
 #include "../simd.hpp"
@@ -77,6 +78,42 @@ void fusion_combine(float* z, const float* y, const float* bias, int rows, int w
     for (int c = 0; c < width; c += 8) {
       float* zc = z + i * width + c;
       ((F8::load(bias + c) + F8::load(y + i * width + c)) + relu8(F8::load(zc))).store(zc);
+    }
+  }
+}
+
+namespace {
+// out = P(v) (hodge_laguerre), eight channels at a time: each channel's sum in the reference's
+// entry order.
+void propagate8(const float* v, int count, int width, const float* rows, const float* sources, const float* weights,
+                float* out) {
+  const F8 zero = F8::splat(0.0f);
+  for (int e = 0; e < count; ++e) {
+    const int begin = as_index(rows[e]), end = as_index(rows[e + 1]);
+    float* row = out + e * width;
+    for (int c = 0; c < width; c += 8) zero.store(row + c);
+    for (int j = begin; j < end; ++j) axpy8(row, weights[j], v + as_index(sources[j]) * width, width);
+  }
+}
+}  // namespace
+
+void hodge_laguerre(const float* x, int count, int width, const float* rows, const float* sources, const float* weights,
+                    int terms, float* basis) {
+  const int n = count * width;
+  for (int i = 0; i < n; i += 8) F8::load(x + i).store(basis + i);
+  if (terms < 2) return;
+  float* t1 = basis + n;
+  propagate8(x, count, width, rows, sources, weights, t1);
+  for (int i = 0; i < n; i += 8) (F8::load(x + i) - F8::load(t1 + i)).store(t1 + i);
+  for (int k = 1; k + 1 < terms; ++k) {
+    const float* prev = basis + (k - 1) * n;
+    const float* cur = basis + k * n;
+    float* next = basis + (k + 1) * n;
+    propagate8(cur, count, width, rows, sources, weights, next);
+    const F8 a = F8::splat(static_cast<float>(2 * k + 1)), b = F8::splat(static_cast<float>(k)),
+             d = F8::splat(static_cast<float>(k + 1));
+    for (int i = 0; i < n; i += 8) {
+      (((-F8::load(next + i) + a * F8::load(cur + i)) - b * F8::load(prev + i)) / d).store(next + i);
     }
   }
 }

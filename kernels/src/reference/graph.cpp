@@ -97,4 +97,37 @@ void fusion_combine(float* z, const float* y, const float* bias, int rows, int w
   }
 }
 
+namespace {
+// out = P(v) (hodge_laguerre).
+void propagate(const float* v, int count, int width, const float* rows, const float* sources, const float* weights,
+               float* out) {
+  for (int e = 0; e < count; ++e) {
+    const int begin = graph::as_index(rows[e]), end = graph::as_index(rows[e + 1]);
+    for (int c = 0; c < width; ++c) {
+      float acc = 0.0f;
+      for (int j = begin; j < end; ++j) acc += weights[j] * v[graph::as_index(sources[j]) * width + c];
+      out[e * width + c] = acc;
+    }
+  }
+}
+}  // namespace
+
+void hodge_laguerre(const float* x, int count, int width, const float* rows, const float* sources, const float* weights,
+                    int terms, float* basis) {
+  const int n = count * width;
+  for (int i = 0; i < n; ++i) basis[i] = x[i];
+  if (terms < 2) return;
+  float* t1 = basis + n;
+  propagate(x, count, width, rows, sources, weights, t1);
+  for (int i = 0; i < n; ++i) t1[i] = x[i] - t1[i];
+  for (int k = 1; k + 1 < terms; ++k) {
+    const float* prev = basis + (k - 1) * n;
+    const float* cur = basis + k * n;
+    float* next = basis + (k + 1) * n;
+    propagate(cur, count, width, rows, sources, weights, next);
+    const float a = static_cast<float>(2 * k + 1), b = static_cast<float>(k), d = static_cast<float>(k + 1);
+    for (int i = 0; i < n; ++i) next[i] = ((-next[i] + a * cur[i]) - b * prev[i]) / d;
+  }
+}
+
 }  // namespace trajmicro::kernels::ref

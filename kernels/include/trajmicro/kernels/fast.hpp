@@ -84,7 +84,8 @@ void conv3x3_prelu(const float* x, int in_channels, int height, int width, const
                    int out_channels, float slope, bool residual, float* y);
 
 // UniEdge's kernels. linear_in_place takes packed (in, out) weights, like linear. gatv2,
-// layer_norm and layer_norm_all need width % 8 == 0, edge_scatter and fusion_combine too;
+// layer_norm and layer_norm_all need width % 8 == 0, edge_scatter, fusion_combine and
+// hodge_laguerre too;
 // attention_context's fast path takes head_dim % 8 == 0 (up to kMaxHeadDim), others the reference.
 void linear_in_place(float* x, int rows, int width, const float* w_io, const float* b);
 void gatv2(const float* xl, float* xr_h, int nodes, int width, const float* rows, const float* neighbours,
@@ -93,6 +94,8 @@ void edge_scatter(const float* y, int width, const float* xy, int agents, int po
                   int patch_len, float eps, const float* rows, const float* neighbours, const float* slope,
                   const float* intercept, float* agg);
 void fusion_combine(float* z, const float* y, const float* bias, int rows, int width);
+void hodge_laguerre(const float* x, int count, int width, const float* rows, const float* sources, const float* weights,
+                    int terms, float* basis);
 void layer_norm(const float* x, int rows, int width, const float* gamma, const float* beta, float eps, float* y);
 void layer_norm_all(float* x, int rows, int width, float eps);
 void attention_context(const float* probs, const float* v, int len, int heads, int head_dim, float* out);

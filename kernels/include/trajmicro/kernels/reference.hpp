@@ -304,6 +304,23 @@ constexpr N edge_scatter_flops(N edges, N width) {
   return edges * (8 + 2 * (2 + 2 * width));  // a length per edge, two weighted rows per edge
 }
 
+// The Hodge-Laguerre basis over an edge graph (UniEdge's HodgeGCN at K >= 2: our own models; the
+// released checkpoint has K = 1, where the basis is x alone and the branch folds). With
+// P(v)[e][c] = sum over j in [rows[e], rows[e + 1]) ascending of weights[j] * v[sources[j]][c]
+// (from +0), the Laguerre recurrence of the released HodgeLaguerreConv, in its order:
+//   T_0 = x,  T_1 = x - P(x),  T_{k+1} = ((-P(T_k) + (2k + 1) T_k) - k T_{k-1}) / (k + 1).
+// x: count x width; basis: terms x count x width (T_0 a copy of x; terms >= 1); rows (count + 1)
+// and sources are compressed rows stored as floats, like the patch graph's. HodgeGCN's output is
+// then sum over k of T_k W_k^T + bias (the linear kernels).
+void hodge_laguerre(const float* x, int count, int width, const float* rows, const float* sources, const float* weights,
+                    int terms, float* basis);
+template <class N>
+constexpr N hodge_laguerre_flops(N count, N entries, N width, N terms) {
+  // a propagation (multiply, add per entry and channel) per term after T_0; T_1: a subtraction;
+  // each later term: negate, two multiplies, add, subtract, divide.
+  return terms < 2 ? N(0) : (terms - 1) * 2 * entries * width + count * width * (1 + 6 * (terms - 2));
+}
+
 // z[i][c] = (bias[c] + y[i][c]) + max(z[i][c], 0): UniEdge's bias + y + ReLU(agg), over agg.
 void fusion_combine(float* z, const float* y, const float* bias, int rows, int width);
 template <class N>
