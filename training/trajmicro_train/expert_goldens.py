@@ -14,6 +14,7 @@ import sys
 
 import numpy as np
 
+from .golden_files import write_or_check
 from .uniedge_goals import expert_set
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -42,15 +43,7 @@ def main(argv=None) -> int:
     different = 0
     for split in SPLITS:
         text = json.dumps(golden(split), indent=1) + "\n"
-        path = os.path.join(OUT, f"{split}.json")
-        if args.check:
-            same = os.path.exists(path) and open(path).read() == text
-            print(f"{'same' if same else 'DIFFERENT'}  {path}")
-            different += not same
-        else:
-            with open(path, "w") as f:
-                f.write(text)
-            print(f"wrote {path}")
+        different += write_or_check(os.path.join(OUT, f"{split}.json"), text, args.check)
     return 1 if different else 0
 
 

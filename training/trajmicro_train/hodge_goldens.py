@@ -8,7 +8,6 @@ visits each row's entries in the kernel's order.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import sys
@@ -16,6 +15,7 @@ import sys
 import numpy as np
 import torch
 
+from .golden_files import single_file_main
 from .uniedge import laguerre_basis
 
 OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tests", "golden", "hodge-laguerre",
@@ -48,21 +48,9 @@ def golden_cases():
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description="write or check tests/golden/hodge-laguerre/cases.json")
-    parser.add_argument("--check", action="store_true")
-    args = parser.parse_args(argv)
     torch.set_num_threads(1)
-    text = json.dumps(golden_cases(), indent=0) + "\n"
-    path = os.path.normpath(OUT)
-    if args.check:
-        same = os.path.exists(path) and open(path).read() == text
-        print(f"{'same' if same else 'DIFFERENT'}  {path}")
-        return 0 if same else 1
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    with open(path, "w") as f:
-        f.write(text)
-    print(f"wrote {path}")
-    return 0
+    return single_file_main("write or check tests/golden/hodge-laguerre/cases.json", OUT,
+                            lambda: json.dumps(golden_cases(), indent=0) + "\n", argv)
 
 
 if __name__ == "__main__":

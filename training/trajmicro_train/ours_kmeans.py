@@ -8,13 +8,13 @@ and CoreKMeans.RetrievalArithmeticEqualsTheNumpyPort check that the C++ gives th
 """
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import sys
 
 import numpy as np
 
+from .golden_files import single_file_main
 from .philox import philox4x32_10, uniform_co
 
 f32 = np.float32
@@ -136,20 +136,8 @@ def golden_cases() -> dict:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description="write or check tests/golden/kmeans/cases.json")
-    parser.add_argument("--check", action="store_true")
-    args = parser.parse_args(argv)
-    text = json.dumps(golden_cases(), indent=0) + "\n"
-    path = os.path.normpath(OUT)
-    if args.check:
-        same = os.path.exists(path) and open(path).read() == text
-        print(f"{'same' if same else 'DIFFERENT'}  {path}")
-        return 0 if same else 1
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    with open(path, "w") as f:
-        f.write(text)
-    print(f"wrote {path}")
-    return 0
+    return single_file_main("write or check tests/golden/kmeans/cases.json", OUT,
+                            lambda: json.dumps(golden_cases(), indent=0) + "\n", argv)
 
 
 if __name__ == "__main__":
