@@ -145,7 +145,8 @@ void arrow(cairo_t* cr, double x0, double y0, double x1, double y1, double head)
   cairo_fill(cr);
 }
 
-void draw_legend(cairo_t* cr, const host::HostScene& scene, bool goals, double x0, double y0) {
+// goals: 0 none, 1 one goal per agent (at the mean's end), 2 one per sample (at the sample's end).
+void draw_legend(cairo_t* cr, const host::HostScene& scene, int goals, double x0, double y0) {
   const Rgb ink{0.15, 0.15, 0.15};
   cairo_set_font_size(cr, 14);
   double y = y0;
@@ -176,7 +177,7 @@ void draw_legend(cairo_t* cr, const host::HostScene& scene, bool goals, double x
   cairo_set_source_rgb(cr, ink.r, ink.g, ink.b);
   cairo_show_text(cr, "1-sigma position, each step");
   y += 26;
-  if (goals) {
+  if (goals > 0) {
     cairo_set_source_rgba(cr, ink.r, ink.g, ink.b, 0.6);
     cairo_set_line_width(cr, 1.2);
     arrow(cr, x0, y, x0 + 44, y, 8);
@@ -185,7 +186,7 @@ void draw_legend(cairo_t* cr, const host::HostScene& scene, bool goals, double x
     cairo_show_text(cr, "goal: final-step displacement,");
     y += 18;
     cairo_move_to(cr, x0 + 56, y + 5);
-    cairo_show_text(cr, "at the end of its future");
+    cairo_show_text(cr, goals == 2 ? "at the end of its sample" : "at the end of the mean");
     y += 26;
   }
   y += 14;
@@ -383,16 +384,20 @@ std::string plot_scene(const host::HostScene& scene, const host::HostTruth& trut
   cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
   char subtitle[200];
   if (goal_count > 0) {
-    std::snprintf(subtitle, sizeof subtitle,
-                  "%d agents, %d sampled futures and %d goal hypotheses each; positions in %s", n,
-                  prediction.num_samples, goal_count, request.unit.c_str());
+    std::snprintf(subtitle, sizeof subtitle, "%d agents, %d sampled futures and %d goal %s each; positions in %s", n,
+                  prediction.num_samples, goal_count, goal_count == 1 ? "hypothesis" : "hypotheses",
+                  request.unit.c_str());
   } else {
     std::snprintf(subtitle, sizeof subtitle, "%d agents, %d sampled futures each; positions in %s", n,
                   prediction.num_samples, request.unit.c_str());
   }
   cairo_move_to(cr, kMargin, 50);
   cairo_show_text(cr, subtitle);
-  draw_legend(cr, scene, goal_count > 0, kWidth - kLegendWidth + 20, kHeader + kMargin + 20);
+  draw_legend(cr, scene,
+              goal_count == 0   ? 0
+              : goal_per_sample ? 2
+                                : 1,
+              kWidth - kLegendWidth + 20, kHeader + kMargin + 20);
 
   cairo_destroy(cr);
   std::string error;
