@@ -11,6 +11,9 @@
 # Every flavour runs the target checks, so the committed digests prove the same bits across
 # optimisation levels, compilers and targets. Then the Python reference tests (training/,
 # pytest), which cross-check against the release build's CLI.
+# The presets that cannot build the code generator in-tree (cross, bare metal, the target-check
+# builds) use the one this run's release build made (TRAJMICRO_CODEGEN, cmake/HostCodegen.cmake)
+# instead of each building its own; without a release build in the same run they build their own.
 # Usage: scripts/run-tests.sh [preset ...]   (a preset list skips pytest unless it names release)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,6 +22,7 @@ scripts/check-format.sh
 source scripts/lib/presets.sh
 presets=("$@")
 [ "${#presets[@]}" -gt 0 ] || presets=("${all_presets[@]}")
+codegen=""
 for preset in "${presets[@]}"; do
   [[ "${cross_presets}" != *" ${preset} "* ]] || scripts/install-cross-deps.sh
   if [[ "${avx2_presets}" == *" ${preset} "* ]] && ! grep -qw avx2 /proc/cpuinfo; then
@@ -26,9 +30,13 @@ for preset in "${presets[@]}"; do
     continue
   fi
   echo "=== ${preset} ==="
-  cmake --preset "${preset}" >/dev/null
+  began=${SECONDS}
+  cmake --preset "${preset}" -DTRAJMICRO_CODEGEN="${codegen}" >/dev/null
   cmake --build --preset "${preset}"
+  built=${SECONDS}
   ctest --preset "${preset}"
+  echo "=== ${preset}: build $((built - began)) s, tests $((SECONDS - built)) s ==="
+  if [ "${preset}" = release ]; then codegen="${PWD}/build/release/codegen/trajmicro-codegen"; fi
 done
 if [[ " ${presets[*]} " == *" release "* ]]; then
   echo "=== training (pytest) ==="
