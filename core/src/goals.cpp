@@ -3,13 +3,14 @@
 // freestanding headers are used, so the goal math builds on every preset (aarch64-virt included).
 #include "trajmicro/goals.hpp"
 
-#include "trajmicro/kernels/det_math.hpp"
+#include "trajmicro/kernels/fast.hpp"
 #include "trajmicro/rng.hpp"
 
 namespace trajmicro::goals {
 namespace {
 
 constexpr float kInfinity = __builtin_inff();
+constexpr int kNearestChunk = 64;  // nearest_entries: database entries per soft-DTW kernel call
 
 // k-means' per-point working arrays (kmeans: on the stack, kMaxPoints each; kmeans_large: the
 // caller's KMeansLargeScratch).
@@ -40,33 +41,15 @@ float squared_distance(float ax, float ay, float bx, float by) {
   return dx * dx + dy * dy;
 }
 
-// m - gamma * log(sum of exp((m - r) / gamma)) over the finite r in argument order, m their least.
-float softmin3(float r0, float r1, float r2, float gamma) {
-  const float r[3] = {r0, r1, r2};
-  float m = kInfinity;
-  for (float v : r) m = v < m ? v : m;
-  if (m == kInfinity) return kInfinity;
-  float sum = 0.0f;
-  for (float v : r) {
-    // A least value's term is det::exp(+0), exactly 1 (det_math_test pins it): no call, a third
-    // of soft-DTW's exps.
-    if (v != kInfinity) sum += v == m ? 1.0f : det::exp((m - v) / gamma);
-  }
-  return m - gamma * det::log(sum);
-}
+// Points as the kernels' x, y pairs.
+static_assert(sizeof(Point) == 2 * sizeof(float) && alignof(Point) == alignof(float), "Point is two floats");
+const float* as_floats(const Point* p) { return reinterpret_cast<const float*>(p); }
+static_assert(kMaxSequence <= kernels::ref::kMaxSoftDtwLength, "soft-DTW takes whole tracks");
 
 float soft_dtw_checked(const Point* a, int len_a, const Point* b, int len_b, float gamma) {
-  float r[kMaxSequence + 1][kMaxSequence + 1];
-  for (int j = 0; j <= len_b; ++j) r[0][j] = kInfinity;
-  for (int i = 0; i <= len_a; ++i) r[i][0] = kInfinity;
-  r[0][0] = 0.0f;
-  for (int i = 1; i <= len_a; ++i) {
-    for (int j = 1; j <= len_b; ++j) {
-      const float cost = squared_distance(a[i - 1].x, a[i - 1].y, b[j - 1].x, b[j - 1].y);
-      r[i][j] = cost + softmin3(r[i - 1][j - 1], r[i - 1][j], r[i][j - 1], gamma);
-    }
-  }
-  return r[len_a][len_b];
+  float value;
+  kernels::ref::soft_dtw_batch(as_floats(a), len_a, as_floats(b), len_b, 1, gamma, &value);
+  return value;
 }
 
 Status check_soft_dtw(const Point* a, int len_a, const Point* b, int len_b, float gamma, const float* value) {
@@ -279,11 +262,16 @@ Status nearest_entries(const GoalDatabase& db, const Point* feature, int count, 
   }
   const float own = soft_dtw_checked(feature, kFeatureSteps, feature, kFeatureSteps, kGoalGamma);
   float kept[kMaxRetrieved];
+  float chunk[kNearestChunk];  // the soft-DTW values of entries first .. first + kNearestChunk
   int filled = 0;
   for (int e = 0; e < db.entries; ++e) {
-    const float d =
-        soft_dtw_checked(feature, kFeatureSteps, db.features + e * kFeatureSteps, kFeatureSteps, kGoalGamma) -
-        0.5f * (own + db.self_terms[e]);
+    const int first = e - e % kNearestChunk;
+    if (e == first) {
+      const int n = db.entries - first < kNearestChunk ? db.entries - first : kNearestChunk;
+      kernels::fast::soft_dtw_batch(as_floats(feature), kFeatureSteps, as_floats(db.features + first * kFeatureSteps),
+                                    kFeatureSteps, n, kGoalGamma, chunk);
+    }
+    const float d = chunk[e - first] - 0.5f * (own + db.self_terms[e]);
     if (filled == count && !(d < kept[count - 1])) continue;  // not nearer than the farthest kept
     int at = filled < count ? filled++ : count - 1;
     // Insert after every kept entry that is not farther: equal divergences keep index order.

@@ -37,6 +37,9 @@ float round_small(float v) {
 constexpr float kLn2Hi = 0.693145751953125f;      // 0x3f317200
 constexpr float kLn2Lo = 1.428606765330187e-06f;  // ln 2 - kLn2Hi
 constexpr float kLog2e = 1.44269502162933349609375f;
+constexpr float kSqrt2 = 1.41421353816986083984375f;  // sqrt(2) rounded down: log's halving threshold
+constexpr float kFltMin = 1.17549435e-38f;            // the least normal float
+constexpr float kFltMax = 3.40282347e38f;
 
 // exp_n runs exp's common path on the kernels' float vectors (simd.hpp), 8 lanes when the build
 // enables AVX2 (x86-64-v3), else 4 (SSE2, NEON, or plain scalar code on Cortex-M).
@@ -73,6 +76,22 @@ TRAJMICRO_EXP_INLINE T exp_reduced(T r) {
   p = p * r + constant<T>(1.0f);
   p = p * r + constant<T>(1.0f);
   return p;
+}
+
+// log(1 + f) for 1 + f in [sqrt(2)/2, sqrt(2)]: 2 atanh(s), s = f / (2 + f), |s| <= 0.1716, as
+// 2s (1 + s^2/3 + s^4/5 + ...) to degree 12 (truncation < 3e-10). One source for log and log_n.
+template <typename T>
+TRAJMICRO_EXP_INLINE T log_reduced(T f) {
+  const T s = f / (constant<T>(2.0f) + f);
+  const T s2 = s * s;
+  T p = constant<T>(1.0f / 13.0f);
+  p = p * s2 + constant<T>(1.0f / 11.0f);
+  p = p * s2 + constant<T>(1.0f / 9.0f);
+  p = p * s2 + constant<T>(1.0f / 7.0f);
+  p = p * s2 + constant<T>(1.0f / 5.0f);
+  p = p * s2 + constant<T>(1.0f / 3.0f);
+  const T two_s = s + s;
+  return two_s + (two_s * s2) * p;
 }
 
 // exp on lanes that all lie in [-87, 88], where exp's result is normal (k in [-126, 127]) and
@@ -218,32 +237,63 @@ float log(float x) {
   if (x == 0.0f) return -infinity();
   if (x == infinity()) return x;
   int e = 0;
-  if (x < 1.17549435e-38f) {  // subnormal: normalise exactly by 2^23
+  if (x < kFltMin) {  // subnormal: normalise exactly by 2^23
     x = x * 8388608.0f;
     e = -23;
   }
   const std::uint32_t b = bits_of(x);
   e += static_cast<int>((b >> 23) & 0xffu) - 127;
   float m = float_of((b & 0x007fffffu) | 0x3f800000u);  // [1, 2)
-  if (m > 1.41421353816986083984375f) {
+  if (m > kSqrt2) {
     m = m * 0.5f;  // [sqrt(2)/2, sqrt(2)]
     e += 1;
   }
-  const float f = m - 1.0f;  // exact (Sterbenz)
-  const float s = f / (2.0f + f);
-  const float s2 = s * s;
-  // log(m) = 2 atanh(s) = 2s (1 + s^2/3 + s^4/5 + ...), |s| <= 0.1716: degree 12 leaves < 3e-10.
-  float p = 1.0f / 13.0f;
-  p = p * s2 + 1.0f / 11.0f;
-  p = p * s2 + 1.0f / 9.0f;
-  p = p * s2 + 1.0f / 7.0f;
-  p = p * s2 + 1.0f / 5.0f;
-  p = p * s2 + 1.0f / 3.0f;
-  const float two_s = s + s;
-  const float log_m = two_s + (two_s * s2) * p;
+  const float log_m = log_reduced(m - 1.0f);  // m - 1 exact (Sterbenz)
   if (e == 0) return log_m;
   const float ef = static_cast<float>(e);
   return ef * kLn2Hi + (ef * kLn2Lo + log_m);
+}
+
+namespace {
+
+// log on lanes that are all positive, normal and finite: log's operations lane by lane (its
+// branches become selects; a true comparison lane is -1, so e - big adds the halving's 1).
+TRAJMICRO_EXP_INLINE VF log_normal_range(VF x) {
+  VFi b;
+  __builtin_memcpy(&b, &x, sizeof b);
+  VFi e = ((b >> 23) & 0xff) - 127;
+  const VFi mantissa_bits = (b & 0x007fffff) | 0x3f800000;
+  VF m;
+  __builtin_memcpy(&m, &mantissa_bits, sizeof m);
+  const VFi big = m > constant<VF>(kSqrt2);
+  m = kernels::simd::select(big, m * constant<VF>(0.5f), m);
+  e = e - big;
+  const VF log_m = log_reduced(m - constant<VF>(1.0f));
+  const VF ef = __builtin_convertvector(e, VF);
+  const VF scaled = ef * constant<VF>(kLn2Hi) + (ef * constant<VF>(kLn2Lo) + log_m);
+  return kernels::simd::select(e == 0, log_m, scaled);
+}
+
+// Lanes whose log takes the common path (false for NaN, zero, subnormals, negatives and +Inf).
+inline VFi log_normal_lanes(VF v) { return (v >= constant<VF>(kFltMin)) & (v <= constant<VF>(kFltMax)); }
+
+}  // namespace
+
+void log_n(const float* x, float* y, int count) {
+  int i = 0;
+#if defined(TRAJMICRO_FLOAT_SIMD)
+  for (; i + kLanes <= count; i += kLanes) {
+    VF v;
+    __builtin_memcpy(&v, x + i, sizeof v);
+    if (all_lanes(log_normal_lanes(v))) {
+      const VF l = log_normal_range(v);
+      __builtin_memcpy(y + i, &l, sizeof l);
+    } else {
+      for (int l = 0; l < kLanes; ++l) y[i + l] = log(x[i + l]);
+    }
+  }
+#endif
+  for (; i < count; ++i) y[i] = log(x[i]);
 }
 
 float sigmoid(float x) {

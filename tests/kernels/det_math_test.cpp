@@ -200,6 +200,37 @@ TEST(DetMath, ExpNIsExp) {
   for (int i = 0; i < 1001; ++i) ASSERT_EQ(to_bits(in_place[i]), to_bits(det::exp(x[i]))) << x[i];
 }
 
+// log_n against log, bit for bit: every kStride-th bit pattern, every 7th float in [1, 3] (soft-DTW's
+// sums, the kernel that calls it), every float near the ends of the vector path (the least normal,
+// the largest finite, sqrt(2)'s halving threshold and 1), the special values, shuffled so vectors
+// mix lanes on and off the vector path; an odd count leaves a scalar tail.
+TEST(DetMath, LogNIsLog) {
+  std::vector<float> x;
+  for (std::uint64_t bits = 0; bits <= 0xffffffffu; bits += kStride)
+    x.push_back(from_bits(static_cast<std::uint32_t>(bits)));
+  for (std::uint32_t bits = to_bits(1.0f); bits <= to_bits(3.0f); bits += 7) x.push_back(from_bits(bits));
+  for (const float edge : {std::numeric_limits<float>::min(), std::numeric_limits<float>::max(),
+                           1.41421353816986083984375f, 1.0f, 0.70710678f}) {
+    for (int d = -300; d <= 300; ++d) x.push_back(from_bits(to_bits(edge) + static_cast<std::uint32_t>(d)));
+  }
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const float special : {inf, -inf, std::numeric_limits<float>::quiet_NaN(), 0.0f, -0.0f, -1.0f,
+                              std::numeric_limits<float>::denorm_min()}) {
+    x.push_back(special);
+  }
+  std::mt19937 rng(5);
+  std::shuffle(x.begin(), x.end(), rng);
+  x.push_back(2.0f);
+  std::vector<float> got(x.size());
+  det::log_n(x.data(), got.data(), static_cast<int>(x.size()));
+  std::size_t mismatches = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) mismatches += to_bits(got[i]) != to_bits(det::log(x[i]));
+  EXPECT_EQ(mismatches, 0u) << "of " << x.size();
+  std::vector<float> in_place(x.begin(), x.begin() + 1001);
+  det::log_n(in_place.data(), in_place.data(), 1001);
+  for (int i = 0; i < 1001; ++i) ASSERT_EQ(to_bits(in_place[i]), to_bits(det::log(x[i]))) << x[i];
+}
+
 TEST(DetMath, SpecialValues) {
   const float inf = std::numeric_limits<float>::infinity();
   const float nan = std::numeric_limits<float>::quiet_NaN();

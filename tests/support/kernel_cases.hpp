@@ -102,6 +102,7 @@ struct ReferenceKernels {
   static constexpr auto layer_norm_all = &kernels::ref::layer_norm_all;
   static constexpr auto attention_context = &kernels::ref::attention_context;
   static constexpr auto hodge_laguerre = &kernels::ref::hodge_laguerre;
+  static constexpr auto soft_dtw_batch = &kernels::ref::soft_dtw_batch;
 };
 
 // A variant struct for the tuned kernels of namespace `ns` (fast.hpp included with
@@ -130,6 +131,7 @@ struct ReferenceKernels {
     static constexpr auto layer_norm_all = &ns::layer_norm_all;       \
     static constexpr auto attention_context = &ns::attention_context; \
     static constexpr auto hodge_laguerre = &ns::hodge_laguerre;       \
+    static constexpr auto soft_dtw_batch = &ns::soft_dtw_batch;       \
   }
 
 namespace kernel_cases {
@@ -755,6 +757,37 @@ struct AttentionContextCase {
   }
 };
 
+// Soft-DTW of a query (x) against a batch of series (x2). The model shape is UniEdge's retrieval: an
+// 8-point feature against n goal-database entries (goals::nearest_entries passes chunks of 64).
+struct SoftDtwCase {
+  static constexpr const char* kName = "soft_dtw_batch";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int query_len, series_len, count;
+  float gamma;
+  static SoftDtwCase model(int n, int) { return {8, 8, n, 2.0f}; }
+  static SoftDtwCase random(CaseRng& rng, int max_side) {
+    const int limit = kernel_cases::min_int(max_side, kernels::ref::kMaxSoftDtwLength);
+    return {rng.size(1, limit), rng.size(1, limit), rng.size(1, 2 * max_side),
+            0.25f * static_cast<float>(rng.size(1, 16))};
+  }
+  KernelExtents extents() const { return {2 * query_len, 2 * series_len * count, 0, 0, 0, count}; }
+  int output_count() const { return count; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    // Some points 1e4 apart: quotients far below exp's range, the lanes' raised path.
+    rng.fill(o.x, 2 * query_len, 5, 3);
+    rng.fill(o.x2, 2 * series_len * count, 5, 3);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    V::soft_dtw_batch(o.x, query_len, o.x2, series_len, count, gamma, y);
+  }
+  double flops() const { return kernels::ref::soft_dtw_batch_flops<double>(count, query_len, series_len); }
+  void describe(char* text, int size) const {
+    std::snprintf(text, size, "soft_dtw_batch %dx%d points, %d series", query_len, series_len, count);
+  }
+};
+
 // The list: X(Case) for every hand-tuned kernel, in fast.hpp's order.
 // clang-format off
 #define TRAJMICRO_KERNEL_CASES(X) \
@@ -777,7 +810,8 @@ struct AttentionContextCase {
   X(LayerNormCase) \
   X(LayerNormAllCase) \
   X(AttentionContextCase) \
-  X(HodgeLaguerreCase)
+  X(HodgeLaguerreCase) \
+  X(SoftDtwCase)
 // clang-format on
 
 }  // namespace trajmicro::test

@@ -19,6 +19,9 @@ void exp_n(const float* x, float* y, int count);
 float expm1(float x);
 // Natural logarithm. x < 0 or NaN -> NaN, +-0 -> -Inf, +Inf -> +Inf; subnormal x handled.
 float log(float x);
+// y[i] = log(x[i]) for i < count, bit for bit, with exp_n's lanes (positive normal lanes run log's
+// own operations; a vector holding any other value goes lane by lane). x == y is allowed.
+void log_n(const float* x, float* y, int count);
 // Logistic sigmoid 1 / (1 + e^-x). NaN -> NaN, +Inf -> 1, -Inf -> +0; x < -88.72 -> +0 (e^-x
 // overflows; the true value is below 2^-128, deep in the subnormals).
 float sigmoid(float x);

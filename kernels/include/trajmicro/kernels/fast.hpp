@@ -55,6 +55,11 @@ inline constexpr std::size_t kConv1x1ScratchBytes = sizeof(float) * kConv1x1Chun
 inline constexpr std::size_t kAsymmetricConvScratchBytes = sizeof(float) * kMaskChannels * (kMaxRowLength + 2);
 inline constexpr int kInPlaceRows = 4;  // linear_in_place's rows copied aside at once
 inline constexpr std::size_t kLinearInPlaceScratchBytes = sizeof(float) * kInPlaceRows * ref::kMaxInPlaceWidth;
+// soft_dtw_batch's group of series side by side (a multiple of every build's lane count): their
+// transposed points, one row of the table, and the exponentials' and logarithms' operands.
+inline constexpr int kSoftDtwGroup = 16;
+inline constexpr std::size_t kSoftDtwScratchBytes =
+    sizeof(float) * kSoftDtwGroup * (2 * ref::kMaxSoftDtwLength + (ref::kMaxSoftDtwLength + 1) + 3 + 3);
 
 // This build's variant, `<namespace>__<isa>` (XNNPACK's naming habit): fast__avx2, fast__sse2,
 // fast__neon, fast__scalar (Cortex-M4F/M7), scalar_blocks__scalar (the host's Cortex-M build).
@@ -99,6 +104,10 @@ void hodge_laguerre(const float* x, int count, int width, const float* rows, con
 void layer_norm(const float* x, int rows, int width, const float* gamma, const float* beta, float eps, float* y);
 void layer_norm_all(float* x, int rows, int width, float eps);
 void attention_context(const float* probs, const float* v, int len, int heads, int head_dim, float* out);
+// Goal retrieval: lengths as the reference's; the queries' and series' squared distances and the
+// table's values finite (the callers' features are finite: goals::nearest_entries checks them).
+void soft_dtw_batch(const float* query, int query_len, const float* series, int series_len, int count, float gamma,
+                    float* values);
 
 using ref::add;
 using ref::axpy;

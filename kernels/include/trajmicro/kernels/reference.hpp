@@ -373,4 +373,25 @@ constexpr N linear_in_place_flops(N rows, N width, bool bias) {
   return linear_flops(rows, width, width, bias);
 }
 
+// ---- Goal retrieval ----------------------------------------------------------------------------------
+
+// Soft-DTW (Cuturi and Blondel) of `query` against each of `count` series, UniEdge's goal
+// retrieval's inner loop (trajmicro/goals.hpp states the recurrence). Points are x, y pairs:
+// query has query_len, series holds count x series_len consecutively; 1 <= lengths <=
+// kMaxSoftDtwLength. With d(i, j) = dx * dx + dy * dy, dx = query x - series x (likewise dy),
+// R(0, 0) = 0, R(i, 0) = R(0, j) = +Inf,
+//   R(i, j) = d(i - 1, j - 1) + softmin(R(i - 1, j - 1), R(i - 1, j), R(i, j - 1)),
+//   softmin(r...) = m - gamma * det::log(sum over the finite r, in that order, of t(r)),
+//   m the least (scan in that order, strict <), t(r) = 1 for r == m, else det::exp((m - r) / gamma);
+// values[c] = R(query_len, series_len) of series c. gamma finite and positive.
+inline constexpr int kMaxSoftDtwLength = 20;
+void soft_dtw_batch(const float* query, int query_len, const float* series, int series_len, int count, float gamma,
+                    float* values);
+template <class N>
+constexpr N soft_dtw_batch_flops(N count, N query_len, N series_len) {
+  // per cell: the squared distance (5), three differences, quotients and exponentials, two sums,
+  // the log, its scaling and the two final additions (16)
+  return count * query_len * series_len * 21;
+}
+
 }  // namespace trajmicro::kernels::ref
