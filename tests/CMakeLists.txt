@@ -66,26 +66,38 @@ if(TARGET trajmicro-codegen)
     endforeach()
   endif()
   # Every other model this project trained (the registry's trained models, cmake/models.cmake)
-  # at MaxAgents 16, bit-exact with the float reference on random scenes (the
-  # tool builds each at 64 for `trajmicro eval`). Optimised g++ builds only: these are compile-heavy
-  # and the kernels' bits across flavours are already proven on sgcn_eth and the official model.
-  set(trained_model_headers "")
-  set(trained_model_tests "")
+  # at MaxAgents 16, bit-exact with its family's float reference on pseudo-random scenes (the
+  # tool builds each at 128 for `trajmicro eval`). Optimised g++ builds only: these are
+  # compile-heavy and the kernels' bits across flavours are already proven on sgcn_eth and the
+  # official models. Per family, trained_<family>_headers.inc includes the models' headers and
+  # trained_<family>_models.inc holds one line per model,
+  #   TRAJMICRO_TRAINED_MODEL(<id>, <generated namespace>, "weights/<id>.json")
+  # which the family's model tests define before including it (sgcn:
+  # tests/host/generated_model_test.cpp; the others: their MODEL_TESTS).
+  get_property(families GLOBAL PROPERTY TRAJMICRO_FAMILIES)
+  foreach(family ${families})
+    set(trained_${family}_headers "")
+    set(trained_${family}_models "")
+  endforeach()
   if(CMAKE_BUILD_TYPE STREQUAL "Release" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
     trajmicro_models(trained_ids KIND trained)
     foreach(stem ${trained_ids})
       if(stem STREQUAL "sgcn_eth")
         continue()
       endif()
-      trajmicro_add_registered_model(trained_${stem}_16 ${stem} 16 trained_model_headers)
+      trajmicro_model_field(family ${stem} FAMILY)
+      trajmicro_add_registered_model(trained_${stem}_16 ${stem} 16 trained_${family}_headers)
       list(APPEND generated_models trained_${stem}_16)
-      string(APPEND trained_model_tests
-             "TRAJMICRO_MODEL_API(Trained_${stem}_16, trained_${stem}_16, \"weights/${stem}.json\");\n"
-             "TEST(GeneratedTrainedModel, ${stem}_16_BitExactWithFloatReference) { check_random_scenes<Trained_${stem}_16>(200); }\n")
+      string(APPEND trained_${family}_models
+             "TRAJMICRO_TRAINED_MODEL(${stem}, trained_${stem}_16, \"weights/${stem}.json\")\n")
     endforeach()
   endif()
-  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/trained_model_headers.inc CONTENT "${trained_model_headers}")
-  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/trained_model_tests.inc CONTENT "${trained_model_tests}")
+  foreach(family ${families})
+    foreach(part headers models)
+      file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/trained_${family}_${part}.inc
+           CONTENT "${trained_${family}_${part}}")
+    endforeach()
+  endforeach()
   target_include_directories(trajmicro_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
   target_sources(trajmicro_tests PRIVATE host/codegen_test.cpp host/generated_model_test.cpp)
   target_link_libraries(trajmicro_tests PRIVATE trajmicro_codegen_lib ${generated_models})

@@ -21,7 +21,7 @@
 #include "sgcn_eth_16_c.h"
 #include "sgcn_eth_16_ref.hpp"
 #include "sgcn_eth_64.hpp"
-#include "trained_model_headers.inc"  // the other trained models' headers (tests/CMakeLists.txt)
+#include "trained_sgcn_headers.inc"  // the other trained SGCN-family models (tests/CMakeLists.txt)
 #include "trajmicro/models/sgcn/reference.hpp"
 #include "trajmicro/sampling.hpp"
 #ifdef TRAJMICRO_HAVE_OFFICIAL_MODEL
@@ -171,9 +171,13 @@ void check_goldens_and_random_scenes(const char* set_name) {
   check_random_scenes<Api>(TRAJMICRO_RANDOM_SCENES);
 }
 
-// The generated models of every other trained weights file (tests/CMakeLists.txt writes this:
-// one model API and one check_random_scenes test per file; empty where they are not built).
-#include "trained_model_tests.inc"
+// The generated models of every other trained SGCN-family weights file (tests/CMakeLists.txt
+// writes the list; empty where they are not built): one model API and one test each.
+#define TRAJMICRO_TRAINED_MODEL(id, ns, spec_file)  \
+  TRAJMICRO_MODEL_API(Trained_##id, ns, spec_file); \
+  TEST(GeneratedTrainedModel, id##_16_BitExactWithFloatReference) { check_random_scenes<Trained_##id>(200); }
+#include "trained_sgcn_models.inc"
+#undef TRAJMICRO_TRAINED_MODEL
 
 TEST(GeneratedModel, SgcnEth16BitExactWithFloatReference) {
   check_goldens_and_random_scenes<SgcnEth16>("sgcn_eth-ours");

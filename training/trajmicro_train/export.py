@@ -3,6 +3,9 @@
     cd training && /usr/bin/python3 -m trajmicro_train.export --run checkpoints/sgcn_eth \
         --data ../../shared/data/eth-ucy/eth --name sgcn_eth
 
+A UniEdge run (config.json's model "uniedge") is exported by export_uniedge.py, which measures
+through the generated code of --build; what follows is the SGCN family's export.
+
 Writes weights/<name>.safetensors (this module's parameter names), weights/<name>.json (the spec
 the code generator reads) and replaces or appends the line for <name> in weights/MANIFEST.md with
 the recipe, the split, the sha256 and the test and validation ADE/FDE (published protocol: best-of-20 and
@@ -68,6 +71,8 @@ def main(argv=None) -> int:
     parser.add_argument("--name", required=True, help="weights/<name>.*")
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--weights-dir", default=WEIGHTS)
+    parser.add_argument("--build", default=os.path.join(PROJECT, "build", "release"),
+                        help="UniEdge: the configured native build whose trajmicro tool measures the export")
     args = parser.parse_args(argv)
 
     with open(os.path.join(args.run, "config.json")) as f:
@@ -75,6 +80,10 @@ def main(argv=None) -> int:
     with open(os.path.join(args.run, "history.json")) as f:
         history = json.load(f)
     model_key = config["model"]
+    if model_key == "uniedge":
+        from . import export_uniedge
+        print(export_uniedge.export(args, config, history, args.weights_dir, update_manifest))
+        return 0
     model = load_run(args.run).eval()
 
     test = tdata.load_split(os.path.join(args.data, "test"))

@@ -20,7 +20,7 @@ import sys
 from . import safetensors_io
 from .input_range import input_range
 from .model import GCN_WIDTH, HEADS, MODEL_WIDTH, NUM_MASK_LAYERS, SGCN, official_name
-from . import uniedge
+from . import export_uniedge, uniedge
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PROJECT = os.path.dirname(os.path.dirname(HERE))
@@ -79,30 +79,12 @@ def uniedge_spec_text() -> str:
             raise KeyError(f"{path}: {name} {shape} missing or of another shape")
     if set(tensors) - set(shapes) - set(unused):
         raise KeyError(f"{path}: unexpected tensors {sorted(set(tensors) - set(shapes) - set(unused))}")
-    spec = {
-        "format": "trajmicro-model-spec",
-        "version": 1,
-        "model": "uniedge",
-        "config": {"obs_len": uniedge.OBS_LEN, "pred_len": uniedge.PRED_LEN, "patch_len": uniedge.PATCH_LEN,
-                   "patch_stride": uniedge.PATCH_STRIDE, "dist_threshold": int(uniedge.DIST_THRESHOLD),
-                   "width": uniedge.WIDTH, "heads": uniedge.HEADS, "ffn_width": uniedge.FFN_WIDTH,
-                   "layers": uniedge.LAYERS, "hodge_k": 1,
-                   # The device's goal database (codegen/models/uniedge: derived from the expert set at
-                   # build time): 862 entries of 76 bytes fit 64 KiB.
-                   "goal_database": {"experts": "../../../shared/data/eth-ucy/eth/train", "entries": 862,
-                                     "retrieved": 100, "hypotheses": 20}},
-        "coordinate_divisor": 1.0,
-        "dataset": "data/eth-ucy/eth",
-        "weights": "../../../shared/checkpoints/uniedge-eth/val_best.safetensors",
-        "sha256": hashlib.sha256(blob).hexdigest(),
-        "tensors": shapes,
-        "stored_names": {name: name for name in shapes},
-        "unused_tensors": unused,
-        "source": "the UniEdge authors' released ETH checkpoint (Carrotsniper/UniEdge val_best.pth, as "
-                  "safetensors); read from ../shared/checkpoints at build time, never copied; written by "
-                  "training/trajmicro_train/official_specs.py",
-    }
-    spec["input_range"] = input_range(spec)
+    spec = export_uniedge.uniedge_spec(
+        shapes, "data/eth-ucy/eth", "../../../shared/checkpoints/uniedge-eth/val_best.safetensors",
+        hashlib.sha256(blob).hexdigest(), "../../../shared/data/eth-ucy/eth/train", unused,
+        "the UniEdge authors' released ETH checkpoint (Carrotsniper/UniEdge val_best.pth, as "
+        "safetensors); read from ../shared/checkpoints at build time, never copied; written by "
+        "training/trajmicro_train/official_specs.py")
     return json.dumps(spec, indent=2) + "\n"
 
 

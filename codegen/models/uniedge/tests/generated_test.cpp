@@ -9,7 +9,9 @@
 
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <memory>
+#include <string>
 
 #include "support/alloc_guard.hpp"
 #include "support/golden.hpp"
@@ -26,11 +28,10 @@
 #include "uniedge_official_64.hpp"
 #define TRAJMICRO_UNIEDGE_MODELS 1
 #endif
+#include "trained_uniedge_headers.inc"  // our trained UniEdge models at 16 (tests/CMakeLists.txt)
 
 namespace trajmicro {
 namespace {
-
-#ifdef TRAJMICRO_UNIEDGE_MODELS
 
 std::uint32_t bits(float v) {
   std::uint32_t b;
@@ -38,13 +39,16 @@ std::uint32_t bits(float v) {
   return b;
 }
 
-const host::UniEdgeReference& reference() {
-  static const host::UniEdgeReference model = [] {
-    const host::UniEdgeSpec spec =
-        host::UniEdgeSpec::load(test::source_dir() / "codegen/specs/uniedge_eth_official.json");
-    return host::UniEdgeReference(host::load_uniedge_weights(spec, host::SafetensorsFile::load(spec.weights)));
-  }();
-  return model;
+// The float reference of a spec (relative to the source tree), loaded once.
+const host::UniEdgeReference& reference(const char* spec_file = "codegen/specs/uniedge_eth_official.json") {
+  static std::map<std::string, std::unique_ptr<host::UniEdgeReference>> cache;
+  auto& slot = cache[spec_file];
+  if (!slot) {
+    const host::UniEdgeSpec spec = host::UniEdgeSpec::load(test::source_dir() / spec_file);
+    slot = std::make_unique<host::UniEdgeReference>(
+        host::load_uniedge_weights(spec, host::SafetensorsFile::load(spec.weights)));
+  }
+  return *slot;
 }
 
 // One scene and its conditions at the capacity of the largest model; smaller models take a copy.
@@ -69,7 +73,7 @@ void narrow(const Case& c, Scene<M>& scene, ForwardConditions<M>& conditions) {
   conditions.forward = c.conditions.forward;
 }
 
-std::vector<float> reference_head(const Case& c) {
+std::vector<float> reference_head(const Case& c, const host::UniEdgeReference& model = reference()) {
   const int n = c.scene.num_agents;
   host::UniEdgeInput in;
   in.agents = n;
@@ -84,7 +88,7 @@ std::vector<float> reference_head(const Case& c) {
     uniedge_placeholder(c.conditions.key.seed, c.conditions.key.window, static_cast<std::uint32_t>(i),
                         c.conditions.forward, in.placeholder.data() + static_cast<std::size_t>(i) * kUniEdgeWidth);
   }
-  return reference().forward(in);
+  return model.forward(in);
 }
 
 // The generated model of capacity M on the case: bits equal to `expected` (12, n, 5), no heap.
@@ -131,17 +135,6 @@ void expect_generated_equals(const Case& c, const std::vector<float>& expected) 
       return models::ns::predict_given(s, c, p, w);                                          \
     }                                                                                        \
   }
-TRAJMICRO_UNIEDGE_MODEL(UniEdge16, uniedge_official_16);
-TRAJMICRO_UNIEDGE_MODEL(UniEdge32, uniedge_official_32);
-TRAJMICRO_UNIEDGE_MODEL(UniEdge64, uniedge_official_64);
-
-void check_case(const Case& c) {
-  const std::vector<float> expected = reference_head(c);
-  expect_generated_equals<UniEdge16>(c, expected);
-  expect_generated_equals<UniEdge32>(c, expected);
-  expect_generated_equals<UniEdge64>(c, expected);
-}
-
 // n agents of make_pseudo_random_scene (a 30 m box) with every coordinate times `scale` (<= 1, so
 // steps stay in the model's input range), goals within +-3 m, a pseudo-random key and forward.
 Case random_case(int n, float scale, std::uint32_t* state, const std::string& what) {
@@ -158,6 +151,38 @@ Case random_case(int n, float scale, std::uint32_t* state, const std::string& wh
   c.conditions.forward = test::xorshift32(state) % 20u;
   c.what = what + " (n " + std::to_string(n) + ")";
   return c;
+}
+
+// Our trained UniEdge models (weights/uniedge_<split>.json), generated at MaxAgents 16: the float
+// reference's bits on pseudo-random scenes in a 30 m and a 3 m box (tests/CMakeLists.txt writes
+// the list; empty where they are not built).
+template <typename Model>
+void check_trained(const char* spec_file) {
+  const host::UniEdgeReference& model = reference(spec_file);
+  std::uint32_t state = 2027;
+  for (int n = 1; n <= 16; ++n) {
+    const Case sparse = random_case(n, 1.0f, &state, "sparse scene");
+    expect_generated_equals<Model>(sparse, reference_head(sparse, model));
+    const Case dense = random_case(n, 0.1f, &state, "3 m box");
+    expect_generated_equals<Model>(dense, reference_head(dense, model));
+  }
+}
+#define TRAJMICRO_TRAINED_MODEL(id, ns, spec_file) \
+  TRAJMICRO_UNIEDGE_MODEL(Trained_##id, ns);       \
+  TEST(GeneratedTrainedUniEdge, id##_16_BitExactWithFloatReference) { check_trained<Trained_##id>(spec_file); }
+#include "trained_uniedge_models.inc"
+#undef TRAJMICRO_TRAINED_MODEL
+
+#ifdef TRAJMICRO_UNIEDGE_MODELS
+TRAJMICRO_UNIEDGE_MODEL(UniEdge16, uniedge_official_16);
+TRAJMICRO_UNIEDGE_MODEL(UniEdge32, uniedge_official_32);
+TRAJMICRO_UNIEDGE_MODEL(UniEdge64, uniedge_official_64);
+
+void check_case(const Case& c) {
+  const std::vector<float> expected = reference_head(c);
+  expect_generated_equals<UniEdge16>(c, expected);
+  expect_generated_equals<UniEdge32>(c, expected);
+  expect_generated_equals<UniEdge64>(c, expected);
 }
 
 // A random_case in a 3 m box at the 16-agent capacity (the entry-point tests below).
