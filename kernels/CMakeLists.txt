@@ -1,7 +1,7 @@
 # Numeric building blocks: scalar references (src/reference/<op family>.cpp), their hand-tuned
 # twins (src/fast/<op family>.cpp, sharing the vector helpers of src/simd.hpp), deterministic math.
-set(kernel_families linear attention convolution softmax mask aggregate graph normalization soft_dtw)
-set(kernel_sources src/det_math.cpp src/reference/elementwise.cpp)
+set(kernel_families linear attention convolution softmax mask aggregate graph normalization soft_dtw elementwise)
+set(kernel_sources src/det_math.cpp)
 set(fast_sources)
 foreach(family ${kernel_families})
   list(APPEND kernel_sources src/reference/${family}.cpp)

@@ -367,6 +367,66 @@ float erf(float x) {
   return float_of(bits_of(r) | sign);
 }
 
+namespace {
+
+// erf on lanes that hold no NaN: erf's three ranges computed for every lane and selected; the
+// piece's coefficients are gathered lane by lane (lanes outside the pieces read piece 0, unused).
+TRAJMICRO_EXP_INLINE VF erf_lanes(VF x) {
+  VFi b;
+  __builtin_memcpy(&b, &x, sizeof b);
+  const VFi sign = b & static_cast<int>(0x80000000u);
+  const VFi abs_bits = b & 0x7fffffff;
+  VF ax;
+  __builtin_memcpy(&ax, &abs_bits, sizeof ax);
+  const VF x2 = ax * ax;
+  VF q = constant<VF>(kErfTaylor[7]);
+  for (int n = 6; n >= 1; --n) q = q * x2 + constant<VF>(kErfTaylor[n]);
+  const VF small = ax * constant<VF>(kErfLeadHi) + ax * (constant<VF>(kErfLeadLo) + x2 * q);
+  const VFi in_small = ax < constant<VF>(kErfPieceStart);
+  const VFi in_pieces = ~in_small & (ax < constant<VF>(4.0f));
+  const VF piece_x = kernels::simd::select(in_pieces, ax, constant<VF>(kErfPieceStart));
+  const VFi piece = __builtin_convertvector((piece_x - constant<VF>(kErfPieceStart)) * constant<VF>(4.0f), VFi);
+  const VF t = piece_x - (constant<VF>(kErfPieceStart) +
+                          (__builtin_convertvector(piece, VF) + constant<VF>(0.5f)) * constant<VF>(kErfPieceWidth));
+  int pieces[kLanes];
+  __builtin_memcpy(pieces, &piece, sizeof pieces);
+  auto coefficient = [&pieces](int k) {
+    float lanes[kLanes];
+    for (int l = 0; l < kLanes; ++l) lanes[l] = kErfPiece[pieces[l]][k];
+    VF v;
+    __builtin_memcpy(&v, lanes, sizeof v);
+    return v;
+  };
+  VF p = coefficient(9);
+  for (int k = 8; k >= 0; --k) p = p * t + coefficient(k);
+  const VF r = kernels::simd::select(in_small, small, kernels::simd::select(in_pieces, p, constant<VF>(1.0f)));
+  VFi r_bits;
+  __builtin_memcpy(&r_bits, &r, sizeof r_bits);
+  r_bits = r_bits | sign;
+  VF out;
+  __builtin_memcpy(&out, &r_bits, sizeof out);
+  return out;
+}
+
+}  // namespace
+
+void erf_n(const float* x, float* y, int count) {
+  int i = 0;
+#if defined(TRAJMICRO_FLOAT_SIMD)
+  for (; i + kLanes <= count; i += kLanes) {
+    VF v;
+    __builtin_memcpy(&v, x + i, sizeof v);
+    if (all_lanes(v == v)) {
+      const VF e = erf_lanes(v);
+      __builtin_memcpy(y + i, &e, sizeof e);
+    } else {
+      for (int l = 0; l < kLanes; ++l) y[i + l] = erf(x[i + l]);
+    }
+  }
+#endif
+  for (; i < count; ++i) y[i] = erf(x[i]);
+}
+
 float acos(float x) {
   if (is_nan(x)) return x;
   const float ax = float_of(bits_of(x) & 0x7fffffffu);

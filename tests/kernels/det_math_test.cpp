@@ -231,6 +231,43 @@ TEST(DetMath, LogNIsLog) {
   for (int i = 0; i < 1001; ++i) ASSERT_EQ(to_bits(in_place[i]), to_bits(det::log(x[i]))) << x[i];
 }
 
+// erf_n against erf, bit for bit: every kStride-th bit pattern, every 997th float of [0, 4.5] and
+// every 31st of [0.25, 4] (the pieces), both signs (the Taylor range, all fifteen pieces and the
+// constant tail), every float near the range ends, the special values, shuffled; an odd count
+// leaves a scalar tail.
+TEST(DetMath, ErfNIsErf) {
+  std::vector<float> x;
+  for (std::uint64_t bits = 0; bits <= 0xffffffffu; bits += kStride)
+    x.push_back(from_bits(static_cast<std::uint32_t>(bits)));
+  for (std::uint32_t bits = 0; bits <= to_bits(4.5f); bits += 997) {
+    x.push_back(from_bits(bits));
+    x.push_back(-from_bits(bits));
+  }
+  for (std::uint32_t bits = to_bits(0.25f); bits <= to_bits(4.0f); bits += 31) {
+    x.push_back(from_bits(bits));
+    x.push_back(-from_bits(bits));
+  }
+  for (const float edge : {0.25f, 4.0f, 3.75f, 1.0f}) {
+    for (int d = -300; d <= 300; ++d) x.push_back(from_bits(to_bits(edge) + static_cast<std::uint32_t>(d)));
+  }
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const float special : {inf, -inf, std::numeric_limits<float>::quiet_NaN(), 0.0f, -0.0f,
+                              std::numeric_limits<float>::denorm_min(), std::numeric_limits<float>::max()}) {
+    x.push_back(special);
+  }
+  std::mt19937 rng(6);
+  std::shuffle(x.begin(), x.end(), rng);
+  x.push_back(0.5f);
+  std::vector<float> got(x.size());
+  det::erf_n(x.data(), got.data(), static_cast<int>(x.size()));
+  std::size_t mismatches = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) mismatches += to_bits(got[i]) != to_bits(det::erf(x[i]));
+  EXPECT_EQ(mismatches, 0u) << "of " << x.size();
+  std::vector<float> in_place(x.begin(), x.begin() + 1001);
+  det::erf_n(in_place.data(), in_place.data(), 1001);
+  for (int i = 0; i < 1001; ++i) ASSERT_EQ(to_bits(in_place[i]), to_bits(det::erf(x[i]))) << x[i];
+}
+
 TEST(DetMath, SpecialValues) {
   const float inf = std::numeric_limits<float>::infinity();
   const float nan = std::numeric_limits<float>::quiet_NaN();

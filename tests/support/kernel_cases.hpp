@@ -103,6 +103,7 @@ struct ReferenceKernels {
   static constexpr auto attention_context = &kernels::ref::attention_context;
   static constexpr auto hodge_laguerre = &kernels::ref::hodge_laguerre;
   static constexpr auto soft_dtw_batch = &kernels::ref::soft_dtw_batch;
+  static constexpr auto gelu_erf = &kernels::ref::gelu_erf;
 };
 
 // A variant struct for the tuned kernels of namespace `ns` (fast.hpp included with
@@ -132,6 +133,7 @@ struct ReferenceKernels {
     static constexpr auto attention_context = &ns::attention_context; \
     static constexpr auto hodge_laguerre = &ns::hodge_laguerre;       \
     static constexpr auto soft_dtw_batch = &ns::soft_dtw_batch;       \
+    static constexpr auto gelu_erf = &ns::gelu_erf;                   \
   }
 
 namespace kernel_cases {
@@ -788,6 +790,27 @@ struct SoftDtwCase {
   }
 };
 
+// GELU with the exact erf, in place: the FFN's 18 tokens x 256 at the model shape; values up to
+// 1e4 and exact zeros mixed in (every range of erf).
+struct GeluErfCase {
+  static constexpr const char* kName = "gelu_erf";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int count;
+  static GeluErfCase model(int, int) { return {18 * 256}; }
+  static GeluErfCase random(CaseRng& rng, int max_side) { return {rng.size(1, 16 * max_side)}; }
+  KernelExtents extents() const { return {count, 0, 0, 0, 0, count}; }
+  int output_count() const { return count; }
+  void fill(CaseRng& rng, const KernelOperands& o) const { rng.fill(o.x, count, 5, 5); }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    kernel_cases::copy(o.x, count, y);
+    V::gelu_erf(y, count);
+  }
+  double flops() const { return kernels::ref::gelu_erf_flops<double>(count); }
+  void describe(char* text, int size) const { std::snprintf(text, size, "gelu_erf %d", count); }
+};
+
 // The list: X(Case) for every hand-tuned kernel, in fast.hpp's order.
 // clang-format off
 #define TRAJMICRO_KERNEL_CASES(X) \
@@ -811,7 +834,8 @@ struct SoftDtwCase {
   X(LayerNormAllCase) \
   X(AttentionContextCase) \
   X(HodgeLaguerreCase) \
-  X(SoftDtwCase)
+  X(SoftDtwCase) \
+  X(GeluErfCase)
 // clang-format on
 
 }  // namespace trajmicro::test

@@ -29,6 +29,9 @@ float sigmoid(float x);
 float tanh(float x);
 // The error function (GELU's erf). Odd; NaN -> NaN, +-Inf -> +-1; |x| >= 4 -> +-1.
 float erf(float x);
+// y[i] = erf(x[i]) for i < count, bit for bit, with exp_n's lanes (a vector holding a NaN goes lane
+// by lane). x == y is allowed.
+void erf_n(const float* x, float* y, int count);
 // Arc cosine in [0, pi]. |x| > 1 or NaN -> NaN.
 float acos(float x);
 // sin(2 pi t) and cos(2 pi t) for t in turns (any finite t; t - round(t) is exact in float, so

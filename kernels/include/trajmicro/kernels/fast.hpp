@@ -58,6 +58,8 @@ inline constexpr std::size_t kLinearInPlaceScratchBytes = sizeof(float) * kInPla
 // soft_dtw_batch's group of series side by side (a multiple of every build's lane count): their
 // transposed points, one row of the table, and the exponentials' and logarithms' operands.
 inline constexpr int kSoftDtwGroup = 16;
+// gelu_erf's chunk of erf arguments.
+inline constexpr std::size_t kGeluErfScratchBytes = sizeof(float) * 256;
 inline constexpr std::size_t kSoftDtwScratchBytes =
     sizeof(float) * kSoftDtwGroup * (2 * ref::kMaxSoftDtwLength + (ref::kMaxSoftDtwLength + 1) + 3 + 3);
 
@@ -108,11 +110,12 @@ void attention_context(const float* probs, const float* v, int len, int heads, i
 // table's values finite (the callers' features are finite: goals::nearest_entries checks them).
 void soft_dtw_batch(const float* query, int query_len, const float* series, int series_len, int count, float gamma,
                     float* values);
+// GELU (exact erf) in place; its erf through det::erf_n.
+void gelu_erf(float* x, int count);
 
 using ref::add;
 using ref::axpy;
 using ref::copy_rows;
-using ref::gelu_erf;
 using ref::mask_fixed;
 using ref::mean_of;
 using ref::patch_graph;
