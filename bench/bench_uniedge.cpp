@@ -5,6 +5,8 @@
 // the work, are the same on both sides. The forward is predict_given with those goals. Then the
 // deployable protocol's whole cost per scene: predict (goal retrieval + one forward) and sample
 // with K hypotheses and the released sampler (retrieval + K forwards + K draws), K = 1, 5, 10, 20.
+// BM_GeneratedOps times the forward's ops apart (the hooked copy of the model, op_hooks.hpp): op 2
+// is the per-agent transformer, the GEMM-shaped stage.
 //
 // Read ratios measured in one run (shared machines drift); scripts/bench-models.sh prints them next
 // to PyTorch's times from timing.py run in the same session, and this core's peak (peak_flops.cpp).
@@ -14,10 +16,13 @@
 
 #include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "bench_uniedge_64.hpp"
+#include "bench_uniedge_64_ops.hpp"
 #include "bench_uniedge_64_ref.hpp"
+#include "op_hooks.hpp"
 #include "trajmicro/host/safetensors.hpp"
 #include "trajmicro/models/uniedge/nodes.hpp"
 #include "trajmicro/models/uniedge/reference.hpp"
@@ -27,6 +32,7 @@ namespace {
 using namespace trajmicro;
 namespace fast64 = models::bench_uniedge_64;
 namespace ref64 = models::bench_uniedge_64_ref;
+namespace ops64 = models::bench_uniedge_64_ops;
 
 // timing.py's uniedge_scene: agent i starts at 1.5 m * (i mod 8, i div 8) and steps 0.4 m *
 // (cos 0.7 i, sin 0.7 i) per observation; its goal is half a step. The placeholder is keyed by
@@ -89,6 +95,36 @@ void generated(benchmark::State& state) {
 void BM_GeneratedFast(benchmark::State& state) { generated<fast64::Workspace, &fast64::predict_given<1>>(state); }
 void BM_GeneratedReferenceKernels(benchmark::State& state) {
   generated<ref64::Workspace, &ref64::predict_given<1>>(state);
+}
+
+// The fast forward with each op timed: per op its milliseconds per forward ("op<k>_ms") and its
+// FLOP rate ("op<k>_FLOP/s", from the generator's per-op counts).
+void BM_GeneratedOps(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto b = std::make_unique<BenchScene>(bench_scene(n));
+  auto ws = std::make_unique<ops64::Workspace>();
+  auto out = std::make_unique<Prediction<64, 1>>();
+  static_assert(ops64::kOps <= bench::kMaxTimedOps, "op_hooks.hpp times this many ops");
+  bench::OpTimes& times = bench::op_times();
+  times = bench::OpTimes{};
+  times.on = true;
+  for (auto _ : state) {
+    const Status s = ops64::predict_given<1>(b->scene, b->conditions, *out, *ws);
+    if (s != Status::kOk) {
+      state.SkipWithError("predict_given refused the scene");
+      break;
+    }
+    benchmark::DoNotOptimize(out->head[0][0]);
+  }
+  times.on = false;
+  const double forwards = static_cast<double>(state.iterations());
+  for (int op = 0; op < ops64::kOps; ++op) {
+    const std::string name = "op" + std::to_string(op);
+    state.counters[name + "_ms"] = 1e3 * times.seconds[op] / forwards;
+    state.counters[name + "_FLOP/s"] =
+        times.seconds[op] > 0.0 ? ops64::op_flops(op, n) * forwards / times.seconds[op] : 0.0;
+  }
+  set_counters(state, n);
 }
 
 void BM_FloatReference(benchmark::State& state) {
@@ -164,6 +200,7 @@ const std::vector<std::int64_t> kAgents = {2, 4, 8, 16, 32, 64};
 
 BENCHMARK(BM_GeneratedFast)->ArgsProduct({kAgents});
 BENCHMARK(BM_GeneratedReferenceKernels)->ArgsProduct({kAgents});
+BENCHMARK(BM_GeneratedOps)->ArgsProduct({kAgents});
 BENCHMARK(BM_FloatReference)->ArgsProduct({kAgents});
 BENCHMARK(BM_DeployablePredict)->ArgsProduct({kAgents});
 BENCHMARK(BM_DeployableSample)->ArgsProduct({{4, 32}, {1, 5, 10, 20}});

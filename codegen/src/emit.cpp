@@ -203,8 +203,9 @@ struct Emission {
   BuiltModel model;
   bool fast = false;
   MemoryPlan plan;
-  std::vector<long long> flop_terms;  // FLOPs(n) = sum of flop_terms[d] n^d
-  std::set<std::string> packed;       // weights emitted packed (in, out) for the fast Linear kernels
+  std::vector<long long> flop_terms;                  // FLOPs(n) = sum of flop_terms[d] n^d
+  std::vector<std::vector<long long>> op_flop_terms;  // the same per op of the graph
+  std::set<std::string> packed;                       // weights emitted packed (in, out) for the fast Linear kernels
   std::size_t kernel_scratch = 0;
   std::size_t weight_floats = 0;
   std::string ns;  // trajmicro::models::<name>
@@ -268,7 +269,9 @@ Emission analyse(const ModelSource& source, const EmitOptions& options) {
   std::set<std::string> linear, plain;
   for (const Op& op : model.graph.ops) {
     if (e.fast) check_fast_limits(model.kernels, op.body, options.max_agents);
-    flops += count_flops(model.kernels, op.body);
+    const Size op_flops = count_flops(model.kernels, op.body);
+    e.op_flop_terms.push_back(op_flops.coefficients("n"));
+    flops += op_flops;
     scratch_bytes = std::max(scratch_bytes, max_scratch_bytes(model.kernels, op.body));
     collect_weight_uses(model.kernels, op.body, linear, plain);
   }
@@ -523,6 +526,15 @@ std::string header_text(const Emission& e) {
     << "// counts summed over the op list.\n"
     << "constexpr double forward_flops(int n) {\n"
     << "  return " << polynomial_text(e.flop_terms, true) << ";\n"
+    << "}\n"
+    << "// The forward's ops (its \"op k\" comments) and each one's share of forward_flops, for timing\n"
+    << "// them apart (TRAJMICRO_OP_HOOKS, in the source).\n"
+    << "inline constexpr int kOps = " << e.op_flop_terms.size() << ";\n"
+    << "constexpr double op_flops([[maybe_unused]] int op, [[maybe_unused]] int n) {\n";
+  for (std::size_t i = 0; i < e.op_flop_terms.size(); ++i) {
+    h << "  if (op == " << i << ") return " << polynomial_text(e.op_flop_terms[i], true) << ";\n";
+  }
+  h << "  return 0.0;\n"
     << "}\n\n"
     << "// What the model is, for tools and reports: the spec's model, its family, the evaluation\n"
     << "// protocol its forward satisfies and the sampler sample() uses.\n"
@@ -632,8 +644,10 @@ void forward_function(const Emission& e, std::ostringstream& c) {
   }
   const BodyPrinter printer(model.kernels, e.packed);
   for (std::size_t i = 0; i < graph.ops.size(); ++i) {
-    c << "\n  // op " << i << ": " << graph.ops[i].title << "\n";
+    c << "\n  // op " << i << ": " << graph.ops[i].title << "\n"
+      << "  TRAJMICRO_OP_BEGIN(" << i << ");\n";
     printer.print(graph.ops[i].body, 2, c);
+    c << "  TRAJMICRO_OP_END(" << i << ");\n";
   }
   c << "  return Status::kOk;\n"
     << "}\n\n";
@@ -833,6 +847,15 @@ std::string source_text(const Emission& e) {
   for (const auto& include : model.includes) c << "#include \"" << include << "\"\n";
   c << "#include \"trajmicro/validate.hpp\"\n"
     << "#include \"" << options.name << "_c.h\"\n\n"
+    << "// Per-op timing for benchmarks: TRAJMICRO_OP_HOOKS names a header defining\n"
+    << "// TRAJMICRO_OP_BEGIN(op) and TRAJMICRO_OP_END(op), run around each op of the forward; without\n"
+    << "// it they are nothing.\n"
+    << "#ifdef TRAJMICRO_OP_HOOKS\n"
+    << "#include TRAJMICRO_OP_HOOKS\n"
+    << "#else\n"
+    << "#define TRAJMICRO_OP_BEGIN(op) static_cast<void>(0)\n"
+    << "#define TRAJMICRO_OP_END(op) static_cast<void>(0)\n"
+    << "#endif\n\n"
     << "namespace " << e.ns << " {\n"
     << "namespace {\n\n"
     << "namespace k = ::trajmicro::kernels::" << options.kernels << ";\n\n";
