@@ -369,6 +369,19 @@ float erf(float x) {
 
 namespace {
 
+// kErfPiece by coefficient: row k holds coefficient k of the 15 pieces, then a copy of the last.
+struct ErfByCoefficient {
+  float c[10][16];
+};
+constexpr ErfByCoefficient erf_by_coefficient() {
+  ErfByCoefficient t{};
+  for (int k = 0; k < 10; ++k) {
+    for (int p = 0; p < 16; ++p) t.c[k][p] = kErfPiece[p < kErfPieces ? p : kErfPieces - 1][k];
+  }
+  return t;
+}
+[[maybe_unused]] constexpr ErfByCoefficient kErfByCoefficient = erf_by_coefficient();
+
 // erf on lanes that hold no NaN: erf's three ranges computed for every lane and selected; the
 // piece's coefficients are gathered lane by lane (lanes outside the pieces read piece 0, unused).
 TRAJMICRO_EXP_INLINE VF erf_lanes(VF x) {
@@ -388,6 +401,17 @@ TRAJMICRO_EXP_INLINE VF erf_lanes(VF x) {
   const VFi piece = __builtin_convertvector((piece_x - constant<VF>(kErfPieceStart)) * constant<VF>(4.0f), VFi);
   const VF t = piece_x - (constant<VF>(kErfPieceStart) +
                           (__builtin_convertvector(piece, VF) + constant<VF>(0.5f)) * constant<VF>(kErfPieceWidth));
+#if defined(TRAJMICRO_AVX2_LANES)
+  // Each coefficient's 16 table entries are two 8-lane rows; vpermps picks a lane's piece from each
+  // (by its low three bits) and the piece's high bit chooses between them.
+  const VFi high = piece > 7;
+  auto coefficient = [&piece, &high](int k) {
+    VF lo, hi;
+    __builtin_memcpy(&lo, kErfByCoefficient.c[k], sizeof lo);
+    __builtin_memcpy(&hi, kErfByCoefficient.c[k] + 8, sizeof hi);
+    return kernels::simd::select(high, __builtin_ia32_permvarsf256(hi, piece), __builtin_ia32_permvarsf256(lo, piece));
+  };
+#else
   int pieces[kLanes];
   __builtin_memcpy(pieces, &piece, sizeof pieces);
   auto coefficient = [&pieces](int k) {
@@ -397,6 +421,7 @@ TRAJMICRO_EXP_INLINE VF erf_lanes(VF x) {
     __builtin_memcpy(&v, lanes, sizeof v);
     return v;
   };
+#endif
   VF p = coefficient(9);
   for (int k = 8; k >= 0; --k) p = p * t + coefficient(k);
   const VF r = kernels::simd::select(in_small, small, kernels::simd::select(in_pieces, p, constant<VF>(1.0f)));
@@ -410,9 +435,19 @@ TRAJMICRO_EXP_INLINE VF erf_lanes(VF x) {
 
 }  // namespace
 
+// Two vectors per round where neither holds a NaN (two independent chains), then one at a time.
 void erf_n(const float* x, float* y, int count) {
   int i = 0;
 #if defined(TRAJMICRO_FLOAT_SIMD)
+  for (; i + 2 * kLanes <= count; i += 2 * kLanes) {
+    VF v0, v1;
+    __builtin_memcpy(&v0, x + i, sizeof v0);
+    __builtin_memcpy(&v1, x + i + kLanes, sizeof v1);
+    if (!all_lanes((v0 == v0) & (v1 == v1))) break;  // the loop below takes them lane by lane
+    const VF e0 = erf_lanes(v0), e1 = erf_lanes(v1);
+    __builtin_memcpy(y + i, &e0, sizeof e0);
+    __builtin_memcpy(y + i + kLanes, &e1, sizeof e1);
+  }
   for (; i + kLanes <= count; i += kLanes) {
     VF v;
     __builtin_memcpy(&v, x + i, sizeof v);

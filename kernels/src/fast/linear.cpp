@@ -80,28 +80,40 @@ void linear_4xnarrow_vec(const float* __restrict x, int rows, int in, int x_row_
 // r: for k: for o (outputs side by side).
 // With SIMD, linear_prelu applies the PReLU as the 16-wide blocks are stored (else a pass over y).
 namespace {
+// Rows [first, rows) in blocks of 16 outputs for kRows rows at a time (out a multiple of 16).
+template <bool kPrelu, int kRows>
+void linear_x16_blocks(const float* x, int first, int rows, int in, int x_row_stride, const float* w_io, const float* b,
+                       int out, float slope, float* y) {
+  constexpr int kVec = 16 / kLanes;
+  const VF slope_v = splat<VF>(slope);
+  for (int o0 = 0; o0 < out; o0 += 16) {
+    for (int r = first; r < rows; r += kRows) {
+      const int count = min_int(kRows, rows - r);
+      const float* xr[kRows];  // rows past the end repeat the last one; their sums are not stored
+      for (int q = 0; q < kRows; ++q) xr[q] = x + (r + min_int(q, count - 1)) * x_row_stride;
+      VF acc[kRows][kVec] = {};
+      linear_block_sums(xr, in, w_io + o0, out, acc);
+      for (int q = 0; q < count; ++q) {
+        for (int j = 0; j < kVec; ++j) {
+          const VF sum = b != nullptr ? acc[q][j] + load<VF>(b + o0 + kLanes * j) : acc[q][j];
+          store(y + (r + q) * out + o0 + kLanes * j, kPrelu ? prelu_lanes(sum, slope_v) : sum);
+        }
+      }
+    }
+  }
+}
+
+// With 8 lanes blocks of 6 rows (12 accumulators: each packed weight vector feeds 6 rows, so the
+// loads no longer bound the sums: 18 rows x 128 -> 128 ran 1.6x faster), the last rows % 6 in
+// blocks of 4; with 4 lanes blocks of 2 rows (8 accumulators, all the registers allow).
 template <bool kPrelu>
 void linear_x16_vec(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out,
                     float slope, float* y) {
   constexpr int kVec = 16 / kLanes;
-  constexpr int kRows = 8 / kVec;
-  const VF slope_v = splat<VF>(slope);
   if (out % 16 == 0) {
-    for (int o0 = 0; o0 < out; o0 += 16) {
-      for (int r = 0; r < rows; r += kRows) {
-        const int count = min_int(kRows, rows - r);
-        const float* xr[kRows];  // rows past the end repeat the last one; their sums are not stored
-        for (int q = 0; q < kRows; ++q) xr[q] = x + (r + min_int(q, count - 1)) * x_row_stride;
-        VF acc[kRows][kVec] = {};
-        linear_block_sums(xr, in, w_io + o0, out, acc);
-        for (int q = 0; q < count; ++q) {
-          for (int j = 0; j < kVec; ++j) {
-            const VF sum = b != nullptr ? acc[q][j] + load<VF>(b + o0 + kLanes * j) : acc[q][j];
-            store(y + (r + q) * out + o0 + kLanes * j, kPrelu ? prelu_lanes(sum, slope_v) : sum);
-          }
-        }
-      }
-    }
+    const int wide = kLanes == 8 ? rows - rows % 6 : 0;
+    if (wide > 0) linear_x16_blocks<kPrelu, 6>(x, 0, wide, in, x_row_stride, w_io, b, out, slope, y);
+    linear_x16_blocks<kPrelu, 8 / kVec>(x, wide, rows, in, x_row_stride, w_io, b, out, slope, y);
     return;
   }
   if (kPrelu) {
