@@ -254,6 +254,7 @@ float log(float x) {
   return ef * kLn2Hi + (ef * kLn2Lo + log_m);
 }
 
+#if defined(TRAJMICRO_FLOAT_SIMD)
 namespace {
 
 // log on lanes that are all positive, normal and finite: log's operations lane by lane (its
@@ -278,6 +279,7 @@ TRAJMICRO_EXP_INLINE VF log_normal_range(VF x) {
 inline VFi log_normal_lanes(VF v) { return (v >= constant<VF>(kFltMin)) & (v <= constant<VF>(kFltMax)); }
 
 }  // namespace
+#endif
 
 void log_n(const float* x, float* y, int count) {
   int i = 0;
@@ -382,6 +384,7 @@ constexpr ErfByCoefficient erf_by_coefficient() {
 }
 [[maybe_unused]] constexpr ErfByCoefficient kErfByCoefficient = erf_by_coefficient();
 
+#if defined(TRAJMICRO_FLOAT_SIMD)
 // erf on lanes that hold no NaN: erf's three ranges computed for every lane and selected; the
 // piece's coefficients are gathered lane by lane (lanes outside the pieces read piece 0, unused).
 TRAJMICRO_EXP_INLINE VF erf_lanes(VF x) {
@@ -432,6 +435,7 @@ TRAJMICRO_EXP_INLINE VF erf_lanes(VF x) {
   __builtin_memcpy(&out, &r_bits, sizeof out);
   return out;
 }
+#endif
 
 }  // namespace
 

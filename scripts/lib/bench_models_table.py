@@ -53,6 +53,17 @@ if family == "mcsgcn":
 else:
     print(f"MaxAgents 64: arena {fp['arena64_B']:.0f} bytes, whole workspace {fp['workspace64_B']:.0f}; weights "
           f"{fp['weights_B']:.0f}; goal database {fp['goal_database_B']:.0f}")
+    ops = sorted(int(k[2:-3]) for k in counters["BM_GeneratedOps/2"] if k.startswith("op") and k.endswith("_ms"))
+    print("the forward's ops timed apart (BM_GeneratedOps, fastest round; ms per forward, and each op's GFLOP/s "
+          "and % of the FMA peak):")
+    for n in (2, 4, 8, 16, 32, 64):
+        cells = []
+        for op in ops:
+            op_ms = min(rr[2][f"BM_GeneratedOps/{n}"][f"op{op}_ms"] for rr in per_round)
+            op_rate = max(rr[2][f"BM_GeneratedOps/{n}"][f"op{op}_FLOP/s"] for rr in per_round)
+            cells.append(f"op{op} {op_ms:8.3f} ms {op_rate / 1e9:6.2f} GFLOP/s "
+                         f"{100 * op_rate / peak_fma if peak_fma else float('nan'):5.1f}%")
+        print(f"  n={n:2d}: " + " | ".join(cells))
     print("deployable protocol, whole cost per scene (fast kernels; ms, and in forwards of the same n):")
     for n in (2, 4, 8, 16, 32, 64):
         p = ms[f"BM_DeployablePredict/{n}"]
