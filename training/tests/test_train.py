@@ -63,3 +63,29 @@ def test_two_epochs_then_resume(tmp_path):
 
     # The evaluation command reads the same run (its best.pt) directly.
     assert tevaluate.main(["--run", str(out), "--data", str(split_test), "--seeds", "1", "--json"]) == 0
+
+
+def test_uniedge_training_recovers_from_the_loss_cap(tmp_path, monkeypatch):
+    """An epoch whose validation loss sits at the NLL cap (no gradient left) reloads best.pt, clears
+    the momentum and halves the learning rate; the resumed run trains on from there."""
+    from trajmicro_train import train_uniedge
+    split = tmp_path / "split"
+    split.mkdir()
+    os.symlink(os.path.join(SYNTHETIC, "train"), split / "train")
+    os.symlink(os.path.join(SYNTHETIC, "test"), split / "val")
+    out = tmp_path / "run"
+    args = ["--data", str(split), "--out", str(out), "--max-steps", "1", "--batch-windows", "4"]
+    losses = iter([1.0, ttrain.NLL_CAP, 0.5])
+    monkeypatch.setattr(train_uniedge, "validation_loss", lambda *unused: next(losses))
+    assert train_uniedge.main(args + ["--epochs", "2"]) == 0
+    last = torch.load(out / "last.pt")
+    best = torch.load(out / "best.pt")
+    assert [h["recovered"] for h in last["history"]] == [False, True]
+    assert last["history"][1]["lr"] == pytest.approx(0.005)
+    assert last["best"]["epoch"] == 0
+    assert all(torch.equal(last["model"][k], best[k]) for k in best)  # epoch 0's weights again
+    assert not last["optimizer"]["state"]  # no momentum carried over
+    assert train_uniedge.main(args + ["--epochs", "3"]) == 0  # resumes at epoch 2
+    history = json.loads((out / "history.json").read_text())
+    assert [h["recovered"] for h in history["history"]] == [False, True, False]
+    assert history["history"][2]["lr"] == pytest.approx(0.005) and history["best"]["epoch"] == 2

@@ -30,6 +30,7 @@ import torch
 
 from . import safetensors_io, uniedge
 from .input_range import input_range
+from .train import NLL_CAP
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PROJECT = os.path.dirname(os.path.dirname(HERE))
@@ -103,11 +104,16 @@ def export(args, config: dict, history: dict, weights_dir: str, update_manifest)
     epochs_run = len(history["history"])
     hours = sum(h["seconds"] for h in history["history"]) / 3600
     best = history["best"]
+    # Epochs at the loss cap (no gradient) and the recoveries from them (train_uniedge.py).
+    capped = sum(1 for h in history["history"] if not h["val_loss"] < NLL_CAP - 1e-3)
+    recoveries = sum(1 for h in history["history"] if h.get("recovered"))
+    diverged = (f", {capped} epochs at the loss cap, {recoveries} recover{'y' if recoveries == 1 else 'ies'} "
+                f"(best.pt reloaded, lr halved)") if capped else ""
     recipe = (f"trajmicro_train.train_uniedge: SGD lr {config['lr']:g} momentum {config['momentum']:g} weight decay "
               f"{config['weight_decay']:g}, {config['batch_windows']} windows/step, clip {config['clip_grad']:g}, "
               f"MultiStepLR {config['milestones']} x0.5, {epochs_run}/{config['epochs']} epochs run (one random "
               f"rotation of 24 per window and epoch), goal = true last displacement, best val epoch {best['epoch']} "
-              f"(val NLL {best['val_loss']:.4f}), seed {config['seed']}, {hours:.1f} h on 1 CPU thread")
+              f"(val NLL {best['val_loss']:.4f}){diverged}, seed {config['seed']}, {hours:.1f} h on 1 CPU thread")
 
     def metrics(protocol: str, r: dict) -> str:
         where = ("goal database of 862 entries, 20 hypotheses" if protocol == "deployable"

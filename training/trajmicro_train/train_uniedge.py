@@ -18,7 +18,11 @@ What is ours:
   - an epoch visits every window once, in one rotation drawn per window and epoch, instead of all
     24 rotations: 24 of our epochs see as many windows as one released epoch;
   - validation: the val split's windows (one agent or more), unrotated, placeholder seeded per
-    window so the number is comparable between epochs.
+    window so the number is comparable between epochs;
+  - divergence: an epoch whose validation loss is at the NLL cap (every term capped, so no
+    gradient is left and the run cannot recover by itself; UNIV's first run stuck there from its
+    epoch 146) reloads best.pt, clears the momentum and halves the learning rate, recorded as
+    "recovered" in that epoch's history line.
 
 Progress: one line per epoch. Resume: rerun the same command; it continues from <out>/last.pt.
 """
@@ -36,7 +40,7 @@ import numpy as np
 import torch
 
 from . import data as tdata
-from .train import bivariate_nll_terms, end_epoch, load_last
+from .train import NLL_CAP, bivariate_nll_terms, end_epoch, load_last
 from .uniedge import OBS_LEN, WIDTH, SceneBatch, UniEdge, scene_patch_edges
 
 ROTATION_STEP_DEG = 15
@@ -142,10 +146,18 @@ def run(args) -> int:
                 break
         model.eval()
         val_loss = validation_loss(model, val, args.batch_windows)
+        recovered = not val_loss < NLL_CAP - 1e-3 and os.path.exists(os.path.join(args.out, "best.pt"))
+        if recovered:
+            model.load_state_dict(torch.load(os.path.join(args.out, "best.pt"), map_location="cpu"))
+            optimizer.state.clear()  # the momentum that carried the run off
+            for group in optimizer.param_groups:
+                group["lr"] *= 0.5
+            print(f"epoch {epoch}: validation loss at the cap; reloaded best.pt (epoch {best['epoch']}), "
+                  f"lr halved to {optimizer.param_groups[0]['lr']:.2e}", flush=True)
         scheduler.step()
         record = {"epoch": epoch, "train_loss": train_sum / max(trained, 1), "val_loss": val_loss,
                   "lr": optimizer.param_groups[0]["lr"], "steps": steps, "skipped_steps": skipped,
-                  "seconds": time.time() - began}
+                  "seconds": time.time() - began, "recovered": recovered}
         best = end_epoch(args.out, args.epochs, model, optimizer, scheduler, history, best, record,
                          torch_rng=torch.get_rng_state())
     with open(os.path.join(args.out, "history.json"), "w") as f:
