@@ -260,6 +260,11 @@ Status nearest_entries(const GoalDatabase& db, const Point* feature, int count, 
   for (int t = 0; t < kFeatureSteps; ++t) {
     if (!is_finite(feature[t].x) || !is_finite(feature[t].y)) return Status::kNonFiniteInput;
   }
+  for (int t = 0; t < kFeatureSteps; ++t) {
+    if (feature[t].x > kMaxFeatureMagnitude || feature[t].x < -kMaxFeatureMagnitude ||
+        feature[t].y > kMaxFeatureMagnitude || feature[t].y < -kMaxFeatureMagnitude)
+      return Status::kCoordinateOutOfRange;
+  }
   const float own = soft_dtw_checked(feature, kFeatureSteps, feature, kFeatureSteps, kGoalGamma);
   float kept[kMaxRetrieved];
   float chunk[kNearestChunk];  // the soft-DTW values of entries first .. first + kNearestChunk

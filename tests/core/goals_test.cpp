@@ -309,6 +309,11 @@ TEST(GoalRetrieval, NearestEntriesAreTheSortedDivergences) {
   Point bad[8] = {};
   bad[3].y = std::numeric_limits<float>::quiet_NaN();
   EXPECT_EQ(goals::nearest_entries(view, bad, 4, nearest), Status::kNonFiniteInput);
+  Point huge[8] = {};
+  huge[5].x = -2.0f * goals::kMaxFeatureMagnitude;  // would overflow the squared distances
+  EXPECT_EQ(goals::nearest_entries(view, huge, 4, nearest), Status::kCoordinateOutOfRange);
+  huge[5].x = -goals::kMaxFeatureMagnitude;  // the bound itself is accepted
+  EXPECT_EQ(goals::nearest_entries(view, huge, 4, nearest), Status::kOk);
 }
 
 TEST(GoalRetrieval, HypothesesAreCentresLargestClusterFirst) {

@@ -95,7 +95,11 @@ struct GoalDatabase {
 // The `count` entries nearest to `feature` (kFeatureSteps points) by normalised soft-DTW,
 // soft_dtw(f, e) - 0.5 (soft_dtw(f, f) + self_term(e)), ascending, ties to the lower index, into
 // nearest[0 .. count). 1 <= count <= min(kMaxRetrieved, entries), non-null arrays, else
-// kInvalidArgument; a non-finite feature gives kNonFiniteInput. Cost: one soft-DTW per entry.
+// kInvalidArgument; a non-finite feature gives kNonFiniteInput, a component beyond
+// kMaxFeatureMagnitude kCoordinateOutOfRange (so every soft-DTW value stays finite, which the
+// tuned kernel needs; the database's own features must stay within it too). Cost: one soft-DTW
+// per entry.
+inline constexpr float kMaxFeatureMagnitude = 1.0e7f;  // tracks within kMaxAbsCoordinate give < 3.4e6
 Status nearest_entries(const GoalDatabase& db, const Point* feature, int count, int* nearest);
 
 // Goal hypotheses from retrieved entries: k-means (options.centres of them; options.seed) of the

@@ -114,6 +114,11 @@ GoalTables goal_tables(const std::vector<ExpertTrack>& experts, const std::vecto
             Status::kOk) {
       throw std::runtime_error("expert " + std::to_string(e) + " gives no finite matching feature");
     }
+    for (const Point& p : feature) {
+      if (!(std::fabs(p.x) <= goals::kMaxFeatureMagnitude && std::fabs(p.y) <= goals::kMaxFeatureMagnitude))
+        throw std::runtime_error("expert " + std::to_string(e) +
+                                 "'s matching feature exceeds goals::kMaxFeatureMagnitude");
+    }
     out.features.insert(out.features.end(), feature, feature + goals::kFeatureSteps);
     out.self_terms.push_back(self_term);
     out.finals.push_back(track[kSeqLen - 1]);

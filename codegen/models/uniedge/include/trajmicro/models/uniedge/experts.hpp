@@ -54,7 +54,8 @@ struct GoalTables {
 // >= count keeps all.
 std::vector<std::size_t> database_experts(std::size_t count, std::size_t size);
 
-// Throws std::runtime_error if a kept expert gives a non-finite feature or self term.
+// Throws std::runtime_error if a kept expert gives a non-finite feature or self term, or a feature
+// beyond goals::kMaxFeatureMagnitude.
 GoalTables goal_tables(const std::vector<ExpertTrack>& experts, const std::vector<std::size_t>& kept,
                        GoalProtocol protocol);
 
