@@ -104,7 +104,7 @@ void linear_x16_blocks(const float* x, int first, int rows, int in, int x_row_st
 }
 
 // With 8 lanes blocks of 6 rows (12 accumulators: each packed weight vector feeds 6 rows, so the
-// loads no longer bound the sums: 18 rows x 128 -> 128 ran 1.6x faster), the last rows % 6 in
+// loads no longer bound the sums), the last rows % 6 in
 // blocks of 4; with 4 lanes blocks of 2 rows (8 accumulators, all the registers allow).
 template <bool kPrelu>
 void linear_x16_vec(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out,
