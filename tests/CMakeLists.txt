@@ -104,6 +104,19 @@ if(TARGET trajmicro-codegen)
   if(official_spec)
     target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_HAVE_OFFICIAL_MODEL=1)
   endif()
+  # The generated C headers and entry points from a C11 translation unit (tests/c/c_api_test.c):
+  # the SGCN model's and, when the authors' checkpoint is here, UniEdge's with both samplers.
+  enable_language(C)
+  add_executable(trajmicro_c_api_test c/c_api_test.c)
+  set_target_properties(trajmicro_c_api_test PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(trajmicro_c_api_test PRIVATE -Wall -Wextra -Werror -pedantic -ffp-contract=off)
+  target_link_libraries(trajmicro_c_api_test PRIVATE sgcn_eth_16)
+  if(TARGET uniedge_official_16)
+    target_link_libraries(trajmicro_c_api_test PRIVATE uniedge_official_16)
+    target_compile_definitions(trajmicro_c_api_test PRIVATE TRAJMICRO_HAVE_MODEL_uniedge_official_16=1)
+  endif()
+  add_test(NAME c_api.from_c COMMAND trajmicro_c_api_test)
+  set_tests_properties(c_api.from_c PROPERTIES PASS_REGULAR_EXPRESSION "c_api_test: 0 failure\\(s\\)")
   # 1000 random scenes per generated model in optimised builds; the -O0 and sanitizer builds check
   # 100 (the float reference is slow there) and prove their bits equal through the committed digest.
   if(CMAKE_BUILD_TYPE STREQUAL "Debug" OR CMAKE_CXX_FLAGS MATCHES "sanitize")

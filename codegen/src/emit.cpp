@@ -750,6 +750,30 @@ void deployable_c_predict(const Emission& e, std::ostringstream& c) {
     << "}\n";
 }
 
+// A goal-conditioned model's <name>_sample_released: <name>_sample with the released sampler, its
+// memory the caller's trajmicro_released_sampler_scratch.
+void released_c_sample(const Emission& e, std::ostringstream& c) {
+  const std::string& cn = e.options.name;
+  c << "extern \"C\" trajmicro_status " << cn << "_sample_released(const " << cn << "_scene* scene,\n"
+    << "                                  " << cn << "_prediction* prediction, int num_samples, uint64_t seed,\n"
+    << "                                  uint32_t window, " << cn << "_workspace* workspace,\n"
+    << "                                  trajmicro_released_sampler_scratch* sampler) {\n";
+  c_entry_prelude(e, false, c);
+  c << "  if (sampler == nullptr) return TRAJMICRO_INVALID_ARGUMENT;\n"
+    << "  if (!aligned(sampler, alignof(trajmicro_released_sampler_scratch))) return TRAJMICRO_MISALIGNED_BUFFER;\n"
+    << "  Conditions cxx_conditions;\n"
+    << "  const Status status = ::" << e.ns << "::detail::sample_hypotheses(\n"
+    << "      cxx_scene, prediction->head, prediction->samples, num_samples, SampleKey{seed, window},\n"
+    << "      workspace->hypotheses, cxx_conditions, workspace->head, workspace->arena, Sampler::kReleased,\n"
+    << "      sampler->points, &released_sampler_scratch(*sampler));\n"
+    << "  if (status == Status::kOk) {\n"
+    << "    prediction->num_agents = cxx_scene.num_agents;\n"
+    << "    prediction->num_samples = num_samples;\n"
+    << "  }\n"
+    << "  return static_cast<trajmicro_status>(status);\n"
+    << "}\n\n";
+}
+
 // The C entry points <name>_predict and <name>_sample over the C structs: the scene copied into the
 // C++ type, then run_forward or the sampler.
 void c_entry_points(const Emission& e, std::ostringstream& c) {
@@ -821,6 +845,7 @@ void c_entry_points(const Emission& e, std::ostringstream& c) {
       << "  }\n"
       << "  return static_cast<trajmicro_status>(status);\n"
       << "}\n\n";
+    released_c_sample(e, c);
     deployable_c_predict(e, c);
     return;
   }
@@ -988,8 +1013,20 @@ std::string c_header_text(const Emission& e) {
                    " * TRAJMICRO_NON_FINITE_INPUT; the prediction is then untouched. */\n")
      << "trajmicro_status " << cn << "_sample(const " << cn << "_scene* scene, " << cn << "_prediction* prediction,\n"
      << "                                  int num_samples, uint64_t seed, uint32_t window, " << cn
-     << "_workspace* workspace);\n\n"
-     << "#ifdef __cplusplus\n"
+     << "_workspace* workspace);\n\n";
+  if (facts.conditioned) {
+    ch << "/* " << cn << "_sample with the released (trajectory-coherent) sampler: sample h is the hypothesis'\n"
+       << " * head shifted by point h of the released sampler's centres (keyed by seed and window, shared by\n"
+       << " * every agent and step), which it leaves in sampler->points. Errors as " << cn << "_sample's;\n"
+       << " * sampler null -> TRAJMICRO_INVALID_ARGUMENT, not at a multiple of 16 bytes ->\n"
+       << " * TRAJMICRO_MISALIGNED_BUFFER. */\n"
+       << "trajmicro_status " << cn << "_sample_released(const " << cn << "_scene* scene, " << cn
+       << "_prediction* prediction,\n"
+       << "                                  int num_samples, uint64_t seed, uint32_t window, " << cn
+       << "_workspace* workspace,\n"
+       << "                                  trajmicro_released_sampler_scratch* sampler);\n\n";
+  }
+  ch << "#ifdef __cplusplus\n"
      << "}\n"
      << "#endif\n\n"
      << "#endif\n";

@@ -36,6 +36,21 @@ typedef struct trajmicro_step_gaussian {
   float rho_raw;
 } trajmicro_step_gaussian;
 
+/* A goal-conditioned model's most goal hypotheses per agent (trajmicro::goals::kMaxCentres). */
+#define TRAJMICRO_MAX_GOAL_HYPOTHESES 32
+/* Bytes of the released sampler's draws and k-means state (sizeof trajmicro::ReleasedSamplerScratch:
+ * 1000 points, then 4 x 1024 words). */
+#define TRAJMICRO_RELEASED_SAMPLER_STATE_BYTES 24384
+
+/* The released (trajectory-coherent) sampler's working memory, for a goal-conditioned model's
+ * <name>_sample_released: its points, then its draws and k-means state. Contents on entry do not
+ * matter. Apart from the workspace, so that firmware drawing only i.i.d. samples does not hold its
+ * 24.1 KiB. */
+typedef struct trajmicro_released_sampler_scratch {
+  trajmicro_point points[TRAJMICRO_MAX_GOAL_HYPOTHESES];
+  TRAJMICRO_ALIGN16 unsigned char state[TRAJMICRO_RELEASED_SAMPLER_STATE_BYTES];
+} trajmicro_released_sampler_scratch;
+
 /* Same values as trajmicro::Status. */
 typedef enum trajmicro_status {
   TRAJMICRO_OK = 0,

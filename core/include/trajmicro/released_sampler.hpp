@@ -8,7 +8,9 @@
 #pragma once
 
 #include <cstdint>
+#include <new>
 
+#include "trajmicro/c_api.h"
 #include "trajmicro/goals.hpp"
 #include "trajmicro/prediction.hpp"
 #include "trajmicro/sampling.hpp"
@@ -30,6 +32,16 @@ struct ReleasedSamplerScratch {
   Point draws[kReleasedSamplerDraws];
   goals::KMeansLargeScratch kmeans;
 };
+
+static_assert(sizeof(ReleasedSamplerScratch) == TRAJMICRO_RELEASED_SAMPLER_STATE_BYTES &&
+                  alignof(ReleasedSamplerScratch) <= 16 && goals::kMaxCentres == TRAJMICRO_MAX_GOAL_HYPOTHESES,
+              "c_api.h's trajmicro_released_sampler_scratch no longer holds the C++ scratch");
+
+// The C scratch's state bytes as the C++ scratch. Placement new of a trivial type writes nothing; it
+// only starts the object's lifetime in the caller's bytes.
+inline ReleasedSamplerScratch& released_sampler_scratch(trajmicro_released_sampler_scratch& c) {
+  return *::new (static_cast<void*>(c.state)) ReleasedSamplerScratch;
+}
 
 // The `count` points r_0 .. r_{count-1} of one scene (1 <= count <= goals::kMaxCentres, else
 // kInvalidArgument; points written only on kOk).

@@ -7,6 +7,7 @@
 // the forward with the largest cluster's goals, sample one forward and one draw per hypothesis.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -470,6 +471,49 @@ TEST(GeneratedUniEdge, TheDeployableCEntryPointsAreTheCxxOnes) {
   EXPECT_EQ(uniedge_official_16_sample(c_scene.get(), c_prediction.get(), 20, 3u, 4u, nullptr),
             TRAJMICRO_INVALID_ARGUMENT);
   EXPECT_EQ(uniedge_official_16_predict(c_scene.get(), nullptr, c_workspace.get()), TRAJMICRO_INVALID_ARGUMENT);
+}
+
+TEST(GeneratedUniEdge, TheReleasedSamplerCEntryPointIsTheCxxOne) {
+  namespace m = models::uniedge_official_16;
+  std::uint32_t state = 59;
+  const Scene<16> scene = case16(6, &state, "C API released sampler").scene;
+  auto workspace = std::make_unique<m::Workspace>();
+  auto cxx = std::make_unique<Prediction<16, 20>>();
+  auto c_scene = std::make_unique<uniedge_official_16_scene>();
+  auto c_prediction = std::make_unique<uniedge_official_16_prediction>();
+  auto c_workspace = std::make_unique<uniedge_official_16_workspace>();
+  // One spare 16-byte step, to place the scratch off its alignment.
+  auto sampler_memory = std::make_unique<std::array<trajmicro_released_sampler_scratch, 2>>();
+  trajmicro_released_sampler_scratch* sampler = sampler_memory->data();
+  test::copy_to_c_scene(scene, *c_scene);
+  ASSERT_EQ(m::sample(scene, *cxx, 5, SampleKey{3u, 4u}, *workspace, Sampler::kReleased), Status::kOk);
+  ASSERT_EQ(
+      uniedge_official_16_sample_released(c_scene.get(), c_prediction.get(), 5, 3u, 4u, c_workspace.get(), sampler),
+      TRAJMICRO_OK);
+  EXPECT_EQ(c_prediction->num_samples, 5);
+  EXPECT_EQ(std::memcmp(c_prediction->samples, cxx->samples, sizeof cxx->samples[0] * 5), 0);
+  EXPECT_EQ(std::memcmp(c_prediction->head, cxx->head, sizeof cxx->head), 0);
+  EXPECT_EQ(std::memcmp(sampler->points, workspace->sampler_points, sizeof(Point) * 5), 0);
+  // Not the i.i.d. sampler's futures.
+  ASSERT_EQ(m::sample(scene, *cxx, 5, SampleKey{3u, 4u}, *workspace), Status::kOk);
+  EXPECT_NE(std::memcmp(c_prediction->samples, cxx->samples, sizeof cxx->samples[0] * 5), 0);
+
+  const auto before = std::make_unique<uniedge_official_16_prediction>(*c_prediction);
+  EXPECT_EQ(
+      uniedge_official_16_sample_released(c_scene.get(), c_prediction.get(), 5, 3u, 4u, c_workspace.get(), nullptr),
+      TRAJMICRO_INVALID_ARGUMENT);
+  auto* misaligned = reinterpret_cast<trajmicro_released_sampler_scratch*>(reinterpret_cast<char*>(sampler) + 4);
+  EXPECT_EQ(
+      uniedge_official_16_sample_released(c_scene.get(), c_prediction.get(), 5, 3u, 4u, c_workspace.get(), misaligned),
+      TRAJMICRO_MISALIGNED_BUFFER);
+  EXPECT_EQ(
+      uniedge_official_16_sample_released(c_scene.get(), c_prediction.get(), 0, 3u, 4u, c_workspace.get(), sampler),
+      TRAJMICRO_INVALID_ARGUMENT);
+  c_scene->positions[1][2].y = __builtin_inff();
+  EXPECT_EQ(
+      uniedge_official_16_sample_released(c_scene.get(), c_prediction.get(), 5, 3u, 4u, c_workspace.get(), sampler),
+      TRAJMICRO_NON_FINITE_INPUT);
+  EXPECT_EQ(std::memcmp(c_prediction.get(), before.get(), sizeof *before), 0);
 }
 
 #else
