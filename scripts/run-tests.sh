@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Installs the dependencies, checks the C/C++ formatting (scripts/check-format.sh), then builds and
 # runs every test in each build flavour:
-#   release (g++ -O3), debug (g++ -O0), asan (ASan + UBSan), clang-release (clang++ -O3),
+#   release (g++ -O3), asan (ASan + UBSan), clang-release (clang++ -O3),
 #   release-v3 (g++ -O3 -march=x86-64-v3, the 8-lane AVX2 kernels; skipped on a CPU without AVX2),
 #   the full GoogleTest suite each;
-#   gcc-O2, clang-O2: the target checks only (core, kernels and the bit-exactness digests);
+#   gcc-O0, clang-O0, gcc-O2, clang-O2: the target checks only (core, kernels and the
+#   bit-exactness digests; the debug preset, the whole suite at -O0, is for debugging, not here);
 #   aarch64, riscv64 (Linux cross g++ -O3, the suite under qemu-user), cortex-m4f, cortex-m7
 #   (bare metal, the target checks on QEMU's mps2 boards), aarch64-virt (bare metal on QEMU's virt
 #   board) - see toolchains/README.md.

@@ -29,6 +29,9 @@ target_link_libraries(trajmicro_tests PRIVATE trajmicro_host trajmicro_models_ho
                                               GTest::gtest_main)
 target_compile_features(trajmicro_tests PRIVATE cxx_std_20)
 target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The headers most test files include, parsed once per build rather than once per file.
+target_precompile_headers(trajmicro_tests PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <filesystem> <fstream> <map>
+                          <memory> <random> <string> <vector>)
 if(TARGET trajmicro-codegen)
   # Generated models for the bit-exactness tests (tests/host/generated_model_test.cpp), native
   # builds only (the generator is a build-machine tool): our SGCN ETH weights always; the authors'

@@ -7,8 +7,21 @@ set(TRAJMICRO_FUZZ_SECONDS 30 CACHE STRING "seconds each fuzzer runs under ctest
 add_library(trajmicro_fuzz_alloc_guard OBJECT ../support/alloc_guard.cpp)
 target_compile_features(trajmicro_fuzz_alloc_guard PRIVATE cxx_std_20)
 
-# The registry's models at MaxAgents 16, each with the fast kernels and with the reference ones.
-trajmicro_models(fuzz_model_ids)
+# At MaxAgents 16, each with the fast kernels and with the reference ones: the registry's first
+# model of each model kind (the spec's "model") and weight source (the authors' checkpoint, our
+# training). The registry's other models differ from one of these in their weights only, and every
+# model generated gets one more pair of sanitized builds here.
+trajmicro_models(registry_ids)
+set(fuzz_model_ids "")
+set(fuzzed_kinds "")
+foreach(id ${registry_ids})
+  trajmicro_model_field(model ${id} MODEL)
+  trajmicro_model_field(kind ${id} KIND)
+  if(NOT "${model}/${kind}" IN_LIST fuzzed_kinds)
+    list(APPEND fuzzed_kinds "${model}/${kind}")
+    list(APPEND fuzz_model_ids ${id})
+  endif()
+endforeach()
 set(fuzz_model_headers "")
 set(fuzz_model_lines "")
 set(fuzz_model_targets "")
