@@ -1,7 +1,8 @@
 # Firmware-safe public API: Scene, Prediction, Status, validation, RNG, sampling, metrics, goal
 # retrieval's soft-DTW and k-means, and the constant-velocity baseline. C++17, no exceptions, no
 # RTTI, no heap.
-add_library(trajmicro_core STATIC src/status.cpp src/firmware_instantiation.cpp src/goals.cpp src/released_sampler.cpp)
+add_library(trajmicro_core STATIC src/status.cpp src/firmware_instantiation.cpp src/goals.cpp src/released_sampler.cpp
+                           src/track_buffer.cpp)
 add_library(trajmicro::core ALIAS trajmicro_core)
 target_include_directories(trajmicro_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                  $<INSTALL_INTERFACE:include>)

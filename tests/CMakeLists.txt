@@ -11,6 +11,7 @@ add_executable(trajmicro_tests
   core/no_allocation_test.cpp
   core/goals_test.cpp
   core/released_sampler_test.cpp
+  core/track_buffer_test.cpp
   kernels/det_math_test.cpp
   kernels/fast_kernels_test.cpp
   kernels/hodge_laguerre_test.cpp
@@ -102,7 +103,7 @@ if(TARGET trajmicro-codegen)
     endforeach()
   endforeach()
   target_include_directories(trajmicro_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-  target_sources(trajmicro_tests PRIVATE host/codegen_test.cpp host/generated_model_test.cpp)
+  target_sources(trajmicro_tests PRIVATE host/codegen_test.cpp host/generated_model_test.cpp host/stream_model_test.cpp)
   target_link_libraries(trajmicro_tests PRIVATE trajmicro_codegen_lib ${generated_models})
   if(official_spec)
     target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_HAVE_OFFICIAL_MODEL=1)

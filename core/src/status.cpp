@@ -17,6 +17,7 @@ const char* status_name(Status status) {
     case Status::kInvalidArgument: return "invalid_argument";
     case Status::kMisalignedBuffer: return "misaligned_buffer";
     case Status::kOutsideModelRange: return "outside_model_range";
+    case Status::kStaleUpdate: return "stale_update";
   }
   return "unknown";
 }
@@ -34,12 +35,13 @@ static_assert(TRAJMICRO_OK == static_cast<int>(trajmicro::Status::kOk) &&
                   TRAJMICRO_INVALID_CLASS_ID == static_cast<int>(trajmicro::Status::kInvalidClassId) &&
                   TRAJMICRO_INVALID_ARGUMENT == static_cast<int>(trajmicro::Status::kInvalidArgument) &&
                   TRAJMICRO_MISALIGNED_BUFFER == static_cast<int>(trajmicro::Status::kMisalignedBuffer) &&
-                  TRAJMICRO_OUTSIDE_MODEL_RANGE == static_cast<int>(trajmicro::Status::kOutsideModelRange),
+                  TRAJMICRO_OUTSIDE_MODEL_RANGE == static_cast<int>(trajmicro::Status::kOutsideModelRange) &&
+                  TRAJMICRO_STALE_UPDATE == static_cast<int>(trajmicro::Status::kStaleUpdate),
               "c_api.h and status.hpp disagree");
 
 extern "C" const char* trajmicro_status_name(trajmicro_status status) {
   // A C caller may pass any int; the cast below would wrap values above 255 onto real codes.
   const int code = static_cast<int>(status);
-  if (code < TRAJMICRO_OK || code > TRAJMICRO_OUTSIDE_MODEL_RANGE) return "unknown";
+  if (code < TRAJMICRO_OK || code > TRAJMICRO_STALE_UPDATE) return "unknown";
   return trajmicro::status_name(static_cast<trajmicro::Status>(code));
 }

@@ -171,13 +171,14 @@ TEST(StatusName, NamesEveryCode) {
   EXPECT_STREQ(status_name(Status::kTrackGap), "track_gap");
   EXPECT_STREQ(status_name(Status::kMisalignedBuffer), "misaligned_buffer");
   EXPECT_STREQ(status_name(Status::kOutsideModelRange), "outside_model_range");
+  EXPECT_STREQ(status_name(Status::kStaleUpdate), "stale_update");
   std::set<std::string> names;
-  for (int code = 0; code <= static_cast<int>(Status::kOutsideModelRange); ++code) {
+  for (int code = 0; code <= static_cast<int>(Status::kStaleUpdate); ++code) {
     const std::string name = status_name(static_cast<Status>(code));
     EXPECT_NE(name, "unknown") << code;
     EXPECT_TRUE(names.insert(name).second) << name;
   }
-  EXPECT_STREQ(status_name(static_cast<Status>(static_cast<int>(Status::kOutsideModelRange) + 1)), "unknown");
+  EXPECT_STREQ(status_name(static_cast<Status>(static_cast<int>(Status::kStaleUpdate) + 1)), "unknown");
   EXPECT_STREQ(status_name(static_cast<Status>(200)), "unknown");
 }
 

@@ -374,7 +374,8 @@ TEST(GeneratedModelCApi, BadInputIsAStatusAndLeavesThePredictionUntouched) {
   EXPECT_STREQ(trajmicro_status_name(TRAJMICRO_TRACK_GAP), "track_gap");
   // (C code may pass any int; C++ may only name values within the enum's bit range.)
   EXPECT_STREQ(trajmicro_status_name(TRAJMICRO_MISALIGNED_BUFFER), "misaligned_buffer");
-  EXPECT_STREQ(trajmicro_status_name(static_cast<trajmicro_status>(11)), "unknown");
+  EXPECT_STREQ(trajmicro_status_name(TRAJMICRO_STALE_UPDATE), "stale_update");
+  EXPECT_STREQ(trajmicro_status_name(static_cast<trajmicro_status>(12)), "unknown");
   EXPECT_STREQ(trajmicro_status_name(static_cast<trajmicro_status>(15)), "unknown");
 }
 

@@ -63,7 +63,8 @@ typedef enum trajmicro_status {
   TRAJMICRO_INVALID_CLASS_ID,        /* class id outside [0, 6) and not TRAJMICRO_NO_CLASS */
   TRAJMICRO_INVALID_ARGUMENT,        /* a null pointer, or a size outside its documented range */
   TRAJMICRO_MISALIGNED_BUFFER,       /* workspace not 16-byte aligned, scene or prediction not 4-byte */
-  TRAJMICRO_OUTSIDE_MODEL_RANGE      /* an observed step longer than the model's trained range */
+  TRAJMICRO_OUTSIDE_MODEL_RANGE,     /* an observed step longer than the model's trained range */
+  TRAJMICRO_STALE_UPDATE             /* a tracker update not after the previous one */
 } trajmicro_status;
 
 /* A short static name ("ok", "too_many_agents", ...); "unknown" for other values. */

@@ -18,6 +18,7 @@ enum class Status : std::uint8_t {
   kInvalidArgument,       // a size or option outside its documented range (e.g. samples > capacity)
   kMisalignedBuffer,      // a workspace not 16-byte aligned, or a scene / prediction not at its type's alignment
   kOutsideModelRange,     // an observed step longer than the model's trained range (its kMaxStepDisplacement)
+  kStaleUpdate,           // a tracker update whose timestamp is not after the previous one (track_buffer.hpp)
 };
 
 // A short, static, human-readable name (no allocation); "unknown" for values outside the enum.
