@@ -859,6 +859,63 @@ void c_entry_points(const Emission& e, std::ostringstream& c) {
     << "}\n";
 }
 
+// The C streaming entry points <name>_tracks_init, _update and _scene: the core's track buffer
+// (trajmicro/track_buffer.hpp) over the caller's <name>_tracks, at this model's capacities.
+void c_stream_entry_points(const Emission& e, std::ostringstream& c) {
+  const std::string& cn = e.options.name;
+  const std::string tracks = "kMaxTracks";
+  c << "\nnamespace " << e.ns << " {\n"
+    << "namespace {\n"
+    << "constexpr int kMaxTracks = " << 2 * e.options.max_agents << ";\n"
+    << "static_assert(sizeof(" << cn
+    << "_tracks::slots) / sizeof(trajmicro_track_slot) == kMaxTracks, \"track capacity\");\n"
+    << "}  // namespace\n"
+    << "}  // namespace " << e.ns << "\n\n"
+    << "extern \"C\" trajmicro_status " << cn << "_tracks_init(" << cn
+    << "_tracks* tracks, const trajmicro_stream_config* config) {\n"
+    << "  using namespace ::trajmicro;\n"
+    << "  using namespace " << e.ns << ";\n"
+    << "  if (tracks == nullptr) return TRAJMICRO_INVALID_ARGUMENT;\n"
+    << "  StreamConfig taken = kDefaultStreamConfig;\n"
+    << "  taken.coordinate_divisor = static_cast<double>(kCoordinateDivisor);\n"
+    << "  if (config != nullptr) taken = *config;\n"
+    << "  const Status status = stream::check_config(taken);\n"
+    << "  if (status != Status::kOk) return static_cast<trajmicro_status>(status);\n"
+    << "  stream::reset(tracks->state, tracks->slots, " << tracks << ", taken);\n"
+    << "  return TRAJMICRO_OK;\n"
+    << "}\n\n"
+    << "extern \"C\" trajmicro_status " << cn << "_tracks_update(" << cn
+    << "_tracks* tracks, double time, const trajmicro_detection* detections,\n"
+    << "                                  int count, trajmicro_update_report* report) {\n"
+    << "  using namespace ::trajmicro;\n"
+    << "  using namespace " << e.ns << ";\n"
+    << "  if (tracks == nullptr) return TRAJMICRO_INVALID_ARGUMENT;\n"
+    << "  return static_cast<trajmicro_status>(\n"
+    << "      stream::update(tracks->state, tracks->slots, " << tracks << ", time, detections, count, report));\n"
+    << "}\n\n"
+    << "extern \"C\" trajmicro_status " << cn << "_tracks_scene(const " << cn << "_tracks* tracks, " << cn
+    << "_tracked_scene* out) {\n"
+    << "  using namespace ::trajmicro;\n"
+    << "  using namespace " << e.ns << ";\n"
+    << "  if (tracks == nullptr || out == nullptr) return TRAJMICRO_INVALID_ARGUMENT;\n"
+    << "  int order[kMaxAgents];\n"
+    << "  int complete = 0;\n"
+    << "  const int n = stream::select_scene(tracks->state, tracks->slots, " << tracks
+    << ", kMaxAgents, order, &complete);\n"
+    << "  if (n == 0) return TRAJMICRO_NO_AGENTS;\n"
+    << "  out->scene.num_agents = n;\n"
+    << "  out->origin = stream::fill_scene(tracks->state, tracks->slots, order, n, out->scene.positions,\n"
+    << "                                   out->scene.observed_mask, out->scene.agent_ids, out->scene.class_ids,\n"
+    << "                                   out->track_ids);\n"
+    << "  out->divisor = tracks->state.config.coordinate_divisor;\n"
+    << "  out->step_seconds = tracks->state.config.step_seconds;\n"
+    << "  out->step = tracks->state.current_step;\n"
+    << "  out->time = stream::step_time(tracks->state, tracks->state.current_step);\n"
+    << "  out->omitted = complete - n;\n"
+    << "  return TRAJMICRO_OK;\n"
+    << "}\n";
+}
+
 // <name>.cpp: the weights, the forward pass, and the C++ and C entry points.
 std::string source_text(const Emission& e) {
   const EmitOptions& options = e.options;
@@ -870,7 +927,8 @@ std::string source_text(const Emission& e) {
     << (e.fast ? "#include \"trajmicro/kernels/fast.hpp\"\n" : "#include \"trajmicro/kernels/reference.hpp\"\n")
     << "#include \"trajmicro/sampling.hpp\"\n";
   for (const auto& include : model.includes) c << "#include \"" << include << "\"\n";
-  c << "#include \"trajmicro/validate.hpp\"\n"
+  c << "#include \"trajmicro/track_buffer.hpp\"\n"
+    << "#include \"trajmicro/validate.hpp\"\n"
     << "#include \"" << options.name << "_c.h\"\n\n"
     << "// Per-op timing for benchmarks: TRAJMICRO_OP_HOOKS names a header defining\n"
     << "// TRAJMICRO_OP_BEGIN(op) and TRAJMICRO_OP_END(op), run around each op of the forward; without\n"
@@ -888,6 +946,7 @@ std::string source_text(const Emission& e) {
   if (model.facts.conditioned) goal_database_arrays(e, c);
   forward_function(e, c);
   c_entry_points(e, c);
+  c_stream_entry_points(e, c);
   return c.str();
 }
 
@@ -1026,7 +1085,47 @@ std::string c_header_text(const Emission& e) {
        << "_workspace* workspace,\n"
        << "                                  trajmicro_released_sampler_scratch* sampler);\n\n";
   }
-  ch << "#ifdef __cplusplus\n"
+  ch << "/* ---- Streaming (docs/streaming.md): tracker updates in, this model's scenes out ---- */\n\n"
+     << "/* A track buffer of " << upper << "_MAX_TRACKS tracks (twice MaxAgents). Give it to " << cn
+     << "_tracks_init\n"
+     << " * before anything else. */\n"
+     << "#define " << upper << "_MAX_TRACKS " << 2 * options.max_agents << "\n"
+     << "typedef struct " << cn << "_tracks {\n"
+     << "  trajmicro_tracks_state state;\n"
+     << "  trajmicro_track_slot slots[" << upper << "_MAX_TRACKS];\n"
+     << "} " << cn << "_tracks;\n\n"
+     << "/* The scene of the tracks with a complete history at the newest grid instant, and what maps it\n"
+     << " * back: row i is tracker id track_ids[i] (scene.agent_ids are buffer slots); a model point p is\n"
+     << " * (origin.x + divisor p.x, origin.y + divisor p.y) in the caller's coordinates; predicted step j\n"
+     << " * is at time + step_seconds (j + 1); step is the grid index of time (a sample key's window). */\n"
+     << "typedef struct " << cn << "_tracked_scene {\n"
+     << "  " << cn << "_scene scene;\n"
+     << "  uint64_t track_ids[" << upper << "_MAX_AGENTS];\n"
+     << "  trajmicro_world_point origin;\n"
+     << "  double divisor;\n"
+     << "  double time;\n"
+     << "  double step_seconds;\n"
+     << "  int64_t step;\n"
+     << "  int32_t omitted; /* tracks with a complete history left out (beyond MaxAgents) */\n"
+     << "} " << cn << "_tracked_scene;\n\n"
+     << "/* Empties the buffer and takes config; NULL: trajmicro_stream_default_config() with this model's\n"
+     << " * coordinate divisor. Errors (buffer unchanged): tracks null, or a duration not finite and\n"
+     << " * positive (grace and fill may be 0), or the divisor not -> TRAJMICRO_INVALID_ARGUMENT. */\n"
+     << "trajmicro_status " << cn << "_tracks_init(" << cn
+     << "_tracks* tracks, const trajmicro_stream_config* config);\n\n"
+     << "/* One tracker update: every detection of instant `time` (seconds). Refused whole, buffer unchanged:\n"
+     << " * time not finite -> NON_FINITE_INPUT; not after the previous update -> STALE_UPDATE; a track id\n"
+     << " * twice -> DUPLICATE_AGENT_ID; tracks null, an uninitialised buffer, detections null with count > 0,\n"
+     << " * count < 0 -> INVALID_ARGUMENT. report (may be NULL) counts what became of each detection. */\n"
+     << "trajmicro_status " << cn << "_tracks_update(" << cn
+     << "_tracks* tracks, double time, const trajmicro_detection* detections,\n"
+     << "                                  int count, trajmicro_update_report* report);\n\n"
+     << "/* The scene at the newest grid instant, longest tracked first, for " << cn << "_predict and\n"
+     << " * " << cn << "_sample. Errors: a null pointer -> INVALID_ARGUMENT; no track with a complete\n"
+     << " * history -> NO_AGENTS (out untouched). */\n"
+     << "trajmicro_status " << cn << "_tracks_scene(const " << cn << "_tracks* tracks, " << cn
+     << "_tracked_scene* out);\n\n"
+     << "#ifdef __cplusplus\n"
      << "}\n"
      << "#endif\n\n"
      << "#endif\n";

@@ -47,7 +47,7 @@ void store(TrackSlot& slot, std::int64_t step, double x, double y) {
 
 // A track's history from one detection: samples from the first grid instant at or after it.
 void start(const BufferState& state, TrackSlot& slot, double time, const Detection& d) {
-  slot.used = true;
+  slot.used = 1;
   slot.id = d.track_id;
   slot.class_id = d.class_id;
   slot.last_time = time;
@@ -105,14 +105,23 @@ Status check_config(const StreamConfig& c) {
   return Status::kOk;
 }
 
+void reset(BufferState& state, TrackSlot* slots, int capacity, const StreamConfig& config) {
+  state = BufferState{};
+  state.config = config;
+  for (int s = 0; s < capacity; ++s) slots[s] = TrackSlot{};
+}
+
 double step_time(const BufferState& state, std::int64_t step) {
   return state.grid_origin + state.config.step_seconds * static_cast<double>(step);
 }
 
 Status update(BufferState& state, TrackSlot* slots, int capacity, double time, const Detection* detections, int count,
               UpdateReport* report) {
-  if (slots == nullptr || capacity < 1 || count < 0 || (count > 0 && detections == nullptr))
+  // A buffer never reset (a zeroed C struct) has no step: refused, not divided by.
+  if (slots == nullptr || capacity < 1 || count < 0 || (count > 0 && detections == nullptr) ||
+      check_config(state.config) != Status::kOk) {
     return Status::kInvalidArgument;
+  }
   if (!is_finite(time)) return Status::kNonFiniteInput;
   if (state.started) {
     if (!(time > state.last_update)) return Status::kStaleUpdate;
@@ -124,9 +133,9 @@ Status update(BufferState& state, TrackSlot* slots, int capacity, double time, c
     }
   }
 
-  UpdateReport r;
+  UpdateReport r{};
   if (!state.started) {
-    state.started = true;
+    state.started = 1;
     state.grid_origin = time;
   }
   state.last_update = time;
@@ -227,3 +236,5 @@ WorldPoint fill_scene(const BufferState& state, const TrackSlot* slots, const in
 }
 
 }  // namespace trajmicro::stream
+
+extern "C" trajmicro_stream_config trajmicro_stream_default_config(void) { return trajmicro::kDefaultStreamConfig; }

@@ -1,5 +1,6 @@
 /* The generated C interface from a C11 translation unit (compiled with -std=c11 -pedantic -Werror):
- * the headers are C, and predict and both samplers run from C with the documented statuses. The
+ * the headers are C, and predict, both samplers and the track buffer run from C with the documented
+ * statuses. The
  * bits are the C++ entry points' (tests/host/generated_model_test.cpp and the UniEdge family's
  * generated_test.cpp prove that); here only the C side's reach. Exit code 0 on success. */
 #include <stdio.h>
@@ -57,6 +58,32 @@ static void sgcn_from_c(void) {
                 "sgcn predict, duplicate id");
 }
 
+static sgcn_eth_16_tracks sgcn_tracks;
+static sgcn_eth_16_tracked_scene sgcn_tracked;
+
+/* Two pedestrians in a map frame at 10 Hz for 2.8 s, through the model's track buffer. */
+static void sgcn_streamed_from_c(void) {
+  int tick;
+  trajmicro_update_report report;
+  expect_status(sgcn_eth_16_tracks_init(&sgcn_tracks, NULL), TRAJMICRO_OK, "tracks init");
+  for (tick = 0; tick <= 28; ++tick) {
+    const trajmicro_detection seen[2] = {{11u, 600000.0 + 0.1 * tick, 4100000.0, TRAJMICRO_NO_CLASS},
+                                         {12u, 600003.0, 4100000.0 - 0.05 * tick, TRAJMICRO_NO_CLASS}};
+    expect_status(sgcn_eth_16_tracks_update(&sgcn_tracks, 1.7e9 + tick / 10.0, seen, 2, &report), TRAJMICRO_OK,
+                  "tracks update");
+  }
+  expect_status(sgcn_eth_16_tracks_scene(&sgcn_tracks, &sgcn_tracked), TRAJMICRO_OK, "tracks scene");
+  if (sgcn_tracked.scene.num_agents != 2 || sgcn_tracked.track_ids[0] != 11u || report.applied != 2) {
+    fprintf(stderr, "tracks: %d agents, first id %lu, %d applied\n", sgcn_tracked.scene.num_agents,
+            (unsigned long)sgcn_tracked.track_ids[0], (int)report.applied);
+    ++failures;
+  }
+  expect_status(sgcn_eth_16_predict(&sgcn_tracked.scene, &sgcn_prediction, &sgcn_workspace), TRAJMICRO_OK,
+                "predict from the tracks");
+  expect_status(sgcn_eth_16_tracks_update(&sgcn_tracks, 1.7e9, NULL, 0, NULL), TRAJMICRO_STALE_UPDATE,
+                "tracks update, stale");
+}
+
 #ifdef TRAJMICRO_HAVE_MODEL_uniedge_official_16
 static uniedge_official_16_scene uniedge_scene;
 static uniedge_official_16_prediction iid_prediction, released_prediction;
@@ -90,6 +117,7 @@ static void uniedge_from_c(void) {
 
 int main(void) {
   sgcn_from_c();
+  sgcn_streamed_from_c();
 #ifdef TRAJMICRO_HAVE_MODEL_uniedge_official_16
   uniedge_from_c();
 #endif

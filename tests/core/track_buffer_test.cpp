@@ -100,7 +100,7 @@ TEST(TrackBuffer, FillsAShortGapLinearly) {
   auto buffer = std::make_unique<TrackBuffer<4>>();
   feed(*buffer, 0, 20, {3});
   feed(*buffer, 21, 30, {});  // unseen for 1.0 s: within max_fill_seconds (1.2)
-  UpdateReport report;
+  UpdateReport report{};
   const Detection back = walker(3, tick(31), 10.0 * 3, 3.0);
   ASSERT_EQ(buffer->update(tick(31), &back, 1, &report), Status::kOk);
   EXPECT_EQ(report.applied, 1);
@@ -113,14 +113,14 @@ TEST(TrackBuffer, FillsAShortGapLinearly) {
 
 TEST(TrackBuffer, ALongerGapRestartsTheHistory) {
   TrackBuffer<4> buffer;
-  StreamConfig config;
+  StreamConfig config = kDefaultStreamConfig;
   config.grace_seconds = 5.0;
   config.max_fill_seconds = 1.2;
   ASSERT_EQ(buffer.reset(config), Status::kOk);
   feed(buffer, 0, 30, {3});
   feed(buffer, 31, 45, {});  // unseen for 1.5 s: kept (grace 5 s), but not filled
   EXPECT_EQ(buffer.live_tracks(), 1);
-  UpdateReport report;
+  UpdateReport report{};
   const Detection back = walker(3, tick(46), 30.0, 3.0);
   ASSERT_EQ(buffer.update(tick(46), &back, 1, &report), Status::kOk);
   EXPECT_EQ(report.restarted, 1);
@@ -134,7 +134,7 @@ TEST(TrackBuffer, ALongerGapRestartsTheHistory) {
 TEST(TrackBuffer, EvictsAfterTheGracePeriodAndAReusedIdStartsAfresh) {
   TrackBuffer<4> buffer;
   feed(buffer, 0, 30, {5});
-  UpdateReport report;
+  UpdateReport report{};
   ASSERT_EQ(buffer.update(tick(42), nullptr, 0, &report), Status::kOk);  // unseen 1.2 s: kept
   EXPECT_EQ(report.evicted, 0);
   EXPECT_EQ(buffer.live_tracks(), 1);
@@ -153,7 +153,7 @@ TEST(TrackBuffer, RefusesNewTracksWhenFullAndSaysSo) {
   TrackBuffer<3> buffer;
   std::vector<Detection> d;
   for (std::uint64_t id = 1; id <= 5; ++id) d.push_back(walker(id, 0.0, static_cast<double>(id), 0.0));
-  UpdateReport report;
+  UpdateReport report{};
   ASSERT_EQ(buffer.update(0.0, d.data(), 5, &report), Status::kOk);
   EXPECT_EQ(report.started, 3);
   EXPECT_EQ(report.refused_full, 2);
@@ -212,7 +212,7 @@ TEST(TrackBuffer, DropsNonFiniteFarAndBadClassDetectionsAlone) {
   feed(*buffer, 0, 20, {1, 2});
   const Detection bad[] = {Detection{1, __builtin_nan(""), 3.0, kNoClass}, Detection{2, 1.0, __builtin_inf(), kNoClass},
                            Detection{3, 2e9, 0.0, kNoClass}, Detection{4, 0.0, 0.0, 6}, walker(5, tick(21), 0.0, 0.0)};
-  UpdateReport report;
+  UpdateReport report{};
   ASSERT_EQ(buffer->update(tick(21), bad, 5, &report), Status::kOk);
   EXPECT_EQ(report.non_finite, 2);
   EXPECT_EQ(report.out_of_range, 1);
@@ -241,16 +241,16 @@ TEST(TrackBuffer, CarriesSixtyFourBitTrackIds) {
 
 TEST(TrackBuffer, RefusesABadConfigAndKeepsItsOwn) {
   TrackBuffer<2> buffer;
-  StreamConfig bad;
+  StreamConfig bad = kDefaultStreamConfig;
   bad.step_seconds = 0.0;
   EXPECT_EQ(buffer.reset(bad), Status::kInvalidArgument);
-  bad = StreamConfig{};
+  bad = kDefaultStreamConfig;
   bad.grace_seconds = -1.0;
   EXPECT_EQ(buffer.reset(bad), Status::kInvalidArgument);
-  bad = StreamConfig{};
+  bad = kDefaultStreamConfig;
   bad.coordinate_divisor = __builtin_nan("");
   EXPECT_EQ(buffer.reset(bad), Status::kInvalidArgument);
-  bad = StreamConfig{};
+  bad = kDefaultStreamConfig;
   bad.max_fill_seconds = __builtin_inf();
   EXPECT_EQ(buffer.reset(bad), Status::kInvalidArgument);
   EXPECT_EQ(buffer.config().step_seconds, 0.4);
@@ -258,7 +258,7 @@ TEST(TrackBuffer, RefusesABadConfigAndKeepsItsOwn) {
 
 TEST(TrackBuffer, DividesIntoModelUnits) {
   TrackBuffer<2> buffer;
-  StreamConfig config;
+  StreamConfig config = kDefaultStreamConfig;
   config.coordinate_divisor = 10.0;  // SDD pixels
   ASSERT_EQ(buffer.reset(config), Status::kOk);
   for (int k = 0; k <= 7; ++k) {

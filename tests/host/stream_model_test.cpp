@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "sgcn_eth_16.hpp"
+#include "sgcn_eth_16_c.h"
 #include "trajmicro/track_buffer.hpp"
 #ifdef TRAJMICRO_HAVE_MODEL_uniedge_official_16
 #include "uniedge_official_16.hpp"
@@ -64,6 +65,61 @@ TEST(StreamModel, SgcnPredictsTheSameFiveThousandKilometresAway) {
     const Status status = m::predict(s, p, *workspace);
     return status != Status::kOk ? status : m::sample(s, p, 20, key, *workspace);
   });
+}
+
+// The generated C track buffer (<name>_tracks_*, capacity 2 MaxAgents) is the C++ TrackBuffer.
+TEST(StreamModel, TheCTrackBufferIsTheCxxOne) {
+  auto c_tracks = std::make_unique<sgcn_eth_16_tracks>();  // zeroed, as a static C struct is
+  auto c_scene = std::make_unique<sgcn_eth_16_tracked_scene>();
+  auto cxx = std::make_unique<TrackBuffer<SGCN_ETH_16_MAX_TRACKS>>();
+  auto cxx_scene = std::make_unique<StreamScene<16>>();
+  const Detection one{1u, 0.0, 0.0, kNoClass};
+  EXPECT_EQ(sgcn_eth_16_tracks_update(c_tracks.get(), 0.0, &one, 1, nullptr), TRAJMICRO_INVALID_ARGUMENT)
+      << "a buffer never initialised has no grid";
+  trajmicro_stream_config bad = trajmicro_stream_default_config();
+  bad.step_seconds = -0.4;
+  EXPECT_EQ(sgcn_eth_16_tracks_init(c_tracks.get(), &bad), TRAJMICRO_INVALID_ARGUMENT);
+  EXPECT_EQ(sgcn_eth_16_tracks_init(nullptr, nullptr), TRAJMICRO_INVALID_ARGUMENT);
+  ASSERT_EQ(sgcn_eth_16_tracks_init(c_tracks.get(), nullptr), TRAJMICRO_OK);
+  EXPECT_EQ(c_tracks->state.config.coordinate_divisor, 1.0);  // the model's divisor
+  EXPECT_EQ(c_tracks->state.config.step_seconds, 0.4);
+  EXPECT_EQ(sgcn_eth_16_tracks_scene(c_tracks.get(), c_scene.get()), TRAJMICRO_NO_AGENTS);
+  EXPECT_EQ(sgcn_eth_16_tracks_scene(c_tracks.get(), nullptr), TRAJMICRO_INVALID_ARGUMENT);
+  // 40 tracks (more than the 32 slots), a third of them leaving after a second.
+  for (int k = 0; k <= 40; ++k) {
+    Detection d[40];
+    int n = 0;
+    for (int a = 0; a < 40; ++a) {
+      if (a % 3 == 0 && k > 10) continue;
+      d[n++] = Detection{static_cast<std::uint64_t>(7 * a + 3), 100.0 * a + 0.1 * k, -50.0 + 0.003 * a * k, kNoClass};
+    }
+    trajmicro_update_report c_report{}, cxx_report{};
+    ASSERT_EQ(sgcn_eth_16_tracks_update(c_tracks.get(), 0.1 * k, d, n, &c_report), TRAJMICRO_OK);
+    ASSERT_EQ(cxx->update(0.1 * k, d, n, &cxx_report), Status::kOk);
+    EXPECT_EQ(std::memcmp(&c_report, &cxx_report, sizeof c_report), 0) << k;
+  }
+  ASSERT_EQ(sgcn_eth_16_tracks_scene(c_tracks.get(), c_scene.get()), TRAJMICRO_OK);
+  ASSERT_EQ(cxx->scene(*cxx_scene), Status::kOk);
+  const int n = cxx_scene->scene.num_agents;
+  ASSERT_EQ(c_scene->scene.num_agents, n);
+  EXPECT_EQ(n, 16);
+  EXPECT_GT(cxx_scene->omitted, 0);
+  EXPECT_EQ(c_scene->omitted, cxx_scene->omitted);
+  EXPECT_EQ(std::memcmp(c_scene->scene.positions, cxx_scene->scene.positions, sizeof c_scene->scene.positions[0] * n),
+            0);
+  EXPECT_EQ(std::memcmp(c_scene->track_ids, cxx_scene->track_ids, sizeof c_scene->track_ids[0] * n), 0);
+  EXPECT_EQ(std::memcmp(c_scene->scene.agent_ids, cxx_scene->scene.agent_ids, sizeof c_scene->scene.agent_ids[0] * n),
+            0);
+  EXPECT_EQ(c_scene->origin.x, cxx_scene->origin.x);
+  EXPECT_EQ(c_scene->origin.y, cxx_scene->origin.y);
+  EXPECT_EQ(c_scene->time, cxx_scene->time);
+  EXPECT_EQ(c_scene->step, cxx_scene->step);
+  // The scene goes to the model as it is.
+  auto prediction = std::make_unique<sgcn_eth_16_prediction>();
+  auto workspace = std::make_unique<sgcn_eth_16_workspace>();
+  EXPECT_EQ(sgcn_eth_16_predict(&c_scene->scene, prediction.get(), workspace.get()), TRAJMICRO_OK);
+  const Detection late{3u, 0.0, 0.0, kNoClass};
+  EXPECT_EQ(sgcn_eth_16_tracks_update(c_tracks.get(), 4.0, &late, 1, nullptr), TRAJMICRO_STALE_UPDATE);
 }
 
 #ifdef TRAJMICRO_HAVE_MODEL_uniedge_official_16

@@ -71,7 +71,7 @@ target_link_libraries(trajmicro_firmware_example PRIVATE firmware_sgcn)
 set_target_properties(trajmicro_firmware_example PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 add_test(NAME target.firmware_c_example COMMAND trajmicro_firmware_example)
 set_tests_properties(target.firmware_c_example PROPERTIES TIMEOUT 60
-                     PASS_REGULAR_EXPRESSION "empty scene: no_agents.*checksum 0x000360dd")
+                     PASS_REGULAR_EXPRESSION "empty scene: no_agents.*checksum 0x000360dd.*streamed: 3 tracks at t = 2800 ms, track 1 first, .* checksum 0x000360dd \\(the fixed scene's\\)")
 
 # Footprint report (issue 5) from linked Cortex-M7 images, one per generated model and MaxAgents:
 # flash (weights, code), RAM (arena, other static), stack (measured on the board, and the .su

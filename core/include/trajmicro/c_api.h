@@ -51,6 +51,65 @@ typedef struct trajmicro_released_sampler_scratch {
   TRAJMICRO_ALIGN16 unsigned char state[TRAJMICRO_RELEASED_SAMPLER_STATE_BYTES];
 } trajmicro_released_sampler_scratch;
 
+/* ---- Streaming (trajmicro/track_buffer.hpp, docs/streaming.md) ---------------------------------- */
+
+/* One tracked object at one tracker update, in the caller's coordinates. */
+typedef struct trajmicro_detection {
+  uint64_t track_id;
+  double x;
+  double y;
+  int8_t class_id; /* 0..5, or TRAJMICRO_NO_CLASS */
+} trajmicro_detection;
+
+typedef struct trajmicro_world_point {
+  double x;
+  double y;
+} trajmicro_world_point;
+
+/* trajmicro_stream_default_config(): step 0.4 s, grace 1.2 s, fill 1.2 s, divisor 1. */
+typedef struct trajmicro_stream_config {
+  double step_seconds;       /* the model's observation step */
+  double grace_seconds;      /* a track unseen for longer than this is evicted */
+  double max_fill_seconds;   /* a gap up to this is filled linearly; a longer one restarts the track */
+  double coordinate_divisor; /* model units = caller units / this */
+} trajmicro_stream_config;
+
+/* What one update did; detections refused one by one leave their track unseen at that instant. */
+typedef struct trajmicro_update_report {
+  int32_t applied;       /* detections taken */
+  int32_t non_finite;    /* refused: a NaN or infinite coordinate */
+  int32_t out_of_range;  /* refused: |x| or |y| above 1e9 */
+  int32_t invalid_class; /* refused: class id outside 0..5 and not TRAJMICRO_NO_CLASS */
+  int32_t refused_full;  /* new tracks refused: every slot holds a live track */
+  int32_t started;       /* new tracks (an id reused after its eviction included) */
+  int32_t restarted;     /* tracks whose history restarted after a gap above max_fill_seconds */
+  int32_t evicted;       /* tracks dropped, unseen for more than grace_seconds */
+} trajmicro_update_report;
+
+/* A track buffer's state and its track slots: C code only holds them (in a model's <name>_tracks). */
+typedef struct trajmicro_tracks_state {
+  trajmicro_stream_config config;
+  double grid_origin; /* the first update's timestamp */
+  double last_update;
+  int64_t current_step; /* the newest grid instant at or before last_update */
+  uint8_t started;
+} trajmicro_tracks_state;
+
+typedef struct trajmicro_track_slot {
+  uint64_t id;
+  double last_time;
+  double last_x;
+  double last_y;
+  int64_t first_step;
+  int64_t end_step;
+  double x[TRAJMICRO_OBS_LEN];
+  double y[TRAJMICRO_OBS_LEN];
+  uint8_t used;
+  int8_t class_id;
+} trajmicro_track_slot;
+
+trajmicro_stream_config trajmicro_stream_default_config(void);
+
 /* Same values as trajmicro::Status. */
 typedef enum trajmicro_status {
   TRAJMICRO_OK = 0,

@@ -26,38 +26,20 @@ inline constexpr double kOriginQuantum = 64.0;
 // decimal timestamps (1.2 s is not 3 x 0.4 s in binary) land where they are meant to.
 inline constexpr double kGridTolerance = 1.0e-4;
 
-// One tracked object at one update, in the caller's coordinates.
-struct Detection {
-  std::uint64_t track_id;
-  double x;
-  double y;
-  std::int8_t class_id;  // 0 .. kNumAgentClasses - 1, or kNoClass
-};
-
-struct WorldPoint {
-  double x;
-  double y;
-};
-
-struct StreamConfig {
-  double step_seconds = 0.4;        // the model's observation step (2.5 Hz)
-  double grace_seconds = 1.2;       // a track unseen for longer than this is evicted
-  double max_fill_seconds = 1.2;    // a gap between detections up to this is filled linearly; a longer one restarts
-                                    // the track's history
-  double coordinate_divisor = 1.0;  // model units = caller units / this (our SDD models: 10)
-};
-
-// What one update did. Detections refused one by one leave their track as if unseen at that instant.
-struct UpdateReport {
-  int applied = 0;        // detections taken
-  int non_finite = 0;     // refused: a NaN or infinite coordinate
-  int out_of_range = 0;   // refused: |x| or |y| above kMaxWorldCoordinate
-  int invalid_class = 0;  // refused: class id outside [0, kNumAgentClasses) and not kNoClass
-  int refused_full = 0;   // new tracks refused: every slot holds a live track
-  int started = 0;        // new tracks (ids not held, including an id reused after its eviction)
-  int restarted = 0;      // tracks whose history restarted after a gap above max_fill_seconds
-  int evicted = 0;        // tracks dropped, unseen for more than grace_seconds
-};
+// The C API's structs (c_api.h), so that C firmware and C++ share the buffer's state as it is.
+// Detection{track_id, x, y, class_id}: one tracked object at one update, in the caller's
+// coordinates; class_id 0 .. kNumAgentClasses - 1 or kNoClass.
+using Detection = ::trajmicro_detection;
+using WorldPoint = ::trajmicro_world_point;
+// step_seconds (the model's observation step), grace_seconds (a track unseen for longer is
+// evicted), max_fill_seconds (a gap up to this is filled linearly, a longer one restarts the
+// track's history), coordinate_divisor (model units = caller units / this; our SDD models: 10).
+using StreamConfig = ::trajmicro_stream_config;
+inline constexpr StreamConfig kDefaultStreamConfig{0.4, 1.2, 1.2, 1.0};
+// What one update did (applied, non_finite, out_of_range, invalid_class, refused_full, started,
+// restarted, evicted: c_api.h). Detections refused one by one leave their track as if unseen at
+// that instant.
+using UpdateReport = ::trajmicro_update_report;
 
 // A scene for a generated model, with what maps it back to the tracker's world.
 template <int MaxAgents>
@@ -81,26 +63,17 @@ struct StreamScene {
 
 namespace stream {
 
-// One track's state. Samples are kept for grid steps [first_step, end_step), the newest kObsLen
-// of them in x/y at step % kObsLen.
-struct TrackSlot {
-  bool used = false;
-  std::int8_t class_id = kNoClass;
-  std::uint64_t id = 0;
-  double last_time = 0, last_x = 0, last_y = 0;  // its newest detection
-  std::int64_t first_step = 0, end_step = 0;
-  double x[kObsLen] = {}, y[kObsLen] = {};
-};
-
-struct BufferState {
-  StreamConfig config;
-  bool started = false;
-  double grid_origin = 0;  // the first update's timestamp: grid instant k is grid_origin + k step
-  double last_update = 0;
-  std::int64_t current_step = 0;  // the newest grid instant at or before last_update
-};
+// One track's state (TrackSlot{} is a free slot). Samples are kept for grid steps
+// [first_step, end_step), the newest kObsLen of them in x/y at step % kObsLen; last_* is its newest
+// detection.
+using TrackSlot = ::trajmicro_track_slot;
+// grid_origin: the first update's timestamp (grid instant k is grid_origin + k step); current_step:
+// the newest grid instant at or before last_update.
+using BufferState = ::trajmicro_tracks_state;
 
 Status check_config(const StreamConfig& config);
+// Every slot free, the grid not started, `config` taken (checked by the caller).
+void reset(BufferState& state, TrackSlot* slots, int capacity, const StreamConfig& config);
 Status update(BufferState& state, TrackSlot* slots, int capacity, double time, const Detection* detections, int count,
               UpdateReport* report);
 int count_live(const TrackSlot* slots, int capacity);
@@ -125,12 +98,10 @@ class TrackBuffer {
 
   // Forgets every track and takes `config` (kInvalidArgument, nothing changed, if a duration is
   // not finite and positive - grace and fill may be 0 - or the divisor is not finite and positive).
-  Status reset(const StreamConfig& config = StreamConfig{}) {
+  Status reset(const StreamConfig& config = kDefaultStreamConfig) {
     const Status status = stream::check_config(config);
     if (status != Status::kOk) return status;
-    state_ = stream::BufferState{};
-    state_.config = config;
-    for (auto& slot : slots_) slot = stream::TrackSlot{};
+    stream::reset(state_, slots_, MaxTracks, config);
     return Status::kOk;
   }
 
@@ -167,8 +138,8 @@ class TrackBuffer {
   const StreamConfig& config() const { return state_.config; }
 
  private:
-  stream::BufferState state_;
-  stream::TrackSlot slots_[MaxTracks];
+  stream::BufferState state_{kDefaultStreamConfig, 0.0, 0.0, 0, 0};
+  stream::TrackSlot slots_[MaxTracks] = {};
 };
 
 }  // namespace trajmicro
