@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-600}
 shift || true
 harnesses=("$@")
-[ "${#harnesses[@]}" -gt 0 ] || harnesses=(fuzz_safetensors fuzz_track_reader fuzz_spec_graph fuzz_models)
+[ "${#harnesses[@]}" -gt 0 ] || harnesses=(fuzz_safetensors fuzz_track_reader fuzz_track_buffer fuzz_spec_graph fuzz_models)
 scripts/install-deps.sh
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz

@@ -59,10 +59,12 @@ endfunction()
 add_test(NAME fuzz.make_corpus_folders
          COMMAND ${CMAKE_COMMAND} -E make_directory
                  ${CMAKE_CURRENT_BINARY_DIR}/corpus/fuzz_safetensors ${CMAKE_CURRENT_BINARY_DIR}/corpus/fuzz_track_reader
-                 ${CMAKE_CURRENT_BINARY_DIR}/corpus/fuzz_spec_graph ${CMAKE_CURRENT_BINARY_DIR}/corpus/fuzz_models)
+                 ${CMAKE_CURRENT_BINARY_DIR}/corpus/fuzz_spec_graph ${CMAKE_CURRENT_BINARY_DIR}/corpus/fuzz_models
+                 ${CMAKE_CURRENT_BINARY_DIR}/corpus/fuzz_track_buffer)
 set_tests_properties(fuzz.make_corpus_folders PROPERTIES FIXTURES_SETUP fuzz_corpus)
 
 trajmicro_add_fuzzer(fuzz_safetensors LIBS trajmicro_host)
+trajmicro_add_fuzzer(fuzz_track_buffer LIBS trajmicro_core trajmicro_fuzz_alloc_guard)
 trajmicro_add_fuzzer(fuzz_track_reader SEEDS ${PROJECT_SOURCE_DIR}/tests/data/malformed/test LIBS trajmicro_host)
 # A spec the family accepts is planned at all 256 capacities: about 6 s under ASan on a 2-core
 # machine, 30 s and more when that machine is busy (a 20 s limit once took it for a hang).
