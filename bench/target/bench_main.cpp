@@ -12,6 +12,7 @@
 #include "trajmicro/kernels/det_math.hpp"
 #include "trajmicro/kernels/fast.hpp"
 #include "trajmicro/sampling.hpp"
+#include "trajmicro/track_buffer.hpp"
 #include "trajmicro/validate.hpp"
 #if defined(TRAJMICRO_BENCH_MCSGCN) || defined(TRAJMICRO_BENCH_UNIEDGE)
 #include "../../tests/support/scene_builders.hpp"
@@ -89,6 +90,20 @@ void make_scene(int n) {
 
 float input(int i) { return -4.0f + 0.0078125f * static_cast<float>(i % 1024); }  // [-4, 4)
 
+// The track buffer's measurements: 64 slots (twice the scene's capacity, as a generated model's C
+// buffer holds), n pedestrians in a map frame reported at 10 Hz.
+TrackBuffer<2 * kCap> g_tracks;
+StreamScene<kCap> g_stream_scene;
+Detection g_detections[kCap];
+
+Status feed_tracks(int n, int tick) {
+  for (int i = 0; i < n; ++i) {
+    g_detections[i] = Detection{static_cast<std::uint64_t>(1000 + i), 500000.0 + 3.0 * i + 0.13 * tick,
+                                5400000.0 - 0.05 * i * tick, kNoClass};
+  }
+  return g_tracks.update(1.7e9 + 0.1 * tick, g_detections, n);
+}
+
 // Operands of the kernel measurements, filled by the case list's generator for each case.
 // The input holds the fusion's 8 steps of 4 heads of 32 x 32 maps; the others UniEdge's 96 nodes
 // of 128 features (and 256-wide FFN weights).
@@ -161,6 +176,20 @@ int main() {
              g_sink = static_cast<float>(
                  sample_futures(g_scene, g_prediction, kSamples, SampleKey{7, static_cast<std::uint32_t>(i)}));
            }));
+  }
+  // One tracker update of n tracks (the detections' filling included, about 10 instructions a
+  // track), once the buffer holds them; then the scene of the n complete tracks.
+  for (const int n : kAgentCounts) {
+    if (g_tracks.reset() != Status::kOk) return 2;
+    for (int tick = 0; tick < 40; ++tick) {
+      if (feed_tracks(n, tick) != Status::kOk) return 2;
+    }
+    char name[40];
+    std::snprintf(name, sizeof name, "tracks update n=%d", n);
+    report(name, instructions_per_call(8, [n](int i) { g_sink = static_cast<float>(feed_tracks(n, 40 + i)); }));
+    std::snprintf(name, sizeof name, "tracks scene n=%d", n);
+    report(name, instructions_per_call(8, [](int) { g_sink = static_cast<float>(g_tracks.scene(g_stream_scene)); }));
+    if (g_tracks.scene(g_stream_scene) != Status::kOk || g_stream_scene.scene.num_agents != n) return 2;
   }
 #ifdef TRAJMICRO_BENCH_MCSGCN
   // One forward pass of the generated model per count (tens of millions of instructions each), on
