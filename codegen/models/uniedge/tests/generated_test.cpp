@@ -450,70 +450,73 @@ TEST(GeneratedUniEdge, SampleDrawsOneFuturePerGoalHypothesis) {
   EXPECT_EQ(std::memcmp(got.get(), before.get(), sizeof *got), 0);
 }
 
+// One scene of case16 for the C entry points, with the C++ and C structs beside it.
+struct CApiCase {
+  CApiCase(int agents, std::uint32_t seed, const char* label) {
+    std::uint32_t state = seed;
+    scene = case16(agents, &state, label).scene;
+    test::copy_to_c_scene(scene, *c_scene);
+  }
+  Scene<16> scene;
+  std::unique_ptr<models::uniedge_official_16::Workspace> workspace =
+      std::make_unique<models::uniedge_official_16::Workspace>();
+  std::unique_ptr<Prediction<16, 20>> cxx = std::make_unique<Prediction<16, 20>>();
+  std::unique_ptr<uniedge_official_16_scene> c_scene = std::make_unique<uniedge_official_16_scene>();
+  std::unique_ptr<uniedge_official_16_prediction> c_prediction = std::make_unique<uniedge_official_16_prediction>();
+  std::unique_ptr<uniedge_official_16_workspace> c_workspace = std::make_unique<uniedge_official_16_workspace>();
+};
+
 TEST(GeneratedUniEdge, TheDeployableCEntryPointsAreTheCxxOnes) {
   namespace m = models::uniedge_official_16;
-  std::uint32_t state = 53;
-  const Scene<16> scene = case16(7, &state, "C API deployable").scene;
-  auto workspace = std::make_unique<m::Workspace>();
-  auto cxx = std::make_unique<Prediction<16, 20>>();
-  auto c_scene = std::make_unique<uniedge_official_16_scene>();
-  auto c_prediction = std::make_unique<uniedge_official_16_prediction>();
-  auto c_workspace = std::make_unique<uniedge_official_16_workspace>();
-  test::copy_to_c_scene(scene, *c_scene);
-  ASSERT_EQ(m::predict(scene, *cxx, *workspace), Status::kOk);
-  ASSERT_EQ(uniedge_official_16_predict(c_scene.get(), c_prediction.get(), c_workspace.get()), TRAJMICRO_OK);
-  EXPECT_EQ(std::memcmp(c_prediction->head, cxx->head, sizeof cxx->head), 0);
-  ASSERT_EQ(m::sample(scene, *cxx, 20, SampleKey{3u, 4u}, *workspace), Status::kOk);
-  ASSERT_EQ(uniedge_official_16_sample(c_scene.get(), c_prediction.get(), 20, 3u, 4u, c_workspace.get()), TRAJMICRO_OK);
-  EXPECT_EQ(c_prediction->num_samples, 20);
-  EXPECT_EQ(std::memcmp(c_prediction->samples, cxx->samples, sizeof cxx->samples), 0);
-  EXPECT_EQ(std::memcmp(c_prediction->head, cxx->head, sizeof cxx->head), 0);
-  EXPECT_EQ(uniedge_official_16_sample(c_scene.get(), c_prediction.get(), 20, 3u, 4u, nullptr),
+  CApiCase t(7, 53, "C API deployable");
+  ASSERT_EQ(m::predict(t.scene, *t.cxx, *t.workspace), Status::kOk);
+  ASSERT_EQ(uniedge_official_16_predict(t.c_scene.get(), t.c_prediction.get(), t.c_workspace.get()), TRAJMICRO_OK);
+  EXPECT_EQ(std::memcmp(t.c_prediction->head, t.cxx->head, sizeof t.cxx->head), 0);
+  ASSERT_EQ(m::sample(t.scene, *t.cxx, 20, SampleKey{3u, 4u}, *t.workspace), Status::kOk);
+  ASSERT_EQ(uniedge_official_16_sample(t.c_scene.get(), t.c_prediction.get(), 20, 3u, 4u, t.c_workspace.get()),
+            TRAJMICRO_OK);
+  EXPECT_EQ(t.c_prediction->num_samples, 20);
+  EXPECT_EQ(std::memcmp(t.c_prediction->samples, t.cxx->samples, sizeof t.cxx->samples), 0);
+  EXPECT_EQ(std::memcmp(t.c_prediction->head, t.cxx->head, sizeof t.cxx->head), 0);
+  EXPECT_EQ(uniedge_official_16_sample(t.c_scene.get(), t.c_prediction.get(), 20, 3u, 4u, nullptr),
             TRAJMICRO_INVALID_ARGUMENT);
-  EXPECT_EQ(uniedge_official_16_predict(c_scene.get(), nullptr, c_workspace.get()), TRAJMICRO_INVALID_ARGUMENT);
+  EXPECT_EQ(uniedge_official_16_predict(t.c_scene.get(), nullptr, t.c_workspace.get()), TRAJMICRO_INVALID_ARGUMENT);
 }
 
 TEST(GeneratedUniEdge, TheReleasedSamplerCEntryPointIsTheCxxOne) {
   namespace m = models::uniedge_official_16;
-  std::uint32_t state = 59;
-  const Scene<16> scene = case16(6, &state, "C API released sampler").scene;
-  auto workspace = std::make_unique<m::Workspace>();
-  auto cxx = std::make_unique<Prediction<16, 20>>();
-  auto c_scene = std::make_unique<uniedge_official_16_scene>();
-  auto c_prediction = std::make_unique<uniedge_official_16_prediction>();
-  auto c_workspace = std::make_unique<uniedge_official_16_workspace>();
+  CApiCase t(6, 59, "C API released sampler");
   // One spare 16-byte step, to place the scratch off its alignment.
   auto sampler_memory = std::make_unique<std::array<trajmicro_released_sampler_scratch, 2>>();
   trajmicro_released_sampler_scratch* sampler = sampler_memory->data();
-  test::copy_to_c_scene(scene, *c_scene);
-  ASSERT_EQ(m::sample(scene, *cxx, 5, SampleKey{3u, 4u}, *workspace, Sampler::kReleased), Status::kOk);
-  ASSERT_EQ(
-      uniedge_official_16_sample_released(c_scene.get(), c_prediction.get(), 5, 3u, 4u, c_workspace.get(), sampler),
-      TRAJMICRO_OK);
-  EXPECT_EQ(c_prediction->num_samples, 5);
-  EXPECT_EQ(std::memcmp(c_prediction->samples, cxx->samples, sizeof cxx->samples[0] * 5), 0);
-  EXPECT_EQ(std::memcmp(c_prediction->head, cxx->head, sizeof cxx->head), 0);
-  EXPECT_EQ(std::memcmp(sampler->points, workspace->sampler_points, sizeof(Point) * 5), 0);
+  ASSERT_EQ(m::sample(t.scene, *t.cxx, 5, SampleKey{3u, 4u}, *t.workspace, Sampler::kReleased), Status::kOk);
+  ASSERT_EQ(uniedge_official_16_sample_released(t.c_scene.get(), t.c_prediction.get(), 5, 3u, 4u, t.c_workspace.get(),
+                                                sampler),
+            TRAJMICRO_OK);
+  EXPECT_EQ(t.c_prediction->num_samples, 5);
+  EXPECT_EQ(std::memcmp(t.c_prediction->samples, t.cxx->samples, sizeof t.cxx->samples[0] * 5), 0);
+  EXPECT_EQ(std::memcmp(t.c_prediction->head, t.cxx->head, sizeof t.cxx->head), 0);
+  EXPECT_EQ(std::memcmp(sampler->points, t.workspace->sampler_points, sizeof(Point) * 5), 0);
   // Not the i.i.d. sampler's futures.
-  ASSERT_EQ(m::sample(scene, *cxx, 5, SampleKey{3u, 4u}, *workspace), Status::kOk);
-  EXPECT_NE(std::memcmp(c_prediction->samples, cxx->samples, sizeof cxx->samples[0] * 5), 0);
+  ASSERT_EQ(m::sample(t.scene, *t.cxx, 5, SampleKey{3u, 4u}, *t.workspace), Status::kOk);
+  EXPECT_NE(std::memcmp(t.c_prediction->samples, t.cxx->samples, sizeof t.cxx->samples[0] * 5), 0);
 
-  const auto before = std::make_unique<uniedge_official_16_prediction>(*c_prediction);
-  EXPECT_EQ(
-      uniedge_official_16_sample_released(c_scene.get(), c_prediction.get(), 5, 3u, 4u, c_workspace.get(), nullptr),
-      TRAJMICRO_INVALID_ARGUMENT);
+  const auto before = std::make_unique<uniedge_official_16_prediction>(*t.c_prediction);
+  EXPECT_EQ(uniedge_official_16_sample_released(t.c_scene.get(), t.c_prediction.get(), 5, 3u, 4u, t.c_workspace.get(),
+                                                nullptr),
+            TRAJMICRO_INVALID_ARGUMENT);
   auto* misaligned = reinterpret_cast<trajmicro_released_sampler_scratch*>(reinterpret_cast<char*>(sampler) + 4);
-  EXPECT_EQ(
-      uniedge_official_16_sample_released(c_scene.get(), c_prediction.get(), 5, 3u, 4u, c_workspace.get(), misaligned),
-      TRAJMICRO_MISALIGNED_BUFFER);
-  EXPECT_EQ(
-      uniedge_official_16_sample_released(c_scene.get(), c_prediction.get(), 0, 3u, 4u, c_workspace.get(), sampler),
-      TRAJMICRO_INVALID_ARGUMENT);
-  c_scene->positions[1][2].y = __builtin_inff();
-  EXPECT_EQ(
-      uniedge_official_16_sample_released(c_scene.get(), c_prediction.get(), 5, 3u, 4u, c_workspace.get(), sampler),
-      TRAJMICRO_NON_FINITE_INPUT);
-  EXPECT_EQ(std::memcmp(c_prediction.get(), before.get(), sizeof *before), 0);
+  EXPECT_EQ(uniedge_official_16_sample_released(t.c_scene.get(), t.c_prediction.get(), 5, 3u, 4u, t.c_workspace.get(),
+                                                misaligned),
+            TRAJMICRO_MISALIGNED_BUFFER);
+  EXPECT_EQ(uniedge_official_16_sample_released(t.c_scene.get(), t.c_prediction.get(), 0, 3u, 4u, t.c_workspace.get(),
+                                                sampler),
+            TRAJMICRO_INVALID_ARGUMENT);
+  t.c_scene->positions[1][2].y = __builtin_inff();
+  EXPECT_EQ(uniedge_official_16_sample_released(t.c_scene.get(), t.c_prediction.get(), 5, 3u, 4u, t.c_workspace.get(),
+                                                sampler),
+            TRAJMICRO_NON_FINITE_INPUT);
+  EXPECT_EQ(std::memcmp(t.c_prediction.get(), before.get(), sizeof *before), 0);
 }
 
 #else
