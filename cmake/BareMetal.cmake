@@ -1,6 +1,7 @@
 # trajmicro_add_firmware_executable(NAME SOURCE...): a bare-metal image for TRAJMICRO_BOARD.
-#  - Cortex-M boards (mps2-an386, mps2-an500): the project's startup code and the board's linker
-#    script (toolchains/boards/), newlib with semihosting (rdimon). The image can read its measured
+#  - Cortex-M boards (mps2-an386, mps2-an500, mps3-an547): the project's startup code and the board's
+#    linker script (toolchains/boards/), newlib with semihosting (rdimon); TRAJMICRO_BOARD_CLOCK_MHZ
+#    (the processor clock, which SysTick counts) comes from the toolchain file. The image can read its measured
 #    stack high-water mark (toolchains/boards/cortex-m-board.h; TRAJMICRO_CORTEX_M is defined).
 #  - qemu-virt-aarch64: picolibc's semihosting crt0 and linker script, RAM at 0x40000000, plus the
 #    project's exception vectors (boards/aarch64-virt-vectors.c).
@@ -8,12 +9,12 @@
 enable_language(C)
 set(TRAJMICRO_BOARD_DIR ${PROJECT_SOURCE_DIR}/toolchains/boards)
 
-if(TRAJMICRO_BOARD MATCHES "^mps2-")
+if(TRAJMICRO_BOARD MATCHES "^mps[23]-")
   if(NOT EXISTS ${TRAJMICRO_BOARD_DIR}/${TRAJMICRO_BOARD}.ld)
     message(FATAL_ERROR "no linker script for board '${TRAJMICRO_BOARD}' in ${TRAJMICRO_BOARD_DIR}")
   endif()
   add_library(trajmicro_startup OBJECT ${TRAJMICRO_BOARD_DIR}/cortex-m-startup.c)
-  set(TRAJMICRO_BOARD_DEFINITIONS TRAJMICRO_BARE_METAL=1 TRAJMICRO_CORTEX_M=1)
+  set(TRAJMICRO_BOARD_DEFINITIONS TRAJMICRO_BARE_METAL=1 TRAJMICRO_CORTEX_M=1 TRAJMICRO_BOARD_CLOCK_MHZ=${TRAJMICRO_BOARD_CLOCK_MHZ})
   set(TRAJMICRO_BOARD_LINK_OPTIONS -nostartfiles --specs=rdimon.specs -L${TRAJMICRO_BOARD_DIR}
       -T${TRAJMICRO_BOARD_DIR}/${TRAJMICRO_BOARD}.ld)
   set(TRAJMICRO_BOARD_LINK_DEPENDS ${TRAJMICRO_BOARD_DIR}/${TRAJMICRO_BOARD}.ld ${TRAJMICRO_BOARD_DIR}/cortex-m-sections.ld)

@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
-# Prints the footprint of every generated model at MaxAgents 8/16/32/64 from the linked Cortex-M7
-# images (tests/target, preset cortex-m7), as a Markdown table and as JSON for
-# tests/target/footprint_cortex_m7.json. Builds the preset first.
-# Usage: scripts/footprint-report.sh
+# Prints the footprint of every generated model at MaxAgents 8/16/32/64 from the linked images of a
+# Cortex-M preset (tests/target; default cortex-m7), as a Markdown table and as JSON for
+# tests/target/footprint_<core>.json (footprint_cortex_m7.json, footprint_cortex_m55.json; the
+# preset builds footprint images only where that file exists, a copy of another core's to start one). Builds the
+# preset first.
+# Usage: scripts/footprint-report.sh [cortex-m7 | cortex-m55]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake --preset cortex-m7 >/dev/null
-cmake --build --preset cortex-m7 >/dev/null
-ctest --preset cortex-m7 -R '^footprint\.[a-z_]+_[0-9]+$' -V 2>/dev/null | sed -nE 's/^[0-9]+: footprint ([a-z_0-9]+) (\{.*\})$/\1 \2/p' |
+preset=${1:-cortex-m7}
+cmake --preset "${preset}" >/dev/null
+cmake --build --preset "${preset}" >/dev/null
+ctest --preset "${preset}" -R '^footprint\.[a-z_]+_[0-9]+$' -V 2>/dev/null | sed -nE 's/^[0-9]+: footprint ([a-z_0-9]+) (\{.*\})$/\1 \2/p' |
   python3 -c '
 import json, sys
 rows = {}

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The spread of one forward's cost over the data (docs/firmware.md, "Worst-case execution"): for
-# each bare-metal preset (default: cortex-m4f cortex-m7 aarch64-virt), the generated Multiclass-SGCN
-# at n = MaxAgents on the target bench's cost scenes, built as shipped and with
+# each bare-metal preset (default: cortex-m4f cortex-m7 cortex-m55 aarch64-virt), the generated
+# Multiclass-SGCN at n = MaxAgents on the target bench's cost scenes, built as shipped and with
 # TRAJMICRO_DENSE_AGGREGATION=ON (no zero column skipped: constant cost), exact emulator counts.
 # Prints each scene's count, then per build the most, the least and their ratio, and the dense
 # build's price against the shipped one's most.
@@ -9,7 +9,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 presets=("$@")
-[ "${#presets[@]}" -gt 0 ] || presets=(cortex-m4f cortex-m7 aarch64-virt)
+[ "${#presets[@]}" -gt 0 ] || presets=(cortex-m4f cortex-m7 cortex-m55 aarch64-virt)
 scripts/install-cross-deps.sh >/dev/null
 scenes() {  # the image's "mcsgcn n=.. scene <kind> <count>" lines as "<kind> <count>"
   ctest --test-dir "$1" -R '^target\.instruction_counter$' -V | sed -nE 's/^[0-9]+: mcsgcn n=[0-9]+ scene +([a-z_]+) +([0-9]+)$/\1 \2/p'

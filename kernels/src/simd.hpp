@@ -48,10 +48,11 @@ inline constexpr int kLanes = static_cast<int>(sizeof(VF) / sizeof(float));
 
 using ref::prelu;
 
-// v[0..8) = p[0..8): one VLDM on Armv7-M with a single-precision FPU (GCC loads consecutive
+// v[0..8) = p[0..8): one VLDM on Armv7-M and Armv8-M Mainline with an FPU (GCC loads consecutive
 // floats with one VLDR each), plain loads elsewhere. The asm pins v to s16 onward, the registers
 // VLDM fills.
-#if defined(__ARM_ARCH_7EM__) && defined(__ARM_FP) && !defined(TRAJMICRO_SCALAR_BLOCKS)
+#if (defined(__ARM_ARCH_7EM__) || defined(__ARM_ARCH_8M_MAIN__)) && defined(__ARM_FP) && \
+    !defined(TRAJMICRO_SCALAR_BLOCKS)
 #define TRAJMICRO_VLDM 1
 #endif
 inline void load8(const float* __restrict p, float (&v)[8]) {

@@ -50,7 +50,7 @@ if(TRAJMICRO_BOARD)
   set_tests_properties(target.harness_nonzero_exit_fails target.harness_fault_fails PROPERTIES WILL_FAIL TRUE TIMEOUT 30)
 
   # The measured stack high-water mark (Cortex-M startup code) sees a known 16 KiB frame.
-  if(TRAJMICRO_BOARD MATCHES "^mps2-")
+  if(TRAJMICRO_BOARD MATCHES "^mps[23]-")
     trajmicro_add_firmware_executable(trajmicro_stack_probe baremetal_stack_probe.cpp)
     add_test(NAME target.stack_high_water COMMAND trajmicro_stack_probe)
     set_tests_properties(target.stack_high_water PROPERTIES TIMEOUT 30)
@@ -73,11 +73,18 @@ add_test(NAME target.firmware_c_example COMMAND trajmicro_firmware_example)
 set_tests_properties(target.firmware_c_example PROPERTIES TIMEOUT 60
                      PASS_REGULAR_EXPRESSION "empty scene: no_agents.*checksum 0x000360dd.*streamed: 3 tracks at t = 2800 ms, track 1 first, .* checksum 0x000360dd \\(the fixed scene's\\)")
 
-# Footprint report (issue 5) from linked Cortex-M7 images, one per generated model and MaxAgents:
-# flash (weights, code), RAM (arena, other static), stack (measured on the board, and the .su
-# chain); each test fails if a number grows more than 3% over tests/target/footprint_cortex_m7.json
-# (after a deliberate change, commit the new numbers there: scripts/footprint-report.sh prints them).
-if(TRAJMICRO_BOARD STREQUAL "mps2-an500")
+# Footprint report (issue 5) from linked images, one per generated model and MaxAgents, on the
+# cores with committed numbers (tests/target/footprint_<core>.json, the core named by the toolchain
+# file: cortex-m7, cortex-m55): flash (weights, code), RAM (arena, other static), stack (measured on
+# the board, and the .su chain); each test fails if a number grows more than 3% over the committed
+# one (after a deliberate change, commit the new numbers: scripts/footprint-report.sh prints them).
+set(footprint_expected "")
+if(TRAJMICRO_BOARD AND CMAKE_TOOLCHAIN_FILE)
+  get_filename_component(footprint_core ${CMAKE_TOOLCHAIN_FILE} NAME_WE)
+  string(REPLACE "-" "_" footprint_core ${footprint_core})
+  set(footprint_expected ${CMAKE_CURRENT_SOURCE_DIR}/footprint_${footprint_core}.json)
+endif()
+if(footprint_expected AND EXISTS ${footprint_expected})
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   find_program(TRAJMICRO_SIZE_TOOL ${TRAJMICRO_CROSS_PREFIX}-size REQUIRED)
   set(footprint_models sgcn_eth)
@@ -103,12 +110,12 @@ if(TRAJMICRO_BOARD STREQUAL "mps2-an500")
                        --nm ${CMAKE_NM} --size ${TRAJMICRO_SIZE_TOOL} --key ${model}_${m}
                        --su-dir ${PROJECT_BINARY_DIR}/kernels --su-dir ${PROJECT_BINARY_DIR}/core
                        --su-dir ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/${name}_model.dir
-                       --expected ${CMAKE_CURRENT_SOURCE_DIR}/footprint_cortex_m7.json -- ${TRAJMICRO_BOARD_EMULATOR} -kernel)
+                       --expected ${footprint_expected} -- ${TRAJMICRO_BOARD_EMULATOR} -kernel)
       set_tests_properties(footprint.${model}_${m} PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "within the committed")
     endforeach()
   endforeach()
   # The check itself: against committed values 10% below what the image has, it must fail.
-  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/footprint_cortex_m7.json committed_footprint)
+  file(READ ${footprint_expected} committed_footprint)
   string(JSON committed_arena GET ${committed_footprint} sgcn_eth_8 arena_bytes)
   math(EXPR shrunk_arena "${committed_arena} * 9 / 10")
   string(JSON shrunk_footprint SET ${committed_footprint} sgcn_eth_8 arena_bytes ${shrunk_arena})

@@ -1,4 +1,5 @@
-/* Section layout shared by the Cortex-M boards; the board script defines ROM and RAM first.
+/* Section layout shared by the Cortex-M boards; the board script defines ROM and RAM first, and
+   VECTORS: the region the core reads its vector table from at reset (ROM itself, or an alias).
    Symbols used by cortex-m-startup.c: __data_load/__data_start/__data_end (copied at reset),
    __bss_start/__bss_end (zeroed), __stack_top (initial SP), __stack_limit (bottom of the reserved
    stack, painted at reset for the high-water mark); newlib's sbrk grows from `end`. */
@@ -7,9 +8,10 @@ __stack_size = 64K;
 
 SECTIONS
 {
+  .vectors : { KEEP(*(.vectors)) } > VECTORS
+
   .text :
   {
-    KEEP(*(.vectors))
     *(.text*)
     KEEP(*(.init))
     KEEP(*(.fini))

@@ -5,4 +5,5 @@ MEMORY
   ROM (rx)  : ORIGIN = 0x00000000, LENGTH = 4M
   RAM (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
 }
+REGION_ALIAS("VECTORS", ROM);
 INCLUDE cortex-m-sections.ld
