@@ -21,6 +21,18 @@ endif()
 if(TRAJMICRO_KERNEL_MAC STREQUAL "vmla")
   target_compile_definitions(trajmicro_kernels PRIVATE TRAJMICRO_VMLA=1)
 endif()
+# Helium versions of the hot kernels (src/helium/, helium.hpp), for an Armv8.1-M core with MVE
+# float, set by toolchains/cortex-m55.cmake. The image is built without Helium's float
+# instructions (they flush subnormals); only these files get them, each call checked for a flush.
+set(TRAJMICRO_KERNEL_VECTOR "" CACHE STRING "vector extension of extra kernel versions: helium, or empty (kernels/src/helium)")
+if(TRAJMICRO_KERNEL_VECTOR STREQUAL "helium")
+  set(helium_sources src/helium/linear.cpp src/helium/convolution.cpp)
+  target_sources(trajmicro_kernels PRIVATE ${helium_sources})
+  set_source_files_properties(${helium_sources} PROPERTIES COMPILE_OPTIONS "-mcpu=cortex-m55")  # the later -mcpu wins
+  target_compile_definitions(trajmicro_kernels PRIVATE TRAJMICRO_HELIUM=1)
+elseif(TRAJMICRO_KERNEL_VECTOR)
+  message(FATAL_ERROR "TRAJMICRO_KERNEL_VECTOR: unknown '${TRAJMICRO_KERNEL_VECTOR}'")
+endif()
 target_compile_features(trajmicro_kernels PUBLIC cxx_std_17)
 set_target_properties(trajmicro_kernels PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON EXPORT_NAME kernels)
 

@@ -7,7 +7,8 @@ the model's C entry points), everything else (startup, C library, printf).
 RAM: the arena (footprint_workspace), other static data (.data + .bss besides the arena: the
 prediction, the scene, C library state). Stack: the high-water mark the image measures on the
 board (painted at reset), and the .su frames of forward_into -> run_forward -> deepest kernel ->
-deepest deterministic-math function, a static estimate of the same chain.
+deepest Helium kernel (Cortex-M55) -> deepest deterministic-math function, a static estimate of
+the same chain.
 
 With --expected, fails (exit 1) if a number exceeds its committed value by more than --tolerance
 (default 3 %), or if the committed entry is missing; prints the row either way.
@@ -67,8 +68,9 @@ def static_stack(frames):
     def largest(pattern):
         hits = [v for k, v in frames.items() if re.search(pattern, k)]
         return max(hits) if hits else 0
+    # A fast kernel may call its Helium version first (Cortex-M55; 0 elsewhere).
     return (largest(r"forward_into") + largest(r"run_forward") + largest(r"kernels::(fast|ref)::") +
-            largest(r"\bdet::"))
+            largest(r"kernels::helium::") + largest(r"\bdet::"))
 
 
 def main():

@@ -23,6 +23,8 @@
 // The instruction set the blocks are written for, the `__isa` of the variant names.
 #if defined(TRAJMICRO_AVX2_LANES)
 #define TRAJMICRO_VARIANT_ISA "avx2"
+#elif defined(TRAJMICRO_HELIUM)
+#define TRAJMICRO_VARIANT_ISA "helium"
 #elif defined(TRAJMICRO_VMLA)
 #define TRAJMICRO_VARIANT_ISA "vmla"
 #elif defined(TRAJMICRO_FLOAT_SIMD) && defined(__SSE2__)

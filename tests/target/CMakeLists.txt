@@ -49,8 +49,9 @@ if(TRAJMICRO_BOARD)
   add_test(NAME target.harness_fault_fails COMMAND trajmicro_must_fail_fault)
   set_tests_properties(target.harness_nonzero_exit_fails target.harness_fault_fails PROPERTIES WILL_FAIL TRUE TIMEOUT 30)
 
-  # Cortex-M55: no Helium float instruction in the image (they flush subnormals; the preset turns
-  # them off with +nomve.fp). The check must fail on an object built with them on (the later
+  # Cortex-M55: no Helium float instruction in the image outside the Helium kernels (they flush
+  # subnormals; the preset turns them off with +nomve.fp, and only kernels/src/helium, whose calls
+  # check for a flush, has them). The check must fail on an object built with them on (the later
   # -mcpu wins).
   if(TRAJMICRO_BOARD STREQUAL "mps3-an547")
     set(helium_check ${PROJECT_SOURCE_DIR}/scripts/check-no-helium-float.sh)
@@ -60,7 +61,7 @@ if(TRAJMICRO_BOARD)
     add_test(NAME target.no_helium_float_check_fails
              COMMAND ${helium_check} ${CMAKE_OBJDUMP} $<TARGET_OBJECTS:trajmicro_helium_float_probe>)
     set_tests_properties(target.no_helium_float_check_fails PROPERTIES PASS_REGULAR_EXPRESSION
-                         "[1-9][0-9]* Helium float instructions")
+                         "Helium kernels, [1-9][0-9]* outside")
   endif()
 
   # The measured stack high-water mark (Cortex-M startup code) sees a known 16 KiB frame.

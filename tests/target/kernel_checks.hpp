@@ -11,5 +11,8 @@ namespace trajmicro::target {
 // kernel in tests/support/kernel_cases.hpp's list), or 0 if any output's bits differ from the
 // reference kernel's.
 std::uint32_t fast_kernels_digest();
+// The same with subnormal inputs (half of each kernel's first input scaled by 2^-140), on each
+// tuned kernel's model shape and a random one: the case a flush-to-zero vector unit gets wrong.
+std::uint32_t fast_kernels_subnormal_digest();
 
 }  // namespace trajmicro::target

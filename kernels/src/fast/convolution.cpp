@@ -5,6 +5,9 @@
 #include "trajmicro/kernels/fast.hpp"
 
 #include "../simd.hpp"
+#if defined(TRAJMICRO_HELIUM)
+#include "../helium/helium.hpp"
+#endif
 
 namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE {
 
@@ -442,6 +445,11 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
 
 void conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
                    int out_channels, float slope, bool residual, float* y) {
+#if defined(TRAJMICRO_HELIUM)
+  static_assert(helium::kTcnWidth == kTcnWidth && helium::kMaxPaddedRows == kMaxPaddedRows, "helium.hpp's copies");
+  // False when Helium declined the shape or flushed a subnormal: then the scalar code below.
+  if (helium::conv3x3_prelu(x, in_channels, height, width, w, b, out_channels, slope, residual, y)) return;
+#endif
   if (width == 16 && in_channels * height <= kMaxPaddedRows) {
 #if defined(TRAJMICRO_FLOAT_SIMD)
     conv3x3_prelu_w16_vec(x, in_channels, height, w, b, out_channels, slope, residual, y);

@@ -3,6 +3,9 @@
 #include "trajmicro/kernels/fast.hpp"
 
 #include "../simd.hpp"
+#if defined(TRAJMICRO_HELIUM)
+#include "../helium/helium.hpp"
+#endif
 
 namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE {
 
@@ -199,6 +202,10 @@ void linear_4xnarrow_scalar(const float* __restrict x, int rows, int in, int x_r
 #endif
 
 void linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y) {
+#if defined(TRAJMICRO_HELIUM)
+  // False when Helium declined the shape or flushed a subnormal: then the scalar code below.
+  if (helium::linear(x, rows, in, x_row_stride, w_io, b, out, y)) return;
+#endif
 #if !defined(TRAJMICRO_FLOAT_SIMD)
   if (out % 8 == 0) return linear_2x8_scalar(x, rows, in, x_row_stride, w_io, b, out, y);
   if (out == 5) return linear_4xnarrow_scalar<5>(x, rows, in, x_row_stride, w_io, b, y);

@@ -1,0 +1,59 @@
+// Helium (Armv8.1-M MVE) versions of the hot fast kernels, for Cortex-M55-class cores
+// (TRAJMICRO_KERNEL_VECTOR=helium, toolchains/cortex-m55.cmake).
+//
+// Helium's float instructions compute with the standard FPSCR value: a subnormal input counts as
+// zero and a subnormal result becomes zero, where the scalar FPU and the reference keep both
+// (docs/firmware.md, "Cortex-M55 and Helium"). Each flush sets a cumulative FPSCR flag, IDC for an
+// input and UFC for a result. So every function here clears those two flags, computes, and
+// returns false if either is set afterwards (or if it does not take the shape): the fast kernel
+// that called it then computes the same call with its scalar code, from inputs no Helium function
+// writes. A true return means every output has the reference's bits.
+//
+// Only these files are compiled with Helium's float instructions (kernels/CMakeLists.txt); they
+// include no header with inline float code, so no shared inline function is ever emitted with
+// them (scripts/check-no-helium-float.sh checks that every Helium float instruction in an image
+// is inside trajmicro::kernels::helium).
+#pragma once
+
+#include <cstdint>
+
+namespace trajmicro::kernels::helium {
+
+// FPSCR's cumulative flags that a Helium flush sets: IDC (bit 7) and UFC (bit 3).
+inline constexpr std::uint32_t kFlushFlags = (1u << 7) | (1u << 3);
+
+// Clears the flush flags for the call and puts the caller's back at the end, dropping those the
+// Helium code raised: afterwards FPSCR holds the flags the scalar code would have left (a flushed
+// call's scalar recomputation sets its own).
+class FlushCheck {
+ public:
+  FlushCheck() : saved_(read()) { write(saved_ & ~kFlushFlags); }
+  ~FlushCheck() { write((read() & ~kFlushFlags) | (saved_ & kFlushFlags)); }
+  FlushCheck(const FlushCheck&) = delete;
+  FlushCheck& operator=(const FlushCheck&) = delete;
+  // Whether a flush happened since construction. The "memory" clobbers order the FPSCR accesses
+  // against the loads and stores, and every Helium result reaches memory before this reads it.
+  bool flushed() const { return (read() & kFlushFlags) != 0; }
+
+ private:
+  static std::uint32_t read() {
+    std::uint32_t v;
+    __asm__ volatile("vmrs %0, fpscr" : "=r"(v) : : "memory");
+    return v;
+  }
+  static void write(std::uint32_t v) { __asm__ volatile("vmsr fpscr, %0" : : "r"(v) : "memory"); }
+  std::uint32_t saved_;
+};
+
+// fast.hpp's limits, repeated here (fast/convolution.cpp asserts they agree): these files include
+// no header with inline float code.
+inline constexpr int kTcnWidth = 16;
+inline constexpr int kMaxPaddedRows = 64;
+
+// fast::linear's contract (fast.hpp); takes out % 4 == 0.
+bool linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y);
+// fast::conv3x3_prelu's; takes width == kTcnWidth and in_channels * height <= kMaxPaddedRows.
+bool conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
+                   int out_channels, float slope, bool residual, float* y);
+
+}  // namespace trajmicro::kernels::helium
