@@ -411,10 +411,14 @@ inline void asymmetric_conv_columns(const float* __restrict x, const float (*__r
     for (int j = 0; j < kCols; ++j) out[j] = prelu((h[j] + bias) + v[j], slope) + own[j];
   }
 }
-}  // namespace
 
-void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
-                     const float* b13, float slope, float* y) {
+// The scalar path apart from the public function, so that with Helium its 4 KiB of rows is not
+// on the stack during the Helium call.
+#if defined(TRAJMICRO_HELIUM)
+__attribute__((noinline))
+#endif
+void asymmetric_conv_scalar(const float* x, int channels, int height, int width, const float* w31, const float* w13,
+                            const float* b13, float slope, float* y) {
   constexpr int kC = kMaskChannels;
   if (channels != kC || width > kMaxRowLength) {
     ref::asymmetric_conv(x, channels, height, width, w31, w13, b13, slope, y);  // any channel count
@@ -440,6 +444,19 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
       }
     }
   }
+}
+
+}  // namespace
+
+void asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
+                     const float* b13, float slope, float* y) {
+#if defined(TRAJMICRO_HELIUM)
+  static_assert(helium::kMaskChannels == kMaskChannels && helium::kMaxRowLength == kMaxRowLength,
+                "helium.hpp's copies");
+  // False when Helium declined the shape or flushed a subnormal: then the scalar code.
+  if (helium::asymmetric_conv(x, channels, height, width, w31, w13, b13, slope, y)) return;
+#endif
+  asymmetric_conv_scalar(x, channels, height, width, w31, w13, b13, slope, y);
 }
 #endif
 

@@ -49,11 +49,16 @@ class FlushCheck {
 // no header with inline float code.
 inline constexpr int kTcnWidth = 16;
 inline constexpr int kMaxPaddedRows = 64;
+inline constexpr int kMaskChannels = 4;
+inline constexpr int kMaxRowLength = 256;
 
 // fast::linear's contract (fast.hpp); takes out % 4 == 0.
 bool linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y);
 // fast::conv3x3_prelu's; takes width == kTcnWidth and in_channels * height <= kMaxPaddedRows.
 bool conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
                    int out_channels, float slope, bool residual, float* y);
+// fast::asymmetric_conv's; takes channels == kMaskChannels, width % 4 == 0, width <= kMaxRowLength.
+bool asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
+                     const float* b13, float slope, float* y);
 
 }  // namespace trajmicro::kernels::helium
