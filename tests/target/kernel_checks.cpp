@@ -68,7 +68,8 @@ void check(CaseRng& rng, Compare& cmp) {
 }
 
 // The same comparison with every other element of the first input scaled by 2^-140 into the
-// subnormal range: products and sums then underflow too. Where a fast kernel computes with
+// subnormal range (every case's first input is plain data; index arrays are elsewhere): products
+// and sums then underflow too. Where a fast kernel computes with
 // instructions that flush subnormals (Helium on Cortex-M55), this is the case that must detect the
 // flush and recompute (kernels/src/helium/helium.hpp). Each kernel's model shape at n = 8 (the
 // tuned paths' shapes) and one random shape.
@@ -92,28 +93,11 @@ void check_subnormal(const Case& c, CaseRng& rng, Compare& cmp) {
 std::uint32_t fast_kernels_subnormal_digest() {
   CaseRng rng;
   Compare cmp;
-  // The kernels whose first input is plain data (not edge lists or series with preconditions).
-#define TRAJMICRO_SUBNORMAL_CASES(X) \
-  X(LinearCase)                      \
-  X(LinearPreluCase)                 \
-  X(AttentionScoresCase)             \
-  X(Conv1x1Case)                     \
-  X(FusionChannelCase)               \
-  X(AsymmetricConvCase)              \
-  X(SoftmaxRowsCase)                 \
-  X(SigmoidCase)                     \
-  X(ZeroSoftmaxCase)                 \
-  X(AggregateCase)                   \
-  X(Conv3x3PreluCase)                \
-  X(LinearInPlaceCase)               \
-  X(FusionCombineCase)               \
-  X(LayerNormAllCase)
 #define TRAJMICRO_CHECK_CASE(Case)                                        \
   check_subnormal(test::Case::model(8, test::Case::kHotShape), rng, cmp); \
   check_subnormal(test::Case::random(rng, kMaxSide), rng, cmp);
-  TRAJMICRO_SUBNORMAL_CASES(TRAJMICRO_CHECK_CASE)
+  TRAJMICRO_KERNEL_CASES(TRAJMICRO_CHECK_CASE)
 #undef TRAJMICRO_CHECK_CASE
-#undef TRAJMICRO_SUBNORMAL_CASES
   return cmp.digest();
 }
 

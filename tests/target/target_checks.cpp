@@ -27,7 +27,7 @@ constexpr std::uint32_t kDetMathDigest = 0x4e854fbcu;
 constexpr std::uint32_t kSamplingDigest = 0x86deeefbu;
 constexpr std::uint32_t kValidationDigest = 0x43eeb066u;
 constexpr std::uint32_t kFastKernelsDigest = 0xf9ad9c6au;           // cases of tests/support/kernel_cases.hpp
-constexpr std::uint32_t kFastKernelsSubnormalDigest = 0x834558f1u;  // the same with subnormal inputs
+constexpr std::uint32_t kFastKernelsSubnormalDigest = 0xd6a0ea59u;  // the same with subnormal inputs
 constexpr std::uint32_t kEntryGuardsDigest = 0xeb11353du;           // misaligned C calls: model_checks.cpp
 constexpr std::uint32_t kGoalMathDigest = 0xeb9bd6dcu;
 
