@@ -16,9 +16,10 @@
 # time) are printed as a range beside them. Builds the benchmarks if needed (configuring a missing
 # preset build/<preset>); needs ../shared/checkpoints and Debian's PyTorch
 # (scripts/install-training-deps.sh).
-# ONNX Runtime joins the Multiclass-SGCN rounds as a peer when Node.js is there: the PyTorch
-# reference exported per n and run by scripts/onnxruntime-timing.js (CPU provider, one thread),
-# its outputs checked against PyTorch's first; without Node it is skipped with a message.
+# ONNX Runtime joins every family's rounds as a peer when Node.js is there: the PyTorch reference
+# exported per model and n (trajmicro_train.export_onnx) and run by scripts/onnxruntime-timing.js
+# (CPU provider, one thread), its outputs checked against PyTorch's first; without Node it is
+# skipped with a message.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/bench-builds.sh
@@ -30,13 +31,11 @@ for build in "${builds[@]}"; do
   for family in "${families[@]}"; do cmake --build "$build" --target "${binary[$family]}" >/dev/null; done
 done
 rounds=${BENCH_ROUNDS:-4}  # fewer only to try the script: the statistics assume 4
+# Installs onnxruntime-node, exports build/onnx and checks every output against PyTorch (a
+# mismatch stops the benchmark here); prints nothing on stdout when it skips.
 ort=0
-if [[ " ${families[*]} " == *" mcsgcn "* ]]; then
-  # Installs onnxruntime-node, exports build/onnx and checks every output against PyTorch (a
-  # mismatch stops the benchmark here); prints nothing on stdout when it skips.
-  scripts/onnxruntime-timing.sh 5 > "$out/ort_check.json"
-  if [ -s "$out/ort_check.json" ]; then ort=1; fi
-fi
+scripts/onnxruntime-timing.sh 5 > "$out/ort_check.json"
+if [ -s "$out/ort_check.json" ]; then ort=1; fi
 for r in $(seq 0 $((rounds - 1))); do
   for family in "${families[@]}"; do
     # UniEdge's forward is ~20x Multiclass-SGCN's: fewer PyTorch repeats keep a round short.
@@ -44,9 +43,9 @@ for r in $(seq 0 $((rounds - 1))); do
     [ "$family" = mcsgcn ] || repeats=30
     (cd training && /usr/bin/python3 -m trajmicro_train.timing --model "$family" --json --one-thread \
         --repeats "$repeats") > "$out/torch_${family}_$r.json"
-    if [ "$family" = mcsgcn ] && [ "$ort" = 1 ]; then
-      NODE_PATH="$PWD/build/onnxruntime/node_modules" node scripts/onnxruntime-timing.js build/onnx "$repeats" \
-          > "$out/ort_${family}_$r.json"
+    if [ "$ort" = 1 ]; then
+      NODE_PATH="$PWD/build/onnxruntime/node_modules" node scripts/onnxruntime-timing.js build/onnx "$repeats" 1e-4 \
+          "$family" > "$out/ort_${family}_$r.json"
     fi
     for i in "${!builds[@]}"; do
       "${builds[$i]}/bench/${binary[$family]}" --benchmark_format=json --benchmark_min_time=0.2 \

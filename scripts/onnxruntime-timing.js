@@ -3,8 +3,9 @@
 // For each file of the export's manifest (training/trajmicro_train/export_onnx.py) it checks the
 // output against PyTorch's, then times `repeats` runs after a warm-up (median and 10th/90th
 // percentile, as trajmicro_train.timing does). Prints JSON; exits 1 when an output differs from
-// PyTorch's by more than the tolerance.
-//   node scripts/onnxruntime-timing.js <export dir> [repeats] [tolerance]
+// PyTorch's by more than the tolerance. With a model name (mcsgcn, uniedge) only that model's
+// files run.
+//   node scripts/onnxruntime-timing.js <export dir> [repeats] [tolerance] [model]
 // The package comes from npm (scripts/onnxruntime-timing.sh installs it under build/onnxruntime).
 'use strict';
 const fs = require('fs');
@@ -23,9 +24,9 @@ function percentile(sorted, q) {
 }
 
 async function main() {
-  const [dir, repeatsArg, toleranceArg] = process.argv.slice(2);
+  const [dir, repeatsArg, toleranceArg, onlyModel] = process.argv.slice(2);
   if (!dir) {
-    console.error('usage: node scripts/onnxruntime-timing.js <export dir> [repeats] [tolerance]');
+    console.error('usage: node scripts/onnxruntime-timing.js <export dir> [repeats] [tolerance] [model]');
     process.exit(2);
   }
   const repeats = Number(repeatsArg || 200);
@@ -35,9 +36,12 @@ async function main() {
                    graphOptimizationLevel: 'all', executionProviders: ['cpu']};
   const results = [];
   let ok = true;
-  for (const e of manifest.entries) {
+  for (const e of manifest.entries.filter((entry) => !onlyModel || entry.model === onlyModel)) {
     const session = await ort.InferenceSession.create(path.join(dir, e.onnx), options);
-    const feeds = {[e.input_name]: new ort.Tensor('float32', readFloats(path.join(dir, e.input)), e.input_shape)};
+    const feeds = {};
+    for (const input of e.inputs) {
+      feeds[input.name] = new ort.Tensor('float32', readFloats(path.join(dir, input.file)), input.shape);
+    }
     const torchOutput = readFloats(path.join(dir, e.torch_output));
     const output = (await session.run(feeds))[e.output_name].data;
     let maxDifference = output.length === torchOutput.length ? 0 : Infinity;

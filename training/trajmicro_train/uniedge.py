@@ -61,7 +61,8 @@ def patch_edges(positions: torch.Tensor) -> Tuple[torch.Tensor, torch.Tensor]:
     diff = positions[:, None, :] - positions[None, :, :]
     d = torch.sqrt(diff[..., 0] * diff[..., 0] + diff[..., 1] * diff[..., 1]) + DIST_EPS
     m = positions.shape[0]
-    keep = (d < DIST_THRESHOLD) & ~torch.eye(m, dtype=torch.bool)
+    index = torch.arange(m)
+    keep = (d < DIST_THRESHOLD) & (index[:, None] != index[None, :])  # no self edge (ONNX Runtime has no bool EyeLike)
     src, dst = torch.nonzero(keep, as_tuple=True)  # row-major: by src, then dst
     attr = d[src, dst]
     attr = torch.where(torch.isfinite(attr), attr, torch.zeros_like(attr))
