@@ -33,6 +33,18 @@ if(TRAJMICRO_KERNEL_VECTOR STREQUAL "helium")
 elseif(TRAJMICRO_KERNEL_VECTOR)
   message(FATAL_ERROR "TRAJMICRO_KERNEL_VECTOR: unknown '${TRAJMICRO_KERNEL_VECTOR}'")
 endif()
+# Lanes of the widest kernel vector: empty for the widest the instruction set has (16 with
+# AVX-512, 8 with AVX2, else 4); 16 on any machine with float SIMD checks the AVX-512 builds'
+# code paths where AVX-512 is missing (the lanes16 preset; src/simd.hpp).
+set(TRAJMICRO_KERNEL_LANES "" CACHE STRING "lanes of the kernels' widest vector: 16, or empty for the instruction set's")
+if(TRAJMICRO_KERNEL_LANES STREQUAL "16")
+  target_compile_definitions(trajmicro_kernels PRIVATE TRAJMICRO_KERNEL_LANES=16)
+  # Without AVX-512, GCC warns that a 64-byte vector would be passed differently with it. Only the
+  # kernels' own helpers take one, all compiled by this build, so no call mixes the two conventions.
+  target_compile_options(trajmicro_kernels PRIVATE -Wno-psabi)
+elseif(TRAJMICRO_KERNEL_LANES)
+  message(FATAL_ERROR "TRAJMICRO_KERNEL_LANES: unknown '${TRAJMICRO_KERNEL_LANES}' (16, or empty)")
+endif()
 target_compile_features(trajmicro_kernels PUBLIC cxx_std_17)
 set_target_properties(trajmicro_kernels PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON EXPORT_NAME kernels)
 
@@ -45,4 +57,12 @@ if(TRAJMICRO_BUILD_TESTS AND NOT TRAJMICRO_BOARD)
                                                                       TRAJMICRO_FAST_NAMESPACE=scalar_blocks)
   target_link_libraries(trajmicro_kernels_scalar_blocks PUBLIC trajmicro_kernels PRIVATE trajmicro_firmware_flags)
   set_target_properties(trajmicro_kernels_scalar_blocks PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+
+  # The 16-lane (AVX-512) code paths likewise, as namespace lanes16, on any machine with float SIMD
+  # (tests/kernels/kernel_sweep_lanes16_test.cpp); the lanes16 preset checks their digests.
+  add_library(trajmicro_kernels_lanes16 STATIC ${fast_sources})
+  target_compile_definitions(trajmicro_kernels_lanes16 PRIVATE TRAJMICRO_KERNEL_LANES=16 TRAJMICRO_FAST_NAMESPACE=lanes16)
+  target_compile_options(trajmicro_kernels_lanes16 PRIVATE -Wno-psabi)
+  target_link_libraries(trajmicro_kernels_lanes16 PUBLIC trajmicro_kernels PRIVATE trajmicro_firmware_flags)
+  set_target_properties(trajmicro_kernels_lanes16 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
 endif()

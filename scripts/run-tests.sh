@@ -3,7 +3,10 @@
 # runs every test in each build flavour:
 #   release (g++ -O3), asan (ASan + UBSan), clang-release (clang++ -O3),
 #   release-v3 (g++ -O3 -march=x86-64-v3, the 8-lane AVX2 kernels; skipped on a CPU without AVX2),
-#   the full GoogleTest suite each;
+#   release-v4 (g++ -O3 -march=x86-64-v4, the 16-lane AVX-512 kernels; skipped on a CPU without
+#   AVX-512), the full GoogleTest suite each;
+#   lanes16 (the 16-lane kernel code compiled for AVX2: the target checks, so the digests prove
+#   the AVX-512 build's code paths on a machine without AVX-512);
 #   gcc-O0, clang-O0, gcc-O2, clang-O2: the target checks only (core, kernels and the
 #   bit-exactness digests; the debug preset, the whole suite at -O0, is for debugging, not here);
 #   aarch64, riscv64 (Linux cross g++ -O3, the suite under qemu-user), cortex-m4f, cortex-m7
@@ -28,6 +31,10 @@ for preset in "${presets[@]}"; do
   [[ "${cross_presets}" != *" ${preset} "* ]] || scripts/install-cross-deps.sh
   if [[ "${avx2_presets}" == *" ${preset} "* ]] && ! grep -qw avx2 /proc/cpuinfo; then
     echo "=== ${preset}: skipped, this CPU has no AVX2 ==="
+    continue
+  fi
+  if [[ "${avx512_presets}" == *" ${preset} "* ]] && ! has_x86_64_v4; then
+    echo "=== ${preset}: skipped, this CPU has no AVX-512 (its 16-lane code: the lanes16 preset) ==="
     continue
   fi
   echo "=== ${preset} ==="

@@ -166,7 +166,12 @@ namespace {
 // Whether every lane of a comparison result is true (all-ones): folded with shuffles on SIMD
 // targets (a lane-by-lane loop became eight extracts), lane by lane where a vector is scalars.
 inline bool all_lanes(VFi m) {
-#if defined(__AVX2__)
+#if defined(TRAJMICRO_16_LANES)
+  const VFi h = m & __builtin_shufflevector(m, m, 8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7);
+  const VFi a = h & __builtin_shufflevector(h, h, 4, 5, 6, 7, 0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3);
+  const VFi b = a & __builtin_shufflevector(a, a, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1);
+  return (b & __builtin_shufflevector(b, b, 1, 0, 3, 2, 1, 0, 3, 2, 1, 0, 3, 2, 1, 0, 3, 2))[0] != 0;
+#elif defined(__AVX2__)
   const VFi a = m & __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3);
   const VFi b = a & __builtin_shufflevector(a, a, 2, 3, 0, 1, 2, 3, 0, 1);
   return (b & __builtin_shufflevector(b, b, 1, 0, 3, 2, 1, 0, 3, 2))[0] != 0;
@@ -436,7 +441,7 @@ TRAJMICRO_EXP_INLINE VF erf_lanes(VF x) {
   const VFi piece = __builtin_convertvector((piece_x - constant<VF>(kErfPieceStart)) * constant<VF>(4.0f), VFi);
   const VF t = piece_x - (constant<VF>(kErfPieceStart) +
                           (__builtin_convertvector(piece, VF) + constant<VF>(0.5f)) * constant<VF>(kErfPieceWidth));
-#if defined(TRAJMICRO_AVX2_LANES)
+#if defined(TRAJMICRO_AVX2_LANES) && !defined(TRAJMICRO_16_LANES)
   // Each coefficient's 16 table entries are two 8-lane rows; vpermps picks a lane's piece from each
   // (by its low three bits) and the piece's high bit chooses between them.
   const VFi high = piece > 7;

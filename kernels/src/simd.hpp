@@ -2,9 +2,10 @@
 //
 // GCC/Clang vector extensions: element-wise IEEE operations, so a lane computes exactly what the
 // scalar code computes. V4 has 4 lanes (SSE2 on x86-64, NEON on Arm, plain scalar code where the
-// target has no float SIMD: Cortex-M4F/M7); VF is the widest vector the build enables: 8 lanes
-// when AVX2 is on (x86-64-v3 builds), else V4; VFi is the int vector of VF's width (comparison
-// results). Lane count never changes a result, only how many independent outputs run side by side.
+// target has no float SIMD: Cortex-M4F/M7); VF is the widest vector the build enables: 16 lanes
+// when AVX-512 is on (x86-64-v4 builds), 8 when AVX2 is (x86-64-v3), else V4; VFi is the int vector
+// of VF's width (comparison results). Lane count never changes a result, only how many independent
+// outputs run side by side.
 #pragma once
 
 #include "trajmicro/kernels/reference.hpp"
@@ -20,8 +21,20 @@
 #if defined(__AVX2__) && !defined(TRAJMICRO_SCALAR_BLOCKS)
 #define TRAJMICRO_AVX2_LANES 1
 #endif
+// 16 lanes: with AVX-512, or on any SIMD machine when the build asks for them
+// (-DTRAJMICRO_KERNEL_LANES=16, kernels/CMakeLists.txt: the compiler splits each vector operation in
+// two or four), which checks the 16-lane code's bits on a machine without AVX-512. Only vector
+// extensions, no AVX-512 intrinsic: both builds compile the same source.
+#if (defined(__AVX512F__) || (defined(TRAJMICRO_KERNEL_LANES) && TRAJMICRO_KERNEL_LANES == 16)) && \
+    defined(TRAJMICRO_FLOAT_SIMD)
+#define TRAJMICRO_16_LANES 1
+#endif
 // The instruction set the blocks are written for, the `__isa` of the variant names.
-#if defined(TRAJMICRO_AVX2_LANES)
+#if defined(TRAJMICRO_16_LANES) && defined(__AVX512F__)
+#define TRAJMICRO_VARIANT_ISA "avx512"
+#elif defined(TRAJMICRO_16_LANES)
+#define TRAJMICRO_VARIANT_ISA "lanes16"
+#elif defined(TRAJMICRO_AVX2_LANES)
 #define TRAJMICRO_VARIANT_ISA "avx2"
 #elif defined(TRAJMICRO_HELIUM)
 #define TRAJMICRO_VARIANT_ISA "helium"
@@ -38,8 +51,14 @@
 namespace trajmicro::kernels::simd {
 
 typedef float V4 __attribute__((vector_size(16)));
-#if defined(TRAJMICRO_AVX2_LANES)
+#if defined(TRAJMICRO_AVX2_LANES) || defined(TRAJMICRO_16_LANES)
 typedef float V8 __attribute__((vector_size(32)));
+#endif
+#if defined(TRAJMICRO_16_LANES)
+typedef float V16 __attribute__((vector_size(64)));
+typedef V16 VF;
+typedef int VFi __attribute__((vector_size(64)));
+#elif defined(TRAJMICRO_AVX2_LANES)
 typedef V8 VF;
 typedef int VFi __attribute__((vector_size(32)));
 #else
@@ -112,10 +131,16 @@ template <>
 inline V4 splat<V4>(float s) {
   return V4{s, s, s, s};
 }
-#if defined(TRAJMICRO_AVX2_LANES)
+#if defined(TRAJMICRO_AVX2_LANES) || defined(TRAJMICRO_16_LANES)
 template <>
 inline V8 splat<V8>(float s) {
   return V8{s, s, s, s, s, s, s, s};
+}
+#endif
+#if defined(TRAJMICRO_16_LANES)
+template <>
+inline V16 splat<V16>(float s) {
+  return V16{s, s, s, s, s, s, s, s, s, s, s, s, s, s, s, s};
 }
 #endif
 // Lane-wise mask ? a : b for a comparison result (all-ones or all-zero lanes): exact, bitwise.

@@ -350,14 +350,22 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
   const int plane = height * width;
   for (int r = 0; r < height; ++r) {
     int c0 = 0;
-    for (; c0 + 4 * kLanes <= width; c0 += 4 * kLanes) {
-      asymmetric_conv_block<VF, 4, 1>(x, height, width, r, c0, w31, w13, b13, slope, y);
+    if constexpr (4 * kLanes <= kMaxBlockColumns) {  // not with 16 lanes: 2 x 16 columns, then 16
+      for (; c0 + 4 * kLanes <= width; c0 += 4 * kLanes) {
+        asymmetric_conv_block<VF, 4, 1>(x, height, width, r, c0, w31, w13, b13, slope, y);
+      }
     }
     for (; c0 + 2 * kLanes <= width; c0 += 2 * kLanes) {
       asymmetric_conv_block<VF, 2, 2>(x, height, width, r, c0, w31, w13, b13, slope, y);
     }
     for (; c0 + kLanes <= width; c0 += kLanes)
       asymmetric_conv_block<VF, 1, 4>(x, height, width, r, c0, w31, w13, b13, slope, y);
+#if defined(TRAJMICRO_16_LANES)
+    if (c0 + 8 <= width) {
+      asymmetric_conv_block<V8, 1, 4>(x, height, width, r, c0, w31, w13, b13, slope, y);
+      c0 += 8;
+    }
+#endif
     if (kLanes > 4 && c0 + 4 <= width) {
       asymmetric_conv_block<V4, 1, 4>(x, height, width, r, c0, w31, w13, b13, slope, y);
       c0 += 4;

@@ -125,9 +125,13 @@ void linear_x16_vec(const float* x, int rows, int in, int x_row_stride, const fl
     return;
   }
   if (kNarrowPath && out < 16 && in <= kMaxNarrowIn) {
-    if (out <= kLanes) return linear_4xnarrow_vec<1>(x, rows, in, x_row_stride, w_io, b, out, y);
-    if (out <= 2 * kLanes) return linear_4xnarrow_vec<2>(x, rows, in, x_row_stride, w_io, b, out, y);
-    return linear_4xnarrow_vec<4>(x, rows, in, x_row_stride, w_io, b, out, y);  // 4 lanes, out 9..15
+    if constexpr (kLanes >= 16) {
+      return linear_4xnarrow_vec<1>(x, rows, in, x_row_stride, w_io, b, out, y);
+    } else {
+      if (out <= kLanes) return linear_4xnarrow_vec<1>(x, rows, in, x_row_stride, w_io, b, out, y);
+      if (out <= 2 * kLanes) return linear_4xnarrow_vec<2>(x, rows, in, x_row_stride, w_io, b, out, y);
+      return linear_4xnarrow_vec<4>(x, rows, in, x_row_stride, w_io, b, out, y);  // 4 lanes, out 9..15
+    }
   }
   for (int r = 0; r < rows; ++r) {
     float* __restrict acc = y + r * out;
