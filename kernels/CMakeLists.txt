@@ -58,11 +58,15 @@ if(TRAJMICRO_BUILD_TESTS AND NOT TRAJMICRO_BOARD)
   target_link_libraries(trajmicro_kernels_scalar_blocks PUBLIC trajmicro_kernels PRIVATE trajmicro_firmware_flags)
   set_target_properties(trajmicro_kernels_scalar_blocks PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
 
-  # The 16-lane (AVX-512) code paths likewise, as namespace lanes16, on any machine with float SIMD
-  # (tests/kernels/kernel_sweep_lanes16_test.cpp); the lanes16 preset checks their digests.
-  add_library(trajmicro_kernels_lanes16 STATIC ${fast_sources})
-  target_compile_definitions(trajmicro_kernels_lanes16 PRIVATE TRAJMICRO_KERNEL_LANES=16 TRAJMICRO_FAST_NAMESPACE=lanes16)
-  target_compile_options(trajmicro_kernels_lanes16 PRIVATE -Wno-psabi)
-  target_link_libraries(trajmicro_kernels_lanes16 PUBLIC trajmicro_kernels PRIVATE trajmicro_firmware_flags)
-  set_target_properties(trajmicro_kernels_lanes16 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+  # The 16-lane (AVX-512) code paths likewise, as namespace lanes16, on x86-64 (the one target with
+  # 16-lane builds; tests/kernels/kernel_sweep_lanes16_test.cpp); the lanes16 preset checks their
+  # digests.
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
+    add_library(trajmicro_kernels_lanes16 STATIC ${fast_sources})
+    target_compile_definitions(trajmicro_kernels_lanes16 PRIVATE TRAJMICRO_KERNEL_LANES=16
+                                                                 TRAJMICRO_FAST_NAMESPACE=lanes16)
+    target_compile_options(trajmicro_kernels_lanes16 PRIVATE -Wno-psabi)
+    target_link_libraries(trajmicro_kernels_lanes16 PUBLIC trajmicro_kernels PRIVATE trajmicro_firmware_flags)
+    set_target_properties(trajmicro_kernels_lanes16 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+  endif()
 endif()

@@ -7,6 +7,8 @@
 #   100 epochs x 24 rotations), lr halved at 200; about 45 s an epoch (5 h) on one core here.
 #   The matrix products run on OpenBLAS where libopenblas0-serial is installed (Debian's reference
 #   BLAS is about 4x slower here); the system BLAS that the goldens are made with is left as it is.
+# UNIEDGE_LR=0.005 scripts/train-uniedge.sh zara1 trains at another starting learning rate, into
+# checkpoints/uniedge_<split>_lr<rate> (ZARA1's run at 0.01 was unstable: docs/results.md).
 set -euo pipefail
 cd "$(dirname "$0")/../training"
 py=/usr/bin/python3
@@ -16,8 +18,9 @@ if [ -f "$openblas/libblas.so.3" ]; then export LD_LIBRARY_PATH="$openblas${LD_L
 mkdir -p checkpoints
 for split in "${@:-hotel univ zara1 zara2 eth}"; do
   for s in $split; do
-    echo "LD_LIBRARY_PATH=${LD_LIBRARY_PATH:-}" >> "checkpoints/uniedge_$s.log"
-    "$py" -m trajmicro_train.train_uniedge --data "$data/$s" --out "checkpoints/uniedge_$s" \
-        --epochs 400 --milestones 200 400 >> "checkpoints/uniedge_$s.log" 2>&1
+    run="uniedge_$s${UNIEDGE_LR:+_lr$UNIEDGE_LR}"
+    echo "LD_LIBRARY_PATH=${LD_LIBRARY_PATH:-}" >> "checkpoints/$run.log"
+    "$py" -m trajmicro_train.train_uniedge --data "$data/$s" --out "checkpoints/$run" \
+        --epochs 400 --milestones 200 400 --lr "${UNIEDGE_LR:-0.01}" >> "checkpoints/$run.log" 2>&1
   done
 done

@@ -17,7 +17,6 @@ add_executable(trajmicro_tests
   kernels/hodge_laguerre_test.cpp
   kernels/kernel_sweep_fast_test.cpp
   kernels/kernel_sweep_scalar_blocks_test.cpp
-  kernels/kernel_sweep_lanes16_test.cpp
   host/dataset_test.cpp
   host/benchmark_data_test.cpp
   host/evaluate_test.cpp
@@ -28,8 +27,12 @@ add_executable(trajmicro_tests
 get_property(family_tests GLOBAL PROPERTY TRAJMICRO_FAMILY_TESTS_SOURCES)
 target_sources(trajmicro_tests PRIVATE ${family_tests})
 target_include_directories(trajmicro_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(trajmicro_tests PRIVATE trajmicro_host trajmicro_models_host trajmicro_kernels_scalar_blocks
-                                              trajmicro_kernels_lanes16 GTest::gtest GTest::gtest_main)
+target_link_libraries(trajmicro_tests PRIVATE trajmicro_host trajmicro_models_host trajmicro_kernels_scalar_blocks GTest::gtest
+                                              GTest::gtest_main)
+if(TARGET trajmicro_kernels_lanes16)  # x86-64 (kernels/CMakeLists.txt)
+  target_sources(trajmicro_tests PRIVATE kernels/kernel_sweep_lanes16_test.cpp)
+  target_link_libraries(trajmicro_tests PRIVATE trajmicro_kernels_lanes16)
+endif()
 target_compile_features(trajmicro_tests PRIVATE cxx_std_20)
 target_compile_definitions(trajmicro_tests PRIVATE TRAJMICRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The headers most test files include, parsed once per build rather than once per file.

@@ -8,15 +8,12 @@
 #define SWEEP_SUITE KernelSweepLanes16
 #include "kernel_sweep.inc"
 
-// The 16-lane paths name themselves (lanes16, or avx512 where the build machine has AVX-512); a
-// target without float SIMD has no vector paths, so there it is the scalar build.
+// The 16-lane paths name themselves: avx512 in an AVX-512 build, lanes16 in a narrower one (x86-64
+// only: kernels/CMakeLists.txt).
 TEST(KernelSweepLanes16, VariantName) {
-  const std::string name = trajmicro::kernels::lanes16::variant_name();
 #if defined(__AVX512F__)
-  EXPECT_EQ(name, "lanes16__avx512");
-#elif defined(__SSE2__) || defined(__ARM_NEON)
-  EXPECT_EQ(name, "lanes16__lanes16");
+  EXPECT_STREQ(trajmicro::kernels::lanes16::variant_name(), "lanes16__avx512");
 #else
-  EXPECT_EQ(name.rfind("lanes16__", 0), 0u) << name;
+  EXPECT_STREQ(trajmicro::kernels::lanes16::variant_name(), "lanes16__lanes16");
 #endif
 }
