@@ -6,6 +6,9 @@
 #include <cstdint>
 
 #include "simd.hpp"
+#if defined(TRAJMICRO_HELIUM)
+#include "helium/helium.hpp"
+#endif
 
 namespace trajmicro::det {
 namespace {
@@ -203,7 +206,7 @@ inline void exp_vector(const float* x, float* y, int i) {
 
 }  // namespace
 
-#if !defined(TRAJMICRO_FLOAT_SIMD)
+#if !defined(TRAJMICRO_FLOAT_SIMD) && !defined(TRAJMICRO_HELIUM)
 namespace {
 // exp's common path for x in [-87, 88] (k in [-126, 127]: exp's last return), without its special
 // cases: the operations of exp, in its order, so the same bits.
@@ -220,7 +223,11 @@ inline float exp_in_normal_range(float x) {
 // With SIMD two vectors per round where both are in range (two independent polynomial chains),
 // then one at a time. Without (Cortex-M), value by value: a 4-lane vector there is four scalars,
 // and its range test and rounding select would move every lane through the integer registers.
+// With Helium (Cortex-M55) four lanes of Helium code, each block checked for a flush (helium/exp.cpp).
 void exp_n(const float* x, float* y, int count) {
+#if defined(TRAJMICRO_HELIUM)
+  kernels::helium::exp_n(x, y, count);  // four lanes, each block checked for a flush
+#else
   int i = 0;
 #if !defined(TRAJMICRO_FLOAT_SIMD)
   for (; i < count; ++i) {
@@ -244,6 +251,7 @@ void exp_n(const float* x, float* y, int count) {
 #endif
   for (; i + kLanes <= count; i += kLanes) exp_vector(x, y, i);
   for (; i < count; ++i) y[i] = exp(x[i]);
+#endif
 }
 
 float expm1(float x) {

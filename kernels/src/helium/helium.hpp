@@ -7,7 +7,8 @@
 // input and UFC for a result. So every function here clears those two flags, computes, and
 // returns false if either is set afterwards (or if it does not take the shape): the fast kernel
 // that called it then computes the same call with its scalar code, from inputs no Helium function
-// writes. A true return means every output has the reference's bits.
+// writes. A true return means every output has the reference's bits. exp_n, which runs in place,
+// checks each block of four before storing it and recomputes a flushed block itself.
 //
 // Only these files are compiled with Helium's float instructions (kernels/CMakeLists.txt); they
 // include no header with inline float code, so no shared inline function is ever emitted with
@@ -60,5 +61,8 @@ bool conv3x3_prelu(const float* x, int in_channels, int height, int width, const
 // fast::asymmetric_conv's; takes channels == kMaskChannels, width % 4 == 0, width <= kMaxRowLength.
 bool asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
                      const float* b13, float slope, float* y);
+// det::exp_n's contract (x == y allowed), always complete: each block of four is checked on its own
+// and stored only when exact, any other block goes value by value through det::exp (exp.cpp).
+void exp_n(const float* x, float* y, int count);
 
 }  // namespace trajmicro::kernels::helium
