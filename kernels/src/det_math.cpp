@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "exp_constants.hpp"
 #include "simd.hpp"
 #if defined(TRAJMICRO_HELIUM)
 #include "helium/helium.hpp"
@@ -36,10 +37,9 @@ float round_small(float v) {
   return (v + shifter) - shifter;
 }
 
-// Cody-Waite split of ln 2: kLn2Hi has 15 significant bits, so k * kLn2Hi is exact for |k| < 2^9.
-constexpr float kLn2Hi = 0.693145751953125f;      // 0x3f317200
-constexpr float kLn2Lo = 1.428606765330187e-06f;  // ln 2 - kLn2Hi
-constexpr float kLog2e = 1.44269502162933349609375f;
+using exp_constants::kLn2Hi;  // Cody-Waite split of ln 2 (exp_constants.hpp)
+using exp_constants::kLn2Lo;
+using exp_constants::kLog2e;
 constexpr float kSqrt2 = 1.41421353816986083984375f;  // sqrt(2) rounded down: log's halving threshold
 constexpr float kFltMin = 1.17549435e-38f;            // the least normal float
 constexpr float kFltMax = 3.40282347e38f;
@@ -78,18 +78,13 @@ TRAJMICRO_EXP_INLINE float times_plus<float>(float p, float r, float c) {
   return kernels::simd::add_product(c, p, r);
 }
 
-// e^r for |r| <= ln2/2 + small: Taylor to degree 7 (truncation < 6e-9 relative). One source for
-// the scalar and the vector exp, so both evaluate the same operations in the same order.
+// e^r for |r| <= ln2/2 + small: Taylor to degree 7 (exp_constants.hpp). One source for the scalar
+// and the vector exp, so both evaluate the same operations in the same order.
 template <typename T>
 TRAJMICRO_EXP_INLINE T exp_reduced(T r) {
-  T p = constant<T>(1.0f / 5040.0f);
-  p = times_plus(p, r, 1.0f / 720.0f);
-  p = times_plus(p, r, 1.0f / 120.0f);
-  p = times_plus(p, r, 1.0f / 24.0f);
-  p = times_plus(p, r, 1.0f / 6.0f);
-  p = times_plus(p, r, 0.5f);
-  p = times_plus(p, r, 1.0f);
-  p = times_plus(p, r, 1.0f);
+  using exp_constants::kTaylor;
+  T p = constant<T>(kTaylor[0]);
+  for (int k = 1; k < exp_constants::kTaylorTerms; ++k) p = times_plus(p, r, kTaylor[k]);
   return p;
 }
 

@@ -14,17 +14,16 @@
 // disabled too (docs/results.md).
 #include <arm_mve.h>
 
+#include "../exp_constants.hpp"
 #include "helium.hpp"
 #include "trajmicro/kernels/det_math.hpp"
 
 namespace trajmicro::kernels::helium {
 namespace {
 
-// det_math.cpp's constants, repeated (that file is not compiled for Helium; the det_math and
-// fast_kernels digests catch a drift).
-constexpr float kLog2e = 1.44269502162933349609375f;
-constexpr float kLn2Hi = 0.693145751953125f;      // 0x3f317200
-constexpr float kLn2Lo = 1.428606765330187e-06f;  // ln 2 - kLn2Hi
+using det::exp_constants::kLn2Hi;
+using det::exp_constants::kLn2Lo;
+using det::exp_constants::kLog2e;
 
 // FPSCR once the block's result and range test exist: they are the asm's inputs, so the compiler
 // cannot move their instructions after the read. The "memory" clobber keeps the next block's load,
@@ -44,14 +43,9 @@ float32x4_t exp_normal_range(float32x4_t x) {
   const int32x4_t k = vcvtq_s32_f32(vaddq_f32(kf, rounding));
   const float32x4_t kk = vcvtq_f32_s32(k);
   const float32x4_t r = vsubq_f32(vsubq_f32(x, vmulq_n_f32(kk, kLn2Hi)), vmulq_n_f32(kk, kLn2Lo));
-  float32x4_t p = vdupq_n_f32(1.0f / 5040.0f);
-  p = times_plus(p, r, 1.0f / 720.0f);
-  p = times_plus(p, r, 1.0f / 120.0f);
-  p = times_plus(p, r, 1.0f / 24.0f);
-  p = times_plus(p, r, 1.0f / 6.0f);
-  p = times_plus(p, r, 0.5f);
-  p = times_plus(p, r, 1.0f);
-  p = times_plus(p, r, 1.0f);
+  using det::exp_constants::kTaylor;
+  float32x4_t p = vdupq_n_f32(kTaylor[0]);
+  for (int t = 1; t < det::exp_constants::kTaylorTerms; ++t) p = times_plus(p, r, kTaylor[t]);
   const float32x4_t scale = vreinterpretq_f32_s32(vshlq_n_s32(vaddq_n_s32(k, 127), 23));
   return vmulq_f32(p, scale);
 }
