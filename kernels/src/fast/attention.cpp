@@ -3,6 +3,9 @@
 #include "trajmicro/kernels/fast.hpp"
 
 #include "../simd.hpp"
+#if defined(TRAJMICRO_HELIUM)
+#include "../helium/helium.hpp"
+#endif
 
 namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE {
 
@@ -67,10 +70,27 @@ void attention_scores(const float* q, const float* k, int len, int heads, int he
       for (int jj = 0; jj < nj; ++jj) {
         for (int c = 0; c < head_dim; ++c) kt[c * kBlock + jj] = k[(j0 + jj) * width + h * head_dim + c];
       }
+#if defined(TRAJMICRO_HELIUM)
+      // Keys past the last are zeros, not a previous block's (never stored; a stale subnormal there
+      // would only send the query to the scalar code below).
+      const int block_keys = nj <= 8 ? 8 : kBlock;
+      for (int jj = nj; jj < block_keys; ++jj) {
+        for (int c = 0; c < head_dim; ++c) kt[c * kBlock + jj] = 0.0f;
+      }
+#endif
       for (int i = 0; i < len; ++i) {
-        float lo[8] = {}, hi[8] = {};  // keys 0-7 and 8-15 of the block (two arrays stay in registers)
         const float* qi = q + i * width + h * head_dim;
-        if (nj <= 8) {  // a short block (the temporal attention's 8 steps): its first half only
+        float* row = scores + (h * len + i) * len + j0;
+        float acc[kBlock];
+#if defined(TRAJMICRO_HELIUM)
+        static_assert(helium::kKeyBlock == kBlock, "helium.hpp's copy");
+        if (helium::key_block_dots(kt, head_dim, qi, block_keys, acc)) {
+          for (int jj = 0; jj < nj; ++jj) row[jj] = acc[jj] / scale;
+          continue;
+        }
+#endif
+        float lo[8] = {}, hi[8] = {};  // keys 0-7 and 8-15 of the block (two arrays stay in registers)
+        if (nj <= 8) {                 // a short block (the temporal attention's 8 steps): its first half only
           for (int c = 0; c < head_dim; ++c) {
             const float qv = qi[c];
             float keys[8];
@@ -87,9 +107,7 @@ void attention_scores(const float* q, const float* k, int len, int heads, int he
             for (int jj = 0; jj < 8; ++jj) hi[jj] = add_product(hi[jj], qv, keys[jj]);
           }
         }
-        float acc[kBlock];
         for (int jj = 0; jj < 8; ++jj) acc[jj] = lo[jj], acc[8 + jj] = hi[jj];
-        float* row = scores + (h * len + i) * len + j0;
         for (int jj = 0; jj < nj; ++jj) row[jj] = acc[jj] / scale;
       }
     }

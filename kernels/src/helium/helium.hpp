@@ -52,6 +52,7 @@ inline constexpr int kTcnWidth = 16;
 inline constexpr int kMaxPaddedRows = 64;
 inline constexpr int kMaskChannels = 4;
 inline constexpr int kMaxRowLength = 256;
+inline constexpr int kKeyBlock = 16;  // kAttentionKeyBlock
 
 // fast::linear's contract (fast.hpp); takes out % 4 == 0.
 bool linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y);
@@ -61,6 +62,9 @@ bool conv3x3_prelu(const float* x, int in_channels, int height, int width, const
 // fast::asymmetric_conv's; takes channels == kMaskChannels, width % 4 == 0, width <= kMaxRowLength.
 bool asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
                      const float* b13, float slope, float* y);
+// The dot products of attention_scores' scalar-target path for one query: out[j] = sum over c < head_dim
+// of q[c] * kt[c * kKeyBlock + j] for j < keys; takes keys 8 or kKeyBlock.
+bool key_block_dots(const float* kt, int head_dim, const float* q, int keys, float* out);
 // det::exp_n's contract (x == y allowed), always complete: each block of four is checked on its own
 // and stored only when exact, any other block goes value by value through det::exp (exp.cpp).
 void exp_n(const float* x, float* y, int count);
