@@ -53,6 +53,84 @@ void asymmetric_conv_block(const float* __restrict x, const float (*__restrict p
   }
 }
 
+// What every block of one conv3x3_prelu call shares.
+struct Conv3x3Rows {
+  const float* padded;  // [in_channels * height][kTcnWidth + 2], each row between two zeros
+  const float* x;
+  int in_channels;
+  int height;
+  const float* b;
+  float slope;
+  bool residual;
+  float* y;
+};
+
+// One tap for 2 output channels x 8 columns: the input vectors at kRowOffset floats from the block's
+// centre row, the two channels' weights at kWeightOffset. Written as inline assembly because
+// GCC 12 spills this block when it allocates it itself: with the taps unrolled it hoisted their
+// loads and products past Helium's eight Q registers (80 stack accesses per 9 taps in the
+// intrinsic version, 0.58 instructions per FLOP). VMUL by a core register, then VADD: the product
+// rounded, then the sum, as in the reference.
+template <int kRowOffset, int kWeightOffset>
+inline void conv3x3_tap(const float* centre, const float* w0, const float* w1, float32x4_t& a00, float32x4_t& a01,
+                        float32x4_t& a10, float32x4_t& a11) {
+  float32x4_t x, p0, p1;
+  float s0, s1;
+  __asm__(
+      "ldr %[s0], [%[w0], %[ow]]\n\t"
+      "ldr %[s1], [%[w1], %[ow]]\n\t"
+      "vldrw.u32 %q[x], [%[centre], %[ox0]]\n\t"
+      "vmul.f32 %q[p0], %q[x], %[s0]\n\t"
+      "vmul.f32 %q[p1], %q[x], %[s1]\n\t"
+      "vadd.f32 %q[a00], %q[a00], %q[p0]\n\t"
+      "vadd.f32 %q[a10], %q[a10], %q[p1]\n\t"
+      "vldrw.u32 %q[x], [%[centre], %[ox1]]\n\t"
+      "vmul.f32 %q[p0], %q[x], %[s0]\n\t"
+      "vmul.f32 %q[p1], %q[x], %[s1]\n\t"
+      "vadd.f32 %q[a01], %q[a01], %q[p0]\n\t"
+      "vadd.f32 %q[a11], %q[a11], %q[p1]"
+      : [a00] "+w"(a00), [a01] "+w"(a01), [a10] "+w"(a10), [a11] "+w"(a11), [x] "=&w"(x), [p0] "=&w"(p0),
+        [p1] "=&w"(p1), [s0] "=&r"(s0), [s1] "=&r"(s1)
+      : [centre] "r"(centre), [w0] "r"(w0), [w1] "r"(w1), [ox0] "n"(kRowOffset * 4), [ox1] "n"((kRowOffset + 4) * 4),
+        [ow] "n"(kWeightOffset * 4)
+      : "memory");
+}
+
+// Kernel row kKr's three taps (kc ascending).
+template <int kKr>
+inline void conv3x3_kernel_row(const float* centre, const float* w0, const float* w1, float32x4_t& a00,
+                               float32x4_t& a01, float32x4_t& a10, float32x4_t& a11) {
+  constexpr int kStride = kTcnWidth + 2;
+  conv3x3_tap<(kKr - 1) * kStride, kKr * 3>(centre, w0, w1, a00, a01, a10, a11);
+  conv3x3_tap<(kKr - 1) * kStride + 1, kKr * 3 + 1>(centre, w0, w1, a00, a01, a10, a11);
+  conv3x3_tap<(kKr - 1) * kStride + 2, kKr * 3 + 2>(centre, w0, w1, a00, a01, a10, a11);
+}
+
+// 2 output channels (count of them stored) x 8 columns at (r, c0), kernel rows kKrFirst..kKrEnd - 1
+// (the others lie outside the image): sums over (ci, kr, kc), then bias, PReLU and the residual.
+template <int kKrFirst, int kKrEnd>
+void conv3x3_block(const Conv3x3Rows& s, int co, int count, int r, int c0, const float* w0, const float* w1) {
+  static_assert(kKrFirst >= 0 && kKrFirst <= 1 && kKrEnd >= 2 && kKrEnd <= 3, "the rows a block can skip");
+  constexpr int kStride = kTcnWidth + 2;
+  float32x4_t a00 = vdupq_n_f32(0.0f), a01 = a00, a10 = a00, a11 = a00;
+  const float* centre = s.padded + r * kStride + c0;  // channel 0's row r, column c0 - 1
+  const int channel_step = s.height * kStride;
+  for (int ci = 0; ci < s.in_channels; ++ci, centre += channel_step, w0 += 9, w1 += 9) {
+    if constexpr (kKrFirst == 0) conv3x3_kernel_row<0>(centre, w0, w1, a00, a01, a10, a11);
+    conv3x3_kernel_row<1>(centre, w0, w1, a00, a01, a10, a11);
+    if constexpr (kKrEnd == 3) conv3x3_kernel_row<2>(centre, w0, w1, a00, a01, a10, a11);
+  }
+  const int plane = s.height * kTcnWidth;
+  const float32x4_t sums[2][2] = {{a00, a01}, {a10, a11}};
+  for (int k = 0; k < count; ++k) {
+    const int at = (co + k) * plane + r * kTcnWidth + c0;
+    for (int j = 0; j < 2; ++j) {
+      float32x4_t v = prelu4(vaddq_n_f32(sums[k][j], s.b[co + k]), s.slope);
+      if (s.residual) v = vaddq_f32(v, vld1q_f32(s.x + at + 4 * j));
+      vst1q_f32(s.y + at + 4 * j, v);
+    }
+  }
+}
 }  // namespace
 
 bool asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
@@ -77,48 +155,27 @@ bool asymmetric_conv(const float* x, int channels, int height, int width, const 
 bool conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
                    int out_channels, float slope, bool residual, float* y) {
   constexpr int kW = kTcnWidth;
-  if (width != kW || in_channels * height > kMaxPaddedRows) return false;
+  if (width != kW || height < 2 || in_channels * height > kMaxPaddedRows) return false;
   const FlushCheck check;
   float padded[kMaxPaddedRows][kW + 2];
   for (int row = 0; row < in_channels * height; ++row) {
     padded[row][0] = 0.0f;
-    std::memcpy(&padded[row][1], x + row * kW, kW * sizeof(float));
+    for (int c = 0; c < kW; c += 4) vst1q_f32(&padded[row][1 + c], vld1q_f32(x + row * kW + c));
     padded[row][kW + 1] = 0.0f;
   }
-  const int plane = height * kW;
+  const Conv3x3Rows rows{&padded[0][0], x, in_channels, height, b, slope, residual, y};
   for (int co = 0; co < out_channels; co += 2) {
     const int count = out_channels - co < 2 ? 1 : 2;
     const float* w0 = w + co * in_channels * 9;
     const float* w1 = w + (co + count - 1) * in_channels * 9;  // repeats the last channel when alone
     for (int r = 0; r < height; ++r) {
-      const int kr_first = r == 0 ? 1 : 0;
-      const int kr_end = r == height - 1 ? 2 : 3;
       for (int c0 = 0; c0 < kW; c0 += 8) {
-        float32x4_t a00 = vdupq_n_f32(0.0f), a01 = a00, a10 = a00, a11 = a00;
-        for (int ci = 0; ci < in_channels; ++ci) {
-          for (int kr = kr_first; kr < kr_end; ++kr) {
-            const float* row = &padded[ci * height + r + kr - 1][c0];
-            const float* t0 = w0 + (ci * 3 + kr) * 3;
-            const float* t1 = w1 + (ci * 3 + kr) * 3;
-            for (int kc = 0; kc < 3; ++kc) {
-              const float32x4_t xa = vld1q_f32(row + kc);
-              const float32x4_t xb = vld1q_f32(row + kc + 4);
-              const float s0 = t0[kc], s1 = t1[kc];
-              a00 = vaddq_f32(a00, vmulq_n_f32(xa, s0));
-              a01 = vaddq_f32(a01, vmulq_n_f32(xb, s0));
-              a10 = vaddq_f32(a10, vmulq_n_f32(xa, s1));
-              a11 = vaddq_f32(a11, vmulq_n_f32(xb, s1));
-            }
-          }
-        }
-        const float32x4_t sums[2][2] = {{a00, a01}, {a10, a11}};
-        for (int k = 0; k < count; ++k) {
-          const int at = (co + k) * plane + r * kW + c0;
-          for (int j = 0; j < 2; ++j) {
-            float32x4_t v = prelu4(vaddq_n_f32(sums[k][j], b[co + k]), slope);
-            if (residual) v = vaddq_f32(v, vld1q_f32(x + at + 4 * j));
-            vst1q_f32(y + at + 4 * j, v);
-          }
+        if (r == 0) {
+          conv3x3_block<1, 3>(rows, co, count, r, c0, w0, w1);
+        } else if (r == height - 1) {
+          conv3x3_block<0, 2>(rows, co, count, r, c0, w0, w1);
+        } else {
+          conv3x3_block<0, 3>(rows, co, count, r, c0, w0, w1);
         }
       }
     }
