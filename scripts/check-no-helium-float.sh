@@ -11,7 +11,8 @@ objdump=$1 binary=$2
 "${objdump}" -d -C "${binary}" | awk -v binary="${binary}" '
   /^[0-9a-f]+ <.*>:$/ { fn = substr($0, index($0, "<") + 1); fn = substr(fn, 1, length(fn) - 2); next }
   /\tv[a-z0-9]*(\.[a-z0-9]+)*\.f(16|32)(\.[a-z0-9]+)*\t.*q[0-7]/ {
-    if (index(fn, "trajmicro::kernels::helium::") == 1) { inside++ }
+    # The demangled name of a template function starts with its return type.
+    if (fn ~ /^([A-Za-z0-9_:]+[ *&]+)?trajmicro::kernels::helium::/) { inside++ }
     else { outside++; if (outside <= 3) first = first "  " fn ": " $0 "\n" }
   }
   END {

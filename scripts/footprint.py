@@ -7,7 +7,7 @@ the model's C entry points), everything else (startup, C library, printf).
 RAM: the arena (footprint_workspace), other static data (.data + .bss besides the arena: the
 prediction, the scene, C library state). Stack: the high-water mark the image measures on the
 board (painted at reset), and the .su frames of forward_into -> run_forward -> deepest kernel ->
-deepest Helium kernel (Cortex-M55) -> deepest deterministic-math function, a static estimate of
+deepest Helium kernel (Cortex-M55) -> its deepest helper -> deepest deterministic-math function, a static estimate of
 the same chain.
 
 With --expected, fails (exit 1) if a number exceeds its committed value by more than --tolerance
@@ -25,6 +25,8 @@ import sys
 
 FLASH_SECTIONS = (".vectors", ".text", ".ARM.extab", ".ARM.exidx", ".preinit_array", ".init_array", ".fini_array", ".data")
 RAM_SECTIONS = (".data", ".bss")
+# A demangled function of the trajmicro namespaces; a template's name starts with its return type.
+TRAJMICRO_FUNCTION = r"^(?:[\w:]+[ *&]+)?trajmicro::"
 
 
 def run(cmd):
@@ -68,9 +70,11 @@ def static_stack(frames):
     def largest(pattern):
         hits = [v for k, v in frames.items() if re.search(pattern, k)]
         return max(hits) if hits else 0
-    # A fast kernel may call its Helium version first (Cortex-M55; 0 elsewhere).
+    # A fast kernel may call its Helium version first (Cortex-M55; 0 elsewhere), which may call one of
+    # its file's own helpers.
     return (largest(r"forward_into") + largest(r"run_forward") + largest(r"kernels::(fast|ref)::") +
-            largest(r"kernels::helium::") + largest(r"\bdet::"))
+            largest(r"kernels::helium::(?!\{anonymous\})") + largest(r"kernels::helium::\{anonymous\}::") +
+            largest(r"\bdet::"))
 
 
 def main():
@@ -94,7 +98,7 @@ def main():
     # (Weights and tables count as text symbols too: the linker script puts .rodata in .text.)
     code = sum(size for name, kind, size in syms
                if kind in "tTW" and not re.search(weight_symbol, name) and not re.search(goal_symbol, name) and
-               (name.startswith("trajmicro::") or re.match(r"^\w+_(predict|sample)$", name)))
+               (re.match(TRAJMICRO_FUNCTION, name) or re.match(r"^\w+_(predict|sample)$", name)))
     arena = sum(size for name, _, size in syms if name == "footprint_workspace")
     static_ram = sum(sections.get(s, 0) for s in RAM_SECTIONS)
 

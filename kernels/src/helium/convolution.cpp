@@ -10,8 +10,6 @@
 //    accumulators; then prelu((c13 + b) + c31) + x.
 #include <arm_mve.h>
 
-#include <cstring>
-
 #include "helium.hpp"
 
 namespace trajmicro::kernels::helium {
@@ -21,35 +19,94 @@ inline float32x4_t prelu4(float32x4_t v, float slope) {
   return vpselq_f32(v, vmulq_n_f32(v, slope), vcmpgtq_n_f32(v, 0.0f));
 }
 
-// 4 columns of the 4 channels' sums: the 1x3 taps from the zero-bordered rows of row r (their
-// column c0 - 1 first), then the 3x1 taps from rows r - 1 .. r + 1 of x, skipping those outside.
-void asymmetric_conv_block(const float* __restrict x, const float (*__restrict padded)[kMaxRowLength + 2], int height,
-                           int width, int r, int c0, const float* __restrict w31, const float* __restrict w13,
-                           const float* __restrict b13, float slope, float* __restrict y) {
-  constexpr int kC = kMaskChannels;
-  const int plane = height * width;
-  float32x4_t h[kC];
-  for (int co = 0; co < kC; ++co) h[co] = vdupq_n_f32(0.0f);
-  for (int ci = 0; ci < kC; ++ci) {
-    for (int kc = 0; kc < 3; ++kc) {
-      const float32x4_t across = vld1q_f32(&padded[ci][c0 + kc]);
-      for (int co = 0; co < kC; ++co) h[co] = vaddq_f32(h[co], vmulq_n_f32(across, w13[(co * kC + ci) * 3 + kc]));
+// The asymmetric convolution's weights with the 4 output channels side by side, one tap after
+// another: table[tap * 4 + co] = w[co * 12 + tap] for tap = ci * 3 + k, so that one tap's four
+// weights are two LDRDs. One gather load per tap (loads do not flush).
+void four_channel_table(const float* __restrict w, float* __restrict table) {
+  static_assert(kMaskChannels == 4, "one vector per tap");
+  constexpr int kTaps = kMaskChannels * 3;
+  const uint32x4_t channel_offsets = vmulq_n_u32(vidupq_n_u32(0u, 1), static_cast<std::uint32_t>(kTaps));
+  for (int tap = 0; tap < kTaps; ++tap)
+    vst1q_f32(table + tap * 4, vldrwq_gather_shifted_offset_f32(w + tap, channel_offsets));
+}
+
+// a0..a3 += x times each of the next four weights of the table, which moves on by them (4 output
+// channels x 4 columns, one tap). Inline assembly for the reason conv3x3_tap gives; VMUL by a core
+// register, then VADD.
+inline void four_channel_products(float32x4_t x, const float*& table, float32x4_t& a0, float32x4_t& a1, float32x4_t& a2,
+                                  float32x4_t& a3) {
+  float32x4_t p0, p1;
+  float s0, s1, s2, s3;
+  __asm__ volatile(
+      "ldrd %[s0], %[s1], [%[table]], #8\n\t"
+      "ldrd %[s2], %[s3], [%[table]], #8\n\t"
+      "vmul.f32 %q[p0], %q[x], %[s0]\n\t"
+      "vmul.f32 %q[p1], %q[x], %[s1]\n\t"
+      "vadd.f32 %q[a0], %q[a0], %q[p0]\n\t"
+      "vadd.f32 %q[a1], %q[a1], %q[p1]\n\t"
+      "vmul.f32 %q[p0], %q[x], %[s2]\n\t"
+      "vmul.f32 %q[p1], %q[x], %[s3]\n\t"
+      "vadd.f32 %q[a2], %q[a2], %q[p0]\n\t"
+      "vadd.f32 %q[a3], %q[a3], %q[p1]"
+      : [a0] "+w"(a0), [a1] "+w"(a1), [a2] "+w"(a2), [a3] "+w"(a3), [p0] "=&w"(p0), [p1] "=&w"(p1), [s0] "=&r"(s0),
+        [s1] "=&r"(s1), [s2] "=&r"(s2), [s3] "=&r"(s3), [table] "+r"(table)
+      : [x] "w"(x)
+      : "memory");
+}
+
+// p += bytes where GCC cannot see it: otherwise it derives every tap's address up front as its own
+// induction variable and spills them.
+inline void advance(const float*& p, int bytes) {
+  __asm__ volatile("add %[p], %[p], %[b]" : [p] "+r"(p) : [b] "rI"(bytes));
+}
+
+// Row r of the 4 channels, 4 columns at a time (c0): the 1x3 sums over (ci, kc) from the
+// zero-bordered rows of row r, plus the bias, set aside; the 3x1 sums over (ci, kr) from x, kernel
+// rows kKrFirst..kKrEnd - 1 (the others lie outside the image); then prelu((c13 + b) + c31) + x.
+// Eight accumulators would leave no Q register for the input, so the 1x3 sums wait in memory. One
+// function per border case, so that the 3x1 taps unroll without tests.
+template <int kKrFirst, int kKrEnd>
+__attribute__((noinline)) void asymmetric_conv_row(const float* __restrict x,
+                                                   const float (*__restrict padded)[kMaxRowLength + 2], int plane,
+                                                   int width, int r, const float* __restrict table31,
+                                                   const float* __restrict table13, const float* __restrict b13,
+                                                   float slope, float* __restrict y) {
+  constexpr int kTapBytes = kMaskChannels * 4;  // one tap's weights in a table
+  const int near = width * 4;
+  const int far = (plane - (kKrEnd - kKrFirst - 1) * width) * 4;
+  for (int c0 = 0; c0 < width; c0 += 4) {
+    float32x4_t a0 = vdupq_n_f32(0.0f), a1 = a0, a2 = a0, a3 = a0;
+    const float* table = table13;
+    const float* row = &padded[0][c0];
+    for (int ci = 0; ci < kMaskChannels; ++ci) {
+      four_channel_products(vld1q_f32(row), table, a0, a1, a2, a3);
+      four_channel_products(vld1q_f32(row + 1), table, a0, a1, a2, a3);
+      four_channel_products(vld1q_f32(row + 2), table, a0, a1, a2, a3);
+      advance(row, (kMaxRowLength + 2) * 4);
     }
-  }
-  float32x4_t v[kC];
-  for (int co = 0; co < kC; ++co) v[co] = vdupq_n_f32(0.0f);
-  for (int ci = 0; ci < kC; ++ci) {
-    for (int kr = 0; kr < 3; ++kr) {
-      const int rr = r + kr - 1;
-      if (rr < 0 || rr >= height) continue;
-      const float32x4_t down = vld1q_f32(x + ci * plane + rr * width + c0);
-      for (int co = 0; co < kC; ++co) v[co] = vaddq_f32(v[co], vmulq_n_f32(down, w31[(co * kC + ci) * 3 + kr]));
+    float across[kMaskChannels][4];
+    vst1q_f32(across[0], vaddq_n_f32(a0, b13[0]));
+    vst1q_f32(across[1], vaddq_n_f32(a1, b13[1]));
+    vst1q_f32(across[2], vaddq_n_f32(a2, b13[2]));
+    vst1q_f32(across[3], vaddq_n_f32(a3, b13[3]));
+    a0 = vdupq_n_f32(0.0f), a1 = a0, a2 = a0, a3 = a0;
+    table = table31;
+    const float* at = x + (r + kKrFirst - 1) * width + c0;
+    for (int ci = 0; ci < kMaskChannels; ++ci) {
+      if constexpr (kKrFirst > 0) advance(table, kKrFirst * kTapBytes);
+      for (int kr = kKrFirst; kr < kKrEnd; ++kr) {
+        const float32x4_t down = vld1q_f32(at);
+        advance(at, kr + 1 < kKrEnd ? near : far);
+        four_channel_products(down, table, a0, a1, a2, a3);
+      }
+      if constexpr (kKrEnd < 3) advance(table, (3 - kKrEnd) * kTapBytes);
     }
-  }
-  for (int co = 0; co < kC; ++co) {
-    const int at = co * plane + r * width + c0;
-    const float32x4_t sum = vaddq_f32(vaddq_n_f32(h[co], b13[co]), v[co]);
-    vst1q_f32(y + at, vaddq_f32(prelu4(sum, slope), vld1q_f32(x + at)));
+    const float32x4_t down[kMaskChannels] = {a0, a1, a2, a3};
+    for (int co = 0; co < kMaskChannels; ++co) {
+      const int at_out = co * plane + r * width + c0;
+      const float32x4_t sum = vaddq_f32(vld1q_f32(across[co]), down[co]);
+      vst1q_f32(y + at_out, vaddq_f32(prelu4(sum, slope), vld1q_f32(x + at_out)));
+    }
   }
 }
 
@@ -136,18 +193,26 @@ void conv3x3_block(const Conv3x3Rows& s, int co, int count, int r, int c0, const
 bool asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
                      const float* b13, float slope, float* y) {
   constexpr int kC = kMaskChannels;
-  if (channels != kC || width % 4 != 0 || width > kMaxRowLength) return false;
+  if (channels != kC || height < 2 || width % 4 != 0 || width > kMaxRowLength) return false;
   const FlushCheck check;
   const int plane = height * width;
+  float table31[kC * 3 * kC], table13[kC * 3 * kC];
+  four_channel_table(w31, table31);
+  four_channel_table(w13, table13);
   float padded[kC][kMaxRowLength + 2];
   for (int r = 0; r < height; ++r) {
     for (int ci = 0; ci < kC; ++ci) {
       padded[ci][0] = 0.0f;
-      std::memcpy(&padded[ci][1], x + ci * plane + r * width, static_cast<unsigned>(width) * sizeof(float));
+      for (int c = 0; c < width; c += 4) vst1q_f32(&padded[ci][1 + c], vld1q_f32(x + ci * plane + r * width + c));
       padded[ci][width + 1] = 0.0f;
     }
-    for (int c0 = 0; c0 < width; c0 += 4)
-      asymmetric_conv_block(x, padded, height, width, r, c0, w31, w13, b13, slope, y);
+    if (r == 0) {
+      asymmetric_conv_row<1, 3>(x, padded, plane, width, r, table31, table13, b13, slope, y);
+    } else if (r == height - 1) {
+      asymmetric_conv_row<0, 2>(x, padded, plane, width, r, table31, table13, b13, slope, y);
+    } else {
+      asymmetric_conv_row<0, 3>(x, padded, plane, width, r, table31, table13, b13, slope, y);
+    }
   }
   return !check.flushed();
 }
