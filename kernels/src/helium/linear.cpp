@@ -10,6 +10,74 @@
 namespace trajmicro::kernels::helium {
 namespace {
 
+// One step k, k + 1 of a 2-row x 8-output block: acc[q][j] += x_q[k] * w[k][j] then x_q[k + 1] *
+// w[k + 1][j], in that order, VMUL by a core register then VADD. x0 and x1 move on by two inputs,
+// w by two weight rows. Inline assembly because GCC 12 spends two more instructions per k on this
+// block (14 for 32 FLOP) and spills it when the k loop is unrolled.
+inline void linear_2x8_pair(const float*& x0, const float*& x1, const float*& w, int w_row_bytes, float32x4_t& a00,
+                            float32x4_t& a01, float32x4_t& a10, float32x4_t& a11) {
+  float32x4_t w0, w1, p0, p1;
+  float s0, s1, t0, t1;
+  __asm__ volatile(
+      "ldrd %[s0], %[s1], [%[x0]], #8\n\t"
+      "ldrd %[t0], %[t1], [%[x1]], #8\n\t"
+      "vldrw.u32 %q[w0], [%[w]]\n\t"
+      "vldrw.u32 %q[w1], [%[w], #16]\n\t"
+      "add %[w], %[w], %[stride]\n\t"
+      "vmul.f32 %q[p0], %q[w0], %[s0]\n\t"
+      "vmul.f32 %q[p1], %q[w1], %[s0]\n\t"
+      "vadd.f32 %q[a00], %q[a00], %q[p0]\n\t"
+      "vadd.f32 %q[a01], %q[a01], %q[p1]\n\t"
+      "vmul.f32 %q[p0], %q[w0], %[t0]\n\t"
+      "vmul.f32 %q[p1], %q[w1], %[t0]\n\t"
+      "vadd.f32 %q[a10], %q[a10], %q[p0]\n\t"
+      "vadd.f32 %q[a11], %q[a11], %q[p1]\n\t"
+      "vldrw.u32 %q[w0], [%[w]]\n\t"
+      "vldrw.u32 %q[w1], [%[w], #16]\n\t"
+      "add %[w], %[w], %[stride]\n\t"
+      "vmul.f32 %q[p0], %q[w0], %[s1]\n\t"
+      "vmul.f32 %q[p1], %q[w1], %[s1]\n\t"
+      "vadd.f32 %q[a00], %q[a00], %q[p0]\n\t"
+      "vadd.f32 %q[a01], %q[a01], %q[p1]\n\t"
+      "vmul.f32 %q[p0], %q[w0], %[t1]\n\t"
+      "vmul.f32 %q[p1], %q[w1], %[t1]\n\t"
+      "vadd.f32 %q[a10], %q[a10], %q[p0]\n\t"
+      "vadd.f32 %q[a11], %q[a11], %q[p1]"
+      : [a00] "+w"(a00), [a01] "+w"(a01), [a10] "+w"(a10), [a11] "+w"(a11), [w0] "=&w"(w0), [w1] "=&w"(w1),
+        [p0] "=&w"(p0), [p1] "=&w"(p1), [s0] "=&r"(s0), [s1] "=&r"(s1), [t0] "=&r"(t0), [t1] "=&r"(t1), [x0] "+r"(x0),
+        [x1] "+r"(x1), [w] "+r"(w)
+      : [stride] "r"(w_row_bytes)
+      : "memory");
+}
+
+// 2 rows x 8 outputs at o: the pairs of k through linear_2x8_pair, an odd last k with intrinsics.
+void linear_block_2x8(const float* __restrict x, int in, int x_row_stride, const float* __restrict w_io,
+                      const float* __restrict b, int out, int o, float* __restrict y) {
+  float32x4_t a00 = vdupq_n_f32(0.0f), a01 = a00, a10 = a00, a11 = a00;
+  const float* x0 = x;
+  const float* x1 = x + x_row_stride;
+  const float* w = w_io + o;
+  for (int pair = 0; pair < in / 2; ++pair) linear_2x8_pair(x0, x1, w, out * 4, a00, a01, a10, a11);
+  if (in % 2 != 0) {
+    const float32x4_t w0 = vld1q_f32(w), w1 = vld1q_f32(w + 4);
+    a00 = vaddq_f32(a00, vmulq_n_f32(w0, *x0));
+    a01 = vaddq_f32(a01, vmulq_n_f32(w1, *x0));
+    a10 = vaddq_f32(a10, vmulq_n_f32(w0, *x1));
+    a11 = vaddq_f32(a11, vmulq_n_f32(w1, *x1));
+  }
+  if (b != nullptr) {
+    const float32x4_t b0 = vld1q_f32(b + o), b1 = vld1q_f32(b + o + 4);
+    a00 = vaddq_f32(a00, b0);
+    a01 = vaddq_f32(a01, b1);
+    a10 = vaddq_f32(a10, b0);
+    a11 = vaddq_f32(a11, b1);
+  }
+  vst1q_f32(y + o, a00);
+  vst1q_f32(y + o + 4, a01);
+  vst1q_f32(y + out + o, a10);
+  vst1q_f32(y + out + o + 4, a11);
+}
+
 // rows x (4 * kVec) outputs at o; kRows 1 or 2, kVec 1 or 2.
 template <int kRows, int kVec>
 void linear_block(const float* __restrict x, int in, int x_row_stride, const float* __restrict w_io,
@@ -39,7 +107,13 @@ void linear_block(const float* __restrict x, int in, int x_row_stride, const flo
 template <int kRows>
 void linear_rows(const float* x, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y) {
   int o = 0;
-  for (; o + 8 <= out; o += 8) linear_block<kRows, 2>(x, in, x_row_stride, w_io, b, out, o, y);
+  for (; o + 8 <= out; o += 8) {
+    if constexpr (kRows == 2) {
+      linear_block_2x8(x, in, x_row_stride, w_io, b, out, o, y);
+    } else {
+      linear_block<kRows, 2>(x, in, x_row_stride, w_io, b, out, o, y);
+    }
+  }
   if (o < out) linear_block<kRows, 1>(x, in, x_row_stride, w_io, b, out, o, y);
 }
 
