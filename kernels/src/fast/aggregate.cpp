@@ -1,8 +1,11 @@
-// Hand-tuned graph aggregation (fast.hpp): exact-zero adjacency entries skipped, sums in the
-// reference's order.
+// Hand-tuned graph aggregation (fast.hpp): exact-zero adjacency entries skipped (not by the Helium
+// version, which sums every column), sums in the reference's order.
 #include "trajmicro/kernels/fast.hpp"
 
 #include "../simd.hpp"
+#if defined(TRAJMICRO_HELIUM)
+#include "../helium/helium.hpp"
+#endif
 
 namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE {
 
@@ -83,6 +86,10 @@ void aggregate_2x8_scalar(const float* __restrict z, int rows, int len, const fl
 }  // namespace
 
 void aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y) {
+#if defined(TRAJMICRO_HELIUM)
+  // False when Helium declined the shape or flushed a subnormal: then the code below.
+  if (helium::aggregate(z, rows, len, x, x_row_stride, features, y)) return;
+#endif
 #if !defined(TRAJMICRO_FLOAT_SIMD)
   if (features % 8 == 0) return aggregate_2x8_scalar(z, rows, len, x, x_row_stride, features, y);
 #endif

@@ -56,6 +56,8 @@ inline constexpr int kKeyBlock = 16;  // kAttentionKeyBlock
 
 // fast::linear's contract (fast.hpp); takes out % 4 == 0.
 bool linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y);
+// fast::aggregate's, summing every column (no zero skipping); takes features % 4 == 0.
+bool aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y);
 // fast::conv3x3_prelu's; takes width == kTcnWidth and in_channels * height <= kMaxPaddedRows.
 bool conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
                    int out_channels, float slope, bool residual, float* y);

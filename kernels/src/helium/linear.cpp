@@ -1,4 +1,4 @@
-// Helium linear (helium.hpp): weights packed (in, out) as fast::linear takes them. Blocks of 2 rows
+// Helium linear and aggregate (helium.hpp): weights packed (in, out) as fast::linear takes them. Blocks of 2 rows
 // x 8 outputs: four Q accumulators, two weight vectors, and each row's input as a core register
 // (VMUL's vector-by-scalar form), within Helium's eight Q registers. Each sum starts from +0 and
 // adds x[r][k] * w[k][o] for k ascending, then the bias: the reference's order, product rounded
@@ -52,12 +52,12 @@ inline void linear_2x8_pair(const float*& x0, const float*& x1, const float*& w,
 
 // 2 rows x 8 outputs at o: the pairs of k through linear_2x8_pair, an odd last k with intrinsics.
 void linear_block_2x8(const float* __restrict x, int in, int x_row_stride, const float* __restrict w_io,
-                      const float* __restrict b, int out, int o, float* __restrict y) {
+                      int w_row_stride, const float* __restrict b, int out, int o, float* __restrict y) {
   float32x4_t a00 = vdupq_n_f32(0.0f), a01 = a00, a10 = a00, a11 = a00;
   const float* x0 = x;
   const float* x1 = x + x_row_stride;
   const float* w = w_io + o;
-  for (int pair = 0; pair < in / 2; ++pair) linear_2x8_pair(x0, x1, w, out * 4, a00, a01, a10, a11);
+  for (int pair = 0; pair < in / 2; ++pair) linear_2x8_pair(x0, x1, w, w_row_stride * 4, a00, a01, a10, a11);
   if (in % 2 != 0) {
     const float32x4_t w0 = vld1q_f32(w), w1 = vld1q_f32(w + 4);
     a00 = vaddq_f32(a00, vmulq_n_f32(w0, *x0));
@@ -80,14 +80,14 @@ void linear_block_2x8(const float* __restrict x, int in, int x_row_stride, const
 
 // rows x (4 * kVec) outputs at o; kRows 1 or 2, kVec 1 or 2.
 template <int kRows, int kVec>
-void linear_block(const float* __restrict x, int in, int x_row_stride, const float* __restrict w_io,
+void linear_block(const float* __restrict x, int in, int x_row_stride, const float* __restrict w_io, int w_row_stride,
                   const float* __restrict b, int out, int o, float* __restrict y) {
   float32x4_t acc[kRows][kVec];
   for (int q = 0; q < kRows; ++q) {
     for (int j = 0; j < kVec; ++j) acc[q][j] = vdupq_n_f32(0.0f);
   }
   const float* w = w_io + o;
-  for (int k = 0; k < in; ++k, w += out) {
+  for (int k = 0; k < in; ++k, w += w_row_stride) {
     float32x4_t wv[kVec];
     for (int j = 0; j < kVec; ++j) wv[j] = vld1q_f32(w + 4 * j);
     for (int q = 0; q < kRows; ++q) {
@@ -105,27 +105,43 @@ void linear_block(const float* __restrict x, int in, int x_row_stride, const flo
 }
 
 template <int kRows>
-void linear_rows(const float* x, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y) {
+void linear_rows(const float* x, int in, int x_row_stride, const float* w_io, int w_row_stride, const float* b, int out,
+                 float* y) {
   int o = 0;
   for (; o + 8 <= out; o += 8) {
     if constexpr (kRows == 2) {
-      linear_block_2x8(x, in, x_row_stride, w_io, b, out, o, y);
+      linear_block_2x8(x, in, x_row_stride, w_io, w_row_stride, b, out, o, y);
     } else {
-      linear_block<kRows, 2>(x, in, x_row_stride, w_io, b, out, o, y);
+      linear_block<kRows, 2>(x, in, x_row_stride, w_io, w_row_stride, b, out, o, y);
     }
   }
-  if (o < out) linear_block<kRows, 1>(x, in, x_row_stride, w_io, b, out, o, y);
+  if (o < out) linear_block<kRows, 1>(x, in, x_row_stride, w_io, w_row_stride, b, out, o, y);
+}
+
+// y (rows x out) = x (rows x in) times w (in x out, rows w_row_stride apart) [+ b], by blocks of 2
+// rows; takes out % 4 == 0.
+bool product(const float* x, int rows, int in, int x_row_stride, const float* w_io, int w_row_stride, const float* b,
+             int out, float* y) {
+  if (out % 4 != 0) return false;
+  const FlushCheck check;
+  int r = 0;
+  for (; r + 2 <= rows; r += 2)
+    linear_rows<2>(x + r * x_row_stride, in, x_row_stride, w_io, w_row_stride, b, out, y + r * out);
+  if (r < rows) linear_rows<1>(x + r * x_row_stride, in, x_row_stride, w_io, w_row_stride, b, out, y + r * out);
+  return !check.flushed();
 }
 
 }  // namespace
 
 bool linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y) {
-  if (out % 4 != 0) return false;
-  const FlushCheck check;
-  int r = 0;
-  for (; r + 2 <= rows; r += 2) linear_rows<2>(x + r * x_row_stride, in, x_row_stride, w_io, b, out, y + r * out);
-  if (r < rows) linear_rows<1>(x + r * x_row_stride, in, x_row_stride, w_io, b, out, y + r * out);
-  return !check.flushed();
+  return product(x, rows, in, x_row_stride, w_io, out, b, out, y);
+}
+
+// The reference's sum over j of z[i][j] * x[j][f] is the linear's sum with z as the input and x as
+// the weights (a product rounds the same in either order). Every column is summed: on this target
+// the aggregation's cost does not depend on the mask.
+bool aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y) {
+  return product(z, rows, len, len, x, x_row_stride, nullptr, features, y);
 }
 
 }  // namespace trajmicro::kernels::helium
