@@ -9,7 +9,8 @@
 //    (out, in) — so a row of outputs is one contiguous vector per input; trajmicro-codegen emits
 //    the weights packed for these kernels.
 //  - aggregate skips exact-zero adjacency entries (the sparse masks make many): bit-exact because
-//    the sum starts at +0 and never becomes -0 (reference.hpp, aggregate).
+//    the sum starts at +0 and never becomes -0 (reference.hpp, aggregate). The Helium version
+//    (Cortex-M55) sums every column.
 // softmax_row, sigmoid and zero_softmax evaluate their exponentials through det::exp_n, four
 // lanes at a time. Kernels without a tuned version are the reference ones (the using-declarations
 // at the end).
