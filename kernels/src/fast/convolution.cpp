@@ -420,6 +420,121 @@ inline void asymmetric_conv_columns(const float* __restrict x, const float (*__r
   }
 }
 
+#if defined(TRAJMICRO_VMLA)
+alignas(8) constexpr float kZeroAccumulators[16] = {};
+
+// dst[0..count) = src[0..count): 8 floats per VLDM/VSTM pair (the library's memcpy takes about 50
+// instructions for a row of 16).
+inline void copy_floats(float* __restrict dst, const float* __restrict src, int count) {
+  int i = 0;
+  for (; i + 8 <= count; i += 8) {
+    __asm__ volatile("vldmia %[src], {s0-s7}\n\tvstmia %[dst], {s0-s7}"
+                     :
+                     : [src] "r"(src + i), [dst] "r"(dst + i)
+                     : "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7", "memory");
+  }
+  for (; i < count; ++i) dst[i] = src[i];
+}
+
+// Cortex-M7: asymmetric_conv_columns<8> in assembly, for the 4 output channels of every block of 8
+// columns of output row r; kernel rows kKrFirst..kKrEnd - 1 of the 3x1 taps (the others lie
+// outside the image). GCC's code for the C++ block spends about as many instructions on moves
+// between VLDM's register ranges, single loads and PReLU branches as on its VMLAs (1.08
+// instructions per FLOP). Here the registers are fixed: s16-s23 the 1x3 sums, s24-s31 the 3x1 sums
+// (both start from +0, loaded), s0-s9 a run of inputs, s10-s12 one input channel's three weights,
+// s13 the slope, s14 the bias. Each product is a VMLA (product rounded, then the sum, as
+// add_product), in the reference's order per sum; then (c13 + b) + c31, PReLU (a compare and a
+// conditional VMUL: slope * v unless v > 0, NaN included) and the residual. One asm statement per
+// output channel: it reads the inputs from `across` and `down` and moves them back; the weights,
+// the bias and the output move on.
+template <int kKrFirst, int kKrEnd>
+__attribute__((noinline)) void asymmetric_conv_vmla_row(const float* __restrict x,
+                                                        const float (*__restrict padded)[kMaxRowLength + 2], int height,
+                                                        int width, int r, const float* __restrict w31,
+                                                        const float* __restrict w13, const float* __restrict b13,
+                                                        float slope, float* __restrict y) {
+  static_assert(kMaskChannels == 4 && (kMaxRowLength + 2) * 4 == 1032, "the block's immediates");
+  const int plane = height * width;
+  const int near = width * 4;
+  const int far = (plane - (kKrEnd - kKrFirst - 1) * width) * 4;
+  const int plane_bytes = plane * 4;
+  register float slope_in_s13 __asm__("s13") = slope;
+  for (int c0 = 0; c0 + 8 <= width; c0 += 8) {
+    const float* across = &padded[0][c0];
+    const float* down = x + (r + kKrFirst - 1) * width + c0;
+    const float* own = x + r * width + c0;
+    float* out = y + r * width + c0;
+    const float* weights13 = w13;
+    const float* weights31 = w31;
+    const float* bias = b13;
+    for (int co = 0; co < kMaskChannels; ++co) {
+      __asm__ volatile(
+          ".macro trajmicro_down_tap weight, step\n\t"
+          "vldmia %[down], {s0-s7}\n\t"
+          "add %[down], %[down], \\step\n\t"
+          "vmla.f32 s24, \\weight, s0\n\t vmla.f32 s25, \\weight, s1\n\t"
+          "vmla.f32 s26, \\weight, s2\n\t vmla.f32 s27, \\weight, s3\n\t"
+          "vmla.f32 s28, \\weight, s4\n\t vmla.f32 s29, \\weight, s5\n\t"
+          "vmla.f32 s30, \\weight, s6\n\t vmla.f32 s31, \\weight, s7\n\t"
+          ".endm\n\t"
+          "vldmia %[zeros], {s16-s31}\n\t"
+          ".rept 4\n\t"
+          "vldmia %[across], {s0-s9}\n\t"
+          "add %[across], %[across], #1032\n\t"
+          "vldmia %[w13]!, {s10-s12}\n\t"
+          "vmla.f32 s16, s10, s0\n\t vmla.f32 s16, s11, s1\n\t vmla.f32 s16, s12, s2\n\t"
+          "vmla.f32 s17, s10, s1\n\t vmla.f32 s17, s11, s2\n\t vmla.f32 s17, s12, s3\n\t"
+          "vmla.f32 s18, s10, s2\n\t vmla.f32 s18, s11, s3\n\t vmla.f32 s18, s12, s4\n\t"
+          "vmla.f32 s19, s10, s3\n\t vmla.f32 s19, s11, s4\n\t vmla.f32 s19, s12, s5\n\t"
+          "vmla.f32 s20, s10, s4\n\t vmla.f32 s20, s11, s5\n\t vmla.f32 s20, s12, s6\n\t"
+          "vmla.f32 s21, s10, s5\n\t vmla.f32 s21, s11, s6\n\t vmla.f32 s21, s12, s7\n\t"
+          "vmla.f32 s22, s10, s6\n\t vmla.f32 s22, s11, s7\n\t vmla.f32 s22, s12, s8\n\t"
+          "vmla.f32 s23, s10, s7\n\t vmla.f32 s23, s11, s8\n\t vmla.f32 s23, s12, s9\n\t"
+          ".endr\n\t"
+          "sub %[across], %[across], #4128\n\t"
+          ".rept 4\n\t"
+          "vldmia %[w31]!, {s10-s12}\n\t"
+          ".if %c[first] == 0\n\t"
+          "trajmicro_down_tap s10, %[near]\n\t"
+          ".endif\n\t"
+          ".if %c[end] == 3\n\t"
+          "trajmicro_down_tap s11, %[near]\n\t"
+          "trajmicro_down_tap s12, %[far]\n\t"
+          ".else\n\t"
+          "trajmicro_down_tap s11, %[far]\n\t"
+          ".endif\n\t"
+          ".endr\n\t"
+          "sub %[down], %[down], %[plane_bytes], lsl #2\n\t"
+          "vldmia %[bias]!, {s14}\n\t"
+          "vadd.f32 s16, s16, s14\n\t vadd.f32 s17, s17, s14\n\t vadd.f32 s18, s18, s14\n\t vadd.f32 s19, s19, s14\n\t"
+          "vadd.f32 s20, s20, s14\n\t vadd.f32 s21, s21, s14\n\t vadd.f32 s22, s22, s14\n\t vadd.f32 s23, s23, s14\n\t"
+          "vadd.f32 s16, s16, s24\n\t vadd.f32 s17, s17, s25\n\t vadd.f32 s18, s18, s26\n\t vadd.f32 s19, s19, s27\n\t"
+          "vadd.f32 s20, s20, s28\n\t vadd.f32 s21, s21, s29\n\t vadd.f32 s22, s22, s30\n\t vadd.f32 s23, s23, s31\n\t"
+          ".irp v, s16, s17, s18, s19, s20, s21, s22, s23\n\t"
+          "vcmpe.f32 \\v, #0\n\t"
+          "vmrs APSR_nzcv, fpscr\n\t"
+          "it le\n\t"
+          "vmulle.f32 \\v, s13, \\v\n\t"
+          ".endr\n\t"
+          "vldmia %[own], {s0-s7}\n\t"
+          "add %[own], %[own], %[plane_bytes]\n\t"
+          "vadd.f32 s16, s16, s0\n\t vadd.f32 s17, s17, s1\n\t vadd.f32 s18, s18, s2\n\t vadd.f32 s19, s19, s3\n\t"
+          "vadd.f32 s20, s20, s4\n\t vadd.f32 s21, s21, s5\n\t vadd.f32 s22, s22, s6\n\t vadd.f32 s23, s23, s7\n\t"
+          "vstmia %[out], {s16-s23}\n\t"
+          "add %[out], %[out], %[plane_bytes]\n\t"
+          ".purgem trajmicro_down_tap"
+          : [across] "+r"(across), [down] "+r"(down), [w13] "+r"(weights13), [w31] "+r"(weights31), [bias] "+r"(bias),
+            [own] "+r"(own), [out] "+r"(out)
+          : [zeros] "r"(kZeroAccumulators), [near] "r"(near), [far] "r"(far), [plane_bytes] "r"(plane_bytes),
+            "t"(slope_in_s13), [first] "n"(kKrFirst), [end] "n"(kKrEnd)
+          : "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7", "s8", "s9", "s10", "s11", "s12", "s14", "s15", "s16", "s17",
+            "s18", "s19", "s20", "s21", "s22", "s23", "s24", "s25", "s26", "s27", "s28", "s29", "s30", "s31", "cc",
+            "memory");
+    }
+  }
+}
+#endif
+
 // The scalar path apart from the public function, so that with Helium its 4 KiB of rows is not
 // on the stack during the Helium call.
 #if defined(TRAJMICRO_HELIUM)
@@ -438,10 +553,26 @@ void asymmetric_conv_scalar(const float* x, int channels, int height, int width,
   for (int r = 0; r < height; ++r) {
     for (int ci = 0; ci < kC; ++ci) {
       padded[ci][0] = 0.0f;
+#if defined(TRAJMICRO_VMLA)
+      copy_floats(&padded[ci][1], x + ci * plane + r * width, width);
+#else
       __builtin_memcpy(&padded[ci][1], x + ci * plane + r * width, static_cast<unsigned>(width) * sizeof(float));
+#endif
       padded[ci][width + 1] = 0.0f;
     }
     int c0 = 0;
+#if defined(TRAJMICRO_VMLA)
+    if (height >= 2) {
+      if (r == 0) {
+        asymmetric_conv_vmla_row<1, 3>(x, padded, height, width, r, w31, w13, b13, slope, y);
+      } else if (r == height - 1) {
+        asymmetric_conv_vmla_row<0, 2>(x, padded, height, width, r, w31, w13, b13, slope, y);
+      } else {
+        asymmetric_conv_vmla_row<0, 3>(x, padded, height, width, r, w31, w13, b13, slope, y);
+      }
+      c0 = width - width % 8;
+    }
+#endif
     for (; c0 + 8 <= width; c0 += 8)
       asymmetric_conv_columns<8>(x, padded, height, width, r, c0, w31, w13, b13, slope, y);
     for (; c0 + 4 <= width; c0 += 4)
