@@ -10,6 +10,9 @@
 #if defined(TRAJMICRO_HELIUM)
 #include "helium/helium.hpp"
 #endif
+#if defined(TRAJMICRO_16_LANES) && defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 namespace trajmicro::det {
 namespace {
@@ -444,7 +447,20 @@ TRAJMICRO_EXP_INLINE VF erf_lanes(VF x) {
   const VFi piece = __builtin_convertvector((piece_x - constant<VF>(kErfPieceStart)) * constant<VF>(4.0f), VFi);
   const VF t = piece_x - (constant<VF>(kErfPieceStart) +
                           (__builtin_convertvector(piece, VF) + constant<VF>(0.5f)) * constant<VF>(kErfPieceWidth));
-#if defined(TRAJMICRO_AVX2_LANES) && !defined(TRAJMICRO_16_LANES)
+#if defined(TRAJMICRO_16_LANES) && defined(__AVX512F__)
+  // Each coefficient's 16 table entries are one 16-lane row: one vpermps picks every lane's piece
+  // (gathered lane by lane it took 12.6% of UniEdge's forward, against 7.2% with AVX2's permutes).
+  auto coefficient = [&piece](int k) {
+    __m512 row;
+    __builtin_memcpy(&row, kErfByCoefficient.c[k], sizeof row);
+    // The masked form with every lane selected: GCC 12's plain _mm512_permutexvar_ps passes an
+    // undefined vector that -Werror=maybe-uninitialized rejects.
+    const __m512 picked = _mm512_mask_permutexvar_ps(row, 0xffff, reinterpret_cast<const __m512i&>(piece), row);
+    VF v;
+    __builtin_memcpy(&v, &picked, sizeof v);
+    return v;
+  };
+#elif defined(TRAJMICRO_AVX2_LANES) && !defined(TRAJMICRO_16_LANES)
   // Each coefficient's 16 table entries are two 8-lane rows; vpermps picks a lane's piece from each
   // (by its low three bits) and the piece's high bit chooses between them.
   const VFi high = piece > 7;

@@ -355,8 +355,11 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
         asymmetric_conv_block<VF, 4, 1>(x, height, width, r, c0, w31, w13, b13, slope, y);
       }
     }
+    // With 16 lanes every output channel at once: 16 accumulators of AVX-512's 32 registers, and
+    // each strip and row vector loaded once for the four channels.
+    constexpr int kPairCo = kLanes == 16 ? 4 : 2;
     for (; c0 + 2 * kLanes <= width; c0 += 2 * kLanes) {
-      asymmetric_conv_block<VF, 2, 2>(x, height, width, r, c0, w31, w13, b13, slope, y);
+      asymmetric_conv_block<VF, 2, kPairCo>(x, height, width, r, c0, w31, w13, b13, slope, y);
     }
     for (; c0 + kLanes <= width; c0 += kLanes)
       asymmetric_conv_block<VF, 1, 4>(x, height, width, r, c0, w31, w13, b13, slope, y);

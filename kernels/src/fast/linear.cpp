@@ -77,19 +77,18 @@ void linear_4xnarrow_vec(const float* __restrict x, int rows, int in, int x_row_
 }
 }  // namespace
 
-// Reference: for r, o: sum over k. Here, when out is a multiple of 16: blocks of 16 outputs for
-// kRows rows at a time (8 vector accumulators: 2 rows x 4 vectors with 4 lanes, 4 x 2 with 8), so
-// each packed weight vector feeds every row of the block; out < 16: linear_4xnarrow_vec; otherwise for
-// r: for k: for o (outputs side by side).
-// With SIMD, linear_prelu applies the PReLU as the 16-wide blocks are stored (else a pass over y).
+// Reference: for r, o: sum over k. Here, when out is a multiple of 16: blocks of 16 or 32 outputs
+// for kRows rows at a time, so each packed weight vector feeds every row of the block; out < 16:
+// linear_4xnarrow_vec; otherwise for r: for k: for o (outputs side by side).
+// With SIMD, linear_prelu applies the PReLU as the wide blocks are stored (else a pass over y).
 namespace {
-// Rows [first, rows) in blocks of 16 outputs for kRows rows at a time (out a multiple of 16).
-template <bool kPrelu, int kRows>
-void linear_x16_blocks(const float* x, int first, int rows, int in, int x_row_stride, const float* w_io, const float* b,
-                       int out, float slope, float* y) {
-  constexpr int kVec = 16 / kLanes;
+// Rows [first, rows) and outputs [o_first, o_end) in blocks of kVec vectors of outputs for kRows
+// rows at a time (o_end - o_first a multiple of kVec * kLanes).
+template <bool kPrelu, int kRows, int kVec>
+void linear_blocks(const float* x, int first, int rows, int in, int x_row_stride, const float* w_io, const float* b,
+                   int out, int o_first, int o_end, float slope, float* y) {
   const VF slope_v = splat<VF>(slope);
-  for (int o0 = 0; o0 < out; o0 += 16) {
+  for (int o0 = o_first; o0 < o_end; o0 += kVec * kLanes) {
     for (int r = first; r < rows; r += kRows) {
       const int count = min_int(kRows, rows - r);
       const float* xr[kRows];  // rows past the end repeat the last one; their sums are not stored
@@ -106,17 +105,34 @@ void linear_x16_blocks(const float* x, int first, int rows, int in, int x_row_st
   }
 }
 
-// With 8 lanes blocks of 6 rows (12 accumulators: each packed weight vector feeds 6 rows, so the
-// loads no longer bound the sums), the last rows % 6 in
-// blocks of 4; with 4 lanes blocks of 2 rows (8 accumulators, all the registers allow).
+// Rows in blocks of 6, the last rows % 6 in blocks of 4 (their padding rows cost less than 6's),
+// each block kVec vectors wide. 8 lanes: 16 outputs (12 accumulators for 6 rows: each packed
+// weight vector feeds 6 rows, so the loads no longer bound the sums). 16 lanes: 32 outputs where
+// out allows (12 of AVX-512's 32 registers; with one 16-lane vector a block of 8 rows needed 9
+// loads for 16 products, and UniEdge's 18 tokens made it 24 rows), the rest 16 at a time.
+template <bool kPrelu, int kVec>
+void linear_rows_6_then_4(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b,
+                          int out, int o_first, int o_end, float slope, float* y) {
+  const int wide = rows - rows % 6;
+  if (wide > 0) linear_blocks<kPrelu, 6, kVec>(x, 0, wide, in, x_row_stride, w_io, b, out, o_first, o_end, slope, y);
+  linear_blocks<kPrelu, 4, kVec>(x, wide, rows, in, x_row_stride, w_io, b, out, o_first, o_end, slope, y);
+}
+
+// With 4 lanes blocks of 2 rows by 16 outputs (8 accumulators, all the registers allow).
 template <bool kPrelu>
 void linear_x16_vec(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out,
                     float slope, float* y) {
-  constexpr int kVec = 16 / kLanes;
   if (out % 16 == 0) {
-    const int wide = kLanes == 8 ? rows - rows % 6 : 0;
-    if (wide > 0) linear_x16_blocks<kPrelu, 6>(x, 0, wide, in, x_row_stride, w_io, b, out, slope, y);
-    linear_x16_blocks<kPrelu, 8 / kVec>(x, wide, rows, in, x_row_stride, w_io, b, out, slope, y);
+    if constexpr (kLanes == 4) {
+      linear_blocks<kPrelu, 2, 4>(x, 0, rows, in, x_row_stride, w_io, b, out, 0, out, slope, y);
+    } else if constexpr (kLanes == 8) {
+      linear_rows_6_then_4<kPrelu, 2>(x, rows, in, x_row_stride, w_io, b, out, 0, out, slope, y);
+    } else {
+      const int wide_out = out - out % 32;
+      if (wide_out > 0) linear_rows_6_then_4<kPrelu, 2>(x, rows, in, x_row_stride, w_io, b, out, 0, wide_out, slope, y);
+      if (wide_out < out)
+        linear_rows_6_then_4<kPrelu, 1>(x, rows, in, x_row_stride, w_io, b, out, wide_out, out, slope, y);
+    }
     return;
   }
   if (kPrelu) {
