@@ -41,8 +41,14 @@ if ort_runs:
     print("round medians, generated (ms) / ONNX Runtime (ms): "
           + "; ".join(f"n={n}: " + "/".join(f"{r[0][f'BM_GeneratedFast/{n}']:.3f}" for r in per_round) + " | "
                       + "/".join(f"{run[n]:.3f}" for run in ort_rounds) for n in (4, 32)))
-peak_fma, peak_muladd = rate.get("BM_PeakFma", 0.0), rate.get("BM_PeakMulAdd", 0.0)
-print(f"peak FLOP/s (fastest round): AVX2 FMA {peak_fma/1e9:.1f} G, SSE2 mul+add {peak_muladd/1e9:.1f} G")
+# The core's arithmetic peak is its widest FMA: AVX-512's where the core has it (the probes skip
+# themselves, and report no rate, on a core without).
+peak_fma16, peak_muladd16 = rate.get("BM_PeakFma16", 0.0), rate.get("BM_PeakMulAdd16", 0.0)
+peak_fma = max(rate.get("BM_PeakFma", 0.0), peak_fma16)
+peak_muladd = rate.get("BM_PeakMulAdd", 0.0)
+print(f"peak FLOP/s (fastest round): AVX2 FMA {rate.get('BM_PeakFma', 0.0)/1e9:.1f} G, SSE2 mul+add "
+      f"{peak_muladd/1e9:.1f} G" + (f", AVX-512 FMA {peak_fma16/1e9:.1f} G, AVX-512 mul+add {peak_muladd16/1e9:.1f} G"
+                                    if peak_fma16 else "") + f"; % FMA peak below is of {peak_fma/1e9:.1f} G")
 print(f"{'n':>3} {'MFLOP':>7} {'generated ms':>12} {'ref-kernels ms':>14} {'float ref ms':>12} {'PyTorch ms':>10}"
       f" {'vs float ref':>12} {'vs PyTorch':>10} {'paired rounds':>13} {'GFLOP/s':>8} {'% FMA peak':>10} {'TSC Mcycles':>11}"
       + (f" {'ONNX RT ms':>10} {'vs ONNX RT':>10} {'paired rounds':>13}" if ort else ""))

@@ -25,30 +25,31 @@ constexpr bool kSkipZeroColumns = true;
 // adds 0 * x = +-0 (both leave the sum's bits unchanged: reference.hpp, aggregate). Otherwise for i: for j with
 // z != 0: for f.
 namespace {
-template <int kVecF>
+template <typename V, int kVecF>
 void aggregate_4xv_vec(const float* __restrict z, int rows, int len, const float* __restrict x, int x_row_stride,
                        float* __restrict y) {
   constexpr int kRows = 4;
-  constexpr int kFeatures = kVecF * kLanes;
+  constexpr int kL = static_cast<int>(sizeof(V) / sizeof(float));
+  constexpr int kFeatures = kVecF * kL;
   for (int i0 = 0; i0 < rows; i0 += kRows) {
     const int ni = min_int(kRows, rows - i0);
     const float* zr[kRows];  // rows past the end repeat the last one; their sums are not stored
     for (int t = 0; t < kRows; ++t) zr[t] = z + (i0 + min_int(t, ni - 1)) * len;
-    VF acc[kRows][kVecF] = {};
+    V acc[kRows][kVecF] = {};
     for (int j = 0; j < len; ++j) {
       const float z0 = zr[0][j], z1 = zr[1][j], z2 = zr[2][j], z3 = zr[3][j];
       if (kSkipZeroColumns && z0 == 0.0f && z1 == 0.0f && z2 == 0.0f && z3 == 0.0f) continue;
       const float* xj = x + j * x_row_stride;
-      VF xv[kVecF];
-      for (int v = 0; v < kVecF; ++v) xv[v] = load<VF>(xj + kLanes * v);
+      V xv[kVecF];
+      for (int v = 0; v < kVecF; ++v) xv[v] = load<V>(xj + kL * v);
       const float zs[kRows] = {z0, z1, z2, z3};
       for (int t = 0; t < kRows; ++t) {
-        const VF s = splat<VF>(zs[t]);
+        const V s = splat<V>(zs[t]);
         for (int v = 0; v < kVecF; ++v) acc[t][v] = acc[t][v] + s * xv[v];
       }
     }
     for (int t = 0; t < ni; ++t) {
-      for (int v = 0; v < kVecF; ++v) store(y + (i0 + t) * kFeatures + kLanes * v, acc[t][v]);
+      for (int v = 0; v < kVecF; ++v) store(y + (i0 + t) * kFeatures + kL * v, acc[t][v]);
     }
   }
 }
@@ -93,9 +94,14 @@ void aggregate(const float* z, int rows, int len, const float* x, int x_row_stri
 #if !defined(TRAJMICRO_FLOAT_SIMD)
   if (features % 8 == 0) return aggregate_2x8_scalar(z, rows, len, x, x_row_stride, features, y);
 #endif
-  if (features == kLanes) return aggregate_4xv_vec<1>(z, rows, len, x, x_row_stride, y);
-  if (features == 2 * kLanes) return aggregate_4xv_vec<2>(z, rows, len, x, x_row_stride, y);
-  if (features == 4 * kLanes) return aggregate_4xv_vec<4>(z, rows, len, x, x_row_stride, y);
+  if (features == kLanes) return aggregate_4xv_vec<VF, 1>(z, rows, len, x, x_row_stride, y);
+  if (features == 2 * kLanes) return aggregate_4xv_vec<VF, 2>(z, rows, len, x, x_row_stride, y);
+  if (features == 4 * kLanes) return aggregate_4xv_vec<VF, 4>(z, rows, len, x, x_row_stride, y);
+#if defined(TRAJMICRO_16_LANES)
+  // Multiclass-SGCN's graph-convolution input (dx, dy and six class flags) on SDD: one 8-lane
+  // vector (through the per-feature loop below it took 9% of the 16-lane forward at n = 64).
+  if (features == 8) return aggregate_4xv_vec<V8, 1>(z, rows, len, x, x_row_stride, y);
+#endif
   for (int i = 0; i < rows; ++i) {
     float* __restrict acc = y + i * features;
     for (int f = 0; f < features; ++f) acc[f] = 0.0f;

@@ -45,9 +45,13 @@ void attention_scores(const float* q, const float* k, int len, int heads, int he
           }
         }
         for (int t = 0; t < ni; ++t) {
+          float* row = scores + (h * len + i0 + t) * len + j0;
+          if (nj == kKeys) {  // straight into the row (GCC made the copy below a rep movs)
+            for (int v = 0; v < kVec; ++v) store(row + kLanes * v, acc[t][v] / scale_v);
+            continue;
+          }
           float dots[kKeys];
           for (int v = 0; v < kVec; ++v) store(dots + kLanes * v, acc[t][v] / scale_v);
-          float* row = scores + (h * len + i0 + t) * len + j0;
           for (int jj = 0; jj < nj; ++jj) row[jj] = dots[jj];
         }
       }

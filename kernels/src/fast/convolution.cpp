@@ -42,7 +42,63 @@ inline void load_run(const float* __restrict p, float (&v)[kLength]) {
   for (; i < kLength; ++i) v[i] = p[i];
 }
 
-#if defined(TRAJMICRO_FLOAT_SIMD)
+#if defined(TRAJMICRO_16_LANES)
+// With 16 lanes a row of 16 is one vector: conv3x3_prelu_w16_vec's block would be 12 channels x 1
+// vector, a broadcast weight for every product, and its loads bound it. Here 2 output rows x 6
+// channels, so each broadcast feeds both rows (tried: 2 x 12 and 4 x 6 spill or run out of address
+// registers, and the taps as shifted rows instead of the padded copy; all slower). A row above or
+// below the image is read from a zero row: that tap adds w * 0 = +-0, which leaves the sum
+// unchanged, as the zero columns do; an odd height's last block computes its second row on zeros
+// and does not store it.
+void conv3x3_prelu_w16_row_pairs(const float* __restrict x, int in_channels, int height, const float* __restrict w,
+                                 const float* __restrict b, int out_channels, float slope, bool residual,
+                                 float* __restrict y) {
+  constexpr int kW = kTcnWidth;
+  constexpr int kBlock = 6;
+  constexpr int kRowsOut = 2;
+  alignas(64) static constexpr float kZeroPaddedRow[kW + 2] = {};
+  const int plane = height * kW;
+  float padded[kMaxPaddedRows][kW + 2];
+  static_assert(sizeof padded <= kConv3x3PreluScratchBytes, "declared scratch");
+  pad_rows16(x, in_channels * height, padded);
+  const VF slope_v = splat<VF>(slope);
+  for (int co = 0; co < out_channels; co += kBlock) {
+    const int count = min_int(kBlock, out_channels - co);
+    const float* wc[kBlock];
+    for (int k = 0; k < kBlock; ++k) wc[k] = w + (co + min_int(k, count - 1)) * in_channels * 9;
+    for (int r = 0; r < height; r += kRowsOut) {
+      VF acc[kRowsOut][kBlock] = {};
+      for (int ci = 0; ci < in_channels; ++ci) {
+        const float* rows[kRowsOut + 2];  // input rows r - 1 .. r + kRowsOut
+        for (int q = 0; q < kRowsOut + 2; ++q) {
+          const int rr = r + q - 1;
+          rows[q] = rr >= 0 && rr < height ? padded[ci * height + rr] : kZeroPaddedRow;
+        }
+        for (int kr = 0; kr < 3; ++kr) {
+          const int tap = (ci * 3 + kr) * 3;
+          for (int kc = 0; kc < 3; ++kc) {
+            VF xv[kRowsOut];
+            for (int q = 0; q < kRowsOut; ++q) xv[q] = load<VF>(rows[kr + q] + kc);
+            for (int k = 0; k < kBlock; ++k) {
+              const VF s = splat<VF>(wc[k][tap + kc]);
+              for (int q = 0; q < kRowsOut; ++q) acc[q][k] = acc[q][k] + s * xv[q];
+            }
+          }
+        }
+      }
+      const int out_rows = min_int(kRowsOut, height - r);
+      for (int q = 0; q < out_rows; ++q) {
+        for (int k = 0; k < count; ++k) {
+          const int channel = co + k;
+          const int at = channel * plane + (r + q) * kW;
+          const VF v = prelu_lanes(acc[q][k] + splat<VF>(b[channel]), slope_v);
+          store(y + at, residual ? v + load<VF>(x + at) : v);
+        }
+      }
+    }
+  }
+}
+#elif defined(TRAJMICRO_FLOAT_SIMD)
 void conv3x3_prelu_w16_vec(const float* __restrict x, int in_channels, int height, const float* __restrict w,
                            const float* __restrict b, int out_channels, float slope, bool residual,
                            float* __restrict y) {
@@ -337,6 +393,111 @@ inline void asymmetric_conv_block(const float* __restrict x, int height, int wid
   }
 }
 
+#if defined(TRAJMICRO_16_LANES)
+// [edge lane, cur lanes 0..L-2] and [cur lanes 1..L-1, edge lane]: a row's first and last
+// column with a zero beside them, by one permute.
+typedef int V8i __attribute__((vector_size(32)));
+inline V16 shifted_in_left(V16 edge, V16 cur) {
+#if defined(__clang__)
+  return __builtin_shufflevector(edge, cur, 0, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30);
+#else
+  return __builtin_shuffle(edge, cur, VFi{0, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30});
+#endif
+}
+inline V16 shifted_in_right(V16 cur, V16 edge) {
+#if defined(__clang__)
+  return __builtin_shufflevector(cur, edge, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16);
+#else
+  return __builtin_shuffle(cur, edge, VFi{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16});
+#endif
+}
+inline V8 shifted_in_left(V8 edge, V8 cur) {
+#if defined(__clang__)
+  return __builtin_shufflevector(edge, cur, 0, 8, 9, 10, 11, 12, 13, 14);
+#else
+  return __builtin_shuffle(edge, cur, V8i{0, 8, 9, 10, 11, 12, 13, 14});
+#endif
+}
+inline V8 shifted_in_right(V8 cur, V8 edge) {
+#if defined(__clang__)
+  return __builtin_shufflevector(cur, edge, 1, 2, 3, 4, 5, 6, 7, 8);
+#else
+  return __builtin_shuffle(cur, edge, V8i{1, 2, 3, 4, 5, 6, 7, 8});
+#endif
+}
+
+// asymmetric_conv_block for the 16-lane build, kVec vectors of V x all 4 output channels (with
+// V16 and kVec 2, 16 accumulators of AVX-512's 32 registers), the 1x3 taps' inputs read from the
+// image itself instead of a strip (whose stores the block's first loads wait on): columns
+// c0 - 1 + k .. are an unaligned load inside the row, except the left tap of the row's first
+// column and the right tap of its last, which take a zero (kAtLeft, kAtRight). The same inputs as
+// the strip's, so the same sums.
+template <typename V, int kVec, bool kAtLeft, bool kAtRight>
+inline void asymmetric_conv_block_direct(const float* __restrict x, int height, int width, int r, int c0,
+                                         const float* __restrict w31, const float* __restrict w13,
+                                         const float* __restrict b13, float slope, float* __restrict y) {
+  constexpr int kC = kMaskChannels;
+  constexpr int kL = static_cast<int>(sizeof(V) / sizeof(float));
+  const int plane = height * width;
+  const float* taps[kC][3];  // rows r - 1, r, r + 1 from column c0 (or the zero row)
+  for (int ci = 0; ci < kC; ++ci) {
+    for (int kr = 0; kr < 3; ++kr) {
+      const int rr = r + kr - 1;
+      taps[ci][kr] = rr >= 0 && rr < height ? x + ci * plane + rr * width + c0 : kZeroRow;
+    }
+  }
+  V h[kC][kVec] = {}, v[kC][kVec] = {};
+  for (int ci = 0; ci < kC; ++ci) {
+    const float* row = taps[ci][1];
+    for (int k = 0; k < 3; ++k) {  // the k-th 1x3 tap and the k-th 3x1 tap of every sum
+      V across[kVec], down[kVec];
+      for (int j = 0; j < kVec; ++j) {
+        if (kAtLeft && k == 0 && j == 0) {
+          across[j] = shifted_in_left(V{}, load<V>(row));
+        } else if (kAtRight && k == 2 && j == kVec - 1) {
+          across[j] = shifted_in_right(load<V>(row + kL * j), V{});
+        } else {
+          across[j] = load<V>(row + kL * j + k - 1);
+        }
+        down[j] = load<V>(taps[ci][k] + kL * j);
+      }
+      for (int co = 0; co < kC; ++co) {
+        const V s13 = splat<V>(w13[(co * kC + ci) * 3 + k]);
+        for (int j = 0; j < kVec; ++j) h[co][j] = h[co][j] + s13 * across[j];
+        const V s31 = splat<V>(w31[(co * kC + ci) * 3 + k]);
+        for (int j = 0; j < kVec; ++j) v[co][j] = v[co][j] + s31 * down[j];
+      }
+    }
+  }
+  const V slope_v = splat<V>(slope);
+  for (int co = 0; co < kC; ++co) {
+    const V bias = splat<V>(b13[co]);
+    const float* own = x + co * plane + r * width + c0;
+    float* out = y + co * plane + r * width + c0;
+    for (int j = 0; j < kVec; ++j) {
+      store(out + kL * j, prelu_lanes((h[co][j] + bias) + v[co][j], slope_v) + load<V>(own + kL * j));
+    }
+  }
+}
+
+// The block of kVec vectors of V at c0, by where it lies in the row.
+template <typename V, int kVec>
+inline void asymmetric_conv_direct(const float* x, int height, int width, int r, int c0, const float* w31,
+                                   const float* w13, const float* b13, float slope, float* y) {
+  constexpr int kCols = kVec * static_cast<int>(sizeof(V) / sizeof(float));
+  const bool at_left = c0 == 0, at_right = c0 + kCols == width;
+  if (at_left && at_right) {
+    asymmetric_conv_block_direct<V, kVec, true, true>(x, height, width, r, c0, w31, w13, b13, slope, y);
+  } else if (at_left) {
+    asymmetric_conv_block_direct<V, kVec, true, false>(x, height, width, r, c0, w31, w13, b13, slope, y);
+  } else if (at_right) {
+    asymmetric_conv_block_direct<V, kVec, false, true>(x, height, width, r, c0, w31, w13, b13, slope, y);
+  } else {
+    asymmetric_conv_block_direct<V, kVec, false, false>(x, height, width, r, c0, w31, w13, b13, slope, y);
+  }
+}
+#endif
+
 }  // namespace
 
 #if defined(TRAJMICRO_FLOAT_SIMD)
@@ -355,19 +516,22 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
         asymmetric_conv_block<VF, 4, 1>(x, height, width, r, c0, w31, w13, b13, slope, y);
       }
     }
-    // With 16 lanes every output channel at once: 16 accumulators of AVX-512's 32 registers, and
-    // each strip and row vector loaded once for the four channels.
-    constexpr int kPairCo = kLanes == 16 ? 4 : 2;
+#if defined(TRAJMICRO_16_LANES)
     for (; c0 + 2 * kLanes <= width; c0 += 2 * kLanes) {
-      asymmetric_conv_block<VF, 2, kPairCo>(x, height, width, r, c0, w31, w13, b13, slope, y);
+      asymmetric_conv_direct<VF, 2>(x, height, width, r, c0, w31, w13, b13, slope, y);
+    }
+    for (; c0 + kLanes <= width; c0 += kLanes)
+      asymmetric_conv_direct<VF, 1>(x, height, width, r, c0, w31, w13, b13, slope, y);
+    if (c0 + 8 <= width) {
+      asymmetric_conv_direct<V8, 1>(x, height, width, r, c0, w31, w13, b13, slope, y);
+      c0 += 8;
+    }
+#else
+    for (; c0 + 2 * kLanes <= width; c0 += 2 * kLanes) {
+      asymmetric_conv_block<VF, 2, 2>(x, height, width, r, c0, w31, w13, b13, slope, y);
     }
     for (; c0 + kLanes <= width; c0 += kLanes)
       asymmetric_conv_block<VF, 1, 4>(x, height, width, r, c0, w31, w13, b13, slope, y);
-#if defined(TRAJMICRO_16_LANES)
-    if (c0 + 8 <= width) {
-      asymmetric_conv_block<V8, 1, 4>(x, height, width, r, c0, w31, w13, b13, slope, y);
-      c0 += 8;
-    }
 #endif
     if (kLanes > 4 && c0 + 4 <= width) {
       asymmetric_conv_block<V4, 1, 4>(x, height, width, r, c0, w31, w13, b13, slope, y);
@@ -610,7 +774,9 @@ void conv3x3_prelu(const float* x, int in_channels, int height, int width, const
   if (helium::conv3x3_prelu(x, in_channels, height, width, w, b, out_channels, slope, residual, y)) return;
 #endif
   if (width == 16 && in_channels * height <= kMaxPaddedRows) {
-#if defined(TRAJMICRO_FLOAT_SIMD)
+#if defined(TRAJMICRO_16_LANES)
+    conv3x3_prelu_w16_row_pairs(x, in_channels, height, w, b, out_channels, slope, residual, y);
+#elif defined(TRAJMICRO_FLOAT_SIMD)
     conv3x3_prelu_w16_vec(x, in_channels, height, w, b, out_channels, slope, residual, y);
 #else
     conv3x3_prelu_w16_scalar(x, in_channels, height, w, b, out_channels, slope, residual, y);

@@ -95,7 +95,10 @@ void linear_blocks(const float* x, int first, int rows, int in, int x_row_stride
       for (int q = 0; q < kRows; ++q) xr[q] = x + (r + min_int(q, count - 1)) * x_row_stride;
       VF acc[kRows][kVec] = {};
       linear_block_sums(xr, in, w_io + o0, out, acc);
-      for (int q = 0; q < count; ++q) {
+      // q runs to the constant kRows so that acc is indexed by constants and stays in registers
+      // (with q < count, GCC kept it in memory, zeroed by a rep stos for every block).
+      for (int q = 0; q < kRows; ++q) {
+        if (q >= count) break;
         for (int j = 0; j < kVec; ++j) {
           const VF sum = b != nullptr ? acc[q][j] + load<VF>(b + o0 + kLanes * j) : acc[q][j];
           store(y + (r + q) * out + o0 + kLanes * j, kPrelu ? prelu_lanes(sum, slope_v) : sum);
@@ -118,7 +121,9 @@ void linear_rows_6_then_4(const float* x, int rows, int in, int x_row_stride, co
   linear_blocks<kPrelu, 4, kVec>(x, wide, rows, in, x_row_stride, w_io, b, out, o_first, o_end, slope, y);
 }
 
-// With 4 lanes blocks of 2 rows by 16 outputs (8 accumulators, all the registers allow).
+// With 4 lanes blocks of 2 rows by 16 outputs (8 accumulators, all the registers allow). With 16
+// lanes a row count that 8 divides (Multiclass-SGCN's 8 time steps, n = 8, 16, ..) goes in blocks of
+// 8 rows x 32 outputs (16 accumulators), with no padding rows.
 template <bool kPrelu>
 void linear_x16_vec(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out,
                     float slope, float* y) {
@@ -129,7 +134,11 @@ void linear_x16_vec(const float* x, int rows, int in, int x_row_stride, const fl
       linear_rows_6_then_4<kPrelu, 2>(x, rows, in, x_row_stride, w_io, b, out, 0, out, slope, y);
     } else {
       const int wide_out = out - out % 32;
-      if (wide_out > 0) linear_rows_6_then_4<kPrelu, 2>(x, rows, in, x_row_stride, w_io, b, out, 0, wide_out, slope, y);
+      if (wide_out > 0 && rows % 8 == 0) {
+        linear_blocks<kPrelu, 8, 2>(x, 0, rows, in, x_row_stride, w_io, b, out, 0, wide_out, slope, y);
+      } else if (wide_out > 0) {
+        linear_rows_6_then_4<kPrelu, 2>(x, rows, in, x_row_stride, w_io, b, out, 0, wide_out, slope, y);
+      }
       if (wide_out < out)
         linear_rows_6_then_4<kPrelu, 1>(x, rows, in, x_row_stride, w_io, b, out, wide_out, out, slope, y);
     }
