@@ -46,7 +46,8 @@ inline void load_run(const float* __restrict p, float (&v)[kLength]) {
 // With 16 lanes a row of 16 is one vector: conv3x3_prelu_w16_vec's block would be 12 channels x 1
 // vector, a broadcast weight for every product, and its loads bound it. Here 2 output rows x 6
 // channels, so each broadcast feeds both rows (tried: 2 x 12 and 4 x 6 spill or run out of address
-// registers, and the taps as shifted rows instead of the padded copy; all slower). A row above or
+// registers, and the taps as shifted rows instead of the padded copy; all slower; one template
+// for this and conv3x3_prelu_w16_vec cost aarch64 4% more instructions there). A row above or
 // below the image is read from a zero row: that tap adds w * 0 = +-0, which leaves the sum
 // unchanged, as the zero columns do; an odd height's last block computes its second row on zeros
 // and does not store it.
