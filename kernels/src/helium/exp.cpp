@@ -39,7 +39,10 @@ float32x4_t times_plus(float32x4_t p, float32x4_t r, float c) { return vaddq_n_f
 
 float32x4_t exp_normal_range(float32x4_t x) {
   const float32x4_t kf = vmulq_n_f32(x, kLog2e);
-  const float32x4_t rounding = vpselq_f32(vdupq_n_f32(0.5f), vdupq_n_f32(-0.5f), vcmpgeq_n_f32(kf, 0.0f));
+  // det::exp's kf >= 0 ? 0.5 : -0.5 as 0.5 with kf's sign bit (two bitwise operations where the
+  // compare and select took six): they differ only at kf = -0, where both round to k = 0.
+  const uint32x4_t sign = vandq_u32(vreinterpretq_u32_f32(kf), vdupq_n_u32(0x80000000u));
+  const float32x4_t rounding = vreinterpretq_f32_u32(vorrq_u32(sign, vdupq_n_u32(0x3f000000u)));
   const int32x4_t k = vcvtq_s32_f32(vaddq_f32(kf, rounding));
   const float32x4_t kk = vcvtq_f32_s32(k);
   const float32x4_t r = vsubq_f32(vsubq_f32(x, vmulq_n_f32(kk, kLn2Hi)), vmulq_n_f32(kk, kLn2Lo));
@@ -57,7 +60,7 @@ void exp_n(const float* x, float* y, int count) {
   int i = 0;
   for (; i + 4 <= count; i += 4) {
     const float32x4_t v = vld1q_f32(x + i);
-    const mve_pred16_t in_range = vcmpgeq_n_f32(v, -87.0f) & vcmpleq_n_f32(v, 88.0f);
+    const mve_pred16_t in_range = vcmpleq_m_n_f32(v, 88.0f, vcmpgeq_n_f32(v, -87.0f));  // both, one predicate
     const float32x4_t e = exp_normal_range(v);
     const std::uint32_t flags = fpscr_after(e, in_range);
     if (in_range == 0xffff && (flags & kFlushFlags) == 0) {
