@@ -122,45 +122,45 @@ struct Conv3x3Rows {
   float* y;
 };
 
-// One tap for 2 output channels x 8 columns: the input vectors at kRowOffset floats from the block's
-// centre row, the two channels' weights at kWeightOffset. Written as inline assembly because
-// GCC 12 spills this block when it allocates it itself: with the taps unrolled it hoisted their
-// loads and products past Helium's eight Q registers (80 stack accesses per 9 taps in the
-// intrinsic version, 0.58 instructions per FLOP). VMUL by a core register, then VADD: the product
-// rounded, then the sum, as in the reference.
-template <int kRowOffset, int kWeightOffset>
-inline void conv3x3_tap(const float* centre, const float* w0, const float* w1, float32x4_t& a00, float32x4_t& a01,
-                        float32x4_t& a10, float32x4_t& a11) {
-  float32x4_t x, p0, p1;
-  float s0, s1;
-  __asm__(
-      "ldr %[s0], [%[w0], %[ow]]\n\t"
-      "ldr %[s1], [%[w1], %[ow]]\n\t"
-      "vldrw.u32 %q[x], [%[centre], %[ox0]]\n\t"
-      "vmul.f32 %q[p0], %q[x], %[s0]\n\t"
-      "vmul.f32 %q[p1], %q[x], %[s1]\n\t"
-      "vadd.f32 %q[a00], %q[a00], %q[p0]\n\t"
-      "vadd.f32 %q[a10], %q[a10], %q[p1]\n\t"
-      "vldrw.u32 %q[x], [%[centre], %[ox1]]\n\t"
-      "vmul.f32 %q[p0], %q[x], %[s0]\n\t"
-      "vmul.f32 %q[p1], %q[x], %[s1]\n\t"
-      "vadd.f32 %q[a01], %q[a01], %q[p0]\n\t"
-      "vadd.f32 %q[a11], %q[a11], %q[p1]"
-      : [a00] "+w"(a00), [a01] "+w"(a01), [a10] "+w"(a10), [a11] "+w"(a11), [x] "=&w"(x), [p0] "=&w"(p0),
-        [p1] "=&w"(p1), [s0] "=&r"(s0), [s1] "=&r"(s1)
-      : [centre] "r"(centre), [w0] "r"(w0), [w1] "r"(w1), [ox0] "n"(kRowOffset * 4), [ox1] "n"((kRowOffset + 4) * 4),
-        [ow] "n"(kWeightOffset * 4)
-      : "memory");
-}
-
-// Kernel row kKr's three taps (kc ascending).
+// Kernel row kKr's three taps (kc ascending) for 2 output channels x 8 columns: the input vectors
+// from the block's centre row, each channel's three weights by one LDM that steps its pointer on to
+// the next kernel row. Written as inline assembly because GCC 12 spills this block when it
+// allocates it itself: with the taps unrolled it hoisted their loads and products past Helium's
+// eight Q registers (80 stack accesses per 9 taps in the intrinsic version, 0.58 instructions per
+// FLOP). The weights go to fixed core registers because an LDM's list must ascend. VMUL by a core
+// register, then VADD: the product rounded, then the sum, as in the reference.
 template <int kKr>
-inline void conv3x3_kernel_row(const float* centre, const float* w0, const float* w1, float32x4_t& a00,
+inline void conv3x3_kernel_row(const float* centre, const float*& w0, const float*& w1, float32x4_t& a00,
                                float32x4_t& a01, float32x4_t& a10, float32x4_t& a11) {
-  constexpr int kStride = kTcnWidth + 2;
-  conv3x3_tap<(kKr - 1) * kStride, kKr * 3>(centre, w0, w1, a00, a01, a10, a11);
-  conv3x3_tap<(kKr - 1) * kStride + 1, kKr * 3 + 1>(centre, w0, w1, a00, a01, a10, a11);
-  conv3x3_tap<(kKr - 1) * kStride + 2, kKr * 3 + 2>(centre, w0, w1, a00, a01, a10, a11);
+  constexpr int kOffset = (kKr - 1) * (kTcnWidth + 2) * 4;  // bytes from centre to the tap row
+  register std::uint32_t s00 __asm__("r4");
+  register std::uint32_t s01 __asm__("r5");
+  register std::uint32_t s02 __asm__("r6");
+  register std::uint32_t s10 __asm__("r8");
+  register std::uint32_t s11 __asm__("r9");
+  register std::uint32_t s12 __asm__("r10");
+  float32x4_t x, p0, p1;
+#define TRAJMICRO_CONV3X3_HALF(offset, s0, s1, a0, a1) \
+  "vldrw.u32 %q[x], [%[centre], " offset "]\n\t"      \
+  "vmul.f32 %q[p0], %q[x], %[" s0 "]\n\t"             \
+  "vmul.f32 %q[p1], %q[x], %[" s1 "]\n\t"             \
+  "vadd.f32 %q[" a0 "], %q[" a0 "], %q[p0]\n\t"       \
+  "vadd.f32 %q[" a1 "], %q[" a1 "], %q[p1]\n\t"
+  __asm__(
+      "ldm %[w0]!, {%[s00], %[s01], %[s02]}\n\t"
+      "ldm %[w1]!, {%[s10], %[s11], %[s12]}\n\t"
+      TRAJMICRO_CONV3X3_HALF("%[o0]", "s00", "s10", "a00", "a10")
+      TRAJMICRO_CONV3X3_HALF("%[o0] + 16", "s00", "s10", "a01", "a11")
+      TRAJMICRO_CONV3X3_HALF("%[o0] + 4", "s01", "s11", "a00", "a10")
+      TRAJMICRO_CONV3X3_HALF("%[o0] + 20", "s01", "s11", "a01", "a11")
+      TRAJMICRO_CONV3X3_HALF("%[o0] + 8", "s02", "s12", "a00", "a10")
+      TRAJMICRO_CONV3X3_HALF("%[o0] + 24", "s02", "s12", "a01", "a11")
+      : [a00] "+w"(a00), [a01] "+w"(a01), [a10] "+w"(a10), [a11] "+w"(a11), [x] "=&w"(x), [p0] "=&w"(p0),
+        [p1] "=&w"(p1), [s00] "=&r"(s00), [s01] "=&r"(s01), [s02] "=&r"(s02), [s10] "=&r"(s10), [s11] "=&r"(s11),
+        [s12] "=&r"(s12), [w0] "+r"(w0), [w1] "+r"(w1)
+      : [centre] "r"(centre), [o0] "n"(kOffset)
+      : "memory");
+#undef TRAJMICRO_CONV3X3_HALF
 }
 
 // 2 output channels (count of them stored) x 8 columns at (r, c0), kernel rows kKrFirst..kKrEnd - 1
@@ -172,10 +172,19 @@ void conv3x3_block(const Conv3x3Rows& s, int co, int count, int r, int c0, const
   float32x4_t a00 = vdupq_n_f32(0.0f), a01 = a00, a10 = a00, a11 = a00;
   const float* centre = s.padded + r * kStride + c0;  // channel 0's row r, column c0 - 1
   const int channel_step = s.height * kStride;
-  for (int ci = 0; ci < s.in_channels; ++ci, centre += channel_step, w0 += 9, w1 += 9) {
-    if constexpr (kKrFirst == 0) conv3x3_kernel_row<0>(centre, w0, w1, a00, a01, a10, a11);
+  for (int ci = 0; ci < s.in_channels; ++ci, centre += channel_step) {
+    // Each kernel row's LDMs step w0 and w1 on by 3; a row outside the image is stepped over.
+    if constexpr (kKrFirst == 0) {
+      conv3x3_kernel_row<0>(centre, w0, w1, a00, a01, a10, a11);
+    } else {
+      w0 += 3, w1 += 3;
+    }
     conv3x3_kernel_row<1>(centre, w0, w1, a00, a01, a10, a11);
-    if constexpr (kKrEnd == 3) conv3x3_kernel_row<2>(centre, w0, w1, a00, a01, a10, a11);
+    if constexpr (kKrEnd == 3) {
+      conv3x3_kernel_row<2>(centre, w0, w1, a00, a01, a10, a11);
+    } else {
+      w0 += 3, w1 += 3;
+    }
   }
   const int plane = s.height * kTcnWidth;
   const float32x4_t sums[2][2] = {{a00, a01}, {a10, a11}};
