@@ -1,6 +1,7 @@
-// Helium linear and aggregate (helium.hpp): weights packed (in, out) as fast::linear takes them. Blocks of 2 rows
-// x 8 outputs: four Q accumulators, two weight vectors, and each row's input as a core register
-// (VMUL's vector-by-scalar form), within Helium's eight Q registers. Each sum starts from +0 and
+// Helium linear and aggregate (helium.hpp): weights packed (in, out) as fast::linear takes them. Blocks of 3 rows
+// x 8 outputs (six Q accumulators, one weight vector, one product) or 2 rows x 8 (four, two, two),
+// each row's input as a core register (VMUL's vector-by-scalar form), within Helium's eight Q
+// registers. Each sum starts from +0 and
 // adds x[r][k] * w[k][o] for k ascending, then the bias: the reference's order, product rounded
 // before the sum (VMUL then VADD; Helium's VFMA would fuse them).
 #include <arm_mve.h>
@@ -50,6 +51,81 @@ inline void linear_2x8_pair(const float*& x0, const float*& x1, const float*& w,
       : "memory");
 }
 
+// One step k, k + 1 of a 3-row x 8-output block: six Q accumulators, then one weight vector and
+// one product at a time, which fills Helium's eight Q registers; 33 instructions for 96 FLOP where
+// the 2-row block takes 25 for 64. Same order and rounding as linear_2x8_pair.
+inline void linear_3x8_pair(const float*& x0, const float*& x1, const float*& x2, const float*& w, int w_row_bytes,
+                            float32x4_t& a00, float32x4_t& a01, float32x4_t& a10, float32x4_t& a11, float32x4_t& a20,
+                            float32x4_t& a21) {
+  float32x4_t wv, p;
+  float s0, s1, t0, t1, u0, u1;
+#define TRAJMICRO_LINEAR_3X8_VECTOR(offset, a0, a1, a2, x_0, x_1, x_2) \
+  "vldrw.u32 %q[wv], [%[w]" offset                                     \
+  "]\n\t"                                                              \
+  "vmul.f32 %q[p], %q[wv], %[" x_0                                     \
+  "]\n\t"                                                              \
+  "vadd.f32 %q[" a0 "], %q[" a0                                        \
+  "], %q[p]\n\t"                                                       \
+  "vmul.f32 %q[p], %q[wv], %[" x_1                                     \
+  "]\n\t"                                                              \
+  "vadd.f32 %q[" a1 "], %q[" a1                                        \
+  "], %q[p]\n\t"                                                       \
+  "vmul.f32 %q[p], %q[wv], %[" x_2                                     \
+  "]\n\t"                                                              \
+  "vadd.f32 %q[" a2 "], %q[" a2 "], %q[p]\n\t"
+  __asm__ volatile(
+      "ldrd %[s0], %[s1], [%[x0]], #8\n\t"
+      "ldrd %[t0], %[t1], [%[x1]], #8\n\t"
+      "ldrd %[u0], %[u1], [%[x2]], #8\n\t" TRAJMICRO_LINEAR_3X8_VECTOR("", "a00", "a10", "a20", "s0", "t0", "u0")
+          TRAJMICRO_LINEAR_3X8_VECTOR(
+              ", #16", "a01", "a11", "a21", "s0", "t0",
+              "u0") "add %[w], %[w], %[stride]\n\t" TRAJMICRO_LINEAR_3X8_VECTOR("", "a00", "a10", "a20", "s1", "t1",
+                                                                                "u1")
+              TRAJMICRO_LINEAR_3X8_VECTOR(", #16", "a01", "a11", "a21", "s1", "t1", "u1") "add %[w], %[w], %[stride]"
+      : [a00] "+w"(a00), [a01] "+w"(a01), [a10] "+w"(a10), [a11] "+w"(a11), [a20] "+w"(a20), [a21] "+w"(a21),
+        [wv] "=&w"(wv), [p] "=&w"(p), [s0] "=&r"(s0), [s1] "=&r"(s1), [t0] "=&r"(t0), [t1] "=&r"(t1), [u0] "=&r"(u0),
+        [u1] "=&r"(u1), [x0] "+r"(x0), [x1] "+r"(x1), [x2] "+r"(x2), [w] "+r"(w)
+      : [stride] "r"(w_row_bytes)
+      : "memory");
+#undef TRAJMICRO_LINEAR_3X8_VECTOR
+}
+
+// 3 rows x 8 outputs at o: the pairs of k through linear_3x8_pair, an odd last k with intrinsics.
+void linear_block_3x8(const float* __restrict x, int in, int x_row_stride, const float* __restrict w_io,
+                      int w_row_stride, const float* __restrict b, int out, int o, float* __restrict y) {
+  float32x4_t a00 = vdupq_n_f32(0.0f), a01 = a00, a10 = a00, a11 = a00, a20 = a00, a21 = a00;
+  const float* x0 = x;
+  const float* x1 = x + x_row_stride;
+  const float* x2 = x + 2 * x_row_stride;
+  const float* w = w_io + o;
+  for (int pair = 0; pair < in / 2; ++pair)
+    linear_3x8_pair(x0, x1, x2, w, w_row_stride * 4, a00, a01, a10, a11, a20, a21);
+  if (in % 2 != 0) {
+    const float32x4_t w0 = vld1q_f32(w), w1 = vld1q_f32(w + 4);
+    a00 = vaddq_f32(a00, vmulq_n_f32(w0, *x0));
+    a01 = vaddq_f32(a01, vmulq_n_f32(w1, *x0));
+    a10 = vaddq_f32(a10, vmulq_n_f32(w0, *x1));
+    a11 = vaddq_f32(a11, vmulq_n_f32(w1, *x1));
+    a20 = vaddq_f32(a20, vmulq_n_f32(w0, *x2));
+    a21 = vaddq_f32(a21, vmulq_n_f32(w1, *x2));
+  }
+  if (b != nullptr) {
+    const float32x4_t b0 = vld1q_f32(b + o), b1 = vld1q_f32(b + o + 4);
+    a00 = vaddq_f32(a00, b0);
+    a01 = vaddq_f32(a01, b1);
+    a10 = vaddq_f32(a10, b0);
+    a11 = vaddq_f32(a11, b1);
+    a20 = vaddq_f32(a20, b0);
+    a21 = vaddq_f32(a21, b1);
+  }
+  vst1q_f32(y + o, a00);
+  vst1q_f32(y + o + 4, a01);
+  vst1q_f32(y + out + o, a10);
+  vst1q_f32(y + out + o + 4, a11);
+  vst1q_f32(y + 2 * out + o, a20);
+  vst1q_f32(y + 2 * out + o + 4, a21);
+}
+
 // 2 rows x 8 outputs at o: the pairs of k through linear_2x8_pair, an odd last k with intrinsics.
 void linear_block_2x8(const float* __restrict x, int in, int x_row_stride, const float* __restrict w_io,
                       int w_row_stride, const float* __restrict b, int out, int o, float* __restrict y) {
@@ -78,7 +154,7 @@ void linear_block_2x8(const float* __restrict x, int in, int x_row_stride, const
   vst1q_f32(y + out + o + 4, a11);
 }
 
-// rows x (4 * kVec) outputs at o; kRows 1 or 2, kVec 1 or 2.
+// rows x (4 * kVec) outputs at o; kRows 1 to 3, kVec 1 or 2.
 template <int kRows, int kVec>
 void linear_block(const float* __restrict x, int in, int x_row_stride, const float* __restrict w_io, int w_row_stride,
                   const float* __restrict b, int out, int o, float* __restrict y) {
@@ -109,7 +185,9 @@ void linear_rows(const float* x, int in, int x_row_stride, const float* w_io, in
                  float* y) {
   int o = 0;
   for (; o + 8 <= out; o += 8) {
-    if constexpr (kRows == 2) {
+    if constexpr (kRows == 3) {
+      linear_block_3x8(x, in, x_row_stride, w_io, w_row_stride, b, out, o, y);
+    } else if constexpr (kRows == 2) {
       linear_block_2x8(x, in, x_row_stride, w_io, w_row_stride, b, out, o, y);
     } else {
       linear_block<kRows, 2>(x, in, x_row_stride, w_io, w_row_stride, b, out, o, y);
@@ -118,13 +196,17 @@ void linear_rows(const float* x, int in, int x_row_stride, const float* w_io, in
   if (o < out) linear_block<kRows, 1>(x, in, x_row_stride, w_io, w_row_stride, b, out, o, y);
 }
 
-// y (rows x out) = x (rows x in) times w (in x out, rows w_row_stride apart) [+ b], by blocks of 2
-// rows; takes out % 4 == 0.
+// y (rows x out) = x (rows x in) times w (in x out, rows w_row_stride apart) [+ b], by blocks of 3
+// rows, the last 4 or 2 rows by blocks of 2 (the 1-row block costs 0.5 instructions per FLOP);
+// takes out % 4 == 0.
 bool product(const float* x, int rows, int in, int x_row_stride, const float* w_io, int w_row_stride, const float* b,
              int out, float* y) {
   if (out % 4 != 0) return false;
   const FlushCheck check;
+  const int two_row_blocks = rows % 3 == 1 && rows > 1 ? 2 : rows % 3 == 2 ? 1 : 0;
   int r = 0;
+  for (; r + 3 <= rows - 2 * two_row_blocks; r += 3)
+    linear_rows<3>(x + r * x_row_stride, in, x_row_stride, w_io, w_row_stride, b, out, y + r * out);
   for (; r + 2 <= rows; r += 2)
     linear_rows<2>(x + r * x_row_stride, in, x_row_stride, w_io, w_row_stride, b, out, y + r * out);
   if (r < rows) linear_rows<1>(x + r * x_row_stride, in, x_row_stride, w_io, w_row_stride, b, out, y + r * out);
