@@ -91,6 +91,9 @@ inline void linear_3x8_pair(const float*& x0, const float*& x1, const float*& x2
 }
 
 // 3 rows x 8 outputs at o: the pairs of k through linear_3x8_pair, an odd last k with intrinsics.
+// Written out like linear_block_2x8, not as one template over rows: with the accumulators and row
+// pointers in arrays GCC 12 spent 43,000 more instructions on the Cortex-M55's Multiclass-SGCN
+// forward at n = 16.
 void linear_block_3x8(const float* __restrict x, int in, int x_row_stride, const float* __restrict w_io,
                       int w_row_stride, const float* __restrict b, int out, int o, float* __restrict y) {
   float32x4_t a00 = vdupq_n_f32(0.0f), a01 = a00, a10 = a00, a11 = a00, a20 = a00, a21 = a00;
