@@ -99,7 +99,7 @@ void conv3x3_prelu_w16_row_pairs(const float* __restrict x, int in_channels, int
     }
   }
 }
-#elif defined(TRAJMICRO_FLOAT_SIMD)
+#elif defined(TRAJMICRO_FLOAT_SIMD) && !defined(__aarch64__)
 void conv3x3_prelu_w16_vec(const float* __restrict x, int in_channels, int height, const float* __restrict w,
                            const float* __restrict b, int out_channels, float slope, bool residual,
                            float* __restrict y) {
@@ -152,6 +152,115 @@ void conv3x3_prelu_w16_vec(const float* __restrict x, int in_channels, int heigh
           store(out + kLanes * j, residual ? v + load<VF>(skip + kLanes * j) : v);
         }
       }
+    }
+  }
+}
+
+#elif defined(TRAJMICRO_FLOAT_SIMD)
+// aarch64 has 32 vector registers: blocks of 4 output channels x the row's 16 columns, 16 sums in
+// registers. Each (ci, kr) loads each channel's 3 weights as one vector and multiplies by lane
+// (FMUL by element), then adds (FADD): the product rounded, then the sum, in the reference's order.
+// 112 instructions per 384 FLOP where conv3x3_prelu_w16_vec's 3-channel block takes 93 per 288 and
+// GCC 12 spills it (it hoists a tap's products above their sums). One tap is an asm statement so
+// that each product is added as soon as it exists.
+template <int kColumn, int kLane>
+inline void conv3x3_tap_neon(const float* row, VF w0, VF w1, VF w2, VF w3, VF (&a)[4][4]) {
+  VF x0, x1, x2, x3, p0, p1;
+#define TRAJMICRO_NEON_PRODUCTS(w, k)                                    \
+  "fmul %[p0].4s, %[x0].4s, %[" w "].s[%c[lane]]\n\t"                    \
+  "fmul %[p1].4s, %[x1].4s, %[" w "].s[%c[lane]]\n\t"                    \
+  "fadd %[a" #k "0].4s, %[a" #k "0].4s, %[p0].4s\n\t"                    \
+  "fadd %[a" #k "1].4s, %[a" #k "1].4s, %[p1].4s\n\t"                    \
+  "fmul %[p0].4s, %[x2].4s, %[" w "].s[%c[lane]]\n\t"                    \
+  "fmul %[p1].4s, %[x3].4s, %[" w "].s[%c[lane]]\n\t"                    \
+  "fadd %[a" #k "2].4s, %[a" #k "2].4s, %[p0].4s\n\t"                    \
+  "fadd %[a" #k "3].4s, %[a" #k "3].4s, %[p1].4s\n\t"
+  // Two statements (channels 0-1, then 2-3): one would need more than asm's 30 operands.
+  __asm__(
+      "ldur %q[x0], [%[row], #%c[o]]\n\t"
+      "ldur %q[x1], [%[row], #%c[o] + 16]\n\t"
+      "ldur %q[x2], [%[row], #%c[o] + 32]\n\t"
+      "ldur %q[x3], [%[row], #%c[o] + 48]\n\t"
+      TRAJMICRO_NEON_PRODUCTS("wa", 0) TRAJMICRO_NEON_PRODUCTS("wb", 1)
+      : [a00] "+w"(a[0][0]), [a01] "+w"(a[0][1]), [a02] "+w"(a[0][2]), [a03] "+w"(a[0][3]), [a10] "+w"(a[1][0]),
+        [a11] "+w"(a[1][1]), [a12] "+w"(a[1][2]), [a13] "+w"(a[1][3]), [x0] "=&w"(x0), [x1] "=&w"(x1),
+        [x2] "=&w"(x2), [x3] "=&w"(x3), [p0] "=&w"(p0), [p1] "=&w"(p1)
+      : [row] "r"(row), [wa] "w"(w0), [wb] "w"(w1), [lane] "n"(kLane), [o] "n"(kColumn * 4)
+      : "memory");
+  __asm__(
+      TRAJMICRO_NEON_PRODUCTS("wa", 0) TRAJMICRO_NEON_PRODUCTS("wb", 1)
+      : [a00] "+w"(a[2][0]), [a01] "+w"(a[2][1]), [a02] "+w"(a[2][2]), [a03] "+w"(a[2][3]), [a10] "+w"(a[3][0]),
+        [a11] "+w"(a[3][1]), [a12] "+w"(a[3][2]), [a13] "+w"(a[3][3]), [p0] "=&w"(p0), [p1] "=&w"(p1)
+      : [x0] "w"(x0), [x1] "w"(x1), [x2] "w"(x2), [x3] "w"(x3), [wa] "w"(w2), [wb] "w"(w3), [lane] "n"(kLane));
+#undef TRAJMICRO_NEON_PRODUCTS
+}
+
+// Kernel row kKr of input channel ci for the block's 4 channels (their weights at wc[k]): the
+// three taps kc, the weights loaded from tap 0 (lanes 0-2) or, for the last kernel row, from one
+// float before it (lanes 1-3), so that no load reads past a channel's last weight.
+template <int kKr>
+inline void conv3x3_kernel_row_neon(const float* row, const float* const (&wc)[4], int ci, VF (&a)[4][4]) {
+  constexpr int kFirst = kKr == 2 ? -1 : 0;
+  const int at = (ci * 3 + kKr) * 3 + kFirst;
+  const VF w0 = load<VF>(wc[0] + at), w1 = load<VF>(wc[1] + at), w2 = load<VF>(wc[2] + at), w3 = load<VF>(wc[3] + at);
+  conv3x3_tap_neon<0, -kFirst>(row, w0, w1, w2, w3, a);
+  conv3x3_tap_neon<1, 1 - kFirst>(row, w0, w1, w2, w3, a);
+  conv3x3_tap_neon<2, 2 - kFirst>(row, w0, w1, w2, w3, a);
+}
+
+// Output row r of the block, kernel rows kKrFirst..kKrEnd - 1 (the others lie outside the image).
+template <int kKrFirst, int kKrEnd>
+inline void conv3x3_row_neon(const float (*padded)[kTcnWidth + 2], int in_channels, int height, int r,
+                             const float* const (&wc)[4], VF (&a)[4][4]) {
+  for (int ci = 0; ci < in_channels; ++ci) {
+    const float(*rows)[kTcnWidth + 2] = padded + ci * height + r - 1;
+    if constexpr (kKrFirst == 0) conv3x3_kernel_row_neon<0>(rows[0], wc, ci, a);
+    conv3x3_kernel_row_neon<1>(rows[1], wc, ci, a);
+    if constexpr (kKrEnd == 3) conv3x3_kernel_row_neon<2>(rows[2], wc, ci, a);
+  }
+}
+
+void conv3x3_prelu_w16_neon(const float* __restrict x, int in_channels, int height, const float* __restrict w,
+                            const float* __restrict b, int out_channels, float slope, bool residual,
+                            float* __restrict y) {
+  static_assert(kLanes == 4 && kTcnWidth == 16, "a block row is 4 vectors");
+  constexpr int kW = kTcnWidth;
+  constexpr int kBlock = 4;
+  const int plane = height * kW;
+  float padded[kMaxPaddedRows][kW + 2];
+  static_assert(sizeof padded <= kConv3x3PreluScratchBytes, "declared scratch");
+  pad_rows16(x, in_channels * height, padded);
+  const VF slope_v = splat<VF>(slope);
+  for (int co = 0; co < out_channels; co += kBlock) {
+    const int count = min_int(kBlock, out_channels - co);
+    const float* wc[kBlock];  // the last channel repeated when fewer than 4 are left
+    for (int k = 0; k < kBlock; ++k) wc[k] = w + (co + min_int(k, count - 1)) * in_channels * 9;
+    for (int r = 0; r < height; ++r) {
+      VF a[kBlock][4] = {};
+      if (r == 0) {
+        conv3x3_row_neon<1, 3>(padded, in_channels, height, r, wc, a);
+      } else if (r == height - 1) {
+        conv3x3_row_neon<0, 2>(padded, in_channels, height, r, wc, a);
+      } else {
+        conv3x3_row_neon<0, 3>(padded, in_channels, height, r, wc, a);
+      }
+      // Constant indices only: an access to `a` by a variable index would keep all 16 sums in
+      // memory, loaded and stored around every tap.
+      const auto finish = [&](int k, VF s0, VF s1, VF s2, VF s3) {
+        const int channel = co + k;
+        float* out = y + channel * plane + r * kW;
+        const float* skip = x + channel * plane + r * kW;
+        const VF bias = splat<VF>(b[channel]);
+        const VF sums[4] = {s0, s1, s2, s3};
+        for (int j = 0; j < 4; ++j) {
+          const VF v = prelu_lanes(sums[j] + bias, slope_v);
+          store(out + kLanes * j, residual ? v + load<VF>(skip + kLanes * j) : v);
+        }
+      };
+      finish(0, a[0][0], a[0][1], a[0][2], a[0][3]);
+      if (count > 1) finish(1, a[1][0], a[1][1], a[1][2], a[1][3]);
+      if (count > 2) finish(2, a[2][0], a[2][1], a[2][2], a[2][3]);
+      if (count > 3) finish(3, a[3][0], a[3][1], a[3][2], a[3][3]);
     }
   }
 }
@@ -777,6 +886,8 @@ void conv3x3_prelu(const float* x, int in_channels, int height, int width, const
   if (width == 16 && in_channels * height <= kMaxPaddedRows) {
 #if defined(TRAJMICRO_16_LANES)
     conv3x3_prelu_w16_row_pairs(x, in_channels, height, w, b, out_channels, slope, residual, y);
+#elif defined(TRAJMICRO_FLOAT_SIMD) && defined(__aarch64__)
+    conv3x3_prelu_w16_neon(x, in_channels, height, w, b, out_channels, slope, residual, y);
 #elif defined(TRAJMICRO_FLOAT_SIMD)
     conv3x3_prelu_w16_vec(x, in_channels, height, w, b, out_channels, slope, residual, y);
 #else
