@@ -166,14 +166,15 @@ void conv3x3_prelu_w16_vec(const float* __restrict x, int in_channels, int heigh
 template <int kColumn, int kLane>
 inline void conv3x3_tap_neon(const float* row, VF w0, VF w1, VF w2, VF w3, VF (&a)[4][4]) {
   VF x0, x1, x2, x3, p0, p1;
-#define TRAJMICRO_NEON_PRODUCTS(w, k)                                    \
-  "fmul %[p0].4s, %[x0].4s, %[" w "].s[%c[lane]]\n\t"                    \
-  "fmul %[p1].4s, %[x1].4s, %[" w "].s[%c[lane]]\n\t"                    \
-  "fadd %[a" #k "0].4s, %[a" #k "0].4s, %[p0].4s\n\t"                    \
-  "fadd %[a" #k "1].4s, %[a" #k "1].4s, %[p1].4s\n\t"                    \
-  "fmul %[p0].4s, %[x2].4s, %[" w "].s[%c[lane]]\n\t"                    \
-  "fmul %[p1].4s, %[x3].4s, %[" w "].s[%c[lane]]\n\t"                    \
-  "fadd %[a" #k "2].4s, %[a" #k "2].4s, %[p0].4s\n\t"                    \
+// clang-format off
+#define TRAJMICRO_NEON_PRODUCTS(w, k)                   \
+  "fmul %[p0].4s, %[x0].4s, %[" w "].s[%c[lane]]\n\t"   \
+  "fmul %[p1].4s, %[x1].4s, %[" w "].s[%c[lane]]\n\t"   \
+  "fadd %[a" #k "0].4s, %[a" #k "0].4s, %[p0].4s\n\t"   \
+  "fadd %[a" #k "1].4s, %[a" #k "1].4s, %[p1].4s\n\t"   \
+  "fmul %[p0].4s, %[x2].4s, %[" w "].s[%c[lane]]\n\t"   \
+  "fmul %[p1].4s, %[x3].4s, %[" w "].s[%c[lane]]\n\t"   \
+  "fadd %[a" #k "2].4s, %[a" #k "2].4s, %[p0].4s\n\t"   \
   "fadd %[a" #k "3].4s, %[a" #k "3].4s, %[p1].4s\n\t"
   // Two statements (channels 0-1, then 2-3): one would need more than asm's 30 operands.
   __asm__(
@@ -181,17 +182,18 @@ inline void conv3x3_tap_neon(const float* row, VF w0, VF w1, VF w2, VF w3, VF (&
       "ldur %q[x1], [%[row], #%c[o] + 16]\n\t"
       "ldur %q[x2], [%[row], #%c[o] + 32]\n\t"
       "ldur %q[x3], [%[row], #%c[o] + 48]\n\t"
-      TRAJMICRO_NEON_PRODUCTS("wa", 0) TRAJMICRO_NEON_PRODUCTS("wb", 1)
+      TRAJMICRO_NEON_PRODUCTS("wa", 0)
+      TRAJMICRO_NEON_PRODUCTS("wb", 1)
+      // clang-format on
       : [a00] "+w"(a[0][0]), [a01] "+w"(a[0][1]), [a02] "+w"(a[0][2]), [a03] "+w"(a[0][3]), [a10] "+w"(a[1][0]),
-        [a11] "+w"(a[1][1]), [a12] "+w"(a[1][2]), [a13] "+w"(a[1][3]), [x0] "=&w"(x0), [x1] "=&w"(x1),
-        [x2] "=&w"(x2), [x3] "=&w"(x3), [p0] "=&w"(p0), [p1] "=&w"(p1)
+        [a11] "+w"(a[1][1]), [a12] "+w"(a[1][2]), [a13] "+w"(a[1][3]), [x0] "=&w"(x0), [x1] "=&w"(x1), [x2] "=&w"(x2),
+        [x3] "=&w"(x3), [p0] "=&w"(p0), [p1] "=&w"(p1)
       : [row] "r"(row), [wa] "w"(w0), [wb] "w"(w1), [lane] "n"(kLane), [o] "n"(kColumn * 4)
       : "memory");
-  __asm__(
-      TRAJMICRO_NEON_PRODUCTS("wa", 0) TRAJMICRO_NEON_PRODUCTS("wb", 1)
-      : [a00] "+w"(a[2][0]), [a01] "+w"(a[2][1]), [a02] "+w"(a[2][2]), [a03] "+w"(a[2][3]), [a10] "+w"(a[3][0]),
-        [a11] "+w"(a[3][1]), [a12] "+w"(a[3][2]), [a13] "+w"(a[3][3]), [p0] "=&w"(p0), [p1] "=&w"(p1)
-      : [x0] "w"(x0), [x1] "w"(x1), [x2] "w"(x2), [x3] "w"(x3), [wa] "w"(w2), [wb] "w"(w3), [lane] "n"(kLane));
+  __asm__(TRAJMICRO_NEON_PRODUCTS("wa", 0) TRAJMICRO_NEON_PRODUCTS("wb", 1)
+          : [a00] "+w"(a[2][0]), [a01] "+w"(a[2][1]), [a02] "+w"(a[2][2]), [a03] "+w"(a[2][3]), [a10] "+w"(a[3][0]),
+            [a11] "+w"(a[3][1]), [a12] "+w"(a[3][2]), [a13] "+w"(a[3][3]), [p0] "=&w"(p0), [p1] "=&w"(p1)
+          : [x0] "w"(x0), [x1] "w"(x1), [x2] "w"(x2), [x3] "w"(x3), [wa] "w"(w2), [wb] "w"(w3), [lane] "n"(kLane));
 #undef TRAJMICRO_NEON_PRODUCTS
 }
 

@@ -82,6 +82,11 @@ void linear_4xnarrow_vec(const float* __restrict x, int rows, int in, int x_row_
 // linear_4xnarrow_vec; otherwise for r: for k: for o (outputs side by side).
 // With SIMD, linear_prelu applies the PReLU as the wide blocks are stored (else a pass over y).
 namespace {
+#if defined(__aarch64__)
+constexpr int kVectorRegisters = 32;
+#else
+constexpr int kVectorRegisters = 16;
+#endif
 // Rows [first, rows) and outputs [o_first, o_end) in blocks of kVec vectors of outputs for kRows
 // rows at a time (o_end - o_first a multiple of kVec * kLanes).
 template <bool kPrelu, int kRows, int kVec>
@@ -121,14 +126,20 @@ void linear_rows_6_then_4(const float* x, int rows, int in, int x_row_stride, co
   linear_blocks<kPrelu, 4, kVec>(x, wide, rows, in, x_row_stride, w_io, b, out, o_first, o_end, slope, y);
 }
 
-// With 4 lanes blocks of 2 rows by 16 outputs (8 accumulators, all the registers allow). With 16
+// With 4 lanes blocks of 2 rows by 16 outputs (8 accumulators, all that 16 vector registers allow;
+// 4 rows, 16 accumulators, with aarch64's 32: 0.29 instead of 0.34 instructions per FLOP in the
+// inner loop). With 16
 // lanes a row count that 8 divides (Multiclass-SGCN's 8 time steps, n = 8, 16, ..) goes in blocks of
 // 8 rows x 32 outputs (16 accumulators), with no padding rows.
 template <bool kPrelu>
 void linear_x16_vec(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out,
                     float slope, float* y) {
   if (out % 16 == 0) {
-    if constexpr (kLanes == 4) {
+    if constexpr (kLanes == 4 && kVectorRegisters >= 32) {
+      const int wide = rows - rows % 4;  // the last rows % 4 by 2-row blocks: fewer padding rows
+      if (wide > 0) linear_blocks<kPrelu, 4, 4>(x, 0, wide, in, x_row_stride, w_io, b, out, 0, out, slope, y);
+      linear_blocks<kPrelu, 2, 4>(x, wide, rows, in, x_row_stride, w_io, b, out, 0, out, slope, y);
+    } else if constexpr (kLanes == 4) {
       linear_blocks<kPrelu, 2, 4>(x, 0, rows, in, x_row_stride, w_io, b, out, 0, out, slope, y);
     } else if constexpr (kLanes == 8) {
       linear_rows_6_then_4<kPrelu, 2>(x, rows, in, x_row_stride, w_io, b, out, 0, out, slope, y);

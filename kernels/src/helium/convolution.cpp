@@ -140,23 +140,23 @@ inline void conv3x3_kernel_row(const float* centre, const float*& w0, const floa
   register std::uint32_t s11 __asm__("r9");
   register std::uint32_t s12 __asm__("r10");
   float32x4_t x, p0, p1;
+// clang-format off
 #define TRAJMICRO_CONV3X3_HALF(offset, s0, s1, a0, a1) \
-  "vldrw.u32 %q[x], [%[centre], " offset               \
-  "]\n\t"                                              \
-  "vmul.f32 %q[p0], %q[x], %[" s0                      \
-  "]\n\t"                                              \
-  "vmul.f32 %q[p1], %q[x], %[" s1                      \
-  "]\n\t"                                              \
-  "vadd.f32 %q[" a0 "], %q[" a0                        \
-  "], %q[p0]\n\t"                                      \
+  "vldrw.u32 %q[x], [%[centre], " offset "]\n\t"      \
+  "vmul.f32 %q[p0], %q[x], %[" s0 "]\n\t"             \
+  "vmul.f32 %q[p1], %q[x], %[" s1 "]\n\t"             \
+  "vadd.f32 %q[" a0 "], %q[" a0 "], %q[p0]\n\t"       \
   "vadd.f32 %q[" a1 "], %q[" a1 "], %q[p1]\n\t"
   __asm__(
       "ldm %[w0]!, {%[s00], %[s01], %[s02]}\n\t"
-      "ldm %[w1]!, {%[s10], %[s11], %[s12]}\n\t" TRAJMICRO_CONV3X3_HALF("%[o0]", "s00", "s10", "a00", "a10")
-          TRAJMICRO_CONV3X3_HALF("%[o0] + 16", "s00", "s10", "a01", "a11") TRAJMICRO_CONV3X3_HALF(
-              "%[o0] + 4", "s01", "s11", "a00", "a10") TRAJMICRO_CONV3X3_HALF("%[o0] + 20", "s01", "s11", "a01", "a11")
-              TRAJMICRO_CONV3X3_HALF("%[o0] + 8", "s02", "s12", "a00", "a10")
-                  TRAJMICRO_CONV3X3_HALF("%[o0] + 24", "s02", "s12", "a01", "a11")
+      "ldm %[w1]!, {%[s10], %[s11], %[s12]}\n\t"
+      TRAJMICRO_CONV3X3_HALF("%[o0]", "s00", "s10", "a00", "a10")
+      TRAJMICRO_CONV3X3_HALF("%[o0] + 16", "s00", "s10", "a01", "a11")
+      TRAJMICRO_CONV3X3_HALF("%[o0] + 4", "s01", "s11", "a00", "a10")
+      TRAJMICRO_CONV3X3_HALF("%[o0] + 20", "s01", "s11", "a01", "a11")
+      TRAJMICRO_CONV3X3_HALF("%[o0] + 8", "s02", "s12", "a00", "a10")
+      TRAJMICRO_CONV3X3_HALF("%[o0] + 24", "s02", "s12", "a01", "a11")
+      // clang-format on
       : [a00] "+w"(a00), [a01] "+w"(a01), [a10] "+w"(a10), [a11] "+w"(a11), [x] "=&w"(x), [p0] "=&w"(p0),
         [p1] "=&w"(p1), [s00] "=&r"(s00), [s01] "=&r"(s01), [s02] "=&r"(s02), [s10] "=&r"(s10), [s11] "=&r"(s11),
         [s12] "=&r"(s12), [w0] "+r"(w0), [w1] "+r"(w1)

@@ -59,29 +59,26 @@ inline void linear_3x8_pair(const float*& x0, const float*& x1, const float*& x2
                             float32x4_t& a21) {
   float32x4_t wv, p;
   float s0, s1, t0, t1, u0, u1;
+// clang-format off
 #define TRAJMICRO_LINEAR_3X8_VECTOR(offset, a0, a1, a2, x_0, x_1, x_2) \
-  "vldrw.u32 %q[wv], [%[w]" offset                                     \
-  "]\n\t"                                                              \
-  "vmul.f32 %q[p], %q[wv], %[" x_0                                     \
-  "]\n\t"                                                              \
-  "vadd.f32 %q[" a0 "], %q[" a0                                        \
-  "], %q[p]\n\t"                                                       \
-  "vmul.f32 %q[p], %q[wv], %[" x_1                                     \
-  "]\n\t"                                                              \
-  "vadd.f32 %q[" a1 "], %q[" a1                                        \
-  "], %q[p]\n\t"                                                       \
-  "vmul.f32 %q[p], %q[wv], %[" x_2                                     \
-  "]\n\t"                                                              \
+  "vldrw.u32 %q[wv], [%[w]" offset "]\n\t"                            \
+  "vmul.f32 %q[p], %q[wv], %[" x_0 "]\n\t"                            \
+  "vadd.f32 %q[" a0 "], %q[" a0 "], %q[p]\n\t"                        \
+  "vmul.f32 %q[p], %q[wv], %[" x_1 "]\n\t"                            \
+  "vadd.f32 %q[" a1 "], %q[" a1 "], %q[p]\n\t"                        \
+  "vmul.f32 %q[p], %q[wv], %[" x_2 "]\n\t"                            \
   "vadd.f32 %q[" a2 "], %q[" a2 "], %q[p]\n\t"
   __asm__ volatile(
       "ldrd %[s0], %[s1], [%[x0]], #8\n\t"
       "ldrd %[t0], %[t1], [%[x1]], #8\n\t"
-      "ldrd %[u0], %[u1], [%[x2]], #8\n\t" TRAJMICRO_LINEAR_3X8_VECTOR("", "a00", "a10", "a20", "s0", "t0", "u0")
-          TRAJMICRO_LINEAR_3X8_VECTOR(
-              ", #16", "a01", "a11", "a21", "s0", "t0",
-              "u0") "add %[w], %[w], %[stride]\n\t" TRAJMICRO_LINEAR_3X8_VECTOR("", "a00", "a10", "a20", "s1", "t1",
-                                                                                "u1")
-              TRAJMICRO_LINEAR_3X8_VECTOR(", #16", "a01", "a11", "a21", "s1", "t1", "u1") "add %[w], %[w], %[stride]"
+      "ldrd %[u0], %[u1], [%[x2]], #8\n\t"
+      TRAJMICRO_LINEAR_3X8_VECTOR("", "a00", "a10", "a20", "s0", "t0", "u0")
+      TRAJMICRO_LINEAR_3X8_VECTOR(", #16", "a01", "a11", "a21", "s0", "t0", "u0")
+      "add %[w], %[w], %[stride]\n\t"
+      TRAJMICRO_LINEAR_3X8_VECTOR("", "a00", "a10", "a20", "s1", "t1", "u1")
+      TRAJMICRO_LINEAR_3X8_VECTOR(", #16", "a01", "a11", "a21", "s1", "t1", "u1")
+      "add %[w], %[w], %[stride]"
+      // clang-format on
       : [a00] "+w"(a00), [a01] "+w"(a01), [a10] "+w"(a10), [a11] "+w"(a11), [a20] "+w"(a20), [a21] "+w"(a21),
         [wv] "=&w"(wv), [p] "=&w"(p), [s0] "=&r"(s0), [s1] "=&r"(s1), [t0] "=&r"(t0), [t1] "=&r"(t1), [u0] "=&r"(u0),
         [u1] "=&r"(u1), [x0] "+r"(x0), [x1] "+r"(x1), [x2] "+r"(x2), [w] "+r"(w)
