@@ -98,7 +98,7 @@ TEST(BenchmarkData, SpecInputRangesFollowTheirTrainingSplits) {
       ++specs;
     }
   }
-  EXPECT_EQ(specs, 16);  // 9 trained here (SGCN x 5, Multiclass-SGCN, UniEdge hotel, univ and zara1), 7 of the authors'
+  EXPECT_EQ(specs, 17);  // 10 trained here (SGCN x 5, Multiclass-SGCN, UniEdge hotel, univ, zara1 and zara2), 7 of the authors'
                          // checkpoints (SGCN x 5, Multiclass-SGCN, UniEdge)
 }
 
