@@ -98,8 +98,8 @@ TEST(BenchmarkData, SpecInputRangesFollowTheirTrainingSplits) {
       ++specs;
     }
   }
-  EXPECT_EQ(specs, 17);  // 10 trained here (SGCN x 5, Multiclass-SGCN, UniEdge hotel, univ, zara1 and zara2), 7 of the authors'
-                         // checkpoints (SGCN x 5, Multiclass-SGCN, UniEdge)
+  EXPECT_EQ(specs, 17);  // 10 trained here (SGCN x 5, Multiclass-SGCN, UniEdge hotel, univ, zara1 and zara2), 7 of the
+                         // authors' checkpoints (SGCN x 5, Multiclass-SGCN, UniEdge)
 }
 
 }  // namespace
