@@ -610,6 +610,185 @@ inline void asymmetric_conv_direct(const float* x, int height, int width, int r,
 }
 #endif
 
+#if defined(TRAJMICRO_FLOAT_SIMD) && defined(__aarch64__) && !defined(TRAJMICRO_16_LANES)
+// aarch64 (32 vector registers): blocks of all 4 output channels x 8 columns, the 16 sums (8 of
+// the 1x3 convolution, 8 of the 3x1) in registers, so each input vector is loaded once for 4
+// channels (asymmetric_conv_block's 16-register blocks reload it per channel or per pair). The
+// weights are first regrouped so that one vector holds one tap's weight for the 4 output channels,
+// in the order the taps are taken; each product is FMUL by element, then FADD, and one asm
+// statement per tap adds each product as soon as it exists: GCC 12 spills these blocks when they
+// are written with vector types. The 1x3 taps read the image row itself, columns c0 - 1 + k ..;
+// the row's first and last column take a zero beside them by EXT.
+#define TRAJMICRO_NEON_INLINE __attribute__((always_inline)) inline  // the sums stay in registers
+
+// Per input channel: the 1x3 kernel's taps k = 0-2, then the 3x1 kernel's, each the weights of
+// output channels 0-3.
+constexpr int kNeonMaskWeights = kMaskChannels * 3 * 2 * kMaskChannels;
+inline void regroup_mask_weights(const float* w31, const float* w13, float (&grouped)[kNeonMaskWeights]) {
+  constexpr int kC = kMaskChannels;
+  for (int ci = 0; ci < kC; ++ci) {
+    for (int k = 0; k < 3; ++k) {
+      for (int co = 0; co < kC; ++co) {
+        grouped[((ci * 2 + 0) * 3 + k) * kC + co] = w13[(co * kC + ci) * 3 + k];
+        grouped[((ci * 2 + 1) * 3 + k) * kC + co] = w31[(co * kC + ci) * 3 + k];
+      }
+    }
+  }
+}
+
+// clang-format off
+// One input channel's taps in two asm statements (with one statement per tap GCC moved the 16
+// sums between registers from tap to tap): per tap, the next weight vector, the block's two
+// input vectors, and for each output channel co two products added to its sums. The channel that
+// starts the sums adds its first products to +0 (the reference's sums start at +0: a -0 product
+// gives +0).
+#define TRAJMICRO_NEON_MASK_PRODUCTS(s, co, addend0, addend1)   \
+  "fmul %[p0].4s, %[x0].4s, %[w].s[" #co "]\n\t"                 \
+  "fmul %[p1].4s, %[x1].4s, %[w].s[" #co "]\n\t"                 \
+  "fadd %[" s #co "0].4s, %[" addend0 "].4s, %[p0].4s\n\t"       \
+  "fadd %[" s #co "1].4s, %[" addend1 "].4s, %[p1].4s\n\t"
+#define TRAJMICRO_NEON_MASK_ADD(s)                               \
+  TRAJMICRO_NEON_MASK_PRODUCTS(s, 0, s "00", s "01")             \
+  TRAJMICRO_NEON_MASK_PRODUCTS(s, 1, s "10", s "11")             \
+  TRAJMICRO_NEON_MASK_PRODUCTS(s, 2, s "20", s "21")             \
+  TRAJMICRO_NEON_MASK_PRODUCTS(s, 3, s "30", s "31")
+#define TRAJMICRO_NEON_MASK_START(s)                             \
+  TRAJMICRO_NEON_MASK_PRODUCTS(s, 0, "zero", "zero")             \
+  TRAJMICRO_NEON_MASK_PRODUCTS(s, 1, "zero", "zero")             \
+  TRAJMICRO_NEON_MASK_PRODUCTS(s, 2, "zero", "zero")             \
+  TRAJMICRO_NEON_MASK_PRODUCTS(s, 3, "zero", "zero")
+#define TRAJMICRO_NEON_MASK_WEIGHTS "ldr %q[w], [%[wp]], #16\n\t"
+#define TRAJMICRO_NEON_MASK_ROW(p)                               \
+  "ldr %q[x0], [%[" p "]]\n\t"                                   \
+  "ldr %q[x1], [%[" p "], #16]\n\t"
+// The 1x3 kernel's left tap (columns c0 - 1 ..) and right tap (c0 + 1 ..); at the row's first
+// or last column a zero comes in by EXT instead of the column outside the row.
+#define TRAJMICRO_NEON_MASK_LEFT_TAP                             \
+  "ldur %q[x0], [%[row], #-4]\n\t"                               \
+  "ldur %q[x1], [%[row], #12]\n\t"
+#define TRAJMICRO_NEON_MASK_LEFT_TAP_AT_EDGE                     \
+  "ldr %q[x0], [%[row]]\n\t"                                     \
+  "ldur %q[x1], [%[row], #12]\n\t"                               \
+  "ext %[x0].16b, %[zero].16b, %[x0].16b, #12\n\t"
+#define TRAJMICRO_NEON_MASK_RIGHT_TAP                            \
+  "ldur %q[x0], [%[row], #4]\n\t"                                \
+  "ldur %q[x1], [%[row], #20]\n\t"
+#define TRAJMICRO_NEON_MASK_RIGHT_TAP_AT_EDGE                    \
+  "ldur %q[x0], [%[row], #4]\n\t"                                \
+  "ldr %q[x1], [%[row], #16]\n\t"                                \
+  "ext %[x1].16b, %[x1].16b, %[zero].16b, #4\n\t"
+// The 1x3 kernel's taps of one channel (into h), then the 3x1 kernel's (into v): two statements,
+// as one would need more than asm's 30 operands.
+#define TRAJMICRO_NEON_MASK_ACROSS(left, right, first)                                   \
+  TRAJMICRO_NEON_MASK_WEIGHTS left first("s")                                            \
+  TRAJMICRO_NEON_MASK_WEIGHTS TRAJMICRO_NEON_MASK_ROW("row") TRAJMICRO_NEON_MASK_ADD("s") \
+  TRAJMICRO_NEON_MASK_WEIGHTS right TRAJMICRO_NEON_MASK_ADD("s")
+#define TRAJMICRO_NEON_MASK_DOWN(first)                                                   \
+  TRAJMICRO_NEON_MASK_WEIGHTS TRAJMICRO_NEON_MASK_ROW("up") first("s")                    \
+  TRAJMICRO_NEON_MASK_WEIGHTS TRAJMICRO_NEON_MASK_ROW("row") TRAJMICRO_NEON_MASK_ADD("s") \
+  TRAJMICRO_NEON_MASK_WEIGHTS TRAJMICRO_NEON_MASK_ROW("down") TRAJMICRO_NEON_MASK_ADD("s")
+#define TRAJMICRO_NEON_MASK_ASM(text, sum, sums)                                                                  \
+  __asm__(text                                                                                                    \
+          : [s00] sum(sums[0][0]), [s01] sum(sums[0][1]), [s10] sum(sums[1][0]), [s11] sum(sums[1][1]),           \
+            [s20] sum(sums[2][0]), [s21] sum(sums[2][1]), [s30] sum(sums[3][0]), [s31] sum(sums[3][1]),           \
+            [wp] "+r"(wp), [w] "=&w"(w), [x0] "=&w"(x0), [x1] "=&w"(x1), [p0] "=&w"(p0), [p1] "=&w"(p1)            \
+          : [row] "r"(row), [up] "r"(up), [down] "r"(down), [zero] "w"(zero)                                      \
+          : "memory")
+#define TRAJMICRO_NEON_MASK_BY_START(left, right)                                                      \
+  if constexpr (kStart) {                                                                              \
+    TRAJMICRO_NEON_MASK_ASM(TRAJMICRO_NEON_MASK_ACROSS(left, right, TRAJMICRO_NEON_MASK_START), "=&w", h); \
+    TRAJMICRO_NEON_MASK_ASM(TRAJMICRO_NEON_MASK_DOWN(TRAJMICRO_NEON_MASK_START), "=&w", v);             \
+  } else {                                                                                             \
+    TRAJMICRO_NEON_MASK_ASM(TRAJMICRO_NEON_MASK_ACROSS(left, right, TRAJMICRO_NEON_MASK_ADD), "+w", h);   \
+    TRAJMICRO_NEON_MASK_ASM(TRAJMICRO_NEON_MASK_DOWN(TRAJMICRO_NEON_MASK_ADD), "+w", v);               \
+  }
+// clang-format on
+
+// Input channel ci's 6 taps for the block: row is its row r from column c0, up and down the rows
+// above and below (or the zero row), wp the next regrouped weights (then past this channel's).
+// kStart: the channel that starts the sums.
+template <bool kLeft, bool kRight, bool kStart>
+TRAJMICRO_NEON_INLINE void asymmetric_channel_neon(const float* row, const float* up, const float* down,
+                                                   const float*& wp, VF zero, VF (&h)[4][2], VF (&v)[4][2]) {
+  VF w, x0, x1, p0, p1;
+  if constexpr (kLeft && kRight) {
+    TRAJMICRO_NEON_MASK_BY_START(TRAJMICRO_NEON_MASK_LEFT_TAP_AT_EDGE, TRAJMICRO_NEON_MASK_RIGHT_TAP_AT_EDGE)
+  } else if constexpr (kLeft) {
+    TRAJMICRO_NEON_MASK_BY_START(TRAJMICRO_NEON_MASK_LEFT_TAP_AT_EDGE, TRAJMICRO_NEON_MASK_RIGHT_TAP)
+  } else if constexpr (kRight) {
+    TRAJMICRO_NEON_MASK_BY_START(TRAJMICRO_NEON_MASK_LEFT_TAP, TRAJMICRO_NEON_MASK_RIGHT_TAP_AT_EDGE)
+  } else {
+    TRAJMICRO_NEON_MASK_BY_START(TRAJMICRO_NEON_MASK_LEFT_TAP, TRAJMICRO_NEON_MASK_RIGHT_TAP)
+  }
+}
+#undef TRAJMICRO_NEON_MASK_BY_START
+#undef TRAJMICRO_NEON_MASK_ASM
+#undef TRAJMICRO_NEON_MASK_DOWN
+#undef TRAJMICRO_NEON_MASK_ACROSS
+#undef TRAJMICRO_NEON_MASK_RIGHT_TAP_AT_EDGE
+#undef TRAJMICRO_NEON_MASK_RIGHT_TAP
+#undef TRAJMICRO_NEON_MASK_LEFT_TAP_AT_EDGE
+#undef TRAJMICRO_NEON_MASK_LEFT_TAP
+#undef TRAJMICRO_NEON_MASK_ROW
+#undef TRAJMICRO_NEON_MASK_WEIGHTS
+#undef TRAJMICRO_NEON_MASK_START
+#undef TRAJMICRO_NEON_MASK_ADD
+#undef TRAJMICRO_NEON_MASK_PRODUCTS
+
+// Output row r, columns [c0, c0 + 8), all 4 output channels: the sums in the reference's order
+// (over (ci, kc) and over (ci, kr)), then prelu((c13 + b) + c31) + x as asymmetric_conv_block.
+// A row outside the image is read from the zero row (see asymmetric_conv_block).
+template <bool kLeft, bool kRight>
+TRAJMICRO_NEON_INLINE void asymmetric_conv_block_neon(const float* __restrict x, int height, int width, int r, int c0,
+                                                      const float (&grouped)[kNeonMaskWeights],
+                                                      const float* __restrict b13, float slope, float* __restrict y) {
+  constexpr int kC = kMaskChannels;
+  const int plane = height * width;
+  const bool has_up = r > 0, has_down = r + 1 < height;
+  const float* wp = grouped;
+  const VF zero{};
+  VF h[4][2], v[4][2];
+  const float* row = x + r * width + c0;
+  // The first input channel starts the sums, the others add to them.
+  asymmetric_channel_neon<kLeft, kRight, true>(row, has_up ? row - width : kZeroRow, has_down ? row + width : kZeroRow,
+                                               wp, zero, h, v);
+  for (int ci = 1; ci < kC; ++ci) {
+    row += plane;
+    asymmetric_channel_neon<kLeft, kRight, false>(row, has_up ? row - width : kZeroRow,
+                                                  has_down ? row + width : kZeroRow, wp, zero, h, v);
+  }
+  const VF slope_v = splat<VF>(slope);
+  // Constant indices only (see conv3x3_prelu_w16_neon).
+  const auto finish = [&](int co, VF h0, VF h1, VF v0, VF v1) {
+    const VF bias = splat<VF>(b13[co]);
+    const float* own = x + co * plane + r * width + c0;
+    float* out = y + co * plane + r * width + c0;
+    store(out, prelu_lanes((h0 + bias) + v0, slope_v) + load<VF>(own));
+    store(out + kLanes, prelu_lanes((h1 + bias) + v1, slope_v) + load<VF>(own + kLanes));
+  };
+  finish(0, h[0][0], h[0][1], v[0][0], v[0][1]);
+  finish(1, h[1][0], h[1][1], v[1][0], v[1][1]);
+  finish(2, h[2][0], h[2][1], v[2][0], v[2][1]);
+  finish(3, h[3][0], h[3][1], v[3][0], v[3][1]);
+}
+
+// The block at c0, by where it lies in the row.
+inline void asymmetric_conv_neon(const float* x, int height, int width, int r, int c0,
+                                 const float (&grouped)[kNeonMaskWeights], const float* b13, float slope, float* y) {
+  const bool at_left = c0 == 0, at_right = c0 + 8 == width;
+  if (at_left && at_right) {
+    asymmetric_conv_block_neon<true, true>(x, height, width, r, c0, grouped, b13, slope, y);
+  } else if (at_left) {
+    asymmetric_conv_block_neon<true, false>(x, height, width, r, c0, grouped, b13, slope, y);
+  } else if (at_right) {
+    asymmetric_conv_block_neon<false, true>(x, height, width, r, c0, grouped, b13, slope, y);
+  } else {
+    asymmetric_conv_block_neon<false, false>(x, height, width, r, c0, grouped, b13, slope, y);
+  }
+}
+#undef TRAJMICRO_NEON_INLINE
+#endif
+
 }  // namespace
 
 #if defined(TRAJMICRO_FLOAT_SIMD)
@@ -621,8 +800,17 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
     return;
   }
   const int plane = height * width;
+#if defined(__aarch64__) && !defined(TRAJMICRO_16_LANES)
+  float grouped[kNeonMaskWeights];
+  if (width >= 8) regroup_mask_weights(w31, w13, grouped);
+#endif
   for (int r = 0; r < height; ++r) {
     int c0 = 0;
+#if defined(__aarch64__) && !defined(TRAJMICRO_16_LANES)
+    for (; c0 + 8 <= width; c0 += 8) asymmetric_conv_neon(x, height, width, r, c0, grouped, b13, slope, y);
+    for (; c0 + kLanes <= width; c0 += kLanes)
+      asymmetric_conv_block<VF, 1, 4>(x, height, width, r, c0, w31, w13, b13, slope, y);
+#else
     if constexpr (4 * kLanes <= kMaxBlockColumns) {  // not with 16 lanes: 2 x 16 columns, then 16
       for (; c0 + 4 * kLanes <= width; c0 += 4 * kLanes) {
         asymmetric_conv_block<VF, 4, 1>(x, height, width, r, c0, w31, w13, b13, slope, y);
@@ -644,6 +832,7 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
     }
     for (; c0 + kLanes <= width; c0 += kLanes)
       asymmetric_conv_block<VF, 1, 4>(x, height, width, r, c0, w31, w13, b13, slope, y);
+#endif
 #endif
     if (kLanes > 4 && c0 + 4 <= width) {
       asymmetric_conv_block<V4, 1, 4>(x, height, width, r, c0, w31, w13, b13, slope, y);

@@ -19,9 +19,76 @@ namespace {
 // w's rows w_stride apart. Loop order by lane count: with 4 lanes the rows' broadcasts first, then
 // each weight vector feeds every row; with 8 the weight vectors first, then each row's broadcast
 // feeds them all (the order that keeps both within the registers).
+#if defined(TRAJMICRO_FLOAT_SIMD) && defined(__aarch64__) && !defined(TRAJMICRO_16_LANES)
+// aarch64: a[q][j] += x_q[kLane] * w_j for two rows q (x0, x1: 4 consecutive inputs of each) and
+// 4 weight vectors, by FMUL by element, then FADD. In asm so that each product is added as soon as
+// it exists: written with vector types, GCC 12 computed a step's 16 products before their sums and
+// spilled the 4 x 16 block.
+template <int kLane>
+__attribute__((always_inline)) inline void linear_pair_neon(VF x0, VF x1, VF w0, VF w1, VF w2, VF w3, VF (&a0)[4],
+                                                            VF (&a1)[4]) {
+  VF p0, p1;
+  // clang-format off
+#define TRAJMICRO_NEON_ROW_PRODUCTS(x, a)                \
+  "fmul %[p0].4s, %[w0].4s, %[" x "].s[%c[lane]]\n\t"    \
+  "fmul %[p1].4s, %[w1].4s, %[" x "].s[%c[lane]]\n\t"    \
+  "fadd %[" a "0].4s, %[" a "0].4s, %[p0].4s\n\t"        \
+  "fadd %[" a "1].4s, %[" a "1].4s, %[p1].4s\n\t"        \
+  "fmul %[p0].4s, %[w2].4s, %[" x "].s[%c[lane]]\n\t"    \
+  "fmul %[p1].4s, %[w3].4s, %[" x "].s[%c[lane]]\n\t"    \
+  "fadd %[" a "2].4s, %[" a "2].4s, %[p0].4s\n\t"        \
+  "fadd %[" a "3].4s, %[" a "3].4s, %[p1].4s\n\t"
+  __asm__(TRAJMICRO_NEON_ROW_PRODUCTS("x0", "a") TRAJMICRO_NEON_ROW_PRODUCTS("x1", "b")
+          : [a0] "+w"(a0[0]), [a1] "+w"(a0[1]), [a2] "+w"(a0[2]), [a3] "+w"(a0[3]), [b0] "+w"(a1[0]),
+            [b1] "+w"(a1[1]), [b2] "+w"(a1[2]), [b3] "+w"(a1[3]), [p0] "=&w"(p0), [p1] "=&w"(p1)
+          : [x0] "w"(x0), [x1] "w"(x1), [w0] "w"(w0), [w1] "w"(w1), [w2] "w"(w2), [w3] "w"(w3), [lane] "n"(kLane));
+#undef TRAJMICRO_NEON_ROW_PRODUCTS
+  // clang-format on
+}
+
+// Input k (+ kLane) for every row pair: x[q] holds each row's inputs k - kLane .. k - kLane + 3.
+template <int kLane, int kRows>
+__attribute__((always_inline)) inline void linear_step_neon(const VF (&x)[kRows], const float* wk,
+                                                            VF (&acc)[kRows][4]) {
+  const VF w0 = load<VF>(wk), w1 = load<VF>(wk + 4), w2 = load<VF>(wk + 8), w3 = load<VF>(wk + 12);
+  for (int q = 0; q < kRows; q += 2) linear_pair_neon<kLane>(x[q], x[q + 1], w0, w1, w2, w3, acc[q], acc[q + 1]);
+}
+
+// linear_block_sums for an even number of rows x 16 outputs: 4 inputs of each row loaded as one
+// vector and used lane by lane; the last in % 4 inputs one at a time (lane 0).
+template <int kRows>
+__attribute__((always_inline)) inline void linear_block_sums_neon(const float* const (&xr)[kRows], int in,
+                                                                  const float* __restrict w, int w_stride,
+                                                                  VF (&acc)[kRows][4]) {
+  static_assert(kRows % 2 == 0, "row pairs");
+  int k = 0;
+  for (; k + 4 <= in; k += 4) {
+    VF x[kRows];
+    for (int q = 0; q < kRows; ++q) x[q] = load<VF>(xr[q] + k);
+    const float* wk = w + k * w_stride;
+    linear_step_neon<0>(x, wk, acc);
+    linear_step_neon<1>(x, wk + w_stride, acc);
+    linear_step_neon<2>(x, wk + 2 * w_stride, acc);
+    linear_step_neon<3>(x, wk + 3 * w_stride, acc);
+  }
+  for (; k < in; ++k) {
+    VF x[kRows];
+    for (int q = 0; q < kRows; ++q) x[q] = splat<VF>(xr[q][k]);
+    linear_step_neon<0>(x, w + k * w_stride, acc);
+  }
+}
+#endif
+
 template <int kRows, int kVec>
-inline void linear_block_sums(const float* const (&xr)[kRows], int in, const float* __restrict w, int w_stride,
-                              VF (&acc)[kRows][kVec]) {
+__attribute__((always_inline)) inline void linear_block_sums(const float* const (&xr)[kRows], int in,
+                                                             const float* __restrict w, int w_stride,
+                                                             VF (&acc)[kRows][kVec]) {
+#if defined(TRAJMICRO_FLOAT_SIMD) && defined(__aarch64__) && !defined(TRAJMICRO_16_LANES)
+  if constexpr (kVec == 4 && kRows % 2 == 0) {
+    linear_block_sums_neon(xr, in, w, w_stride, acc);
+    return;
+  }
+#endif
   for (int k = 0; k < in; ++k) {
     const float* wk = w + k * w_stride;
     if (kLanes == 4) {
