@@ -5,7 +5,10 @@ set(TRAJMICRO_CROSS_PREFIX aarch64-linux-gnu)
 set(TRAJMICRO_CROSS_PROCESSOR aarch64)
 set(TRAJMICRO_CROSS_ROOT /usr/lib/picolibc/aarch64-linux-gnu)
 # picolibc.specs puts picolibc's headers first and links its crt0 and libc instead of glibc's.
-set(TRAJMICRO_CPU_FLAGS "-mcpu=cortex-a53 --specs=picolibc.specs")
+# -fno-tree-loop-distribute-patterns: picolibc-aarch64's memset and memcpy are byte loops (about 4
+# instructions per byte), so GCC's replacing our fill and copy loops with calls to them cost 0.36 M
+# instructions of a Multiclass-SGCN forward at n = 16 (docs/results.md, issue 19).
+set(TRAJMICRO_CPU_FLAGS "-mcpu=cortex-a53 --specs=picolibc.specs -fno-tree-loop-distribute-patterns")
 # Debian's libstdc++ for this compiler is configured for glibc: with picolibc only its freestanding
 # headers work (<cstdint>, <cstddef>, <cstring>, <cstdio>), not <cstdlib> or <cmath>. Core, kernels
 # and generated code use only those.

@@ -66,6 +66,13 @@ typedef V4 VF;
 typedef int VFi __attribute__((vector_size(16)));
 #endif
 inline constexpr int kLanes = static_cast<int>(sizeof(VF) / sizeof(float));
+// The register file the blocks are sized for (AVX-512's 32 are not used: its blocks were tuned for
+// 16).
+#if defined(__aarch64__)
+inline constexpr int kVectorRegisters = 32;
+#else
+inline constexpr int kVectorRegisters = 16;
+#endif
 
 using ref::prelu;
 

@@ -93,6 +93,7 @@ void random_shapes() {
   TEST(SWEEP_SUITE, Case##ModelShapes) { sweep<test::Case>(); } \
   TEST(SWEEP_SUITE, Case##RandomShapes) { random_shapes<test::Case>(); }
 TRAJMICRO_KERNEL_CASES(TRAJMICRO_SWEEP_TESTS)
+TRAJMICRO_ELEMENTWISE_CASES(TRAJMICRO_SWEEP_TESTS)
 #undef TRAJMICRO_SWEEP_TESTS
 
 }  // namespace

@@ -104,6 +104,10 @@ struct ReferenceKernels {
   static constexpr auto hodge_laguerre = &kernels::ref::hodge_laguerre;
   static constexpr auto soft_dtw_batch = &kernels::ref::soft_dtw_batch;
   static constexpr auto gelu_erf = &kernels::ref::gelu_erf;
+  static constexpr auto copy_rows = &kernels::ref::copy_rows;
+  static constexpr auto add = &kernels::ref::add;
+  static constexpr auto axpy = &kernels::ref::axpy;
+  static constexpr auto zero = &kernels::ref::zero;
 };
 
 // A variant struct for the tuned kernels of namespace `ns` (fast.hpp included with
@@ -134,6 +138,10 @@ struct ReferenceKernels {
     static constexpr auto hodge_laguerre = &ns::hodge_laguerre;       \
     static constexpr auto soft_dtw_batch = &ns::soft_dtw_batch;       \
     static constexpr auto gelu_erf = &ns::gelu_erf;                   \
+    static constexpr auto copy_rows = &ns::copy_rows;                 \
+    static constexpr auto add = &ns::add;                             \
+    static constexpr auto axpy = &ns::axpy;                           \
+    static constexpr auto zero = &ns::zero;                           \
   }
 
 namespace kernel_cases {
@@ -812,6 +820,95 @@ struct GeluErfCase {
 };
 
 // The list: X(Case) for every hand-tuned kernel, in fast.hpp's order.
+// The element-wise kernels, on the generated models' shapes: rows of 16 (the SGCN family's hidden
+// width) and the (rows, 16) blocks they copy between strided tiles. Outputs start as a copy of x2,
+// so the elements a kernel must leave alone are compared too; `alias` runs the in-place kernels
+// with x == y, which the reference allows. That copy is part of run(), so these cases are not in
+// the benchmarks (the profiler, scripts/target-profile.sh, counts the kernels inside the models).
+struct CopyRowsCase {
+  static constexpr const char* kName = "copy_rows";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int rows, cols, x_stride, y_stride;
+  static CopyRowsCase model(int n, int) { return {n, 16, 16, 128}; }
+  static CopyRowsCase random(CaseRng& rng, int max_side) {
+    const int cols = rng.size(1, 2 * max_side);
+    return {rng.size(1, max_side), cols, cols + rng.size(0, 5), cols + rng.size(0, 5)};
+  }
+  KernelExtents extents() const { return {rows * x_stride, rows * y_stride, 0, 0, 0, rows * y_stride}; }
+  int output_count() const { return rows * y_stride; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    rng.fill(o.x, rows * x_stride);
+    rng.fill(o.x2, rows * y_stride);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    kernel_cases::copy(o.x2, rows * y_stride, y);
+    V::copy_rows(o.x, rows, cols, x_stride, y, y_stride);
+  }
+  double flops() const { return 0.0; }
+  void describe(char* text, int size) const {
+    std::snprintf(text, size, "copy_rows %dx%d, strides %d, %d", rows, cols, x_stride, y_stride);
+  }
+};
+
+// y += x (kAxpy false) or y += a x.
+template <bool kAxpy>
+struct ElementwiseSumCase {
+  static constexpr const char* kName = kAxpy ? "axpy" : "add";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int count;
+  bool alias;
+  static ElementwiseSumCase model(int n, int) { return {16 * n, false}; }
+  static ElementwiseSumCase random(CaseRng& rng, int max_side) {
+    return {rng.size(1, 4 * max_side), rng.size(0, 3) == 0};
+  }
+  KernelExtents extents() const { return {count, count, 1, 0, 0, count}; }
+  int output_count() const { return count; }
+  void fill(CaseRng& rng, const KernelOperands& o) const {
+    rng.fill(o.x, count, 10, 3);
+    rng.fill(o.x2, count, 10, 3);
+    rng.fill(o.w, 1);
+  }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    kernel_cases::copy(o.x2, count, y);
+    const float* x = alias ? y : o.x;
+    if constexpr (kAxpy) {
+      V::axpy(y, o.w[0], x, count);
+    } else {
+      V::add(y, x, count);
+    }
+  }
+  double flops() const { return (kAxpy ? 2.0 : 1.0) * count; }
+  void describe(char* text, int size) const {
+    std::snprintf(text, size, "%s %d%s", kName, count, alias ? " in place" : "");
+  }
+};
+using AddCase = ElementwiseSumCase<false>;
+using AxpyCase = ElementwiseSumCase<true>;
+
+// zero(y, count) in the middle of x2's copy.
+struct ZeroCase {
+  static constexpr const char* kName = "zero";
+  static constexpr int kModelShapes = 1;
+  static constexpr int kHotShape = 0;
+  int first, count;
+  static ZeroCase model(int n, int) { return {0, 4 * 128 * n}; }
+  static ZeroCase random(CaseRng& rng, int max_side) { return {rng.size(0, 7), rng.size(1, 4 * max_side)}; }
+  KernelExtents extents() const { return {0, first + count + 3, 0, 0, 0, first + count + 3}; }
+  int output_count() const { return first + count + 3; }
+  void fill(CaseRng& rng, const KernelOperands& o) const { rng.fill(o.x2, first + count + 3); }
+  template <class V>
+  void run(const KernelOperands& o, float* y) const {
+    kernel_cases::copy(o.x2, first + count + 3, y);
+    V::zero(y + first, count);
+  }
+  double flops() const { return 0.0; }
+  void describe(char* text, int size) const { std::snprintf(text, size, "zero %d at %d", count, first); }
+};
+
 // clang-format off
 #define TRAJMICRO_KERNEL_CASES(X) \
   X(LinearCase) \
@@ -836,6 +933,13 @@ struct GeluErfCase {
   X(HodgeLaguerreCase) \
   X(SoftDtwCase) \
   X(GeluErfCase)
+// The element-wise kernels: a list of their own, so that the digest of the cases above
+// (tests/target) stays comparable with earlier builds.
+#define TRAJMICRO_ELEMENTWISE_CASES(X) \
+  X(CopyRowsCase) \
+  X(AddCase) \
+  X(AxpyCase) \
+  X(ZeroCase)
 // clang-format on
 
 }  // namespace trajmicro::test

@@ -112,4 +112,19 @@ std::uint32_t fast_kernels_digest() {
   return cmp.digest();
 }
 
+// The element-wise kernels (their own list, see kernel_cases.hpp), random shapes and the same
+// with subnormal inputs.
+std::uint32_t fast_elementwise_digest() {
+  CaseRng rng;
+  Compare cmp;
+  for (int trial = 0; trial < kTrials; ++trial) {
+#define TRAJMICRO_CHECK_CASE(Case) \
+  check<test::Case>(rng, cmp);     \
+  check_subnormal(test::Case::random(rng, kMaxSide), rng, cmp);
+    TRAJMICRO_ELEMENTWISE_CASES(TRAJMICRO_CHECK_CASE)
+#undef TRAJMICRO_CHECK_CASE
+  }
+  return cmp.digest();
+}
+
 }  // namespace trajmicro::target

@@ -14,5 +14,7 @@ std::uint32_t fast_kernels_digest();
 // The same with subnormal inputs (half of each kernel's first input scaled by 2^-140), on each
 // tuned kernel's model shape and a random one: the case a flush-to-zero vector unit gets wrong.
 std::uint32_t fast_kernels_subnormal_digest();
+// Both for the element-wise kernels (their own list in kernel_cases.hpp).
+std::uint32_t fast_elementwise_digest();
 
 }  // namespace trajmicro::target

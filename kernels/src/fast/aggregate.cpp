@@ -1,7 +1,8 @@
 // Hand-tuned graph aggregation (fast.hpp): exact-zero adjacency entries skipped (not by the Helium
-// version, which sums every column), sums in the reference's order.
+// and aarch64 versions, which sum every column), sums in the reference's order.
 #include "trajmicro/kernels/fast.hpp"
 
+#include "../neon_blocks.hpp"
 #include "../simd.hpp"
 #if defined(TRAJMICRO_HELIUM)
 #include "../helium/helium.hpp"
@@ -54,6 +55,30 @@ void aggregate_4xv_vec(const float* __restrict z, int rows, int len, const float
   }
 }
 
+#if defined(TRAJMICRO_NEON_BLOCKS)
+// aarch64: blocks of 16 vector sums, 8 rows x 8 features or 4 x 16, every column summed
+// (neon_blocks.hpp: 4 entries of each z row loaded as one vector and used lane by lane; a zero z
+// adds 0 * x = +-0 as above). Fewer instructions than the 4-row blocks above even where they skip,
+// and the same for every mask.
+template <int kVecF>
+void aggregate_neon(const float* __restrict z, int rows, int len, const float* __restrict x, int x_row_stride,
+                    float* __restrict y) {
+  constexpr int kRows = 16 / kVecF;
+  constexpr int kFeatures = kVecF * kLanes;
+  for (int i0 = 0; i0 < rows; i0 += kRows) {
+    const int ni = min_int(kRows, rows - i0);
+    const float* zr[kRows];  // rows past the end repeat the last one; their sums are not stored
+    for (int t = 0; t < kRows; ++t) zr[t] = z + (i0 + min_int(t, ni - 1)) * len;
+    VF acc[kRows][kVecF] = {};
+    row_block_sums(zr, len, x, x_row_stride, acc);
+    for (int t = 0; t < kRows; ++t) {
+      if (t >= ni) break;  // t to the constant kRows: acc indexed by constants stays in registers
+      for (int v = 0; v < kVecF; ++v) store(y + (i0 + t) * kFeatures + kLanes * v, acc[t][v]);
+    }
+  }
+}
+#endif
+
 #if !defined(TRAJMICRO_FLOAT_SIMD)
 // Scalar targets: 2 rows x 8 features of sums in registers (the vector blocks' 4 rows x 8 or 16
 // features spill), a column skipped when both z are exact zeros.
@@ -93,6 +118,10 @@ void aggregate(const float* z, int rows, int len, const float* x, int x_row_stri
 #endif
 #if !defined(TRAJMICRO_FLOAT_SIMD)
   if (features % 8 == 0) return aggregate_2x8_scalar(z, rows, len, x, x_row_stride, features, y);
+#endif
+#if defined(TRAJMICRO_NEON_BLOCKS)
+  if (features == 8) return aggregate_neon<2>(z, rows, len, x, x_row_stride, y);
+  if (features == 16) return aggregate_neon<4>(z, rows, len, x, x_row_stride, y);
 #endif
   if (features == kLanes) return aggregate_4xv_vec<VF, 1>(z, rows, len, x, x_row_stride, y);
   if (features == 2 * kLanes) return aggregate_4xv_vec<VF, 2>(z, rows, len, x, x_row_stride, y);

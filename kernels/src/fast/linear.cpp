@@ -2,6 +2,7 @@
 // rows at a time, every sum in the reference's order.
 #include "trajmicro/kernels/fast.hpp"
 
+#include "../neon_blocks.hpp"
 #include "../simd.hpp"
 #if defined(TRAJMICRO_HELIUM)
 #include "../helium/helium.hpp"
@@ -19,73 +20,14 @@ namespace {
 // w's rows w_stride apart. Loop order by lane count: with 4 lanes the rows' broadcasts first, then
 // each weight vector feeds every row; with 8 the weight vectors first, then each row's broadcast
 // feeds them all (the order that keeps both within the registers).
-#if defined(TRAJMICRO_FLOAT_SIMD) && defined(__aarch64__) && !defined(TRAJMICRO_16_LANES)
-// aarch64: a[q][j] += x_q[kLane] * w_j for two rows q (x0, x1: 4 consecutive inputs of each) and
-// 4 weight vectors, by FMUL by element, then FADD. In asm so that each product is added as soon as
-// it exists: written with vector types, GCC 12 computed a step's 16 products before their sums and
-// spilled the 4 x 16 block.
-template <int kLane>
-__attribute__((always_inline)) inline void linear_pair_neon(VF x0, VF x1, VF w0, VF w1, VF w2, VF w3, VF (&a0)[4],
-                                                            VF (&a1)[4]) {
-  VF p0, p1;
-  // clang-format off
-#define TRAJMICRO_NEON_ROW_PRODUCTS(x, a)                \
-  "fmul %[p0].4s, %[w0].4s, %[" x "].s[%c[lane]]\n\t"    \
-  "fmul %[p1].4s, %[w1].4s, %[" x "].s[%c[lane]]\n\t"    \
-  "fadd %[" a "0].4s, %[" a "0].4s, %[p0].4s\n\t"        \
-  "fadd %[" a "1].4s, %[" a "1].4s, %[p1].4s\n\t"        \
-  "fmul %[p0].4s, %[w2].4s, %[" x "].s[%c[lane]]\n\t"    \
-  "fmul %[p1].4s, %[w3].4s, %[" x "].s[%c[lane]]\n\t"    \
-  "fadd %[" a "2].4s, %[" a "2].4s, %[p0].4s\n\t"        \
-  "fadd %[" a "3].4s, %[" a "3].4s, %[p1].4s\n\t"
-  __asm__(TRAJMICRO_NEON_ROW_PRODUCTS("x0", "a") TRAJMICRO_NEON_ROW_PRODUCTS("x1", "b")
-          : [a0] "+w"(a0[0]), [a1] "+w"(a0[1]), [a2] "+w"(a0[2]), [a3] "+w"(a0[3]), [b0] "+w"(a1[0]),
-            [b1] "+w"(a1[1]), [b2] "+w"(a1[2]), [b3] "+w"(a1[3]), [p0] "=&w"(p0), [p1] "=&w"(p1)
-          : [x0] "w"(x0), [x1] "w"(x1), [w0] "w"(w0), [w1] "w"(w1), [w2] "w"(w2), [w3] "w"(w3), [lane] "n"(kLane));
-#undef TRAJMICRO_NEON_ROW_PRODUCTS
-  // clang-format on
-}
-
-// Input k (+ kLane) for every row pair: x[q] holds each row's inputs k - kLane .. k - kLane + 3.
-template <int kLane, int kRows>
-__attribute__((always_inline)) inline void linear_step_neon(const VF (&x)[kRows], const float* wk,
-                                                            VF (&acc)[kRows][4]) {
-  const VF w0 = load<VF>(wk), w1 = load<VF>(wk + 4), w2 = load<VF>(wk + 8), w3 = load<VF>(wk + 12);
-  for (int q = 0; q < kRows; q += 2) linear_pair_neon<kLane>(x[q], x[q + 1], w0, w1, w2, w3, acc[q], acc[q + 1]);
-}
-
-// linear_block_sums for an even number of rows x 16 outputs: 4 inputs of each row loaded as one
-// vector and used lane by lane; the last in % 4 inputs one at a time (lane 0).
-template <int kRows>
-__attribute__((always_inline)) inline void linear_block_sums_neon(const float* const (&xr)[kRows], int in,
-                                                                  const float* __restrict w, int w_stride,
-                                                                  VF (&acc)[kRows][4]) {
-  static_assert(kRows % 2 == 0, "row pairs");
-  int k = 0;
-  for (; k + 4 <= in; k += 4) {
-    VF x[kRows];
-    for (int q = 0; q < kRows; ++q) x[q] = load<VF>(xr[q] + k);
-    const float* wk = w + k * w_stride;
-    linear_step_neon<0>(x, wk, acc);
-    linear_step_neon<1>(x, wk + w_stride, acc);
-    linear_step_neon<2>(x, wk + 2 * w_stride, acc);
-    linear_step_neon<3>(x, wk + 3 * w_stride, acc);
-  }
-  for (; k < in; ++k) {
-    VF x[kRows];
-    for (int q = 0; q < kRows; ++q) x[q] = splat<VF>(xr[q][k]);
-    linear_step_neon<0>(x, w + k * w_stride, acc);
-  }
-}
-#endif
 
 template <int kRows, int kVec>
 __attribute__((always_inline)) inline void linear_block_sums(const float* const (&xr)[kRows], int in,
                                                              const float* __restrict w, int w_stride,
                                                              VF (&acc)[kRows][kVec]) {
-#if defined(TRAJMICRO_FLOAT_SIMD) && defined(__aarch64__) && !defined(TRAJMICRO_16_LANES)
-  if constexpr (kVec == 4 && kRows % 2 == 0) {
-    linear_block_sums_neon(xr, in, w, w_stride, acc);
+#if defined(TRAJMICRO_NEON_BLOCKS)
+  if constexpr ((kVec == 4 || kVec == 2) && kRows % 2 == 0) {
+    row_block_sums(xr, in, w, w_stride, acc);  // neon_blocks.hpp
     return;
   }
 #endif
@@ -118,12 +60,17 @@ template <int kVecOut>
 void linear_4xnarrow_vec(const float* __restrict x, int rows, int in, int x_row_stride, const float* __restrict w_io,
                          const float* __restrict b, int out, float* __restrict y) {
   constexpr int kWidth = kVecOut * kLanes;
+#if defined(TRAJMICRO_NEON_BLOCKS)
+  constexpr int kRows = kVecOut == 2 ? 8 : 4;  // 16 sums of aarch64's 32 registers
+#else
   constexpr int kRows = 4;
+#endif
   float w_padded[kMaxNarrowIn][kWidth];
   float b_padded[kWidth];
   static_assert(sizeof w_padded + sizeof b_padded + sizeof(float) * kWidth <= kLinearScratchBytes, "declared scratch");
   for (int k = 0; k < in; ++k) {
-    for (int o = 0; o < kWidth; ++o) w_padded[k][o] = o < out ? w_io[k * out + o] : 0.0f;
+    for (int v = 0; v < kVecOut; ++v) store(&w_padded[k][kLanes * v], VF{});
+    for (int o = 0; o < out; ++o) w_padded[k][o] = w_io[k * out + o];
   }
   for (int o = 0; o < kWidth; ++o) b_padded[o] = b != nullptr && o < out ? b[o] : 0.0f;
   for (int r = 0; r < rows; r += kRows) {
@@ -132,13 +79,21 @@ void linear_4xnarrow_vec(const float* __restrict x, int rows, int in, int x_row_
     for (int q = 0; q < kRows; ++q) xr[q] = x + (r + min_int(q, count - 1)) * x_row_stride;
     VF acc[kRows][kVecOut] = {};
     linear_block_sums(xr, in, &w_padded[0][0], kWidth, acc);
-    for (int q = 0; q < count; ++q) {
-      float sums[kWidth];
+    for (int q = 0; q < kRows; ++q) {
+      if (q >= count) break;  // q to the constant kRows: acc indexed by constants stays in registers
+      // The vectors that lie inside the row stored whole, the lanes of the next one up to out
+      // copied (no store past the row: the next row, or the end of y, may still be input).
+      float* yr = y + (r + q) * out;
       for (int v = 0; v < kVecOut; ++v) {
         const VF sum = b != nullptr ? acc[q][v] + load<VF>(b_padded + kLanes * v) : acc[q][v];
-        store(sums + kLanes * v, sum);
+        if (kLanes * (v + 1) <= out) {
+          store(yr + kLanes * v, sum);
+        } else if (kLanes * v < out) {
+          float last[kLanes];
+          store(last, sum);
+          for (int o = kLanes * v; o < out; ++o) yr[o] = last[o - kLanes * v];
+        }
       }
-      for (int o = 0; o < out; ++o) y[(r + q) * out + o] = sums[o];
     }
   }
 }
@@ -149,11 +104,6 @@ void linear_4xnarrow_vec(const float* __restrict x, int rows, int in, int x_row_
 // linear_4xnarrow_vec; otherwise for r: for k: for o (outputs side by side).
 // With SIMD, linear_prelu applies the PReLU as the wide blocks are stored (else a pass over y).
 namespace {
-#if defined(__aarch64__)
-constexpr int kVectorRegisters = 32;
-#else
-constexpr int kVectorRegisters = 16;
-#endif
 // Rows [first, rows) and outputs [o_first, o_end) in blocks of kVec vectors of outputs for kRows
 // rows at a time (o_end - o_first a multiple of kVec * kLanes).
 template <bool kPrelu, int kRows, int kVec>

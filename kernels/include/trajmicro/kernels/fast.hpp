@@ -9,8 +9,8 @@
 //    (out, in) — so a row of outputs is one contiguous vector per input; trajmicro-codegen emits
 //    the weights packed for these kernels.
 //  - aggregate skips exact-zero adjacency entries (the sparse masks make many): bit-exact because
-//    the sum starts at +0 and never becomes -0 (reference.hpp, aggregate). The Helium version
-//    (Cortex-M55) sums every column.
+//    the sum starts at +0 and never becomes -0 (reference.hpp, aggregate). The Helium (Cortex-M55)
+//    and aarch64 versions sum every column.
 // softmax_row, sigmoid and zero_softmax evaluate their exponentials through det::exp_n, four
 // lanes at a time. Kernels without a tuned version are the reference ones (the using-declarations
 // at the end).
@@ -114,12 +114,15 @@ void soft_dtw_batch(const float* query, int query_len, const float* series, int 
 // GELU (exact erf) in place; its erf through det::erf_n.
 void gelu_erf(float* x, int count);
 
-using ref::add;
-using ref::axpy;
-using ref::copy_rows;
+// Element-wise: with float SIMD a vector at a time (the reference's where the target has none).
+// y and x are the same array or do not overlap.
+void copy_rows(const float* x, int rows, int cols, int x_row_stride, float* y, int y_row_stride);
+void add(float* y, const float* x, int count);
+void axpy(float* y, float a, const float* x, int count);
+void zero(float* y, int count);
+
 using ref::mask_fixed;
 using ref::mean_of;
 using ref::patch_graph;
-using ref::zero;
 
 }  // namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE
