@@ -112,36 +112,37 @@ struct ReferenceKernels {
 
 // A variant struct for the tuned kernels of namespace `ns` (fast.hpp included with
 // TRAJMICRO_FAST_NAMESPACE = ns), named by the library (fast.hpp, variant_name).
-#define TRAJMICRO_TUNED_KERNELS(Struct, ns)                           \
-  struct Struct {                                                     \
-    static const char* name() { return ns::variant_name(); }          \
-    static constexpr bool kPackedLinearWeights = true;                \
-    static constexpr auto linear = &ns::linear;                       \
-    static constexpr auto linear_prelu = &ns::linear_prelu;           \
-    static constexpr auto attention_scores = &ns::attention_scores;   \
-    static constexpr auto conv1x1 = &ns::conv1x1;                     \
-    static constexpr auto fusion_channel = &ns::fusion_channel;       \
-    static constexpr auto asymmetric_conv = &ns::asymmetric_conv;     \
-    static constexpr auto softmax_rows = &ns::softmax_rows;           \
-    static constexpr auto sigmoid = &ns::sigmoid;                     \
-    static constexpr auto zero_softmax = &ns::zero_softmax;           \
-    static constexpr auto mask_adaptive = &ns::mask_adaptive;         \
-    static constexpr auto aggregate = &ns::aggregate;                 \
-    static constexpr auto conv3x3_prelu = &ns::conv3x3_prelu;         \
-    static constexpr auto linear_in_place = &ns::linear_in_place;     \
-    static constexpr auto gatv2 = &ns::gatv2;                         \
-    static constexpr auto edge_scatter = &ns::edge_scatter;           \
-    static constexpr auto fusion_combine = &ns::fusion_combine;       \
-    static constexpr auto layer_norm = &ns::layer_norm;               \
-    static constexpr auto layer_norm_all = &ns::layer_norm_all;       \
-    static constexpr auto attention_context = &ns::attention_context; \
-    static constexpr auto hodge_laguerre = &ns::hodge_laguerre;       \
-    static constexpr auto soft_dtw_batch = &ns::soft_dtw_batch;       \
-    static constexpr auto gelu_erf = &ns::gelu_erf;                   \
-    static constexpr auto copy_rows = &ns::copy_rows;                 \
-    static constexpr auto add = &ns::add;                             \
-    static constexpr auto axpy = &ns::axpy;                           \
-    static constexpr auto zero = &ns::zero;                           \
+#define TRAJMICRO_TUNED_KERNELS(Struct, ns)                              \
+  struct Struct {                                                        \
+    static const char* name() { return ns::variant_name(); }             \
+    static constexpr bool kPackedLinearWeights = true;                   \
+    static constexpr auto linear = &ns::linear;                          \
+    static constexpr auto linear_prelu = &ns::linear_prelu;              \
+    static constexpr auto attention_scores = &ns::attention_scores;      \
+    static constexpr auto conv1x1 = &ns::conv1x1;                        \
+    static constexpr auto fusion_channel = &ns::fusion_channel;          \
+    static constexpr auto asymmetric_conv = &ns::asymmetric_conv;        \
+    static constexpr auto softmax_rows = &ns::softmax_rows;              \
+    static constexpr auto sigmoid = &ns::sigmoid;                        \
+    static constexpr auto zero_softmax = &ns::zero_softmax;              \
+    static constexpr auto mask_adaptive = &ns::mask_adaptive;            \
+    static constexpr auto aggregate = &ns::aggregate;                    \
+    static constexpr auto conv3x3_prelu = &ns::conv3x3_prelu;            \
+    static constexpr auto linear_in_place = &ns::linear_in_place;        \
+    static constexpr auto gatv2 = &ns::gatv2;                            \
+    static constexpr auto edge_scatter = &ns::edge_scatter;              \
+    static constexpr auto fusion_combine = &ns::fusion_combine;          \
+    static constexpr auto layer_norm = &ns::layer_norm;                  \
+    static constexpr auto layer_norm_all = &ns::layer_norm_all;          \
+    static constexpr auto attention_context = &ns::attention_context;    \
+    static constexpr auto hodge_laguerre = &ns::hodge_laguerre;          \
+    static constexpr auto soft_dtw_batch = &ns::soft_dtw_batch;          \
+    static constexpr auto gelu_erf = &ns::gelu_erf;                      \
+    /* the element-wise list's: unused where only the list above runs */ \
+    [[maybe_unused]] static constexpr auto copy_rows = &ns::copy_rows;   \
+    [[maybe_unused]] static constexpr auto add = &ns::add;               \
+    [[maybe_unused]] static constexpr auto axpy = &ns::axpy;             \
+    [[maybe_unused]] static constexpr auto zero = &ns::zero;             \
   }
 
 namespace kernel_cases {

@@ -3,6 +3,9 @@
 #include "trajmicro/kernels/fast.hpp"
 
 #include "../simd.hpp"  // TRAJMICRO_FLOAT_SIMD
+#if defined(TRAJMICRO_HELIUM)
+#include "../helium/helium.hpp"
+#endif
 #include "trajmicro/kernels/det_math.hpp"
 
 namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE {
@@ -58,6 +61,14 @@ void copy_rows(const float* x, int rows, int cols, int x_row_stride, float* y, i
 void add(float* y, const float* x, int count) { by_vectors(count, Add{y, x}); }
 void axpy(float* y, float a, const float* x, int count) { by_vectors(count, Axpy{y, a, x, splat<VF>(a)}); }
 void zero(float* y, int count) { by_vectors(count, Zero{y}); }
+#elif defined(TRAJMICRO_HELIUM)
+// Cortex-M55: Helium, each add and axpy block checked for a flush (helium.hpp).
+void copy_rows(const float* x, int rows, int cols, int x_row_stride, float* y, int y_row_stride) {
+  helium::copy_rows(x, rows, cols, x_row_stride, y, y_row_stride);
+}
+void add(float* y, const float* x, int count) { helium::add(y, x, count); }
+void axpy(float* y, float a, const float* x, int count) { helium::axpy(y, a, x, count); }
+void zero(float* y, int count) { helium::zero(y, count); }
 #else
 void copy_rows(const float* x, int rows, int cols, int x_row_stride, float* y, int y_row_stride) {
   ref::copy_rows(x, rows, cols, x_row_stride, y, y_row_stride);

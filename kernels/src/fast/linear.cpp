@@ -275,7 +275,11 @@ void linear_prelu(const float* x, int rows, int in, const float* w_io, const flo
   linear_x16_vec<true>(x, rows, in, in, w_io, b, out, slope, y);
 #else  // one copy of the block code on scalar targets (flash), the PReLU as a pass
   linear(x, rows, in, in, w_io, b, out, y);
-  for (int i = 0; i < rows * out; ++i) y[i] = prelu(y[i], slope);
+  int i = 0;
+#if defined(TRAJMICRO_HELIUM)
+  i = helium::prelu_in_place(y, rows * out, slope);  // up to a flushed block (helium.hpp)
+#endif
+  for (; i < rows * out; ++i) y[i] = prelu(y[i], slope);
 #endif
 }
 

@@ -67,6 +67,16 @@ bool asymmetric_conv(const float* x, int channels, int height, int width, const 
 // The dot products of attention_scores' scalar-target path for one query: out[j] = sum over c < head_dim
 // of q[c] * kt[c * kKeyBlock + j] for j < keys; takes keys 8 or kKeyBlock.
 bool key_block_dots(const float* kt, int head_dim, const float* q, int keys, float* out);
+// The element-wise kernels' contracts (fast.hpp; x == y allowed), always complete: add and axpy
+// store a block only when it raised no flush and recompute any other block through the reference
+// (elementwise.cpp); copy_rows and zero move bits with integer instructions.
+void add(float* y, const float* x, int count);
+void axpy(float* y, float a, const float* x, int count);
+void copy_rows(const float* x, int rows, int cols, int x_row_stride, float* y, int y_row_stride);
+void zero(float* y, int count);
+// y[i] = prelu(y[i], slope) for the first i it returns, a multiple of 4: it stops at the first
+// block of four that raised a flush (not stored) or at the last count % 4; the caller does the rest.
+int prelu_in_place(float* y, int count, float slope);
 // det::exp_n's contract (x == y allowed), always complete: each block of four is checked on its own
 // and stored only when exact, any other block goes value by value through det::exp (exp.cpp).
 void exp_n(const float* x, float* y, int count);
