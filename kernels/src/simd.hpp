@@ -121,6 +121,13 @@ inline float subtract_product(float acc, float a, float b) {
 inline int max_int(int a, int b) { return a > b ? a : b; }
 inline int min_int(int a, int b) { return a < b ? a : b; }
 
+// rows[t] = base + (first + min(t, count - 1)) * stride: a block's kRows rows from row first, those
+// past the last of its count repeating it (their results are computed, never stored).
+template <int kRows>
+inline void block_rows(const float* base, int first, int count, int stride, const float* (&rows)[kRows]) {
+  for (int t = 0; t < kRows; ++t) rows[t] = base + (first + min_int(t, count - 1)) * stride;
+}
+
 template <typename V>
 inline V load(const float* p) {
   V v;

@@ -34,8 +34,8 @@ void aggregate_4xv_vec(const float* __restrict z, int rows, int len, const float
   constexpr int kFeatures = kVecF * kL;
   for (int i0 = 0; i0 < rows; i0 += kRows) {
     const int ni = min_int(kRows, rows - i0);
-    const float* zr[kRows];  // rows past the end repeat the last one; their sums are not stored
-    for (int t = 0; t < kRows; ++t) zr[t] = z + (i0 + min_int(t, ni - 1)) * len;
+    const float* zr[kRows];
+    block_rows(z, i0, ni, len, zr);
     V acc[kRows][kVecF] = {};
     for (int j = 0; j < len; ++j) {
       const float z0 = zr[0][j], z1 = zr[1][j], z2 = zr[2][j], z3 = zr[3][j];
@@ -67,8 +67,8 @@ void aggregate_neon(const float* __restrict z, int rows, int len, const float* _
   constexpr int kFeatures = kVecF * kLanes;
   for (int i0 = 0; i0 < rows; i0 += kRows) {
     const int ni = min_int(kRows, rows - i0);
-    const float* zr[kRows];  // rows past the end repeat the last one; their sums are not stored
-    for (int t = 0; t < kRows; ++t) zr[t] = z + (i0 + min_int(t, ni - 1)) * len;
+    const float* zr[kRows];
+    block_rows(z, i0, ni, len, zr);
     VF acc[kRows][kVecF] = {};
     row_block_sums(zr, len, x, x_row_stride, acc);
     for (int t = 0; t < kRows; ++t) {

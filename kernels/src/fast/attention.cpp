@@ -56,7 +56,7 @@ void score_key_block(const float* kt, const float* q, int len, int width, int h,
   for (int i0 = 0; i0 < len; i0 += kQueries) {
     const int ni = min_int(kQueries, len - i0);
     const float* qi[kQueries];
-    for (int t = 0; t < kQueries; ++t) qi[t] = q + (i0 + min_int(t, ni - 1)) * width + h * head_dim;
+    block_rows(q + h * head_dim, i0, ni, width, qi);
     VF acc[kQueries][kVec] = {};
 #if defined(TRAJMICRO_NEON_BLOCKS)
     row_block_sums(qi, head_dim, kt, kKeys, acc);  // neon_blocks.hpp: the same sums

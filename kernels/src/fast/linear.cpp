@@ -75,8 +75,8 @@ void linear_4xnarrow_vec(const float* __restrict x, int rows, int in, int x_row_
   for (int o = 0; o < kWidth; ++o) b_padded[o] = b != nullptr && o < out ? b[o] : 0.0f;
   for (int r = 0; r < rows; r += kRows) {
     const int count = min_int(kRows, rows - r);
-    const float* xr[kRows];  // rows past the end repeat the last one; their sums are not stored
-    for (int q = 0; q < kRows; ++q) xr[q] = x + (r + min_int(q, count - 1)) * x_row_stride;
+    const float* xr[kRows];
+    block_rows(x, r, count, x_row_stride, xr);
     VF acc[kRows][kVecOut] = {};
     linear_block_sums(xr, in, &w_padded[0][0], kWidth, acc);
     for (int q = 0; q < kRows; ++q) {
@@ -113,8 +113,8 @@ void linear_blocks(const float* x, int first, int rows, int in, int x_row_stride
   for (int o0 = o_first; o0 < o_end; o0 += kVec * kLanes) {
     for (int r = first; r < rows; r += kRows) {
       const int count = min_int(kRows, rows - r);
-      const float* xr[kRows];  // rows past the end repeat the last one; their sums are not stored
-      for (int q = 0; q < kRows; ++q) xr[q] = x + (r + min_int(q, count - 1)) * x_row_stride;
+      const float* xr[kRows];
+      block_rows(x, r, count, x_row_stride, xr);
       VF acc[kRows][kVec] = {};
       linear_block_sums(xr, in, w_io + o0, out, acc);
       // q runs to the constant kRows so that acc is indexed by constants and stays in registers
@@ -239,8 +239,8 @@ void linear_4xnarrow_scalar(const float* __restrict x, int rows, int in, int x_r
   constexpr int kRows = 4;
   for (int r = 0; r < rows; r += kRows) {
     const int count = min_int(kRows, rows - r);
-    const float* xr[kRows];  // rows past the end repeat the last one; their sums are not stored
-    for (int q = 0; q < kRows; ++q) xr[q] = x + (r + min_int(q, count - 1)) * x_row_stride;
+    const float* xr[kRows];
+    block_rows(x, r, count, x_row_stride, xr);
     float acc[kRows][kOut] = {};
     for (int k = 0; k < in; ++k) {
       float wk[kOut];
@@ -258,16 +258,55 @@ void linear_4xnarrow_scalar(const float* __restrict x, int rows, int in, int x_r
 }  // namespace
 #endif
 
-void linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y) {
-#if defined(TRAJMICRO_HELIUM)
-  // False when Helium declined the shape or flushed a subnormal: then the scalar code below.
-  if (helium::linear(x, rows, in, x_row_stride, w_io, b, out, y)) return;
-#endif
+namespace {
+void linear_without_helium(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b,
+                           int out, float* y) {
 #if !defined(TRAJMICRO_FLOAT_SIMD)
   if (out % 8 == 0) return linear_2x8_scalar(x, rows, in, x_row_stride, w_io, b, out, y);
   if (out == 5) return linear_4xnarrow_scalar<5>(x, rows, in, x_row_stride, w_io, b, y);
 #endif
   linear_x16_vec<false>(x, rows, in, x_row_stride, w_io, b, out, 0.0f, y);
+}
+
+#if defined(TRAJMICRO_HELIUM)
+// Helium for out < 16 that 4 does not divide (the output head's 5 numbers), which helium::linear
+// declines: the weights and bias padded with zero columns to a multiple of 4 (those sums are never
+// stored), kChunk rows at a time into a padded block whose first out columns are then copied. A
+// chunk that Helium flushed goes through the scalar code.
+constexpr int kNarrowHeliumChunk = 16;
+void linear_narrow_helium(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b,
+                          int out, float* y) {
+  const int padded = (out + 3) / 4 * 4;
+  float w_padded[kMaxNarrowIn * 16], b_padded[16], block[kNarrowHeliumChunk * 16];
+  static_assert(sizeof w_padded + sizeof b_padded + sizeof block <= kLinearScratchBytes, "declared scratch");
+  for (int k = 0; k < in; ++k) {
+    for (int o = 0; o < padded; ++o) w_padded[k * padded + o] = o < out ? w_io[k * out + o] : 0.0f;
+  }
+  for (int o = 0; o < padded; ++o) b_padded[o] = b != nullptr && o < out ? b[o] : 0.0f;
+  for (int r0 = 0; r0 < rows; r0 += kNarrowHeliumChunk) {
+    const int count = min_int(kNarrowHeliumChunk, rows - r0);
+    const float* xc = x + r0 * x_row_stride;
+    float* yc = y + r0 * out;
+    if (!helium::linear(xc, count, in, x_row_stride, w_padded, b != nullptr ? b_padded : nullptr, padded, block)) {
+      linear_without_helium(xc, count, in, x_row_stride, w_io, b, out, yc);
+      continue;
+    }
+    for (int q = 0; q < count; ++q) {
+      for (int o = 0; o < out; ++o) yc[q * out + o] = block[q * padded + o];
+    }
+  }
+}
+#endif
+}  // namespace
+
+void linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y) {
+#if defined(TRAJMICRO_HELIUM)
+  // False when Helium declined the shape or flushed a subnormal: then the scalar code below.
+  if (helium::linear(x, rows, in, x_row_stride, w_io, b, out, y)) return;
+  if (out % 4 != 0 && out < 16 && in <= kMaxNarrowIn)
+    return linear_narrow_helium(x, rows, in, x_row_stride, w_io, b, out, y);
+#endif
+  linear_without_helium(x, rows, in, x_row_stride, w_io, b, out, y);
 }
 
 void linear_prelu(const float* x, int rows, int in, const float* w_io, const float* b, int out, float slope, float* y) {
