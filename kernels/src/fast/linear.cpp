@@ -19,8 +19,8 @@ namespace {
 // The sums of a linear block: acc[q][j] = sum over k ascending of xr[q][k] * w[k][kLanes j ..],
 // w's rows w_stride apart. Loop order by lane count: with 4 lanes the rows' broadcasts first, then
 // each weight vector feeds every row; with 8 the weight vectors first, then each row's broadcast
-// feeds them all (the order that keeps both within the registers).
-
+// feeds them all (the order that keeps both within the registers); on aarch64 the NEON blocks of
+// neon_blocks.hpp.
 template <int kRows, int kVec>
 __attribute__((always_inline)) inline void linear_block_sums(const float* const (&xr)[kRows], int in,
                                                              const float* __restrict w, int w_stride,
