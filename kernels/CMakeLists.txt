@@ -27,7 +27,7 @@ endif()
 set(TRAJMICRO_KERNEL_VECTOR "" CACHE STRING "vector extension of extra kernel versions: helium, or empty (kernels/src/helium)")
 if(TRAJMICRO_KERNEL_VECTOR STREQUAL "helium")
   set(helium_sources src/helium/linear.cpp src/helium/convolution.cpp src/helium/exp.cpp src/helium/attention.cpp
-                      src/helium/elementwise.cpp)
+                      src/helium/elementwise.cpp src/helium/mask.cpp)
   target_sources(trajmicro_kernels PRIVATE ${helium_sources})
   set_source_files_properties(${helium_sources} PROPERTIES COMPILE_OPTIONS "-mcpu=cortex-m55")  # the later -mcpu wins
   target_compile_definitions(trajmicro_kernels PRIVATE TRAJMICRO_HELIUM=1)

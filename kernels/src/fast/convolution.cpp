@@ -414,6 +414,10 @@ void fusion_channel(const float* x, int channels, int x_channel_stride, int plan
     }
   }
 #else
+#if defined(TRAJMICRO_HELIUM)
+  // Helium stops at the first block that flushed a subnormal: the scalar code below does the rest.
+  p0 = helium::fusion_channel(x, channels, x_channel_stride, plane, w, b, slope, c, y);
+#endif
   // Scalar targets: blocks of 16 positions, their sums in registers, each channel's run loaded 8
   // at a time (load8) and multiply-accumulated (add_product).
   constexpr int kBlock = 16;
@@ -1070,7 +1074,9 @@ void asymmetric_conv(const float* x, int channels, int height, int width, const 
 void conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
                    int out_channels, float slope, bool residual, float* y) {
 #if defined(TRAJMICRO_HELIUM)
-  static_assert(helium::kTcnWidth == kTcnWidth && helium::kMaxPaddedRows == kMaxPaddedRows, "helium.hpp's copies");
+  static_assert(helium::kTcnWidth == kTcnWidth && helium::kMaxPaddedRows == kMaxPaddedRows &&
+                    helium::kConv3x3TableChannels == kConv3x3TableChannels,
+                "helium.hpp's copies");
   // False when Helium declined the shape or flushed a subnormal: then the scalar code below.
   if (helium::conv3x3_prelu(x, in_channels, height, width, w, b, out_channels, slope, residual, y)) return;
 #endif

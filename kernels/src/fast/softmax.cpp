@@ -4,6 +4,9 @@
 
 #include "../simd.hpp"
 #include "trajmicro/kernels/det_math.hpp"
+#if defined(TRAJMICRO_HELIUM)
+#include "../helium/helium.hpp"
+#endif
 
 namespace trajmicro::kernels::TRAJMICRO_FAST_NAMESPACE {
 
@@ -19,6 +22,9 @@ constexpr int kSumRows = 4;
 // s[q] = sum over j ascending of block[q * len + j] for the block's count <= kSumRows rows; a full
 // block's four sums run side by side.
 inline void block_row_sums(const float* block, int count, int len, float (&s)[kSumRows]) {
+#if defined(TRAJMICRO_HELIUM)
+  if (count == kSumRows && helium::row_sums4(block, len, s)) return;  // false after a flush
+#endif
   if (count == kSumRows) {
     const float *r0 = block, *r1 = block + len, *r2 = block + 2 * len, *r3 = block + 3 * len;
     float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f, s3 = 0.0f;
@@ -61,18 +67,37 @@ inline float row_max(const float* x, int len) {
   return m;
 }
 
+// Helium's exp(x - row maximum) for a block of 4 rows, finished by the scalar FPU where Helium
+// stopped (at a block that flushed a subnormal); false, nothing changed, where Helium did not
+// start (another target, a shorter block, or maxima that flushed).
+inline bool helium_exponentials(float* block, int count, int len) {
+#if defined(TRAJMICRO_HELIUM)
+  float maxima[kSumRows];
+  if (count != kSumRows) return false;
+  const int done = helium::softmax_exp4(block, len, maxima);
+  if (done < 0) return false;
+  for (int i = done; i < kSumRows * len; ++i) block[i] = det::exp(block[i] - maxima[i / len]);
+  return true;
+#else
+  (void)block, (void)count, (void)len;
+  return false;
+#endif
+}
+
 }  // namespace
 
 void softmax_rows(float* x, int rows, int len) {
   for (int r0 = 0; r0 < rows; r0 += kSumRows) {
     const int count = min_int(kSumRows, rows - r0);
     float* block = x + r0 * len;
-    for (int q = 0; q < count; ++q) {
-      float* row = block + q * len;
-      const float m = row_max(row, len);
-      for (int j = 0; j < len; ++j) row[j] = row[j] - m;
+    if (!helium_exponentials(block, count, len)) {
+      for (int q = 0; q < count; ++q) {
+        float* row = block + q * len;
+        const float m = row_max(row, len);
+        for (int j = 0; j < len; ++j) row[j] = row[j] - m;
+      }
+      det::exp_n(block, block, count * len);
     }
-    det::exp_n(block, block, count * len);
     float s[kSumRows];
     block_row_sums(block, count, len, s);
     for (int q = 0; q < count; ++q) {
@@ -85,9 +110,18 @@ void softmax_rows(float* x, int rows, int len) {
 void softmax_row(float* x, int len) { softmax_rows(x, 1, len); }
 
 void sigmoid(float* v, int count) {
+#if defined(TRAJMICRO_HELIUM)
+  // v = 1 + exp(-v) up to where Helium stopped (at a block that flushed a subnormal), then the rest.
+  const int done = helium::sigmoid_terms(v, count);
+  for (int i = done; i < count; ++i) v[i] = -v[i];
+  det::exp_n(v + done, v + done, count - done);
+  for (int i = done; i < count; ++i) v[i] = 1.0f + v[i];
+  for (int i = 0; i < count; ++i) v[i] = 1.0f / v[i];
+#else
   for (int i = 0; i < count; ++i) v[i] = -v[i];
   det::exp_n(v, v, count);
   for (int i = 0; i < count; ++i) v[i] = 1.0f / (1.0f + v[i]);
+#endif
 }
 
 void zero_softmax(const float* a, const float* m, int rows, int len, float* z) {
@@ -97,9 +131,14 @@ void zero_softmax(const float* a, const float* m, int rows, int len, float* z) {
     float* zb = z + r0 * len;
     const float* ab = a + r0 * len;
     const float* mb = m + r0 * len;
-    for (int i = 0; i < items; ++i) zb[i] = ab[i] * mb[i];  // z may be a: same index
-    det::exp_n(zb, zb, items);
-    for (int i = 0; i < items; ++i) {
+    int done = 0;
+#if defined(TRAJMICRO_HELIUM)
+    // (exp(a * m) - 1)^2 where Helium stopped (at a block that flushed a subnormal), then the rest.
+    done = helium::zero_softmax_terms(ab, mb, items, zb);
+#endif
+    for (int i = done; i < items; ++i) zb[i] = ab[i] * mb[i];  // z may be a: same index
+    det::exp_n(zb + done, zb + done, items - done);
+    for (int i = done; i < items; ++i) {
       const float t = zb[i] - 1.0f;
       zb[i] = t * t;
     }

@@ -3,21 +3,15 @@
 // as in the reference. Each input vector is loaded once per tap and multiplied by every output
 // channel's weight from a core register (VMUL's vector-by-scalar form), then added (VADD): every
 // sum in the reference's order, the product rounded first.
-//  - conv3x3_prelu on rows of 16: blocks of 2 output channels x 8 columns (four Q accumulators),
+//  - conv3x3_prelu on rows of 16: blocks of 3 output channels x 8 columns (six Q accumulators),
 //    sums over (ci, kr, kc); then bias, PReLU (a compare and a select) and the residual.
 //  - asymmetric_conv (the interaction mask's 4 channels): blocks of 4 columns, all 4 output
 //    channels; the 1x3 sums over (ci, kc) first, then the 3x1 sums over (ci, kr), each in four Q
 //    accumulators; then prelu((c13 + b) + c31) + x.
-#include <arm_mve.h>
-
-#include "helium.hpp"
+#include "blocks.hpp"
 
 namespace trajmicro::kernels::helium {
 namespace {
-
-inline float32x4_t prelu4(float32x4_t v, float slope) {
-  return vpselq_f32(v, vmulq_n_f32(v, slope), vcmpgtq_n_f32(v, 0.0f));
-}
 
 // The asymmetric convolution's weights with the 4 output channels side by side, one tap after
 // another: table[tap * 4 + co] = w[co * 12 + tap] for tap = ci * 3 + k, so that one tap's four
@@ -122,74 +116,104 @@ struct Conv3x3Rows {
   float* y;
 };
 
-// Kernel row kKr's three taps (kc ascending) for 2 output channels x 8 columns: the input vectors
-// from the block's centre row, each channel's three weights by one LDM that steps its pointer on to
-// the next kernel row. Written as inline assembly because GCC 12 spills this block when it
-// allocates it itself: with the taps unrolled it hoisted their loads and products past Helium's
-// eight Q registers (80 stack accesses per 9 taps in the intrinsic version, 0.58 instructions per
-// FLOP). The weights go to fixed core registers because an LDM's list must ascend. VMUL by a core
-// register, then VADD: the product rounded, then the sum, as in the reference.
+// The weights of output channels co, co + 1, co + 2 (the last one repeated when fewer remain)
+// side by side per (ci, kr): table[(ci * 3 + kr) * 9 + k * 3 + kc] = w[co + k][ci][kr][kc], so
+// that one LDM loads a kernel row's nine weights. Integer loads and stores (nothing to flush):
+// per channel and ci, one LDM of its nine weights and three stores of a kernel row each.
+void conv3x3_triple_table(const float* w, int in_channels, int co, int count, float* table) {
+  const float* channel[3];
+  for (int k = 0; k < 3; ++k) channel[k] = w + (co + (k < count ? k : count - 1)) * in_channels * 9;
+  for (int ci = 0; ci < in_channels; ++ci, table += 27) {
+    for (int k = 0; k < 3; ++k) {
+      __asm__ volatile(
+          "ldm %[from]!, {r3, r4, r5, r6, r8, r9, r10, r11, r12}\n\t"
+          "strd r3, r4, [%[to]]\n\t"
+          "str r5, [%[to], #8]\n\t"
+          "strd r6, r8, [%[to], #36]\n\t"
+          "str r9, [%[to], #44]\n\t"
+          "strd r10, r11, [%[to], #72]\n\t"
+          "str r12, [%[to], #80]"
+          : [from] "+r"(channel[k])
+          : [to] "r"(table + 3 * k)
+          : "r3", "r4", "r5", "r6", "r8", "r9", "r10", "r11", "r12", "memory");
+    }
+  }
+}
+
+// Kernel row kKr's three taps (kc ascending) for 3 output channels x 8 columns: the input vectors
+// from the block's centre row, the nine weights by one LDM from the triple table, which steps on
+// to the next kernel row. Each input vector serves three channels: 43 instructions per 144 FLOP,
+// where 2 channels took 32 per 96. Written as inline assembly because GCC 12 spills this block
+// when it allocates it itself: with the taps unrolled it hoisted their loads and products past
+// Helium's eight Q registers (80 stack accesses per 9 taps in the intrinsic version, 0.58
+// instructions per FLOP); here six accumulators, the input and one product fill them. The
+// weights go to fixed core registers because an LDM's list must ascend. VMUL by a core register,
+// then VADD: the product rounded, then the sum, as in the reference.
 template <int kKr>
-inline void conv3x3_kernel_row(const float* centre, const float*& w0, const float*& w1, float32x4_t& a00,
-                               float32x4_t& a01, float32x4_t& a10, float32x4_t& a11) {
+inline void conv3x3_kernel_row(const float* centre, const float*& table, float32x4_t& a00, float32x4_t& a01,
+                               float32x4_t& a10, float32x4_t& a11, float32x4_t& a20, float32x4_t& a21) {
   constexpr int kOffset = (kKr - 1) * (kTcnWidth + 2) * 4;  // bytes from centre to the tap row
-  register std::uint32_t s00 __asm__("r4");
-  register std::uint32_t s01 __asm__("r5");
-  register std::uint32_t s02 __asm__("r6");
-  register std::uint32_t s10 __asm__("r8");
-  register std::uint32_t s11 __asm__("r9");
-  register std::uint32_t s12 __asm__("r10");
-  float32x4_t x, p0, p1;
+  register std::uint32_t s00 __asm__("r3");
+  register std::uint32_t s01 __asm__("r4");
+  register std::uint32_t s02 __asm__("r5");
+  register std::uint32_t s10 __asm__("r6");
+  register std::uint32_t s11 __asm__("r8");
+  register std::uint32_t s12 __asm__("r9");
+  register std::uint32_t s20 __asm__("r10");
+  register std::uint32_t s21 __asm__("r11");
+  register std::uint32_t s22 __asm__("r12");
+  float32x4_t x, p;
 // clang-format off
-#define TRAJMICRO_CONV3X3_HALF(offset, s0, s1, a0, a1) \
-  "vldrw.u32 %q[x], [%[centre], " offset "]\n\t"      \
-  "vmul.f32 %q[p0], %q[x], %[" s0 "]\n\t"             \
-  "vmul.f32 %q[p1], %q[x], %[" s1 "]\n\t"             \
-  "vadd.f32 %q[" a0 "], %q[" a0 "], %q[p0]\n\t"       \
-  "vadd.f32 %q[" a1 "], %q[" a1 "], %q[p1]\n\t"
+#define TRAJMICRO_CONV3X3_HALF(offset, s0, s1, s2, a0, a1, a2) \
+  "vldrw.u32 %q[x], [%[centre], " offset "]\n\t"          \
+  "vmul.f32 %q[p], %q[x], %[" s0 "]\n\t"                 \
+  "vadd.f32 %q[" a0 "], %q[" a0 "], %q[p]\n\t"           \
+  "vmul.f32 %q[p], %q[x], %[" s1 "]\n\t"                 \
+  "vadd.f32 %q[" a1 "], %q[" a1 "], %q[p]\n\t"           \
+  "vmul.f32 %q[p], %q[x], %[" s2 "]\n\t"                 \
+  "vadd.f32 %q[" a2 "], %q[" a2 "], %q[p]\n\t"
   __asm__(
-      "ldm %[w0]!, {%[s00], %[s01], %[s02]}\n\t"
-      "ldm %[w1]!, {%[s10], %[s11], %[s12]}\n\t"
-      TRAJMICRO_CONV3X3_HALF("%[o0]", "s00", "s10", "a00", "a10")
-      TRAJMICRO_CONV3X3_HALF("%[o0] + 16", "s00", "s10", "a01", "a11")
-      TRAJMICRO_CONV3X3_HALF("%[o0] + 4", "s01", "s11", "a00", "a10")
-      TRAJMICRO_CONV3X3_HALF("%[o0] + 20", "s01", "s11", "a01", "a11")
-      TRAJMICRO_CONV3X3_HALF("%[o0] + 8", "s02", "s12", "a00", "a10")
-      TRAJMICRO_CONV3X3_HALF("%[o0] + 24", "s02", "s12", "a01", "a11")
+      "ldm %[table]!, {%[s00], %[s01], %[s02], %[s10], %[s11], %[s12], %[s20], %[s21], %[s22]}\n\t"
+      TRAJMICRO_CONV3X3_HALF("%[o0]", "s00", "s10", "s20", "a00", "a10", "a20")
+      TRAJMICRO_CONV3X3_HALF("%[o0] + 16", "s00", "s10", "s20", "a01", "a11", "a21")
+      TRAJMICRO_CONV3X3_HALF("%[o0] + 4", "s01", "s11", "s21", "a00", "a10", "a20")
+      TRAJMICRO_CONV3X3_HALF("%[o0] + 20", "s01", "s11", "s21", "a01", "a11", "a21")
+      TRAJMICRO_CONV3X3_HALF("%[o0] + 8", "s02", "s12", "s22", "a00", "a10", "a20")
+      TRAJMICRO_CONV3X3_HALF("%[o0] + 24", "s02", "s12", "s22", "a01", "a11", "a21")
       // clang-format on
-      : [a00] "+w"(a00), [a01] "+w"(a01), [a10] "+w"(a10), [a11] "+w"(a11), [x] "=&w"(x), [p0] "=&w"(p0),
-        [p1] "=&w"(p1), [s00] "=&r"(s00), [s01] "=&r"(s01), [s02] "=&r"(s02), [s10] "=&r"(s10), [s11] "=&r"(s11),
-        [s12] "=&r"(s12), [w0] "+r"(w0), [w1] "+r"(w1)
+      : [a00] "+w"(a00), [a01] "+w"(a01), [a10] "+w"(a10), [a11] "+w"(a11), [a20] "+w"(a20), [a21] "+w"(a21),
+        [x] "=&w"(x), [p] "=&w"(p), [s00] "=&r"(s00), [s01] "=&r"(s01), [s02] "=&r"(s02), [s10] "=&r"(s10),
+        [s11] "=&r"(s11), [s12] "=&r"(s12), [s20] "=&r"(s20), [s21] "=&r"(s21), [s22] "=&r"(s22), [table] "+r"(table)
       : [centre] "r"(centre), [o0] "n"(kOffset)
       : "memory");
 #undef TRAJMICRO_CONV3X3_HALF
 }
 
-// 2 output channels (count of them stored) x 8 columns at (r, c0), kernel rows kKrFirst..kKrEnd - 1
+// 3 output channels (count of them stored) x 8 columns at (r, c0), kernel rows kKrFirst..kKrEnd - 1
 // (the others lie outside the image): sums over (ci, kr, kc), then bias, PReLU and the residual.
 template <int kKrFirst, int kKrEnd>
-void conv3x3_block(const Conv3x3Rows& s, int co, int count, int r, int c0, const float* w0, const float* w1) {
+void conv3x3_block(const Conv3x3Rows& s, int co, int count, int r, int c0, const float* table) {
   static_assert(kKrFirst >= 0 && kKrFirst <= 1 && kKrEnd >= 2 && kKrEnd <= 3, "the rows a block can skip");
   constexpr int kStride = kTcnWidth + 2;
-  float32x4_t a00 = vdupq_n_f32(0.0f), a01 = a00, a10 = a00, a11 = a00;
+  float32x4_t a00 = vdupq_n_f32(0.0f), a01 = a00, a10 = a00, a11 = a00, a20 = a00, a21 = a00;
   const float* centre = s.padded + r * kStride + c0;  // channel 0's row r, column c0 - 1
   const int channel_step = s.height * kStride;
   for (int ci = 0; ci < s.in_channels; ++ci, centre += channel_step) {
-    // Each kernel row's LDMs step w0 and w1 on by 3; a row outside the image is stepped over.
+    // Each kernel row's LDM steps the table on by 9; a row outside the image is stepped over.
     if constexpr (kKrFirst == 0) {
-      conv3x3_kernel_row<0>(centre, w0, w1, a00, a01, a10, a11);
+      conv3x3_kernel_row<0>(centre, table, a00, a01, a10, a11, a20, a21);
     } else {
-      w0 += 3, w1 += 3;
+      table += 9;
     }
-    conv3x3_kernel_row<1>(centre, w0, w1, a00, a01, a10, a11);
+    conv3x3_kernel_row<1>(centre, table, a00, a01, a10, a11, a20, a21);
     if constexpr (kKrEnd == 3) {
-      conv3x3_kernel_row<2>(centre, w0, w1, a00, a01, a10, a11);
+      conv3x3_kernel_row<2>(centre, table, a00, a01, a10, a11, a20, a21);
     } else {
-      w0 += 3, w1 += 3;
+      table += 9;
     }
   }
   const int plane = s.height * kTcnWidth;
-  const float32x4_t sums[2][2] = {{a00, a01}, {a10, a11}};
+  const float32x4_t sums[3][2] = {{a00, a01}, {a10, a11}, {a20, a21}};
   for (int k = 0; k < count; ++k) {
     const int at = (co + k) * plane + r * kTcnWidth + c0;
     for (int j = 0; j < 2; ++j) {
@@ -231,7 +255,8 @@ bool asymmetric_conv(const float* x, int channels, int height, int width, const 
 bool conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
                    int out_channels, float slope, bool residual, float* y) {
   constexpr int kW = kTcnWidth;
-  if (width != kW || height < 2 || in_channels * height > kMaxPaddedRows) return false;
+  if (width != kW || height < 2 || in_channels * height > kMaxPaddedRows || in_channels > kConv3x3TableChannels)
+    return false;
   const FlushCheck check;
   float padded[kMaxPaddedRows][kW + 2];
   for (int row = 0; row < in_channels * height; ++row) {
@@ -240,18 +265,18 @@ bool conv3x3_prelu(const float* x, int in_channels, int height, int width, const
     padded[row][kW + 1] = 0.0f;
   }
   const Conv3x3Rows rows{&padded[0][0], x, in_channels, height, b, slope, residual, y};
-  for (int co = 0; co < out_channels; co += 2) {
-    const int count = out_channels - co < 2 ? 1 : 2;
-    const float* w0 = w + co * in_channels * 9;
-    const float* w1 = w + (co + count - 1) * in_channels * 9;  // repeats the last channel when alone
+  float table[kConv3x3TableChannels * 27];
+  for (int co = 0; co < out_channels; co += 3) {
+    const int count = out_channels - co < 3 ? out_channels - co : 3;
+    conv3x3_triple_table(w, in_channels, co, count, table);
     for (int r = 0; r < height; ++r) {
       for (int c0 = 0; c0 < kW; c0 += 8) {
         if (r == 0) {
-          conv3x3_block<1, 3>(rows, co, count, r, c0, w0, w1);
+          conv3x3_block<1, 3>(rows, co, count, r, c0, table);
         } else if (r == height - 1) {
-          conv3x3_block<0, 2>(rows, co, count, r, c0, w0, w1);
+          conv3x3_block<0, 2>(rows, co, count, r, c0, table);
         } else {
-          conv3x3_block<0, 3>(rows, co, count, r, c0, w0, w1);
+          conv3x3_block<0, 3>(rows, co, count, r, c0, table);
         }
       }
     }

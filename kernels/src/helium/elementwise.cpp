@@ -5,9 +5,7 @@
 // The last count % 4 floats take the reference too. copy_rows and zero move bits with integer
 // loads and stores (VLDRW, VSTRW), no float instruction: nothing to flush. prelu_in_place stops at
 // the first block that raised a flush and says how far it got.
-#include <arm_mve.h>
-
-#include "helium.hpp"
+#include "blocks.hpp"
 
 namespace trajmicro::kernels {
 namespace ref {  // reference.hpp's declarations (it holds inline float code, which these files avoid)
@@ -17,16 +15,6 @@ void axpy(float* y, float a, const float* x, int count);
 
 namespace helium {
 namespace {
-
-// FPSCR once the block's results exist: they are the asm's inputs, so their instructions come
-// before the read; the "memory" clobber keeps the stores after it.
-std::uint32_t fpscr_after(float32x4_t r0, float32x4_t r1, float32x4_t r2, float32x4_t r3) {
-  std::uint32_t v;
-  __asm__ volatile("vmrs %0, fpscr" : "=r"(v) : "w"(r0), "w"(r1), "w"(r2), "w"(r3) : "memory");
-  return v;
-}
-std::uint32_t fpscr_after(float32x4_t r0) { return fpscr_after(r0, r0, r0, r0); }
-void write_fpscr(std::uint32_t v) { __asm__ volatile("vmsr fpscr, %0" : : "r"(v) : "memory"); }
 
 // y[i] = op(y[i], x[i]) by blocks: Op::vector on four lanes, Op::scalar (the reference) on a run.
 template <class Op>
@@ -81,16 +69,13 @@ void add(float* y, const float* x, int count) { by_blocks(y, x, count, Add{}); }
 
 void axpy(float* y, float a, const float* x, int count) { by_blocks(y, x, count, Axpy{a}); }
 
-// v > 0 ? v : slope * v, four lanes: VMUL, then VCMP's predicate selects (VPSEL).
-float32x4_t prelu4(float32x4_t v, float slope) { return vpselq_f32(v, vmulq_n_f32(v, slope), vcmpgtq_n_f32(v, 0.0f)); }
-
 int prelu_in_place(float* y, int count, float slope) {
   const FlushCheck check;
   int i = 0;
   for (; i + 16 <= count; i += 16) {
     const float32x4_t r0 = prelu4(vld1q_f32(y + i), slope), r1 = prelu4(vld1q_f32(y + i + 4), slope);
     const float32x4_t r2 = prelu4(vld1q_f32(y + i + 8), slope), r3 = prelu4(vld1q_f32(y + i + 12), slope);
-    if ((fpscr_after(r0, r1, r2, r3) & kFlushFlags) != 0) return i;
+    if (flushed_after(r0, r1, r2, r3)) return i;
     vst1q_f32(y + i, r0);
     vst1q_f32(y + i + 4, r1);
     vst1q_f32(y + i + 8, r2);
@@ -98,7 +83,7 @@ int prelu_in_place(float* y, int count, float slope) {
   }
   for (; i + 4 <= count; i += 4) {
     const float32x4_t r = prelu4(vld1q_f32(y + i), slope);
-    if ((fpscr_after(r) & kFlushFlags) != 0) return i;
+    if (flushed_after(r)) return i;
     vst1q_f32(y + i, r);
   }
   return i;

@@ -12,10 +12,13 @@
 // 1.0 either way, r is never subnormal for a normal x, and k >= -126 keeps p * 2^k normal), so
 // the check is Helium's general rule kept here as a guard: the target checks pass with it
 // disabled too (docs/results.md).
-#include <arm_mve.h>
-
+//
+// The softmax steps (softmax_exp4, zero_softmax_terms, sigmoid_terms) run the element-wise
+// operations around the exponential in the same block, so each value is loaded and stored once;
+// a block whose lanes leave exp's common path takes det::exp lane by lane from its Helium
+// operand, which raised no flush and so is exact. row_sums4 sums four rows side by side.
 #include "../exp_constants.hpp"
-#include "helium.hpp"
+#include "blocks.hpp"
 #include "trajmicro/kernels/det_math.hpp"
 
 namespace trajmicro::kernels::helium {
@@ -33,7 +36,6 @@ std::uint32_t fpscr_after(float32x4_t result, mve_pred16_t range) {
   __asm__ volatile("vmrs %0, fpscr" : "=r"(v) : "w"(result), "r"(range) : "memory");
   return v;
 }
-void write_fpscr(std::uint32_t v) { __asm__ volatile("vmsr fpscr, %0" : : "r"(v) : "memory"); }
 
 float32x4_t times_plus(float32x4_t p, float32x4_t r, float c) { return vaddq_n_f32(vmulq_f32(p, r), c); }
 
@@ -53,24 +55,125 @@ float32x4_t exp_normal_range(float32x4_t x) {
   return vmulq_f32(p, scale);
 }
 
+// Whether det::exp's common path holds for all four lanes: each in [-87, 88] (false for a NaN).
+mve_pred16_t in_exp_range(float32x4_t v) { return vcmpleq_m_n_f32(v, 88.0f, vcmpgeq_n_f32(v, -87.0f)); }
+
+// f(exp(t)) for the four lanes of t: Helium's common path where it holds, else lane by lane
+// through the scalar exact (det::exp, then Scalar); false, nothing stored, if the block flushed.
+template <class Vector, class Scalar>
+bool store_exp_block(float32x4_t t, float* y, Vector vector, Scalar scalar) {
+  const mve_pred16_t in_range = in_exp_range(t);
+  const float32x4_t r = vector(exp_normal_range(t));
+  const std::uint32_t flags = fpscr_after(r, in_range);
+  if ((flags & kFlushFlags) != 0) return false;
+  if (in_range == 0xffff) {
+    vst1q_f32(y, r);
+    return true;
+  }
+  float lanes[4];
+  vst1q_f32(lanes, t);  // t itself raised no flush: exact
+  for (int l = 0; l < 4; ++l) y[l] = scalar(det::exp(lanes[l]));
+  return true;
+}
+
 }  // namespace
 
 void exp_n(const float* x, float* y, int count) {
   const FlushCheck check;
+  const auto same = [](auto e) { return e; };
   int i = 0;
   for (; i + 4 <= count; i += 4) {
-    const float32x4_t v = vld1q_f32(x + i);
-    const mve_pred16_t in_range = vcmpleq_m_n_f32(v, 88.0f, vcmpgeq_n_f32(v, -87.0f));  // both, one predicate
-    const float32x4_t e = exp_normal_range(v);
-    const std::uint32_t flags = fpscr_after(e, in_range);
-    if (in_range == 0xffff && (flags & kFlushFlags) == 0) {
-      vst1q_f32(y + i, e);
-      continue;
-    }
-    write_fpscr(flags & ~kFlushFlags);
+    if (store_exp_block(vld1q_f32(x + i), y + i, same, same)) continue;
+    write_fpscr(fpscr_after(vdupq_n_f32(0.0f)) & ~kFlushFlags);
     for (int l = 0; l < 4; ++l) y[i + l] = det::exp(x[i + l]);  // x[i + l] not yet overwritten
   }
   for (; i < count; ++i) y[i] = det::exp(x[i]);
+}
+
+// The four rows' maxima by gathers (lane q is row q, its addresses moving on by one float), the
+// reference's m = x > m ? x : m from x[0]; then each row's x - m and its exponential, in place.
+int softmax_exp4(float* block, int len, float* maxima) {
+  const FlushCheck check;
+  const auto same = [](auto e) { return e; };
+  const std::uint32_t base = static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(block));
+  uint32x4_t addresses = vaddq_n_u32(vmulq_n_u32(vidupq_n_u32(0u, 1), static_cast<std::uint32_t>(len) * 4u), base);
+  float32x4_t m = vldrwq_gather_base_f32(addresses, 0);
+  for (int j = 1; j < len; ++j) {
+    float32x4_t v;
+    // Inline assembly: GCC 12's vldrwq_gather_base_wb_f32 emits a second gather for the writeback.
+    __asm__ volatile("vldrw.u32 %q[v], [%q[addresses], #4]!" : [v] "=&w"(v), [addresses] "+w"(addresses) : : "memory");
+    m = vpselq_f32(v, m, vcmpgtq_f32(v, m));
+  }
+  if (flushed_after(m)) return -1;
+  vst1q_f32(maxima, m);
+  for (int q = 0; q < 4; ++q) {
+    const float mq = maxima[q];
+    float* row = block + q * len;
+    int j = 0;
+    for (; j + 4 <= len; j += 4) {
+      const float32x4_t t = vsubq_n_f32(vld1q_f32(row + j), mq);
+      if (!store_exp_block(t, row + j, same, same)) return q * len + j;
+    }
+    for (; j < len; ++j) row[j] = det::exp(row[j] - mq);
+  }
+  return 4 * len;
+}
+
+// t = a * m, then (exp(t) - 1)^2, four at a time.
+int zero_softmax_terms(const float* a, const float* m, int count, float* z) {
+  const FlushCheck check;
+  const auto square_less_one = [](float32x4_t e) {
+    const float32x4_t t = vsubq_n_f32(e, 1.0f);
+    return vmulq_f32(t, t);
+  };
+  const auto square_less_one_scalar = [](float e) {
+    const float t = e - 1.0f;
+    return t * t;
+  };
+  int i = 0;
+  for (; i + 4 <= count; i += 4) {
+    const float32x4_t t = vmulq_f32(vld1q_f32(a + i), vld1q_f32(m + i));
+    if (!store_exp_block(t, z + i, square_less_one, square_less_one_scalar)) return i;
+  }
+  return i;
+}
+
+// 1 + exp(-v), four at a time: the sign flipped with an integer XOR (-v bit for bit).
+int sigmoid_terms(float* v, int count) {
+  const FlushCheck check;
+  const uint32x4_t sign = vdupq_n_u32(0x80000000u);
+  int i = 0;
+  for (; i + 4 <= count; i += 4) {
+    const float32x4_t t =
+        vreinterpretq_f32_u32(veorq_u32(vld1q_u32(reinterpret_cast<const std::uint32_t*>(v + i)), sign));
+    if (!store_exp_block(
+            t, v + i, [](float32x4_t e) { return vaddq_n_f32(e, 1.0f); }, [](float e) { return 1.0f + e; }))
+      return i;
+  }
+  return i;
+}
+
+// Lane q is row q: a gather of x[q][j] for the four rows (its addresses move on by one float),
+// then VADD, so each row's sum runs over j ascending from +0 as the reference's.
+bool row_sums4(const float* block, int len, float* sums) {
+  const FlushCheck check;
+  const std::uint32_t base = static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(block));
+  const std::uint32_t row_bytes = static_cast<std::uint32_t>(len) * 4u;
+  // Writeback gathers add the offset before loading, so start one float before each row.
+  uint32x4_t addresses = vaddq_n_u32(vmulq_n_u32(vidupq_n_u32(0u, 1), row_bytes), base - 4u);
+  float32x4_t s = vdupq_n_f32(0.0f);
+  for (int j = 0; j < len; ++j) {
+    float32x4_t column;
+    // Inline assembly: GCC 12's vldrwq_gather_base_wb_f32 emits a second gather for the writeback.
+    __asm__ volatile("vldrw.u32 %q[column], [%q[addresses], #4]!"
+                     : [column] "=&w"(column), [addresses] "+w"(addresses)
+                     :
+                     : "memory");
+    s = vaddq_f32(s, column);
+  }
+  if (flushed_after(s)) return false;
+  vst1q_f32(sums, s);
+  return true;
 }
 
 }  // namespace trajmicro::kernels::helium

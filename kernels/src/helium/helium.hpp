@@ -50,6 +50,7 @@ class FlushCheck {
 // no header with inline float code.
 inline constexpr int kTcnWidth = 16;
 inline constexpr int kMaxPaddedRows = 64;
+inline constexpr int kConv3x3TableChannels = 16;
 inline constexpr int kMaskChannels = 4;
 inline constexpr int kMaxRowLength = 256;
 inline constexpr int kKeyBlock = 16;  // kAttentionKeyBlock
@@ -58,7 +59,8 @@ inline constexpr int kKeyBlock = 16;  // kAttentionKeyBlock
 bool linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y);
 // fast::aggregate's, summing every column (no zero skipping); takes features % 4 == 0.
 bool aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y);
-// fast::conv3x3_prelu's; takes width == kTcnWidth and in_channels * height <= kMaxPaddedRows.
+// fast::conv3x3_prelu's; takes width == kTcnWidth, in_channels * height <= kMaxPaddedRows and
+// in_channels <= kConv3x3TableChannels.
 bool conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
                    int out_channels, float slope, bool residual, float* y);
 // fast::asymmetric_conv's; takes channels == kMaskChannels, width % 4 == 0, width <= kMaxRowLength.
@@ -77,6 +79,26 @@ void zero(float* y, int count);
 // y[i] = prelu(y[i], slope) for the first i it returns, a multiple of 4: it stops at the first
 // block of four that raised a flush (not stored) or at the last count % 4; the caller does the rest.
 int prelu_in_place(float* y, int count, float slope);
+// fast::fusion_channel's contract for the positions [0, p) it returns, a multiple of 4: it stops at
+// the first block of positions that raised a flush (not stored) or at the last plane % 4.
+int fusion_channel(const float* x, int channels, int x_channel_stride, int plane, const float* w, const float* b,
+                   float slope, int c, float* y);
+// mask_adaptive's threshold step for 4 heads of `map` positions (heads map apart), in place, on
+// the positions [0, p) it returns, as fusion_channel; the caller does the rest and the identity.
+int mask_adaptive4(float* m, int map);
+// The exponential steps of fast/softmax.cpp, each on the first values [0, i) it returns (a
+// multiple of 4: it stops at the first block of four that raised a flush, not stored, or at the
+// last count % 4), the caller doing the rest with its scalar code:
+//  - softmax_exp4 on 4 rows of len (block, in place): maxima[q] = row q's running maximum (the
+//    reference's m = x > m ? x : m from x[0]), then exp(x - maxima[q]) over each row, the rows'
+//    values in order; -1, nothing stored, if the maxima flushed; len >= 1.
+//  - zero_softmax_terms: z = (exp(a * m) - 1)^2 (z may be a or m).
+//  - sigmoid_terms: v = 1 + exp(-v), in place.
+int softmax_exp4(float* block, int len, float* maxima);
+int zero_softmax_terms(const float* a, const float* m, int count, float* z);
+int sigmoid_terms(float* v, int count);
+// sums[q] = sum over j ascending of block[q * len + j] for 4 rows; false, nothing stored, on a flush.
+bool row_sums4(const float* block, int len, float* sums);
 // det::exp_n's contract (x == y allowed), always complete: each block of four is checked on its own
 // and stored only when exact, any other block goes value by value through det::exp (exp.cpp).
 void exp_n(const float* x, float* y, int count);

@@ -1,0 +1,34 @@
+// What the Helium kernels share (kernels/src/helium only: it holds inline Helium float code, which
+// no file outside this folder may include; helium.hpp says why).
+#pragma once
+
+#include <arm_mve.h>
+
+#include <cstdint>
+
+#include "helium.hpp"
+
+namespace trajmicro::kernels::helium {
+
+// v > 0 ? v : slope * v, four lanes: VMUL, then VCMP's predicate selects (VPSEL). (An inline
+// assembly version, which would spare GCC 12's moves of the predicate through a core register,
+// made GCC 12 fail with an internal compiler error in reload.)
+inline float32x4_t prelu4(float32x4_t v, float slope) {
+  return vpselq_f32(v, vmulq_n_f32(v, slope), vcmpgtq_n_f32(v, 0.0f));
+}
+
+// FPSCR once a block's results exist: they are the asm's inputs, so their instructions come
+// before the read; the "memory" clobber keeps the block's stores after it.
+inline std::uint32_t fpscr_after(float32x4_t r0, float32x4_t r1, float32x4_t r2, float32x4_t r3) {
+  std::uint32_t v;
+  __asm__ volatile("vmrs %0, fpscr" : "=r"(v) : "w"(r0), "w"(r1), "w"(r2), "w"(r3) : "memory");
+  return v;
+}
+inline std::uint32_t fpscr_after(float32x4_t r0) { return fpscr_after(r0, r0, r0, r0); }
+inline bool flushed_after(float32x4_t r0, float32x4_t r1, float32x4_t r2, float32x4_t r3) {
+  return (fpscr_after(r0, r1, r2, r3) & kFlushFlags) != 0;
+}
+inline bool flushed_after(float32x4_t r0) { return (fpscr_after(r0) & kFlushFlags) != 0; }
+inline void write_fpscr(std::uint32_t v) { __asm__ volatile("vmsr fpscr, %0" : : "r"(v) : "memory"); }
+
+}  // namespace trajmicro::kernels::helium
