@@ -120,6 +120,15 @@ void attention_scores(const float* q, const float* k, int len, int heads, int he
   const int width = heads * head_dim;
   float kt[kMaxHeadDim * kBlock];
   static_assert(sizeof kt + sizeof(float) * kBlock <= kAttentionScoresScratchBytes, "declared scratch");
+#if defined(TRAJMICRO_HELIUM)
+  static_assert(helium::kMaxHeadDim == kMaxHeadDim && helium::kKeyBlock == kBlock, "helium.hpp's copies");
+  // Every head's dots through Helium's linear blocks; false when it declined the scale or a block
+  // flushed a subnormal: then the code below computes them all again.
+  if (helium::attention_dots(q, k, len, heads, head_dim, scale, kt, scores)) {
+    for (int h = 0; h < heads; ++h) softmax_rows(scores + h * len * len, len, len);
+    return;
+  }
+#endif
   for (int h = 0; h < heads; ++h) {
     for (int j0 = 0; j0 < len; j0 += kBlock) {
       const int nj = min_int(kBlock, len - j0);

@@ -30,5 +30,7 @@ inline bool flushed_after(float32x4_t r0, float32x4_t r1, float32x4_t r2, float3
 }
 inline bool flushed_after(float32x4_t r0) { return (fpscr_after(r0) & kFlushFlags) != 0; }
 inline void write_fpscr(std::uint32_t v) { __asm__ volatile("vmsr fpscr, %0" : : "r"(v) : "memory"); }
+// Drops the flush flags raised so far (after a flushed block that the caller recomputes).
+inline void clear_flush() { write_fpscr(fpscr_after(vdupq_n_f32(0.0f)) & ~kFlushFlags); }
 
 }  // namespace trajmicro::kernels::helium

@@ -1,6 +1,6 @@
 // Helium exp_n (helium.hpp): det::exp's common path four lanes at a time, each block checked on its
 // own, so an in-place call (x == y) stays exact: a block is stored only when all four lanes lie in
-// [-87, 88] (exp's result normal, no special case) and the block raised no flush; any other block,
+// [-87, 87] (exp's result normal, no special case) and the block raised no flush; any other block,
 // and the last count % 4 values, take det::exp value by value (det::exp is compiled without
 // Helium; calling it emits no Helium instruction here).
 //
@@ -8,7 +8,7 @@
 // k = int(kf +- 0.5) truncated (VCVT rounds toward zero, as static_cast<int>), r = (x - k ln2_hi) -
 // k ln2_lo, the degree-7 Taylor polynomial by VMUL then VADD (never VFMA), times 2^k built from its
 // bits. A subnormal input raises IDC and a subnormal intermediate UFC; either sends the block to
-// det::exp. For lanes in [-87, 88] a flush cannot change the result (a subnormal x gives exactly
+// det::exp. For lanes in [-87, 87] a flush cannot change the result (a subnormal x gives exactly
 // 1.0 either way, r is never subnormal for a normal x, and k >= -126 keeps p * 2^k normal), so
 // the check is Helium's general rule kept here as a guard: the target checks pass with it
 // disabled too (docs/results.md).
@@ -28,15 +28,6 @@ using det::exp_constants::kLn2Hi;
 using det::exp_constants::kLn2Lo;
 using det::exp_constants::kLog2e;
 
-// FPSCR once the block's result and range test exist: they are the asm's inputs, so the compiler
-// cannot move their instructions after the read. The "memory" clobber keeps the next block's load,
-// and so all its work, after it.
-std::uint32_t fpscr_after(float32x4_t result, mve_pred16_t range) {
-  std::uint32_t v;
-  __asm__ volatile("vmrs %0, fpscr" : "=r"(v) : "w"(result), "r"(range) : "memory");
-  return v;
-}
-
 float32x4_t times_plus(float32x4_t p, float32x4_t r, float c) { return vaddq_n_f32(vmulq_f32(p, r), c); }
 
 float32x4_t exp_normal_range(float32x4_t x) {
@@ -55,18 +46,22 @@ float32x4_t exp_normal_range(float32x4_t x) {
   return vmulq_f32(p, scale);
 }
 
-// Whether det::exp's common path holds for all four lanes: each in [-87, 88] (false for a NaN).
-mve_pred16_t in_exp_range(float32x4_t v) { return vcmpleq_m_n_f32(v, 88.0f, vcmpgeq_n_f32(v, -87.0f)); }
+// Whether det::exp's common path holds for all four lanes: each |t| <= 87, from the lanes' largest
+// magnitude bits (a NaN's exceed 87's; integer instructions, so no predicate moves through a core
+// register as a float compare's does).
+bool in_exp_range(float32x4_t v) {
+  const uint32x4_t magnitude = vbicq_u32(vreinterpretq_u32_f32(v), vdupq_n_u32(0x80000000u));
+  return vmaxvq_u32(0u, magnitude) <= 0x42ae0000u;  // the bits of 87.0f
+}
 
 // f(exp(t)) for the four lanes of t: Helium's common path where it holds, else lane by lane
 // through the scalar exact (det::exp, then Scalar); false, nothing stored, if the block flushed.
 template <class Vector, class Scalar>
 bool store_exp_block(float32x4_t t, float* y, Vector vector, Scalar scalar) {
-  const mve_pred16_t in_range = in_exp_range(t);
+  const bool in_range = in_exp_range(t);
   const float32x4_t r = vector(exp_normal_range(t));
-  const std::uint32_t flags = fpscr_after(r, in_range);
-  if ((flags & kFlushFlags) != 0) return false;
-  if (in_range == 0xffff) {
+  if (flushed_after(r)) return false;
+  if (in_range) {
     vst1q_f32(y, r);
     return true;
   }
@@ -84,7 +79,7 @@ void exp_n(const float* x, float* y, int count) {
   int i = 0;
   for (; i + 4 <= count; i += 4) {
     if (store_exp_block(vld1q_f32(x + i), y + i, same, same)) continue;
-    write_fpscr(fpscr_after(vdupq_n_f32(0.0f)) & ~kFlushFlags);
+    clear_flush();
     for (int l = 0; l < 4; ++l) y[i + l] = det::exp(x[i + l]);  // x[i + l] not yet overwritten
   }
   for (; i < count; ++i) y[i] = det::exp(x[i]);

@@ -54,6 +54,7 @@ inline constexpr int kConv3x3TableChannels = 16;
 inline constexpr int kMaskChannels = 4;
 inline constexpr int kMaxRowLength = 256;
 inline constexpr int kKeyBlock = 16;  // kAttentionKeyBlock
+inline constexpr int kMaxHeadDim = 64;
 
 // fast::linear's contract (fast.hpp); takes out % 4 == 0.
 bool linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y);
@@ -66,6 +67,12 @@ bool conv3x3_prelu(const float* x, int in_channels, int height, int width, const
 // fast::asymmetric_conv's; takes channels == kMaskChannels, width % 4 == 0, width <= kMaxRowLength.
 bool asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
                      const float* b13, float slope, float* y);
+// attention_scores' scores before the softmax: scores[h][i][j] = (sum over c < head_dim of
+// q[i][h * head_dim + c] * k[j][h * head_dim + c]) / scale, in the reference's order; takes
+// head_dim <= kMaxHeadDim and a scale that is a power of two (its division then a multiplication);
+// kt: kMaxHeadDim * kKeyBlock floats of scratch.
+bool attention_dots(const float* q, const float* k, int len, int heads, int head_dim, float scale, float* kt,
+                    float* scores);
 // The dot products of attention_scores' scalar-target path for one query: out[j] = sum over c < head_dim
 // of q[c] * kt[c * kKeyBlock + j] for j < keys; takes keys 8 or kKeyBlock.
 bool key_block_dots(const float* kt, int head_dim, const float* q, int keys, float* out);

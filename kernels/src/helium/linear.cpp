@@ -4,9 +4,7 @@
 // registers. Each sum starts from +0 and
 // adds x[r][k] * w[k][o] for k ascending, then the bias: the reference's order, product rounded
 // before the sum (VMUL then VADD; Helium's VFMA would fuse them).
-#include <arm_mve.h>
-
-#include "helium.hpp"
+#include "blocks.hpp"
 
 namespace trajmicro::kernels::helium {
 namespace {
@@ -92,7 +90,7 @@ inline void linear_3x8_pair(const float*& x0, const float*& x1, const float*& x2
 // pointers in arrays GCC 12 spent 43,000 more instructions on the Cortex-M55's Multiclass-SGCN
 // forward at n = 16.
 void linear_block_3x8(const float* __restrict x, int in, int x_row_stride, const float* __restrict w_io,
-                      int w_row_stride, const float* __restrict b, int out, int o, float* __restrict y) {
+                      int w_row_stride, const float* __restrict b, int y_row_stride, int o, float* __restrict y) {
   float32x4_t a00 = vdupq_n_f32(0.0f), a01 = a00, a10 = a00, a11 = a00, a20 = a00, a21 = a00;
   const float* x0 = x;
   const float* x1 = x + x_row_stride;
@@ -120,15 +118,15 @@ void linear_block_3x8(const float* __restrict x, int in, int x_row_stride, const
   }
   vst1q_f32(y + o, a00);
   vst1q_f32(y + o + 4, a01);
-  vst1q_f32(y + out + o, a10);
-  vst1q_f32(y + out + o + 4, a11);
-  vst1q_f32(y + 2 * out + o, a20);
-  vst1q_f32(y + 2 * out + o + 4, a21);
+  vst1q_f32(y + y_row_stride + o, a10);
+  vst1q_f32(y + y_row_stride + o + 4, a11);
+  vst1q_f32(y + 2 * y_row_stride + o, a20);
+  vst1q_f32(y + 2 * y_row_stride + o + 4, a21);
 }
 
 // 2 rows x 8 outputs at o: the pairs of k through linear_2x8_pair, an odd last k with intrinsics.
 void linear_block_2x8(const float* __restrict x, int in, int x_row_stride, const float* __restrict w_io,
-                      int w_row_stride, const float* __restrict b, int out, int o, float* __restrict y) {
+                      int w_row_stride, const float* __restrict b, int y_row_stride, int o, float* __restrict y) {
   float32x4_t a00 = vdupq_n_f32(0.0f), a01 = a00, a10 = a00, a11 = a00;
   const float* x0 = x;
   const float* x1 = x + x_row_stride;
@@ -150,14 +148,14 @@ void linear_block_2x8(const float* __restrict x, int in, int x_row_stride, const
   }
   vst1q_f32(y + o, a00);
   vst1q_f32(y + o + 4, a01);
-  vst1q_f32(y + out + o, a10);
-  vst1q_f32(y + out + o + 4, a11);
+  vst1q_f32(y + y_row_stride + o, a10);
+  vst1q_f32(y + y_row_stride + o + 4, a11);
 }
 
 // rows x (4 * kVec) outputs at o; kRows 1 to 3, kVec 1 or 2.
 template <int kRows, int kVec>
 void linear_block(const float* __restrict x, int in, int x_row_stride, const float* __restrict w_io, int w_row_stride,
-                  const float* __restrict b, int out, int o, float* __restrict y) {
+                  const float* __restrict b, int y_row_stride, int o, float* __restrict y) {
   float32x4_t acc[kRows][kVec];
   for (int q = 0; q < kRows; ++q) {
     for (int j = 0; j < kVec; ++j) acc[q][j] = vdupq_n_f32(0.0f);
@@ -175,55 +173,120 @@ void linear_block(const float* __restrict x, int in, int x_row_stride, const flo
     for (int j = 0; j < kVec; ++j) {
       float32x4_t v = acc[q][j];
       if (b != nullptr) v = vaddq_f32(v, vld1q_f32(b + o + 4 * j));
-      vst1q_f32(y + q * out + o + 4 * j, v);
+      vst1q_f32(y + q * y_row_stride + o + 4 * j, v);
     }
   }
 }
 
 template <int kRows>
 void linear_rows(const float* x, int in, int x_row_stride, const float* w_io, int w_row_stride, const float* b, int out,
-                 float* y) {
+                 float* y, int y_row_stride) {
   int o = 0;
   for (; o + 8 <= out; o += 8) {
     if constexpr (kRows == 3) {
-      linear_block_3x8(x, in, x_row_stride, w_io, w_row_stride, b, out, o, y);
+      linear_block_3x8(x, in, x_row_stride, w_io, w_row_stride, b, y_row_stride, o, y);
     } else if constexpr (kRows == 2) {
-      linear_block_2x8(x, in, x_row_stride, w_io, w_row_stride, b, out, o, y);
+      linear_block_2x8(x, in, x_row_stride, w_io, w_row_stride, b, y_row_stride, o, y);
     } else {
-      linear_block<kRows, 2>(x, in, x_row_stride, w_io, w_row_stride, b, out, o, y);
+      linear_block<kRows, 2>(x, in, x_row_stride, w_io, w_row_stride, b, y_row_stride, o, y);
     }
   }
-  if (o < out) linear_block<kRows, 1>(x, in, x_row_stride, w_io, w_row_stride, b, out, o, y);
+  if (o < out) linear_block<kRows, 1>(x, in, x_row_stride, w_io, w_row_stride, b, y_row_stride, o, y);
 }
 
-// y (rows x out) = x (rows x in) times w (in x out, rows w_row_stride apart) [+ b], by blocks of 3
-// rows, the last 4 or 2 rows by blocks of 2 (the 1-row block costs 0.5 instructions per FLOP);
-// takes out % 4 == 0.
+// y (rows x out, rows y_row_stride apart) = x (rows x in) times w (in x out, rows w_row_stride apart) [+ b], by blocks
+// of 3 rows, the last 4 or 2 rows by blocks of 2 (the 1-row block costs 0.5 instructions per FLOP); takes out % 4 == 0.
 bool product(const float* x, int rows, int in, int x_row_stride, const float* w_io, int w_row_stride, const float* b,
-             int out, float* y) {
+             int out, float* y, int y_row_stride) {
   if (out % 4 != 0) return false;
   const FlushCheck check;
   const int two_row_blocks = rows % 3 == 1 && rows > 1 ? 2 : rows % 3 == 2 ? 1 : 0;
   int r = 0;
   for (; r + 3 <= rows - 2 * two_row_blocks; r += 3)
-    linear_rows<3>(x + r * x_row_stride, in, x_row_stride, w_io, w_row_stride, b, out, y + r * out);
+    linear_rows<3>(x + r * x_row_stride, in, x_row_stride, w_io, w_row_stride, b, out, y + r * y_row_stride,
+                   y_row_stride);
   for (; r + 2 <= rows; r += 2)
-    linear_rows<2>(x + r * x_row_stride, in, x_row_stride, w_io, w_row_stride, b, out, y + r * out);
-  if (r < rows) linear_rows<1>(x + r * x_row_stride, in, x_row_stride, w_io, w_row_stride, b, out, y + r * out);
+    linear_rows<2>(x + r * x_row_stride, in, x_row_stride, w_io, w_row_stride, b, out, y + r * y_row_stride,
+                   y_row_stride);
+  if (r < rows)
+    linear_rows<1>(x + r * x_row_stride, in, x_row_stride, w_io, w_row_stride, b, out, y + r * y_row_stride,
+                   y_row_stride);
   return !check.flushed();
 }
 
 }  // namespace
 
 bool linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y) {
-  return product(x, rows, in, x_row_stride, w_io, out, b, out, y);
+  return product(x, rows, in, x_row_stride, w_io, out, b, out, y, out);
 }
 
 // The reference's sum over j of z[i][j] * x[j][f] is the linear's sum with z as the input and x as
 // the weights (a product rounds the same in either order). Every column is summed: on this target
 // the aggregation's cost does not depend on the mask.
 bool aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y) {
-  return product(z, rows, len, len, x, x_row_stride, nullptr, features, y);
+  return product(z, rows, len, len, x, x_row_stride, nullptr, features, y, features);
+}
+
+// The reference's dot / scale is dot * (1 / scale) bit for bit when scale is a power of two whose
+// inverse is normal too: both round the same exact quotient.
+bool exact_inverse(float scale, float* inverse) {
+  std::uint32_t bits;
+  __builtin_memcpy(&bits, &scale, sizeof bits);
+  const std::uint32_t exponent = (bits >> 23) & 0xffu;
+  if ((bits & 0x807fffffu) != 0 || exponent < 2 || exponent > 252) return false;
+  const std::uint32_t inverse_bits = (254u - exponent) << 23;
+  __builtin_memcpy(inverse, &inverse_bits, sizeof inverse_bits);
+  return true;
+}
+
+// Per head and block of 16 keys (8 for a block of at most 8): the block's keys transposed into kt
+// (the caller's scratch, kMaxHeadDim x kKeyBlock)
+// by gathers (kt[c * 16 + jj] = key j0 + jj's component c; lanes past the last key repeat it and
+// are never stored), the queries times kt through product (the linear's blocks), straight into the
+// scores' rows when the block is whole, else 3 rows at a time through a tile; then each row's dots
+// times 1 / scale.
+bool attention_dots(const float* q, const float* k, int len, int heads, int head_dim, float scale, float* kt,
+                    float* scores) {
+  float inverse;
+  if (head_dim > kMaxHeadDim || !exact_inverse(scale, &inverse)) return false;
+  const FlushCheck check;
+  const int width = heads * head_dim;
+  float tile[3 * kKeyBlock];
+  for (int h = 0; h < heads; ++h) {
+    const float* qh = q + h * head_dim;
+    float* sh = scores + h * len * len;
+    for (int j0 = 0; j0 < len; j0 += kKeyBlock) {
+      const int nj = len - j0 < kKeyBlock ? len - j0 : kKeyBlock;
+      const int block_keys = nj <= kKeyBlock / 2 ? kKeyBlock / 2 : kKeyBlock;
+      const float* kh = k + j0 * width + h * head_dim;
+      for (int jj = 0; jj < block_keys; jj += 4) {
+        std::uint32_t rows[4];
+        for (int t = 0; t < 4; ++t) rows[t] = static_cast<std::uint32_t>((jj + t < nj ? jj + t : nj - 1) * width);
+        const uint32x4_t offsets = vld1q_u32(rows);
+        for (int c = 0; c < head_dim; ++c)
+          vst1q_f32(kt + c * kKeyBlock + jj, vldrwq_gather_shifted_offset_f32(kh + c, offsets));
+      }
+      if (nj == block_keys) {
+        if (!product(qh, len, head_dim, width, kt, kKeyBlock, nullptr, block_keys, sh + j0, len)) return false;
+      } else {
+        for (int i0 = 0; i0 < len; i0 += 3) {
+          const int rows = len - i0 < 3 ? len - i0 : 3;
+          if (!product(qh + i0 * width, rows, head_dim, width, kt, kKeyBlock, nullptr, block_keys, tile, block_keys))
+            return false;
+          for (int r = 0; r < rows; ++r) {
+            for (int jj = 0; jj < nj; ++jj) sh[(i0 + r) * len + j0 + jj] = tile[r * block_keys + jj];
+          }
+        }
+      }
+    }
+    for (int i = 0; i < len; ++i) {
+      float* row = sh + i * len;
+      int j = 0;
+      for (; j + 4 <= len; j += 4) vst1q_f32(row + j, vmulq_n_f32(vld1q_f32(row + j), inverse));
+      for (; j < len; ++j) row[j] = row[j] * inverse;
+    }
+  }
+  return !check.flushed();
 }
 
 }  // namespace trajmicro::kernels::helium
