@@ -17,6 +17,22 @@ inline float32x4_t prelu4(float32x4_t v, float slope) {
   return vpselq_f32(v, vmulq_n_f32(v, slope), vcmpgtq_n_f32(v, 0.0f));
 }
 
+// One call's PReLU. For 0 < slope <= 1 it is max(v, slope * v) by VMAXNM, the same bits as
+// prelu4's (for v > 0 the rounded slope * v is at most v, for v < 0 at least v; zeros keep their
+// sign; infinities and NaNs give what prelu4 gives, the reason slope 0 is left out), and no
+// predicate to move.
+class Prelu {
+ public:
+  explicit Prelu(float slope) : slope_(slope), max_form_(slope > 0.0f && slope <= 1.0f) {}
+  float32x4_t operator()(float32x4_t v) const {
+    return max_form_ ? vmaxnmq_f32(v, vmulq_n_f32(v, slope_)) : prelu4(v, slope_);
+  }
+
+ private:
+  float slope_;
+  bool max_form_;
+};
+
 // FPSCR once a block's results exist: they are the asm's inputs, so their instructions come
 // before the read; the "memory" clobber keeps the block's stores after it.
 inline std::uint32_t fpscr_after(float32x4_t r0, float32x4_t r1, float32x4_t r2, float32x4_t r3) {

@@ -4,7 +4,7 @@
 // channel's weight from a core register (VMUL's vector-by-scalar form), then added (VADD): every
 // sum in the reference's order, the product rounded first.
 //  - conv3x3_prelu on rows of 16: blocks of 3 output channels x 8 columns (six Q accumulators),
-//    sums over (ci, kr, kc); then bias, PReLU (a compare and a select) and the residual.
+//    sums over (ci, kr, kc); then bias, PReLU (helium::Prelu) and the residual.
 //  - asymmetric_conv (the interaction mask's 4 channels): blocks of 4 columns, all 4 output
 //    channels; the 1x3 sums over (ci, kc) first, then the 3x1 sums over (ci, kr), each in four Q
 //    accumulators; then prelu((c13 + b) + c31) + x.
@@ -66,6 +66,7 @@ __attribute__((noinline)) void asymmetric_conv_row(const float* __restrict x,
                                                    const float* __restrict table13, const float* __restrict b13,
                                                    float slope, float* __restrict y) {
   constexpr int kTapBytes = kMaskChannels * 4;  // one tap's weights in a table
+  const Prelu prelu(slope);
   const int near = width * 4;
   const int far = (plane - (kKrEnd - kKrFirst - 1) * width) * 4;
   for (int c0 = 0; c0 < width; c0 += 4) {
@@ -99,7 +100,7 @@ __attribute__((noinline)) void asymmetric_conv_row(const float* __restrict x,
     for (int co = 0; co < kMaskChannels; ++co) {
       const int at_out = co * plane + r * width + c0;
       const float32x4_t sum = vaddq_f32(vld1q_f32(across[co]), down[co]);
-      vst1q_f32(y + at_out, vaddq_f32(prelu4(sum, slope), vld1q_f32(x + at_out)));
+      vst1q_f32(y + at_out, vaddq_f32(prelu(sum), vld1q_f32(x + at_out)));
     }
   }
 }
@@ -111,7 +112,7 @@ struct Conv3x3Rows {
   int in_channels;
   int height;
   const float* b;
-  float slope;
+  Prelu prelu;
   bool residual;
   float* y;
 };
@@ -217,7 +218,7 @@ void conv3x3_block(const Conv3x3Rows& s, int co, int count, int r, int c0, const
   for (int k = 0; k < count; ++k) {
     const int at = (co + k) * plane + r * kTcnWidth + c0;
     for (int j = 0; j < 2; ++j) {
-      float32x4_t v = prelu4(vaddq_n_f32(sums[k][j], s.b[co + k]), s.slope);
+      float32x4_t v = s.prelu(vaddq_n_f32(sums[k][j], s.b[co + k]));
       if (s.residual) v = vaddq_f32(v, vld1q_f32(s.x + at + 4 * j));
       vst1q_f32(s.y + at + 4 * j, v);
     }
@@ -264,7 +265,7 @@ bool conv3x3_prelu(const float* x, int in_channels, int height, int width, const
     for (int c = 0; c < kW; c += 4) vst1q_f32(&padded[row][1 + c], vld1q_f32(x + row * kW + c));
     padded[row][kW + 1] = 0.0f;
   }
-  const Conv3x3Rows rows{&padded[0][0], x, in_channels, height, b, slope, residual, y};
+  const Conv3x3Rows rows{&padded[0][0], x, in_channels, height, b, Prelu(slope), residual, y};
   float table[kConv3x3TableChannels * 27];
   for (int co = 0; co < out_channels; co += 3) {
     const int count = out_channels - co < 3 ? out_channels - co : 3;

@@ -71,10 +71,11 @@ void axpy(float* y, float a, const float* x, int count) { by_blocks(y, x, count,
 
 int prelu_in_place(float* y, int count, float slope) {
   const FlushCheck check;
+  const Prelu prelu(slope);
   int i = 0;
   for (; i + 16 <= count; i += 16) {
-    const float32x4_t r0 = prelu4(vld1q_f32(y + i), slope), r1 = prelu4(vld1q_f32(y + i + 4), slope);
-    const float32x4_t r2 = prelu4(vld1q_f32(y + i + 8), slope), r3 = prelu4(vld1q_f32(y + i + 12), slope);
+    const float32x4_t r0 = prelu(vld1q_f32(y + i)), r1 = prelu(vld1q_f32(y + i + 4));
+    const float32x4_t r2 = prelu(vld1q_f32(y + i + 8)), r3 = prelu(vld1q_f32(y + i + 12));
     if (flushed_after(r0, r1, r2, r3)) return i;
     vst1q_f32(y + i, r0);
     vst1q_f32(y + i + 4, r1);
@@ -82,7 +83,7 @@ int prelu_in_place(float* y, int count, float slope) {
     vst1q_f32(y + i + 12, r3);
   }
   for (; i + 4 <= count; i += 4) {
-    const float32x4_t r = prelu4(vld1q_f32(y + i), slope);
+    const float32x4_t r = prelu(vld1q_f32(y + i));
     if (flushed_after(r)) return i;
     vst1q_f32(y + i, r);
   }

@@ -16,6 +16,7 @@ int fusion_channel(const float* x, int channels, int x_channel_stride, int plane
   const float* wc = w + c * channels;
   const float* own = x + c * x_channel_stride;
   const float bias = b[c];
+  const Prelu prelu(slope);
   int p0 = 0;
   for (; p0 + 16 <= plane; p0 += 16) {
     float32x4_t a0 = vdupq_n_f32(0.0f), a1 = a0, a2 = a0, a3 = a0;
@@ -27,10 +28,10 @@ int fusion_channel(const float* x, int channels, int x_channel_stride, int plane
       a2 = vaddq_f32(a2, vmulq_n_f32(vld1q_f32(xs + 8), s));
       a3 = vaddq_f32(a3, vmulq_n_f32(vld1q_f32(xs + 12), s));
     }
-    a0 = vaddq_f32(prelu4(vaddq_n_f32(a0, bias), slope), vld1q_f32(own + p0));
-    a1 = vaddq_f32(prelu4(vaddq_n_f32(a1, bias), slope), vld1q_f32(own + p0 + 4));
-    a2 = vaddq_f32(prelu4(vaddq_n_f32(a2, bias), slope), vld1q_f32(own + p0 + 8));
-    a3 = vaddq_f32(prelu4(vaddq_n_f32(a3, bias), slope), vld1q_f32(own + p0 + 12));
+    a0 = vaddq_f32(prelu(vaddq_n_f32(a0, bias)), vld1q_f32(own + p0));
+    a1 = vaddq_f32(prelu(vaddq_n_f32(a1, bias)), vld1q_f32(own + p0 + 4));
+    a2 = vaddq_f32(prelu(vaddq_n_f32(a2, bias)), vld1q_f32(own + p0 + 8));
+    a3 = vaddq_f32(prelu(vaddq_n_f32(a3, bias)), vld1q_f32(own + p0 + 12));
     if (flushed_after(a0, a1, a2, a3)) return p0;
     vst1q_f32(y + p0, a0);
     vst1q_f32(y + p0 + 4, a1);
@@ -41,7 +42,7 @@ int fusion_channel(const float* x, int channels, int x_channel_stride, int plane
     float32x4_t a = vdupq_n_f32(0.0f);
     const float* xs = x + p0;
     for (int ci = 0; ci < channels; ++ci, xs += x_channel_stride) a = vaddq_f32(a, vmulq_n_f32(vld1q_f32(xs), wc[ci]));
-    a = vaddq_f32(prelu4(vaddq_n_f32(a, bias), slope), vld1q_f32(own + p0));
+    a = vaddq_f32(prelu(vaddq_n_f32(a, bias)), vld1q_f32(own + p0));
     if (flushed_after(a)) return p0;
     vst1q_f32(y + p0, a);
   }
