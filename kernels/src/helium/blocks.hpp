@@ -45,6 +45,15 @@ inline bool flushed_after(float32x4_t r0, float32x4_t r1, float32x4_t r2, float3
   return (fpscr_after(r0, r1, r2, r3) & kFlushFlags) != 0;
 }
 inline bool flushed_after(float32x4_t r0) { return (fpscr_after(r0) & kFlushFlags) != 0; }
+// Stores r0..r3 at y, y + 4, y + 8, y + 12 unless the block raised a flush; whether it stored them.
+inline bool store_16_unless_flushed(float* y, float32x4_t r0, float32x4_t r1, float32x4_t r2, float32x4_t r3) {
+  if (flushed_after(r0, r1, r2, r3)) return false;
+  vst1q_f32(y, r0);
+  vst1q_f32(y + 4, r1);
+  vst1q_f32(y + 8, r2);
+  vst1q_f32(y + 12, r3);
+  return true;
+}
 inline void write_fpscr(std::uint32_t v) { __asm__ volatile("vmsr fpscr, %0" : : "r"(v) : "memory"); }
 // Drops the flush flags raised so far (after a flushed block that the caller recomputes).
 inline void clear_flush() { write_fpscr(fpscr_after(vdupq_n_f32(0.0f)) & ~kFlushFlags); }

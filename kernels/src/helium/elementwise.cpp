@@ -76,11 +76,7 @@ int prelu_in_place(float* y, int count, float slope) {
   for (; i + 16 <= count; i += 16) {
     const float32x4_t r0 = prelu(vld1q_f32(y + i)), r1 = prelu(vld1q_f32(y + i + 4));
     const float32x4_t r2 = prelu(vld1q_f32(y + i + 8)), r3 = prelu(vld1q_f32(y + i + 12));
-    if (flushed_after(r0, r1, r2, r3)) return i;
-    vst1q_f32(y + i, r0);
-    vst1q_f32(y + i + 4, r1);
-    vst1q_f32(y + i + 8, r2);
-    vst1q_f32(y + i + 12, r3);
+    if (!store_16_unless_flushed(y + i, r0, r1, r2, r3)) return i;
   }
   for (; i + 4 <= count; i += 4) {
     const float32x4_t r = prelu(vld1q_f32(y + i));

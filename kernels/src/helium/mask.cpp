@@ -32,11 +32,7 @@ int fusion_channel(const float* x, int channels, int x_channel_stride, int plane
     a1 = vaddq_f32(prelu(vaddq_n_f32(a1, bias)), vld1q_f32(own + p0 + 4));
     a2 = vaddq_f32(prelu(vaddq_n_f32(a2, bias)), vld1q_f32(own + p0 + 8));
     a3 = vaddq_f32(prelu(vaddq_n_f32(a3, bias)), vld1q_f32(own + p0 + 12));
-    if (flushed_after(a0, a1, a2, a3)) return p0;
-    vst1q_f32(y + p0, a0);
-    vst1q_f32(y + p0 + 4, a1);
-    vst1q_f32(y + p0 + 8, a2);
-    vst1q_f32(y + p0 + 12, a3);
+    if (!store_16_unless_flushed(y + p0, a0, a1, a2, a3)) return p0;
   }
   for (; p0 + 4 <= plane; p0 += 4) {
     float32x4_t a = vdupq_n_f32(0.0f);
