@@ -88,7 +88,37 @@ void check_subnormal(const Case& c, CaseRng& rng, Compare& cmp) {
   cmp.add(g_want, g_got, c.output_count());
 }
 
+// The whole first input subnormal and the bias zero, so that most outputs are subnormal too: there
+// a unit that flushed and stored the block anyway gives zeros. (With every other value subnormal,
+// as check_subnormal makes it, most sums also take normal terms, which a flushed subnormal term
+// leaves with the same bits.)
+template <class Case>
+void check_subnormal_outputs(const Case& c, CaseRng& rng, Compare& cmp) {
+  if (!fits(c.extents())) {
+    cmp.fail();
+    return;
+  }
+  const KernelOperands operands{g_x, g_x2, g_w, g_w_packed, g_w2, g_bias};
+  c.fill(rng, operands);
+  for (int i = 0; i < c.extents().x; ++i) g_x[i] *= 0x1p-140f;
+  for (int i = 0; i < c.extents().bias; ++i) g_bias[i] = 0.0f;
+  c.template run<test::ReferenceKernels>(operands, g_want);
+  c.template run<FastKernels>(operands, g_got);
+  cmp.add(g_want, g_got, c.output_count());
+}
+
 }  // namespace
+
+std::uint32_t fast_kernels_subnormal_outputs_digest() {
+  CaseRng rng;
+  Compare cmp;
+#define TRAJMICRO_CHECK_CASE(Case)                                                \
+  check_subnormal_outputs(test::Case::model(8, test::Case::kHotShape), rng, cmp); \
+  check_subnormal_outputs(test::Case::random(rng, kMaxSide), rng, cmp);
+  TRAJMICRO_KERNEL_CASES(TRAJMICRO_CHECK_CASE)
+#undef TRAJMICRO_CHECK_CASE
+  return cmp.digest();
+}
 
 std::uint32_t fast_kernels_subnormal_digest() {
   CaseRng rng;

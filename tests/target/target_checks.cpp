@@ -26,10 +26,11 @@ using test::Fnv1a;
 constexpr std::uint32_t kDetMathDigest = 0x4e854fbcu;
 constexpr std::uint32_t kSamplingDigest = 0x86deeefbu;
 constexpr std::uint32_t kValidationDigest = 0x43eeb066u;
-constexpr std::uint32_t kFastKernelsDigest = 0xf9ad9c6au;           // cases of tests/support/kernel_cases.hpp
-constexpr std::uint32_t kFastKernelsSubnormalDigest = 0xd6a0ea59u;  // the same with subnormal inputs
-constexpr std::uint32_t kFastElementwiseDigest = 0x38c55e52u;       // the element-wise cases, both ways
-constexpr std::uint32_t kEntryGuardsDigest = 0xeb11353du;           // misaligned C calls: model_checks.cpp
+constexpr std::uint32_t kFastKernelsDigest = 0xf9ad9c6au;                  // cases of tests/support/kernel_cases.hpp
+constexpr std::uint32_t kFastKernelsSubnormalDigest = 0xd6a0ea59u;         // the same with subnormal inputs
+constexpr std::uint32_t kFastKernelsSubnormalOutputsDigest = 0xa26e7c99u;  // all-subnormal inputs, zero bias
+constexpr std::uint32_t kFastElementwiseDigest = 0x38c55e52u;              // the element-wise cases, both ways
+constexpr std::uint32_t kEntryGuardsDigest = 0xeb11353du;                  // misaligned C calls: model_checks.cpp
 constexpr std::uint32_t kGoalMathDigest = 0xeb9bd6dcu;
 
 float from_bits(std::uint32_t b) {
@@ -170,6 +171,7 @@ const Check* all_checks(int* count) {
       {"validation", validation_digest, kValidationDigest},
       {"fast_kernels", fast_kernels_digest, kFastKernelsDigest},
       {"fast_kernels_subnormal", fast_kernels_subnormal_digest, kFastKernelsSubnormalDigest},
+      {"fast_kernels_subnormal_outputs", fast_kernels_subnormal_outputs_digest, kFastKernelsSubnormalOutputsDigest},
       {"fast_elementwise", fast_elementwise_digest, kFastElementwiseDigest},
       {"entry_guards", entry_guards_digest, kEntryGuardsDigest},
       {"goal_math", goal_math_digest, kGoalMathDigest},
