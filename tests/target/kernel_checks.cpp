@@ -67,14 +67,21 @@ void check(CaseRng& rng, Compare& cmp) {
   cmp.add(g_want, g_got, c.output_count());
 }
 
-// The same comparison with every other element of the first input scaled by 2^-140 into the
-// subnormal range (every case's first input is plain data; index arrays are elsewhere): products
-// and sums then underflow too. Where a fast kernel computes with
-// instructions that flush subnormals (Helium on Cortex-M55), this is the case that must detect the
-// flush and recompute (kernels/src/helium/helium.hpp). Each kernel's model shape at n = 8 (the
-// tuned paths' shapes) and one random shape.
+// How much of each case's first input goes into the subnormal range (scaled by 2^-140; every
+// case's first input is plain data, index arrays are elsewhere): products and sums then underflow
+// too. Where a fast kernel computes with instructions that flush subnormals (Helium on
+// Cortex-M55), these are the cases that must detect the flush and recompute
+// (kernels/src/helium/helium.hpp).
+enum class Subnormals {
+  kEveryOther,  // every other value: many sums also take normal terms
+  // All of it, and the bias zero, so that most outputs are subnormal too: there a unit that
+  // flushed and stored the block anyway gives zeros, where with kEveryOther a flushed term often
+  // leaves a normal sum with the same bits.
+  kAllZeroBias,
+};
+
 template <class Case>
-void check_subnormal(const Case& c, CaseRng& rng, Compare& cmp) {
+void check_subnormal(const Case& c, Subnormals subnormals, CaseRng& rng, Compare& cmp) {
   if (!fits(c.extents())) {
     cmp.fail();
     return;
@@ -82,54 +89,33 @@ void check_subnormal(const Case& c, CaseRng& rng, Compare& cmp) {
   const KernelOperands operands{g_x, g_x2, g_w, g_w_packed, g_w2, g_bias};
   c.fill(rng, operands);
   const float scale = 0x1p-140f;
-  for (int i = 0; i < c.extents().x; i += 2) g_x[i] *= scale;
+  const int step = subnormals == Subnormals::kEveryOther ? 2 : 1;
+  for (int i = 0; i < c.extents().x; i += step) g_x[i] *= scale;
+  if (subnormals == Subnormals::kAllZeroBias) {
+    for (int i = 0; i < c.extents().bias; ++i) g_bias[i] = 0.0f;
+  }
   c.template run<test::ReferenceKernels>(operands, g_want);
   c.template run<FastKernels>(operands, g_got);
   cmp.add(g_want, g_got, c.output_count());
 }
 
-// The whole first input subnormal and the bias zero, so that most outputs are subnormal too: there
-// a unit that flushed and stored the block anyway gives zeros. (With every other value subnormal,
-// as check_subnormal makes it, most sums also take normal terms, which a flushed subnormal term
-// leaves with the same bits.)
-template <class Case>
-void check_subnormal_outputs(const Case& c, CaseRng& rng, Compare& cmp) {
-  if (!fits(c.extents())) {
-    cmp.fail();
-    return;
-  }
-  const KernelOperands operands{g_x, g_x2, g_w, g_w_packed, g_w2, g_bias};
-  c.fill(rng, operands);
-  for (int i = 0; i < c.extents().x; ++i) g_x[i] *= 0x1p-140f;
-  for (int i = 0; i < c.extents().bias; ++i) g_bias[i] = 0.0f;
-  c.template run<test::ReferenceKernels>(operands, g_want);
-  c.template run<FastKernels>(operands, g_got);
-  cmp.add(g_want, g_got, c.output_count());
+// Each kernel's model shape at n = 8 (the tuned paths' shapes) and one random shape.
+std::uint32_t subnormal_digest(Subnormals subnormals) {
+  CaseRng rng;
+  Compare cmp;
+#define TRAJMICRO_CHECK_CASE(Case)                                                    \
+  check_subnormal(test::Case::model(8, test::Case::kHotShape), subnormals, rng, cmp); \
+  check_subnormal(test::Case::random(rng, kMaxSide), subnormals, rng, cmp);
+  TRAJMICRO_KERNEL_CASES(TRAJMICRO_CHECK_CASE)
+#undef TRAJMICRO_CHECK_CASE
+  return cmp.digest();
 }
 
 }  // namespace
 
-std::uint32_t fast_kernels_subnormal_outputs_digest() {
-  CaseRng rng;
-  Compare cmp;
-#define TRAJMICRO_CHECK_CASE(Case)                                                \
-  check_subnormal_outputs(test::Case::model(8, test::Case::kHotShape), rng, cmp); \
-  check_subnormal_outputs(test::Case::random(rng, kMaxSide), rng, cmp);
-  TRAJMICRO_KERNEL_CASES(TRAJMICRO_CHECK_CASE)
-#undef TRAJMICRO_CHECK_CASE
-  return cmp.digest();
-}
+std::uint32_t fast_kernels_subnormal_digest() { return subnormal_digest(Subnormals::kEveryOther); }
 
-std::uint32_t fast_kernels_subnormal_digest() {
-  CaseRng rng;
-  Compare cmp;
-#define TRAJMICRO_CHECK_CASE(Case)                                        \
-  check_subnormal(test::Case::model(8, test::Case::kHotShape), rng, cmp); \
-  check_subnormal(test::Case::random(rng, kMaxSide), rng, cmp);
-  TRAJMICRO_KERNEL_CASES(TRAJMICRO_CHECK_CASE)
-#undef TRAJMICRO_CHECK_CASE
-  return cmp.digest();
-}
+std::uint32_t fast_kernels_subnormal_outputs_digest() { return subnormal_digest(Subnormals::kAllZeroBias); }
 
 std::uint32_t fast_kernels_digest() {
   CaseRng rng;
@@ -150,7 +136,7 @@ std::uint32_t fast_elementwise_digest() {
   for (int trial = 0; trial < kTrials; ++trial) {
 #define TRAJMICRO_CHECK_CASE(Case) \
   check<test::Case>(rng, cmp);     \
-  check_subnormal(test::Case::random(rng, kMaxSide), rng, cmp);
+  check_subnormal(test::Case::random(rng, kMaxSide), Subnormals::kEveryOther, rng, cmp);
     TRAJMICRO_ELEMENTWISE_CASES(TRAJMICRO_CHECK_CASE)
 #undef TRAJMICRO_CHECK_CASE
   }
