@@ -33,6 +33,15 @@ class Prelu {
   bool max_form_;
 };
 
+// Lane q: the float at addresses[q] + 4, the addresses moved on by one float (a gather with
+// writeback). Inline assembly: GCC 12's vldrwq_gather_base_wb_f32 emits a second gather for the
+// writeback.
+inline float32x4_t gather_next_float(uint32x4_t& addresses) {
+  float32x4_t v;
+  __asm__ volatile("vldrw.u32 %q[v], [%q[addresses], #4]!" : [v] "=&w"(v), [addresses] "+w"(addresses) : : "memory");
+  return v;
+}
+
 // FPSCR once a block's results exist: they are the asm's inputs, so their instructions come
 // before the read; the "memory" clobber keeps the block's stores after it.
 inline std::uint32_t fpscr_after(float32x4_t r0, float32x4_t r1, float32x4_t r2, float32x4_t r3) {

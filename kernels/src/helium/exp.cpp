@@ -56,18 +56,21 @@ bool in_exp_range(float32x4_t v) {
 
 // f(exp(t)) for the four lanes of t: Helium's common path where it holds, else lane by lane
 // through the scalar exact (det::exp, then Scalar); false, nothing stored, if the block flushed.
+// The range decides first, so a block off the common path never runs the vector exponential,
+// whose flags from lanes that would be discarded (t in (-88, -87) underflows) would otherwise
+// read as a flush and send the rest of the call to the scalar path.
 template <class Vector, class Scalar>
 bool store_exp_block(float32x4_t t, float* y, Vector vector, Scalar scalar) {
-  const bool in_range = in_exp_range(t);
-  const float32x4_t r = vector(exp_normal_range(t));
-  if (flushed_after(r)) return false;
-  if (in_range) {
-    vst1q_f32(y, r);
+  if (__builtin_expect(!in_exp_range(t), 0)) {
+    if (flushed_after(t)) return false;
+    float lanes[4];
+    vst1q_f32(lanes, t);  // t itself raised no flush: exact
+    for (int l = 0; l < 4; ++l) y[l] = scalar(det::exp(lanes[l]));
     return true;
   }
-  float lanes[4];
-  vst1q_f32(lanes, t);  // t itself raised no flush: exact
-  for (int l = 0; l < 4; ++l) y[l] = scalar(det::exp(lanes[l]));
+  const float32x4_t r = vector(exp_normal_range(t));
+  if (flushed_after(r)) return false;
+  vst1q_f32(y, r);
   return true;
 }
 
@@ -94,9 +97,7 @@ int softmax_exp4(float* block, int len, float* maxima) {
   uint32x4_t addresses = vaddq_n_u32(vmulq_n_u32(vidupq_n_u32(0u, 1), static_cast<std::uint32_t>(len) * 4u), base);
   float32x4_t m = vldrwq_gather_base_f32(addresses, 0);
   for (int j = 1; j < len; ++j) {
-    float32x4_t v;
-    // Inline assembly: GCC 12's vldrwq_gather_base_wb_f32 emits a second gather for the writeback.
-    __asm__ volatile("vldrw.u32 %q[v], [%q[addresses], #4]!" : [v] "=&w"(v), [addresses] "+w"(addresses) : : "memory");
+    const float32x4_t v = gather_next_float(addresses);
     m = vpselq_f32(v, m, vcmpgtq_f32(v, m));
   }
   if (flushed_after(m)) return -1;
@@ -157,15 +158,7 @@ bool row_sums4(const float* block, int len, float* sums) {
   // Writeback gathers add the offset before loading, so start one float before each row.
   uint32x4_t addresses = vaddq_n_u32(vmulq_n_u32(vidupq_n_u32(0u, 1), row_bytes), base - 4u);
   float32x4_t s = vdupq_n_f32(0.0f);
-  for (int j = 0; j < len; ++j) {
-    float32x4_t column;
-    // Inline assembly: GCC 12's vldrwq_gather_base_wb_f32 emits a second gather for the writeback.
-    __asm__ volatile("vldrw.u32 %q[column], [%q[addresses], #4]!"
-                     : [column] "=&w"(column), [addresses] "+w"(addresses)
-                     :
-                     : "memory");
-    s = vaddq_f32(s, column);
-  }
+  for (int j = 0; j < len; ++j) s = vaddq_f32(s, gather_next_float(addresses));
   if (flushed_after(s)) return false;
   vst1q_f32(sums, s);
   return true;
