@@ -24,86 +24,162 @@ void four_channel_table(const float* __restrict w, float* __restrict table) {
     vst1q_f32(table + tap * 4, vldrwq_gather_shifted_offset_f32(w + tap, channel_offsets));
 }
 
-// a0..a3 += x times each of the next four weights of the table, which moves on by them (4 output
-// channels x 4 columns, one tap). Inline assembly for the reason conv3x3_tap gives; VMUL by a core
-// register, then VADD.
-inline void four_channel_products(float32x4_t x, const float*& table, float32x4_t& a0, float32x4_t& a1, float32x4_t& a2,
-                                  float32x4_t& a3) {
-  float32x4_t p0, p1;
-  float s0, s1, s2, s3;
-  __asm__ volatile(
-      "ldrd %[s0], %[s1], [%[table]], #8\n\t"
-      "ldrd %[s2], %[s3], [%[table]], #8\n\t"
-      "vmul.f32 %q[p0], %q[x], %[s0]\n\t"
-      "vmul.f32 %q[p1], %q[x], %[s1]\n\t"
-      "vadd.f32 %q[a0], %q[a0], %q[p0]\n\t"
-      "vadd.f32 %q[a1], %q[a1], %q[p1]\n\t"
-      "vmul.f32 %q[p0], %q[x], %[s2]\n\t"
-      "vmul.f32 %q[p1], %q[x], %[s3]\n\t"
-      "vadd.f32 %q[a2], %q[a2], %q[p0]\n\t"
-      "vadd.f32 %q[a3], %q[a3], %q[p1]"
-      : [a0] "+w"(a0), [a1] "+w"(a1), [a2] "+w"(a2), [a3] "+w"(a3), [p0] "=&w"(p0), [p1] "=&w"(p1), [s0] "=&r"(s0),
-        [s1] "=&r"(s1), [s2] "=&r"(s2), [s3] "=&r"(s3), [table] "+r"(table)
-      : [x] "w"(x)
-      : "memory");
-}
+// One tap of a 4 output channels x 4 columns block: the input vector from `load`, the tap's four
+// weights by one LDM (the table steps on by them), VMUL by each, then VADD.
+// clang-format off
+#define TRAJMICRO_MASK_TAP(load)                    \
+  load                                              \
+  "ldm %[table]!, {%[s0], %[s1], %[s2], %[s3]}\n\t" \
+  "vmul.f32 %q[p0], %q[x], %[s0]\n\t"               \
+  "vmul.f32 %q[p1], %q[x], %[s1]\n\t"               \
+  "vadd.f32 %q[a0], %q[a0], %q[p0]\n\t"             \
+  "vadd.f32 %q[a1], %q[a1], %q[p1]\n\t"             \
+  "vmul.f32 %q[p0], %q[x], %[s2]\n\t"               \
+  "vmul.f32 %q[p1], %q[x], %[s3]\n\t"               \
+  "vadd.f32 %q[a2], %q[a2], %q[p0]\n\t"             \
+  "vadd.f32 %q[a3], %q[a3], %q[p1]\n\t"
+#define TRAJMICRO_MASK_ZERO                                                                 \
+  "vmov.i32 %q[a0], #0\n\t" "vmov.i32 %q[a1], #0\n\t" "vmov.i32 %q[a2], #0\n\t" "vmov.i32 %q[a3], #0\n\t"
+// clang-format on
+#define TRAJMICRO_MASK_OPERANDS                                                                                 \
+  [a0] "=&w"(a0), [a1] "=&w"(a1), [a2] "=&w"(a2), [a3] "=&w"(a3), [x] "=&w"(x), [p0] "=&w"(p0), [p1] "=&w"(p1), \
+      [s0] "=&r"(s0), [s1] "=&r"(s1), [s2] "=&r"(s2), [s3] "=&r"(s3), [table] "+r"(table)
+// The weights go to fixed core registers because an LDM's list must ascend.
+#define TRAJMICRO_MASK_WEIGHT_REGISTERS    \
+  register std::uint32_t s0 __asm__("r3"); \
+  register std::uint32_t s1 __asm__("r4"); \
+  register std::uint32_t s2 __asm__("r5"); \
+  register std::uint32_t s3 __asm__("r6");
 
-// p += bytes where GCC cannot see it: otherwise it derives every tap's address up front as its own
-// induction variable and spills them.
-inline void advance(const float*& p, int bytes) {
-  __asm__ volatile("add %[p], %[p], %[b]" : [p] "+r"(p) : [b] "rI"(bytes));
-}
-
-// Row r of the 4 channels, 4 columns at a time (c0): the 1x3 sums over (ci, kc) from the
-// zero-bordered rows of row r, plus the bias, set aside; the 3x1 sums over (ci, kr) from x, kernel
-// rows kKrFirst..kKrEnd - 1 (the others lie outside the image); then prelu((c13 + b) + c31) + x.
-// Eight accumulators would leave no Q register for the input, so the 1x3 sums wait in memory. One
-// function per border case, so that the 3x1 taps unroll without tests.
-template <int kKrFirst, int kKrEnd>
-__attribute__((noinline)) void asymmetric_conv_row(const float* __restrict x,
-                                                   const float (*__restrict padded)[kMaxRowLength + 2], int plane,
-                                                   int width, int r, const float* __restrict table31,
-                                                   const float* __restrict table13, const float* __restrict b13,
-                                                   float slope, float* __restrict y) {
-  constexpr int kTapBytes = kMaskChannels * 4;  // one tap's weights in a table
-  const Prelu prelu(slope);
-  const int near = width * 4;
-  const int far = (plane - (kKrEnd - kKrFirst - 1) * width) * 4;
-  for (int c0 = 0; c0 < width; c0 += 4) {
-    float32x4_t a0 = vdupq_n_f32(0.0f), a1 = a0, a2 = a0, a3 = a0;
-    const float* table = table13;
-    const float* row = &padded[0][c0];
-    for (int ci = 0; ci < kMaskChannels; ++ci) {
-      four_channel_products(vld1q_f32(row), table, a0, a1, a2, a3);
-      four_channel_products(vld1q_f32(row + 1), table, a0, a1, a2, a3);
-      four_channel_products(vld1q_f32(row + 2), table, a0, a1, a2, a3);
-      advance(row, (kMaxRowLength + 2) * 4);
-    }
-    float across[kMaskChannels][4];
-    vst1q_f32(across[0], vaddq_n_f32(a0, b13[0]));
-    vst1q_f32(across[1], vaddq_n_f32(a1, b13[1]));
-    vst1q_f32(across[2], vaddq_n_f32(a2, b13[2]));
-    vst1q_f32(across[3], vaddq_n_f32(a3, b13[3]));
-    a0 = vdupq_n_f32(0.0f), a1 = a0, a2 = a0, a3 = a0;
-    table = table31;
-    const float* at = x + (r + kKrFirst - 1) * width + c0;
-    for (int ci = 0; ci < kMaskChannels; ++ci) {
-      if constexpr (kKrFirst > 0) advance(table, kKrFirst * kTapBytes);
-      for (int kr = kKrFirst; kr < kKrEnd; ++kr) {
-        const float32x4_t down = vld1q_f32(at);
-        advance(at, kr + 1 < kKrEnd ? near : far);
-        four_channel_products(down, table, a0, a1, a2, a3);
+// The 1x3 sums over (ci, kc) plus the bias for the 4 output channels, 4 columns at a time, stored
+// in y, which rows_down then finishes. Two passes, because the eight accumulators both sums need
+// at once would leave no Q register for the input. A tap outside the row is a predicated load:
+// its lane is zero and its address never read, and a zero tap adds ±0 to a sum that starts at +0
+// and so is never -0, which is exact. Each block's twelve taps are one inline assembly
+// statement: with a statement per tap, GCC 12 moved accumulators between Q registers and
+// reloaded the table from the stack.
+__attribute__((noinline)) void image_across(const float* __restrict x_image, int plane, int height, int width,
+                                            const float* __restrict table13, const float* __restrict b13,
+                                            float* __restrict y) {
+  const float b0 = b13[0], b1 = b13[1], b2 = b13[2], b3 = b13[3];
+  const int plane_bytes = plane * 4;
+  // P0's lanes 1 to 3 (the left border's tap) and 0 to 2 (the right border's).
+  constexpr std::uint32_t kLeftLanes = 0xfff0u, kRightLanes = 0x0fffu;
+  for (int r = 0; r < height; ++r) {
+    for (int c0 = 0; c0 < width; c0 += 4) {
+      float32x4_t a0, a1, a2, a3, x, p0, p1;
+      TRAJMICRO_MASK_WEIGHT_REGISTERS
+      const float* table = table13;
+      const float* row = x_image + r * width + c0;
+// clang-format off
+#define TRAJMICRO_MASK_LEFT "vldrw.u32 %q[x], [%[row], #-4]\n\t"
+#define TRAJMICRO_MASK_RIGHT "vldrw.u32 %q[x], [%[row], #4]\n\t"
+#define TRAJMICRO_MASK_LEFT_PREDICATED "vmsr p0, %[left]\n\t" "vpst\n\t" "vldrwt.u32 %q[x], [%[row], #-4]\n\t"
+#define TRAJMICRO_MASK_RIGHT_PREDICATED "vmsr p0, %[right]\n\t" "vpst\n\t" "vldrwt.u32 %q[x], [%[row], #4]\n\t"
+#define TRAJMICRO_MASK_ACROSS_BLOCK(load_left, load_right)                                                       \
+  __asm__ volatile(TRAJMICRO_MASK_ZERO                                                                \
+                   TRAJMICRO_MASK_TAP(load_left) TRAJMICRO_MASK_TAP("vldrw.u32 %q[x], [%[row]]\n\t")      \
+                   TRAJMICRO_MASK_TAP(load_right) "add %[row], %[row], %[plane]\n\t"                       \
+                   TRAJMICRO_MASK_TAP(load_left) TRAJMICRO_MASK_TAP("vldrw.u32 %q[x], [%[row]]\n\t")      \
+                   TRAJMICRO_MASK_TAP(load_right) "add %[row], %[row], %[plane]\n\t"                       \
+                   TRAJMICRO_MASK_TAP(load_left) TRAJMICRO_MASK_TAP("vldrw.u32 %q[x], [%[row]]\n\t")      \
+                   TRAJMICRO_MASK_TAP(load_right) "add %[row], %[row], %[plane]\n\t"                       \
+                   TRAJMICRO_MASK_TAP(load_left) TRAJMICRO_MASK_TAP("vldrw.u32 %q[x], [%[row]]\n\t")      \
+                   TRAJMICRO_MASK_TAP(load_right)                                                          \
+                   : TRAJMICRO_MASK_OPERANDS, [row] "+&r"(row)                                        \
+                   : [plane] "r"(plane_bytes), [left] "r"(kLeftLanes), [right] "r"(kRightLanes)       \
+                   : "memory", "p0")
+      const bool at_left = c0 == 0, at_right = c0 + 4 == width;
+      if (!at_left && !at_right) {
+        TRAJMICRO_MASK_ACROSS_BLOCK(TRAJMICRO_MASK_LEFT, TRAJMICRO_MASK_RIGHT);
+      } else if (!at_right) {
+        TRAJMICRO_MASK_ACROSS_BLOCK(TRAJMICRO_MASK_LEFT_PREDICATED, TRAJMICRO_MASK_RIGHT);
+      } else if (!at_left) {
+        TRAJMICRO_MASK_ACROSS_BLOCK(TRAJMICRO_MASK_LEFT, TRAJMICRO_MASK_RIGHT_PREDICATED);
+      } else {
+        TRAJMICRO_MASK_ACROSS_BLOCK(TRAJMICRO_MASK_LEFT_PREDICATED, TRAJMICRO_MASK_RIGHT_PREDICATED);
       }
-      if constexpr (kKrEnd < 3) advance(table, (3 - kKrEnd) * kTapBytes);
-    }
-    const float32x4_t down[kMaskChannels] = {a0, a1, a2, a3};
-    for (int co = 0; co < kMaskChannels; ++co) {
-      const int at_out = co * plane + r * width + c0;
-      const float32x4_t sum = vaddq_f32(vld1q_f32(across[co]), down[co]);
-      vst1q_f32(y + at_out, vaddq_f32(prelu(sum), vld1q_f32(x + at_out)));
+#undef TRAJMICRO_MASK_ACROSS_BLOCK
+#undef TRAJMICRO_MASK_RIGHT_PREDICATED
+#undef TRAJMICRO_MASK_LEFT_PREDICATED
+#undef TRAJMICRO_MASK_RIGHT
+#undef TRAJMICRO_MASK_LEFT
+      // clang-format on
+      float* out = y + r * width + c0;
+      vst1q_f32(out, vaddq_n_f32(a0, b0));
+      vst1q_f32(out + plane, vaddq_n_f32(a1, b1));
+      vst1q_f32(out + 2 * plane, vaddq_n_f32(a2, b2));
+      vst1q_f32(out + 3 * plane, vaddq_n_f32(a3, b3));
     }
   }
 }
+
+// Rows [r_begin, r_end)'s 3x1 sums over (ci, kr) from x, kernel rows kKrFirst..kKrEnd - 1 (the
+// others lie outside the image: their weights are stepped over), 4 columns at a time, as
+// image_across; then y = prelu(y + c31) + x with y holding image_across's c13 + b, the PReLU as max(v, slope * v)
+// (helium::Prelu's form; the caller takes only 0 < slope <= 1). One statement per block, taps and
+// finish: with the finish in intrinsics GCC 12 spilled the output pointers. One function per
+// border case.
+template <int kKrFirst, int kKrEnd>
+__attribute__((noinline)) void rows_down(const float* __restrict x_image, int plane, int width, int r_begin, int r_end,
+                                         const float* __restrict table31, float slope, float* __restrict y) {
+  static_assert((kKrFirst == 0 || kKrFirst == 1) && (kKrEnd == 2 || kKrEnd == 3) && kKrEnd - kKrFirst >= 2,
+                "the rows a block can skip");
+  const int near = width * 4;
+  const int far = (plane - (kKrEnd - kKrFirst - 1) * width) * 4;
+  const int plane_bytes = plane * 4;
+  for (int r = r_begin; r < r_end; ++r) {
+    for (int c0 = 0; c0 < width; c0 += 4) {
+      float32x4_t a0, a1, a2, a3, x, p0, p1;
+      TRAJMICRO_MASK_WEIGHT_REGISTERS
+      const float* table = table31;
+      const float* at = x_image + (r + kKrFirst - 1) * width + c0;
+      float* out = y + r * width + c0;
+      const float* own = x_image + r * width + c0;
+// clang-format off
+#define TRAJMICRO_MASK_DOWN_TAP(step) \
+  TRAJMICRO_MASK_TAP("vldrw.u32 %q[x], [%[at]]\n\t" "add %[at], %[at], %[" step "]\n\t")
+#define TRAJMICRO_MASK_SKIP_TAP "add %[table], %[table], #16\n\t"
+// Channel a: (c13 + b) + c31, max(v, slope * v), + x; the pointers step on by a plane.
+#define TRAJMICRO_MASK_FINISH(a)                   \
+  "vldrw.u32 %q[x], [%[out]]\n\t"                  \
+  "vadd.f32 %q[" a "], %q[x], %q[" a "]\n\t"       \
+  "vmul.f32 %q[p0], %q[" a "], %[slope]\n\t"       \
+  "vmaxnm.f32 %q[" a "], %q[" a "], %q[p0]\n\t"    \
+  "vldrw.u32 %q[x], [%[own]]\n\t"                  \
+  "vadd.f32 %q[" a "], %q[" a "], %q[x]\n\t"       \
+  "vstrw.32 %q[" a "], [%[out]]\n\t"               \
+  "add %[out], %[out], %[plane]\n\t"               \
+  "add %[own], %[own], %[plane]\n\t"
+#define TRAJMICRO_MASK_DOWN_BLOCK(channel)                                                     \
+  __asm__ volatile(TRAJMICRO_MASK_ZERO channel channel channel channel                         \
+                   TRAJMICRO_MASK_FINISH("a0") TRAJMICRO_MASK_FINISH("a1")                     \
+                   TRAJMICRO_MASK_FINISH("a2") TRAJMICRO_MASK_FINISH("a3")                     \
+                   : TRAJMICRO_MASK_OPERANDS, [at] "+&r"(at), [out] "+&r"(out), [own] "+&r"(own) \
+                   : [near] "r"(near), [far] "r"(far), [plane] "r"(plane_bytes), [slope] "r"(slope) \
+                   : "memory")
+    if constexpr (kKrFirst == 0 && kKrEnd == 3) {
+      TRAJMICRO_MASK_DOWN_BLOCK(TRAJMICRO_MASK_DOWN_TAP("near") TRAJMICRO_MASK_DOWN_TAP("near")
+                                TRAJMICRO_MASK_DOWN_TAP("far"));
+    } else if constexpr (kKrFirst == 1) {
+      TRAJMICRO_MASK_DOWN_BLOCK(TRAJMICRO_MASK_SKIP_TAP TRAJMICRO_MASK_DOWN_TAP("near")
+                                TRAJMICRO_MASK_DOWN_TAP("far"));
+    } else {
+      TRAJMICRO_MASK_DOWN_BLOCK(TRAJMICRO_MASK_DOWN_TAP("near") TRAJMICRO_MASK_DOWN_TAP("far")
+                                TRAJMICRO_MASK_SKIP_TAP);
+    }
+#undef TRAJMICRO_MASK_DOWN_BLOCK
+#undef TRAJMICRO_MASK_FINISH
+#undef TRAJMICRO_MASK_SKIP_TAP
+#undef TRAJMICRO_MASK_DOWN_TAP
+      // clang-format on
+    }
+  }
+}
+#undef TRAJMICRO_MASK_WEIGHT_REGISTERS
+#undef TRAJMICRO_MASK_OPERANDS
+#undef TRAJMICRO_MASK_ZERO
+#undef TRAJMICRO_MASK_TAP
 
 // What every block of one conv3x3_prelu call shares.
 struct Conv3x3Rows {
@@ -229,27 +305,18 @@ void conv3x3_block(const Conv3x3Rows& s, int co, int count, int r, int c0, const
 bool asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
                      const float* b13, float slope, float* y) {
   constexpr int kC = kMaskChannels;
-  if (channels != kC || height < 2 || width % 4 != 0 || width > kMaxRowLength) return false;
+  // row_down's PReLU form holds for these slopes only (helium::Prelu).
+  const bool max_form_prelu = slope > 0.0f && slope <= 1.0f;
+  if (channels != kC || height < 2 || width % 4 != 0 || width > kMaxRowLength || !max_form_prelu) return false;
   const FlushCheck check;
   const int plane = height * width;
   float table31[kC * 3 * kC], table13[kC * 3 * kC];
   four_channel_table(w31, table31);
   four_channel_table(w13, table13);
-  float padded[kC][kMaxRowLength + 2];
-  for (int r = 0; r < height; ++r) {
-    for (int ci = 0; ci < kC; ++ci) {
-      padded[ci][0] = 0.0f;
-      for (int c = 0; c < width; c += 4) vst1q_f32(&padded[ci][1 + c], vld1q_f32(x + ci * plane + r * width + c));
-      padded[ci][width + 1] = 0.0f;
-    }
-    if (r == 0) {
-      asymmetric_conv_row<1, 3>(x, padded, plane, width, r, table31, table13, b13, slope, y);
-    } else if (r == height - 1) {
-      asymmetric_conv_row<0, 2>(x, padded, plane, width, r, table31, table13, b13, slope, y);
-    } else {
-      asymmetric_conv_row<0, 3>(x, padded, plane, width, r, table31, table13, b13, slope, y);
-    }
-  }
+  image_across(x, plane, height, width, table13, b13, y);
+  rows_down<1, 3>(x, plane, width, 0, 1, table31, slope, y);
+  rows_down<0, 3>(x, plane, width, 1, height - 1, table31, slope, y);
+  rows_down<0, 2>(x, plane, width, height - 1, height, table31, slope, y);
   return !check.flushed();
 }
 
