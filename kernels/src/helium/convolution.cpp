@@ -193,111 +193,118 @@ struct Conv3x3Rows {
   float* y;
 };
 
-// The weights of output channels co, co + 1, co + 2 (the last one repeated when fewer remain)
-// side by side per (ci, kr): table[(ci * 3 + kr) * 9 + k * 3 + kc] = w[co + k][ci][kr][kc], so
-// that one LDM loads a kernel row's nine weights. Integer loads and stores (nothing to flush):
-// per channel and ci, one LDM of its nine weights and three stores of a kernel row each.
-void conv3x3_triple_table(const float* w, int in_channels, int co, int count, float* table) {
-  const float* channel[3];
-  for (int k = 0; k < 3; ++k) channel[k] = w + (co + (k < count ? k : count - 1)) * in_channels * 9;
-  for (int ci = 0; ci < in_channels; ++ci, table += 27) {
-    for (int k = 0; k < 3; ++k) {
-      __asm__ volatile(
-          "ldm %[from]!, {r3, r4, r5, r6, r8, r9, r10, r11, r12}\n\t"
-          "strd r3, r4, [%[to]]\n\t"
-          "str r5, [%[to], #8]\n\t"
-          "strd r6, r8, [%[to], #36]\n\t"
-          "str r9, [%[to], #44]\n\t"
-          "strd r10, r11, [%[to], #72]\n\t"
-          "str r12, [%[to], #80]"
-          : [from] "+r"(channel[k])
-          : [to] "r"(table + 3 * k)
-          : "r3", "r4", "r5", "r6", "r8", "r9", "r10", "r11", "r12", "memory");
-    }
+// The weights of output channels co..co + 5 (the last one repeated when fewer remain) side by side
+// per (ci, kr): table[(ci * 3 + kr) * 18 + kc * 6 + k] = w[co + k][ci][kr][kc], so that two LDMs
+// of nine load a kernel row's eighteen weights in the order its taps use them. Five gathers per
+// (ci, kr), lane j of gather g from offset (j' % 6) * in_channels * 9 + j' / 6 for j' = 4g + j
+// (loads, which do not flush); the last one's two spare lanes land past the row and are
+// overwritten by the next (the table has two floats of slack).
+void conv3x3_sextuple_table(const float* w, int in_channels, int co, int count, float* table) {
+  std::uint32_t offsets[20];
+  for (int j = 0; j < 20; ++j) {
+    const int k = j < 18 ? j % 6 : 0;
+    offsets[j] =
+        static_cast<std::uint32_t>((co + (k < count ? k : count - 1)) * in_channels * 9 + (j < 18 ? j / 6 : 0));
+  }
+  const uint32x4_t o0 = vld1q_u32(offsets), o1 = vld1q_u32(offsets + 4), o2 = vld1q_u32(offsets + 8);
+  const uint32x4_t o3 = vld1q_u32(offsets + 12), o4 = vld1q_u32(offsets + 16);
+  for (int row = 0; row < in_channels * 3; ++row, table += 18) {
+    const float* from = w + row * 3;  // w[.][ci][kr][0] for row = ci * 3 + kr
+    vst1q_f32(table, vldrwq_gather_shifted_offset_f32(from, o0));
+    vst1q_f32(table + 4, vldrwq_gather_shifted_offset_f32(from, o1));
+    vst1q_f32(table + 8, vldrwq_gather_shifted_offset_f32(from, o2));
+    vst1q_f32(table + 12, vldrwq_gather_shifted_offset_f32(from, o3));
+    vst1q_f32(table + 16, vldrwq_gather_shifted_offset_f32(from, o4));
   }
 }
 
-// Kernel row kKr's three taps (kc ascending) for 3 output channels x 8 columns: the input vectors
-// from the block's centre row, the nine weights by one LDM from the triple table, which steps on
-// to the next kernel row. Each input vector serves three channels: 43 instructions per 144 FLOP,
-// where 2 channels took 32 per 96. Written as inline assembly because GCC 12 spills this block
-// when it allocates it itself: with the taps unrolled it hoisted their loads and products past
-// Helium's eight Q registers (80 stack accesses per 9 taps in the intrinsic version, 0.58
-// instructions per FLOP); here six accumulators, the input and one product fill them. The
-// weights go to fixed core registers because an LDM's list must ascend. VMUL by a core register,
-// then VADD: the product rounded, then the sum, as in the reference.
+// Kernel row kKr's three taps (kc ascending) for 6 output channels x 4 columns: the input vectors
+// from the block's centre row, the eighteen weights by two LDMs of nine from the sextuple table,
+// which steps on to the next kernel row. Each input vector serves six channels: 41 instructions
+// per 144 FLOP (three channels x 8 columns took 43). The first LDM brings tap 0's six weights and
+// tap 1's first three, the second tap 1's last three and tap 2's six, so that nine core registers
+// serve. Written as inline assembly because GCC 12 spills such a block when it allocates it
+// itself (80 stack accesses per 9 taps in an intrinsic version, 0.58 instructions per FLOP); here
+// six accumulators, the input and one product fill Helium's eight Q registers. The weights go to
+// fixed core registers because an LDM's list must ascend. VMUL by a core register, then VADD:
+// the product rounded, then the sum, as in the reference.
 template <int kKr>
-inline void conv3x3_kernel_row(const float* centre, const float*& table, float32x4_t& a00, float32x4_t& a01,
-                               float32x4_t& a10, float32x4_t& a11, float32x4_t& a20, float32x4_t& a21) {
+inline void conv3x3_kernel_row(const float* centre, const float*& table, float32x4_t& a0, float32x4_t& a1,
+                               float32x4_t& a2, float32x4_t& a3, float32x4_t& a4, float32x4_t& a5) {
   constexpr int kOffset = (kKr - 1) * (kTcnWidth + 2) * 4;  // bytes from centre to the tap row
-  register std::uint32_t s00 __asm__("r3");
-  register std::uint32_t s01 __asm__("r4");
-  register std::uint32_t s02 __asm__("r5");
-  register std::uint32_t s10 __asm__("r6");
-  register std::uint32_t s11 __asm__("r8");
-  register std::uint32_t s12 __asm__("r9");
-  register std::uint32_t s20 __asm__("r10");
-  register std::uint32_t s21 __asm__("r11");
-  register std::uint32_t s22 __asm__("r12");
+  register std::uint32_t s0 __asm__("r3");
+  register std::uint32_t s1 __asm__("r4");
+  register std::uint32_t s2 __asm__("r5");
+  register std::uint32_t s3 __asm__("r6");
+  register std::uint32_t s4 __asm__("r8");
+  register std::uint32_t s5 __asm__("r9");
+  register std::uint32_t s6 __asm__("r10");
+  register std::uint32_t s7 __asm__("r11");
+  register std::uint32_t s8 __asm__("r12");
   float32x4_t x, p;
 // clang-format off
-#define TRAJMICRO_CONV3X3_HALF(offset, s0, s1, s2, a0, a1, a2) \
-  "vldrw.u32 %q[x], [%[centre], " offset "]\n\t"          \
-  "vmul.f32 %q[p], %q[x], %[" s0 "]\n\t"                 \
-  "vadd.f32 %q[" a0 "], %q[" a0 "], %q[p]\n\t"           \
-  "vmul.f32 %q[p], %q[x], %[" s1 "]\n\t"                 \
-  "vadd.f32 %q[" a1 "], %q[" a1 "], %q[p]\n\t"           \
-  "vmul.f32 %q[p], %q[x], %[" s2 "]\n\t"                 \
-  "vadd.f32 %q[" a2 "], %q[" a2 "], %q[p]\n\t"
+#define TRAJMICRO_CONV3X3_PRODUCT(s, a)      \
+  "vmul.f32 %q[p], %q[x], %[" s "]\n\t"     \
+  "vadd.f32 %q[" a "], %q[" a "], %q[p]\n\t"
+#define TRAJMICRO_CONV3X3_LOAD(offset) "vldrw.u32 %q[x], [%[centre], " offset "]\n\t"
+#define TRAJMICRO_CONV3X3_LDM "ldm %[table]!, {%[s0], %[s1], %[s2], %[s3], %[s4], %[s5], %[s6], %[s7], %[s8]}\n\t"
   __asm__(
-      "ldm %[table]!, {%[s00], %[s01], %[s02], %[s10], %[s11], %[s12], %[s20], %[s21], %[s22]}\n\t"
-      TRAJMICRO_CONV3X3_HALF("%[o0]", "s00", "s10", "s20", "a00", "a10", "a20")
-      TRAJMICRO_CONV3X3_HALF("%[o0] + 16", "s00", "s10", "s20", "a01", "a11", "a21")
-      TRAJMICRO_CONV3X3_HALF("%[o0] + 4", "s01", "s11", "s21", "a00", "a10", "a20")
-      TRAJMICRO_CONV3X3_HALF("%[o0] + 20", "s01", "s11", "s21", "a01", "a11", "a21")
-      TRAJMICRO_CONV3X3_HALF("%[o0] + 8", "s02", "s12", "s22", "a00", "a10", "a20")
-      TRAJMICRO_CONV3X3_HALF("%[o0] + 24", "s02", "s12", "s22", "a01", "a11", "a21")
-      // clang-format on
-      : [a00] "+w"(a00), [a01] "+w"(a01), [a10] "+w"(a10), [a11] "+w"(a11), [a20] "+w"(a20), [a21] "+w"(a21),
-        [x] "=&w"(x), [p] "=&w"(p), [s00] "=&r"(s00), [s01] "=&r"(s01), [s02] "=&r"(s02), [s10] "=&r"(s10),
-        [s11] "=&r"(s11), [s12] "=&r"(s12), [s20] "=&r"(s20), [s21] "=&r"(s21), [s22] "=&r"(s22), [table] "+r"(table)
-      : [centre] "r"(centre), [o0] "n"(kOffset)
-      : "memory");
-#undef TRAJMICRO_CONV3X3_HALF
+      TRAJMICRO_CONV3X3_LDM
+      TRAJMICRO_CONV3X3_LOAD("%[o]")
+      TRAJMICRO_CONV3X3_PRODUCT("s0", "a0") TRAJMICRO_CONV3X3_PRODUCT("s1", "a1")
+      TRAJMICRO_CONV3X3_PRODUCT("s2", "a2") TRAJMICRO_CONV3X3_PRODUCT("s3", "a3")
+      TRAJMICRO_CONV3X3_PRODUCT("s4", "a4") TRAJMICRO_CONV3X3_PRODUCT("s5", "a5")
+      TRAJMICRO_CONV3X3_LOAD("%[o] + 4")
+      TRAJMICRO_CONV3X3_PRODUCT("s6", "a0") TRAJMICRO_CONV3X3_PRODUCT("s7", "a1")
+      TRAJMICRO_CONV3X3_PRODUCT("s8", "a2")
+      TRAJMICRO_CONV3X3_LDM
+      TRAJMICRO_CONV3X3_PRODUCT("s0", "a3") TRAJMICRO_CONV3X3_PRODUCT("s1", "a4")
+      TRAJMICRO_CONV3X3_PRODUCT("s2", "a5")
+      TRAJMICRO_CONV3X3_LOAD("%[o] + 8")
+      TRAJMICRO_CONV3X3_PRODUCT("s3", "a0") TRAJMICRO_CONV3X3_PRODUCT("s4", "a1")
+      TRAJMICRO_CONV3X3_PRODUCT("s5", "a2") TRAJMICRO_CONV3X3_PRODUCT("s6", "a3")
+      TRAJMICRO_CONV3X3_PRODUCT("s7", "a4") TRAJMICRO_CONV3X3_PRODUCT("s8", "a5")
+           // clang-format on
+           : [a0] "+w"(a0), [a1] "+w"(a1), [a2] "+w"(a2), [a3] "+w"(a3), [a4] "+w"(a4), [a5] "+w"(a5), [x] "=&w"(x),
+             [p] "=&w"(p), [s0] "=&r"(s0), [s1] "=&r"(s1), [s2] "=&r"(s2), [s3] "=&r"(s3), [s4] "=&r"(s4),
+             [s5] "=&r"(s5), [s6] "=&r"(s6), [s7] "=&r"(s7), [s8] "=&r"(s8), [table] "+r"(table)
+           : [centre] "r"(centre), [o] "n"(kOffset)
+           : "memory");
+#undef TRAJMICRO_CONV3X3_LDM
+#undef TRAJMICRO_CONV3X3_LOAD
+#undef TRAJMICRO_CONV3X3_PRODUCT
 }
 
-// 3 output channels (count of them stored) x 8 columns at (r, c0), kernel rows kKrFirst..kKrEnd - 1
+// 6 output channels (count of them stored) x 4 columns at (r, c0), kernel rows kKrFirst..kKrEnd - 1
 // (the others lie outside the image): sums over (ci, kr, kc), then bias, PReLU and the residual.
 template <int kKrFirst, int kKrEnd>
 void conv3x3_block(const Conv3x3Rows& s, int co, int count, int r, int c0, const float* table) {
   static_assert(kKrFirst >= 0 && kKrFirst <= 1 && kKrEnd >= 2 && kKrEnd <= 3, "the rows a block can skip");
   constexpr int kStride = kTcnWidth + 2;
-  float32x4_t a00 = vdupq_n_f32(0.0f), a01 = a00, a10 = a00, a11 = a00, a20 = a00, a21 = a00;
+  float32x4_t a0 = vdupq_n_f32(0.0f), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0;
   const float* centre = s.padded + r * kStride + c0;  // channel 0's row r, column c0 - 1
   const int channel_step = s.height * kStride;
   for (int ci = 0; ci < s.in_channels; ++ci, centre += channel_step) {
-    // Each kernel row's LDM steps the table on by 9; a row outside the image is stepped over.
+    // Each kernel row's LDMs step the table on by 18; a row outside the image is stepped over.
     if constexpr (kKrFirst == 0) {
-      conv3x3_kernel_row<0>(centre, table, a00, a01, a10, a11, a20, a21);
+      conv3x3_kernel_row<0>(centre, table, a0, a1, a2, a3, a4, a5);
     } else {
-      table += 9;
+      table += 18;
     }
-    conv3x3_kernel_row<1>(centre, table, a00, a01, a10, a11, a20, a21);
+    conv3x3_kernel_row<1>(centre, table, a0, a1, a2, a3, a4, a5);
     if constexpr (kKrEnd == 3) {
-      conv3x3_kernel_row<2>(centre, table, a00, a01, a10, a11, a20, a21);
+      conv3x3_kernel_row<2>(centre, table, a0, a1, a2, a3, a4, a5);
     } else {
-      table += 9;
+      table += 18;
     }
   }
   const int plane = s.height * kTcnWidth;
-  const float32x4_t sums[3][2] = {{a00, a01}, {a10, a11}, {a20, a21}};
+  const float32x4_t sums[6] = {a0, a1, a2, a3, a4, a5};
   for (int k = 0; k < count; ++k) {
     const int at = (co + k) * plane + r * kTcnWidth + c0;
-    for (int j = 0; j < 2; ++j) {
-      float32x4_t v = s.prelu(vaddq_n_f32(sums[k][j], s.b[co + k]));
-      if (s.residual) v = vaddq_f32(v, vld1q_f32(s.x + at + 4 * j));
-      vst1q_f32(s.y + at + 4 * j, v);
-    }
+    float32x4_t v = s.prelu(vaddq_n_f32(sums[k], s.b[co + k]));
+    if (s.residual) v = vaddq_f32(v, vld1q_f32(s.x + at));
+    vst1q_f32(s.y + at, v);
   }
 }
 }  // namespace
@@ -323,22 +330,22 @@ bool asymmetric_conv(const float* x, int channels, int height, int width, const 
 bool conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
                    int out_channels, float slope, bool residual, float* y) {
   constexpr int kW = kTcnWidth;
-  if (width != kW || height < 2 || in_channels * height > kMaxPaddedRows || in_channels > kConv3x3TableChannels)
+  if (width != kW || height < 2 || in_channels * height > kHeliumPaddedRows || in_channels > kConv3x3TableChannels)
     return false;
   const FlushCheck check;
-  float padded[kMaxPaddedRows][kW + 2];
+  float padded[kHeliumPaddedRows][kW + 2];
   for (int row = 0; row < in_channels * height; ++row) {
     padded[row][0] = 0.0f;
     for (int c = 0; c < kW; c += 4) vst1q_f32(&padded[row][1 + c], vld1q_f32(x + row * kW + c));
     padded[row][kW + 1] = 0.0f;
   }
   const Conv3x3Rows rows{&padded[0][0], x, in_channels, height, b, Prelu(slope), residual, y};
-  float table[kConv3x3TableChannels * 27];
-  for (int co = 0; co < out_channels; co += 3) {
-    const int count = out_channels - co < 3 ? out_channels - co : 3;
-    conv3x3_triple_table(w, in_channels, co, count, table);
+  float table[kConv3x3TableChannels * 3 * 18 + 2];  // two floats of slack (conv3x3_sextuple_table)
+  for (int co = 0; co < out_channels; co += 6) {
+    const int count = out_channels - co < 6 ? out_channels - co : 6;
+    conv3x3_sextuple_table(w, in_channels, co, count, table);
     for (int r = 0; r < height; ++r) {
-      for (int c0 = 0; c0 < kW; c0 += 8) {
+      for (int c0 = 0; c0 < kW; c0 += 4) {
         if (r == 0) {
           conv3x3_block<1, 3>(rows, co, count, r, c0, table);
         } else if (r == height - 1) {

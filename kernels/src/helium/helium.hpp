@@ -50,7 +50,11 @@ class FlushCheck {
 // no header with inline float code.
 inline constexpr int kTcnWidth = 16;
 inline constexpr int kMaxPaddedRows = 64;
-inline constexpr int kConv3x3TableChannels = 16;
+inline constexpr int kConv3x3TableChannels = 12;
+// The Helium conv3x3_prelu's zero-bordered rows (in_channels * height), fewer than fast's so that
+// its stack frame, weight table included, stays within the three-channel version's (the TCN's
+// 12 channels x 4 rows fill it).
+inline constexpr int kHeliumPaddedRows = 48;
 inline constexpr int kMaskChannels = 4;
 inline constexpr int kMaxRowLength = 256;
 inline constexpr int kKeyBlock = 16;  // kAttentionKeyBlock
@@ -60,7 +64,7 @@ inline constexpr int kMaxHeadDim = 64;
 bool linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y);
 // fast::aggregate's, summing every column (no zero skipping); takes features % 4 == 0.
 bool aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y);
-// fast::conv3x3_prelu's; takes width == kTcnWidth, in_channels * height <= kMaxPaddedRows and
+// fast::conv3x3_prelu's; takes width == kTcnWidth, in_channels * height <= kHeliumPaddedRows and
 // in_channels <= kConv3x3TableChannels.
 bool conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
                    int out_channels, float slope, bool residual, float* y);
