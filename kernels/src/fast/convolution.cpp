@@ -1075,7 +1075,8 @@ void conv3x3_prelu(const float* x, int in_channels, int height, int width, const
                    int out_channels, float slope, bool residual, float* y) {
 #if defined(TRAJMICRO_HELIUM)
   static_assert(helium::kTcnWidth == kTcnWidth && helium::kMaxPaddedRows == kMaxPaddedRows &&
-                    helium::kConv3x3TableChannels == kConv3x3TableChannels,
+                    helium::kConv3x3TableChannels == kConv3x3TableChannels &&
+                    helium::kHeliumPaddedRows == kHeliumPaddedRows,
                 "helium.hpp's copies");
   // False when Helium declined the shape or flushed a subnormal: then the scalar code below.
   if (helium::conv3x3_prelu(x, in_channels, height, width, w, b, out_channels, slope, residual, y)) return;

@@ -1,13 +1,15 @@
-// Helium convolutions (helium.hpp). Input rows are copied between two zeros: a zero tap adds ±0 to
-// a sum that starts at +0 and so is never -0, which is exact. Rows outside the image are skipped,
-// as in the reference. Each input vector is loaded once per tap and multiplied by every output
-// channel's weight from a core register (VMUL's vector-by-scalar form), then added (VADD): every
-// sum in the reference's order, the product rounded first.
-//  - conv3x3_prelu on rows of 16: blocks of 3 output channels x 8 columns (six Q accumulators),
+// Helium convolutions (helium.hpp). A tap outside the image adds nothing: conv3x3_prelu copies its
+// rows between two zeros and asymmetric_conv loads a border column's tap with that lane
+// predicated off (zero, never read); a zero tap adds ±0 to a sum that starts at +0 and so is never
+// -0, which is exact. Rows outside the image are skipped, as in the reference. Each input vector is
+// loaded once per tap and multiplied by every output channel's weight from a core register
+// (VMUL's vector-by-scalar form), then added (VADD): every sum in the reference's order, the
+// product rounded first.
+//  - conv3x3_prelu on rows of 16: blocks of 6 output channels x 4 columns (six Q accumulators),
 //    sums over (ci, kr, kc); then bias, PReLU (helium::Prelu) and the residual.
 //  - asymmetric_conv (the interaction mask's 4 channels): blocks of 4 columns, all 4 output
-//    channels; the 1x3 sums over (ci, kc) first, then the 3x1 sums over (ci, kr), each in four Q
-//    accumulators; then prelu((c13 + b) + c31) + x.
+//    channels, in two passes over the image: the 1x3 sums over (ci, kc) plus the bias into y,
+//    then the 3x1 sums over (ci, kr), each in four Q accumulators, and y = prelu(y + c31) + x.
 #include "blocks.hpp"
 
 namespace trajmicro::kernels::helium {

@@ -39,6 +39,7 @@ inline constexpr int kMaxRowLength = 256;         // widest image row / agent se
 inline constexpr int kMaxPaddedRows = 64;         // conv3x3_prelu on rows of 16: in_channels * height
 inline constexpr int kTcnWidth = 16;              // the row width conv3x3_prelu's fast path takes
 inline constexpr int kConv3x3TableChannels = 12;  // conv3x3_prelu's Helium path: in_channels (weight table)
+inline constexpr int kHeliumPaddedRows = 48;      // and its in_channels * height
 inline constexpr int kMaxNarrowIn = 32;           // linear with out < 16 (the output head): inputs
 inline constexpr int kMaxHeadDim = 64;            // attention_scores
 inline constexpr int kAttentionKeyBlock = 16;
@@ -49,9 +50,13 @@ inline constexpr int kConv1x1Chunk = 64;
 // (CMSIS-NN's *_get_buffer_size habit; src/fast/*.cpp static_assert each block against it). Register
 // blocks of a few vectors are not counted: the painted-stack measurement covers them. The code
 // generator reports the largest over a model's calls (kKernelScratchBytes).
-// conv3x3_prelu: the zero-bordered rows, and the Helium path's table of six channels' weights.
+// conv3x3_prelu: the zero-bordered rows; the Helium path's fewer rows and its table of six
+// channels' weights (two floats of slack).
 inline constexpr std::size_t kConv3x3PreluScratchBytes =
-    sizeof(float) * (kMaxPaddedRows * (kTcnWidth + 2) + kConv3x3TableChannels * 54 + 2);
+    sizeof(float) *
+    (kMaxPaddedRows * (kTcnWidth + 2) > kHeliumPaddedRows * (kTcnWidth + 2) + kConv3x3TableChannels * 54 + 2
+         ? kMaxPaddedRows * (kTcnWidth + 2)
+         : kHeliumPaddedRows * (kTcnWidth + 2) + kConv3x3TableChannels * 54 + 2);
 // linear_4xnarrow_vec's padded weight rows: up to 4 vectors of 8 lanes (AVX2) per row.
 inline constexpr std::size_t kLinearScratchBytes = sizeof(float) * (kMaxNarrowIn + 2) * 32;
 inline constexpr std::size_t kAttentionScoresScratchBytes = sizeof(float) * (kMaxHeadDim + 1) * kAttentionKeyBlock;
