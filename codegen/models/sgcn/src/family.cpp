@@ -148,11 +148,13 @@ Op temporal_mask_op(const Context& c) {
 Op st_branch_op(const Context& c) {
   // Step 7, the two graph-convolution branches, one head at a time, so only one head's
   // (8 x n x 16) maps are live besides H. The ST pass accumulates H = head_mix(ST) over the input
-  // heads in ascending order (conv1x1's own sum order, term by term); the TS pass adds TS head
-  // by head.
+  // heads in ascending order (conv1x1's own sum order, term by term): each agent's temporal
+  // result (8 x 16, step-major like H's rows) goes into H's four output heads straight away, one
+  // axpy of 128 each, where copying it back and mixing rows of 16 cost 32 calls per agent and
+  // head. The TS pass adds TS head by head.
   return make_op(
       c.kernels,
-      "docs/models.md step 7: ST branch per head (spatial, then temporal in place), H[.][h'] += head_mix[h'][h] ST_h",
+      "docs/models.md step 7: ST branch per head (spatial, then temporal per agent), H[.][h'] += head_mix[h'][h] ST_h",
       {call("zero", {tensor("hidden"), size(n * kHeads * row)}),
        loop("h", kHeads,
             {loop("t", kT,
@@ -163,14 +165,10 @@ Op st_branch_op(const Context& c) {
                   {call("aggregate", {tensor("temporal_maps", (i * kHeads + h) * tmap), size(kT), size(kT),
                                       tensor("branch_tile", i * kGcn), size(n * kGcn), size(kGcn), tensor("gcn_agg")}),
                    graph_conv("gcn_st_temporal", tensor("gcn_agg"), kT, kGcn, tensor("gcn_rows")),
-                   call("copy_rows", {tensor("gcn_rows"), size(kT), size(kGcn), size(kGcn),
-                                      tensor("branch_tile", i * kGcn), size(n * kGcn)})}),
-             loop("i", n,
-                  {loop("o", kHeads,
-                        {loop("t", kT,
-                              {call("axpy", {tensor("hidden", ((i * kHeads + o) * kT + t) * kGcn),
-                                             weight_value("head_mix.weight", o * kHeads + h),
-                                             tensor("branch_tile", (t * n + i) * kGcn), size(kGcn)})})})})})});
+                   loop("o", kHeads,
+                        {call("axpy",
+                              {tensor("hidden", (i * kHeads + o) * row),
+                               weight_value("head_mix.weight", o * kHeads + h), tensor("gcn_rows"), size(row)})})})})});
 }
 
 Op ts_branch_op(const Context& c) {
