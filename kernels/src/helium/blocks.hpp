@@ -27,6 +27,9 @@ class Prelu {
   float32x4_t operator()(float32x4_t v) const {
     return max_form_ ? vmaxnmq_f32(v, vmulq_n_f32(v, slope_)) : prelu4(v, slope_);
   }
+  // For kernels that write the maximum form themselves.
+  bool max_form() const { return max_form_; }
+  float slope() const { return slope_; }
 
  private:
   float slope_;

@@ -301,6 +301,54 @@ void conv3x3_block(const Conv3x3Rows& s, int co, int count, int r, int c0, const
     }
   }
   const int plane = s.height * kTcnWidth;
+  if (count == 6 && s.prelu.max_form()) {
+    // All six channels with the maximum-form PReLU (the common case) in one statement: their
+    // biases by one LDM, then per channel VADD of the bias, VMUL and VMAXNM, the residual, the
+    // store; GCC 12 spent three more instructions per channel on it.
+    register std::uint32_t b0 __asm__("r3");
+    register std::uint32_t b1 __asm__("r4");
+    register std::uint32_t b2 __asm__("r5");
+    register std::uint32_t b3 __asm__("r6");
+    register std::uint32_t b4 __asm__("r8");
+    register std::uint32_t b5 __asm__("r9");
+    const float* bias = s.b + co;
+    float* out = s.y + co * plane + r * kTcnWidth + c0;
+    const float* own = s.x + co * plane + r * kTcnWidth + c0;
+    float32x4_t x, p;
+// clang-format off
+#define TRAJMICRO_CONV3X3_FINISH(a, bias_register, residual) \
+  "vadd.f32 %q[" a "], %q[" a "], %[" bias_register "]\n\t"  \
+  "vmul.f32 %q[p], %q[" a "], %[slope]\n\t"                 \
+  "vmaxnm.f32 %q[" a "], %q[" a "], %q[p]\n\t"              \
+  residual                                                   \
+  "vstrw.32 %q[" a "], [%[out]]\n\t"                        \
+  "add %[out], %[out], %[plane]\n\t"
+#define TRAJMICRO_CONV3X3_RESIDUAL(a) \
+  "vldrw.u32 %q[x], [%[own]]\n\t" "vadd.f32 %q[" a "], %q[" a "], %q[x]\n\t" "add %[own], %[own], %[plane]\n\t"
+#define TRAJMICRO_CONV3X3_FINISH_ALL(r0, r1, r2, r3, r4, r5)                                                \
+  __asm__ volatile("ldm %[bias], {%[b0], %[b1], %[b2], %[b3], %[b4], %[b5]}\n\t"                          \
+                   TRAJMICRO_CONV3X3_FINISH("a0", "b0", r0) TRAJMICRO_CONV3X3_FINISH("a1", "b1", r1)       \
+                   TRAJMICRO_CONV3X3_FINISH("a2", "b2", r2) TRAJMICRO_CONV3X3_FINISH("a3", "b3", r3)       \
+                   TRAJMICRO_CONV3X3_FINISH("a4", "b4", r4) TRAJMICRO_CONV3X3_FINISH("a5", "b5", r5)       \
+                   : [a0] "+&w"(a0), [a1] "+&w"(a1), [a2] "+&w"(a2), [a3] "+&w"(a3), [a4] "+&w"(a4),       \
+                     [a5] "+&w"(a5), [x] "=&w"(x), [p] "=&w"(p), [b0] "=&r"(b0), [b1] "=&r"(b1),           \
+                     [b2] "=&r"(b2), [b3] "=&r"(b3), [b4] "=&r"(b4), [b5] "=&r"(b5), [out] "+&r"(out),     \
+                     [own] "+&r"(own)                                                                       \
+                   : [bias] "r"(bias), [slope] "r"(s.prelu.slope()), [plane] "r"(plane * 4)                \
+                   : "memory")
+    if (s.residual) {
+      TRAJMICRO_CONV3X3_FINISH_ALL(TRAJMICRO_CONV3X3_RESIDUAL("a0"), TRAJMICRO_CONV3X3_RESIDUAL("a1"),
+                                   TRAJMICRO_CONV3X3_RESIDUAL("a2"), TRAJMICRO_CONV3X3_RESIDUAL("a3"),
+                                   TRAJMICRO_CONV3X3_RESIDUAL("a4"), TRAJMICRO_CONV3X3_RESIDUAL("a5"));
+    } else {
+      TRAJMICRO_CONV3X3_FINISH_ALL("", "", "", "", "", "");
+    }
+#undef TRAJMICRO_CONV3X3_FINISH_ALL
+#undef TRAJMICRO_CONV3X3_RESIDUAL
+#undef TRAJMICRO_CONV3X3_FINISH
+    // clang-format on
+    return;
+  }
   const float32x4_t sums[6] = {a0, a1, a2, a3, a4, a5};
   for (int k = 0; k < count; ++k) {
     const int at = (co + k) * plane + r * kTcnWidth + c0;
