@@ -279,9 +279,10 @@ void linear_narrow_helium(const float* x, int rows, int in, int x_row_stride, co
   const int padded = (out + 3) / 4 * 4;
   float w_padded[kMaxNarrowIn * 16], b_padded[16], block[kNarrowHeliumChunk * 16];
   static_assert(sizeof w_padded + sizeof b_padded + sizeof block <= kLinearScratchBytes, "declared scratch");
-  for (int k = 0; k < in; ++k) {
-    for (int o = 0; o < padded; ++o) w_padded[k * padded + o] = o < out ? w_io[k * out + o] : 0.0f;
-  }
+  // Integer moves (helium.hpp's copy_rows and zero): GCC made the element loops memset and a
+  // memcpy call per row.
+  helium::zero(w_padded, in * padded);
+  helium::copy_rows(w_io, in, out, out, w_padded, padded);
   for (int o = 0; o < padded; ++o) b_padded[o] = b != nullptr && o < out ? b[o] : 0.0f;
   for (int r0 = 0; r0 < rows; r0 += kNarrowHeliumChunk) {
     const int count = min_int(kNarrowHeliumChunk, rows - r0);
@@ -291,9 +292,7 @@ void linear_narrow_helium(const float* x, int rows, int in, int x_row_stride, co
       linear_without_helium(xc, count, in, x_row_stride, w_io, b, out, yc);
       continue;
     }
-    for (int q = 0; q < count; ++q) {
-      for (int o = 0; o < out; ++o) yc[q * out + o] = block[q * padded + o];
-    }
+    helium::copy_rows(block, count, out, padded, yc, out);
   }
 }
 #endif
@@ -313,6 +312,10 @@ void linear_prelu(const float* x, int rows, int in, const float* w_io, const flo
 #if defined(TRAJMICRO_FLOAT_SIMD)
   linear_x16_vec<true>(x, rows, in, in, w_io, b, out, slope, y);
 #else  // one copy of the block code on scalar targets (flash), the PReLU as a pass
+#if defined(TRAJMICRO_HELIUM)
+  // False when Helium declined the shape or slope or flushed a subnormal: then the code below.
+  if (helium::linear_prelu(x, rows, in, w_io, b, out, slope, y)) return;
+#endif
   linear(x, rows, in, in, w_io, b, out, y);
   int i = 0;
 #if defined(TRAJMICRO_HELIUM)

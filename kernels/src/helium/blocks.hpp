@@ -17,6 +17,9 @@ inline float32x4_t prelu4(float32x4_t v, float slope) {
   return vpselq_f32(v, vmulq_n_f32(v, slope), vcmpgtq_n_f32(v, 0.0f));
 }
 
+// max(v, slope * v): prelu4's bits for 0 < slope <= 1 (see Prelu).
+inline float32x4_t max_form_prelu(float32x4_t v, float slope) { return vmaxnmq_f32(v, vmulq_n_f32(v, slope)); }
+
 // One call's PReLU. For 0 < slope <= 1 it is max(v, slope * v) by VMAXNM, the same bits as
 // prelu4's (for v > 0 the rounded slope * v is at most v, for v < 0 at least v; zeros keep their
 // sign; infinities and NaNs give what prelu4 gives, the reason slope 0 is left out), and no
@@ -24,9 +27,7 @@ inline float32x4_t prelu4(float32x4_t v, float slope) {
 class Prelu {
  public:
   explicit Prelu(float slope) : slope_(slope), max_form_(slope > 0.0f && slope <= 1.0f) {}
-  float32x4_t operator()(float32x4_t v) const {
-    return max_form_ ? vmaxnmq_f32(v, vmulq_n_f32(v, slope_)) : prelu4(v, slope_);
-  }
+  float32x4_t operator()(float32x4_t v) const { return max_form_ ? max_form_prelu(v, slope_) : prelu4(v, slope_); }
   // For kernels that write the maximum form themselves.
   bool max_form() const { return max_form_; }
   float slope() const { return slope_; }

@@ -62,6 +62,8 @@ inline constexpr int kMaxHeadDim = 64;
 
 // fast::linear's contract (fast.hpp); takes out % 4 == 0.
 bool linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y);
+// fast::linear_prelu's, the PReLU in the same blocks; takes out % 4 == 0 and 0 < slope <= 1.
+bool linear_prelu(const float* x, int rows, int in, const float* w_io, const float* b, int out, float slope, float* y);
 // fast::aggregate's, summing every column (no zero skipping); takes features % 4 == 0.
 bool aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y);
 // fast::conv3x3_prelu's; takes width == kTcnWidth, in_channels * height <= kHeliumPaddedRows and

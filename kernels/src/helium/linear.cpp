@@ -89,8 +89,11 @@ inline void linear_3x8_pair(const float*& x0, const float*& x1, const float*& x2
 // Written out like linear_block_2x8, not as one template over rows: with the accumulators and row
 // pointers in arrays GCC 12 spent 43,000 more instructions on the Cortex-M55's Multiclass-SGCN
 // forward at n = 16.
-void linear_block_3x8(const float* __restrict x, int in, int x_row_stride, const float* __restrict w_io,
-                      int w_row_stride, const float* __restrict b, int y_row_stride, int o, float* __restrict y) {
+template <bool kPrelu>
+__attribute__((always_inline)) inline void linear_block_3x8(const float* __restrict x, int in, int x_row_stride,
+                                                            const float* __restrict w_io, int w_row_stride,
+                                                            const float* __restrict b, float slope, int y_row_stride,
+                                                            int o, float* __restrict y) {
   float32x4_t a00 = vdupq_n_f32(0.0f), a01 = a00, a10 = a00, a11 = a00, a20 = a00, a21 = a00;
   const float* x0 = x;
   const float* x1 = x + x_row_stride;
@@ -116,6 +119,15 @@ void linear_block_3x8(const float* __restrict x, int in, int x_row_stride, const
     a20 = vaddq_f32(a20, b0);
     a21 = vaddq_f32(a21, b1);
   }
+  if constexpr (kPrelu) {
+    const float s = slope;
+    a00 = max_form_prelu(a00, s);
+    a01 = max_form_prelu(a01, s);
+    a10 = max_form_prelu(a10, s);
+    a11 = max_form_prelu(a11, s);
+    a20 = max_form_prelu(a20, s);
+    a21 = max_form_prelu(a21, s);
+  }
   vst1q_f32(y + o, a00);
   vst1q_f32(y + o + 4, a01);
   vst1q_f32(y + y_row_stride + o, a10);
@@ -125,8 +137,11 @@ void linear_block_3x8(const float* __restrict x, int in, int x_row_stride, const
 }
 
 // 2 rows x 8 outputs at o: the pairs of k through linear_2x8_pair, an odd last k with intrinsics.
-void linear_block_2x8(const float* __restrict x, int in, int x_row_stride, const float* __restrict w_io,
-                      int w_row_stride, const float* __restrict b, int y_row_stride, int o, float* __restrict y) {
+template <bool kPrelu>
+__attribute__((always_inline)) inline void linear_block_2x8(const float* __restrict x, int in, int x_row_stride,
+                                                            const float* __restrict w_io, int w_row_stride,
+                                                            const float* __restrict b, float slope, int y_row_stride,
+                                                            int o, float* __restrict y) {
   float32x4_t a00 = vdupq_n_f32(0.0f), a01 = a00, a10 = a00, a11 = a00;
   const float* x0 = x;
   const float* x1 = x + x_row_stride;
@@ -146,6 +161,13 @@ void linear_block_2x8(const float* __restrict x, int in, int x_row_stride, const
     a10 = vaddq_f32(a10, b0);
     a11 = vaddq_f32(a11, b1);
   }
+  if constexpr (kPrelu) {
+    const float s = slope;
+    a00 = max_form_prelu(a00, s);
+    a01 = max_form_prelu(a01, s);
+    a10 = max_form_prelu(a10, s);
+    a11 = max_form_prelu(a11, s);
+  }
   vst1q_f32(y + o, a00);
   vst1q_f32(y + o + 4, a01);
   vst1q_f32(y + y_row_stride + o, a10);
@@ -153,9 +175,9 @@ void linear_block_2x8(const float* __restrict x, int in, int x_row_stride, const
 }
 
 // rows x (4 * kVec) outputs at o; kRows 1 to 3, kVec 1 or 2.
-template <int kRows, int kVec>
+template <int kRows, int kVec, bool kPrelu>
 void linear_block(const float* __restrict x, int in, int x_row_stride, const float* __restrict w_io, int w_row_stride,
-                  const float* __restrict b, int y_row_stride, int o, float* __restrict y) {
+                  const float* __restrict b, float slope, int y_row_stride, int o, float* __restrict y) {
   float32x4_t acc[kRows][kVec];
   for (int q = 0; q < kRows; ++q) {
     for (int j = 0; j < kVec; ++j) acc[q][j] = vdupq_n_f32(0.0f);
@@ -173,58 +195,66 @@ void linear_block(const float* __restrict x, int in, int x_row_stride, const flo
     for (int j = 0; j < kVec; ++j) {
       float32x4_t v = acc[q][j];
       if (b != nullptr) v = vaddq_f32(v, vld1q_f32(b + o + 4 * j));
+      if constexpr (kPrelu) v = max_form_prelu(v, slope);
       vst1q_f32(y + q * y_row_stride + o + 4 * j, v);
     }
   }
 }
 
-template <int kRows>
-void linear_rows(const float* x, int in, int x_row_stride, const float* w_io, int w_row_stride, const float* b, int out,
-                 float* y, int y_row_stride) {
+template <int kRows, bool kPrelu>
+void linear_rows(const float* x, int in, int x_row_stride, const float* w_io, int w_row_stride, const float* b,
+                 float slope, int out, float* y, int y_row_stride) {
   int o = 0;
   for (; o + 8 <= out; o += 8) {
     if constexpr (kRows == 3) {
-      linear_block_3x8(x, in, x_row_stride, w_io, w_row_stride, b, y_row_stride, o, y);
+      linear_block_3x8<kPrelu>(x, in, x_row_stride, w_io, w_row_stride, b, slope, y_row_stride, o, y);
     } else if constexpr (kRows == 2) {
-      linear_block_2x8(x, in, x_row_stride, w_io, w_row_stride, b, y_row_stride, o, y);
+      linear_block_2x8<kPrelu>(x, in, x_row_stride, w_io, w_row_stride, b, slope, y_row_stride, o, y);
     } else {
-      linear_block<kRows, 2>(x, in, x_row_stride, w_io, w_row_stride, b, y_row_stride, o, y);
+      linear_block<kRows, 2, kPrelu>(x, in, x_row_stride, w_io, w_row_stride, b, slope, y_row_stride, o, y);
     }
   }
-  if (o < out) linear_block<kRows, 1>(x, in, x_row_stride, w_io, w_row_stride, b, y_row_stride, o, y);
+  if (o < out) linear_block<kRows, 1, kPrelu>(x, in, x_row_stride, w_io, w_row_stride, b, slope, y_row_stride, o, y);
 }
 
-// y (rows x out, rows y_row_stride apart) = x (rows x in) times w (in x out, rows w_row_stride apart) [+ b], by blocks
-// of 3 rows, the last 4 or 2 rows by blocks of 2 (the 1-row block costs 0.5 instructions per FLOP); takes out % 4 == 0.
+// y (rows x out, rows y_row_stride apart) = x (rows x in) times w (in x out, rows w_row_stride apart) [+ b], then
+// PReLU with kPrelu (its maximum form: 0 < slope <= 1), by blocks of 3 rows, the last 4 or 2 rows by blocks
+// of 2 (the 1-row block costs 0.5 instructions per FLOP); takes out % 4 == 0.
+template <bool kPrelu = false>
 bool product(const float* x, int rows, int in, int x_row_stride, const float* w_io, int w_row_stride, const float* b,
-             int out, float* y, int y_row_stride) {
+             float slope, int out, float* y, int y_row_stride) {
   if (out % 4 != 0) return false;
   const FlushCheck check;
   const int two_row_blocks = rows % 3 == 1 && rows > 1 ? 2 : rows % 3 == 2 ? 1 : 0;
   int r = 0;
   for (; r + 3 <= rows - 2 * two_row_blocks; r += 3)
-    linear_rows<3>(x + r * x_row_stride, in, x_row_stride, w_io, w_row_stride, b, out, y + r * y_row_stride,
-                   y_row_stride);
+    linear_rows<3, kPrelu>(x + r * x_row_stride, in, x_row_stride, w_io, w_row_stride, b, slope, out,
+                           y + r * y_row_stride, y_row_stride);
   for (; r + 2 <= rows; r += 2)
-    linear_rows<2>(x + r * x_row_stride, in, x_row_stride, w_io, w_row_stride, b, out, y + r * y_row_stride,
-                   y_row_stride);
+    linear_rows<2, kPrelu>(x + r * x_row_stride, in, x_row_stride, w_io, w_row_stride, b, slope, out,
+                           y + r * y_row_stride, y_row_stride);
   if (r < rows)
-    linear_rows<1>(x + r * x_row_stride, in, x_row_stride, w_io, w_row_stride, b, out, y + r * y_row_stride,
-                   y_row_stride);
+    linear_rows<1, kPrelu>(x + r * x_row_stride, in, x_row_stride, w_io, w_row_stride, b, slope, out,
+                           y + r * y_row_stride, y_row_stride);
   return !check.flushed();
 }
 
 }  // namespace
 
 bool linear(const float* x, int rows, int in, int x_row_stride, const float* w_io, const float* b, int out, float* y) {
-  return product(x, rows, in, x_row_stride, w_io, out, b, out, y, out);
+  return product(x, rows, in, x_row_stride, w_io, out, b, 0.0f, out, y, out);
+}
+
+bool linear_prelu(const float* x, int rows, int in, const float* w_io, const float* b, int out, float slope, float* y) {
+  if (!(slope > 0.0f && slope <= 1.0f)) return false;  // the maximum form's slopes (helium::Prelu)
+  return product<true>(x, rows, in, in, w_io, out, b, slope, out, y, out);
 }
 
 // The reference's sum over j of z[i][j] * x[j][f] is the linear's sum with z as the input and x as
 // the weights (a product rounds the same in either order). Every column is summed: on this target
 // the aggregation's cost does not depend on the mask.
 bool aggregate(const float* z, int rows, int len, const float* x, int x_row_stride, int features, float* y) {
-  return product(z, rows, len, len, x, x_row_stride, nullptr, features, y, features);
+  return product(z, rows, len, len, x, x_row_stride, nullptr, 0.0f, features, y, features);
 }
 
 // The reference's dot / scale is dot * (1 / scale) bit for bit when scale is a power of two whose
@@ -267,11 +297,12 @@ bool attention_dots(const float* q, const float* k, int len, int heads, int head
           vst1q_f32(kt + c * kKeyBlock + jj, vldrwq_gather_shifted_offset_f32(kh + c, offsets));
       }
       if (nj == block_keys) {
-        if (!product(qh, len, head_dim, width, kt, kKeyBlock, nullptr, block_keys, sh + j0, len)) return false;
+        if (!product(qh, len, head_dim, width, kt, kKeyBlock, nullptr, 0.0f, block_keys, sh + j0, len)) return false;
       } else {
         for (int i0 = 0; i0 < len; i0 += 3) {
           const int rows = len - i0 < 3 ? len - i0 : 3;
-          if (!product(qh + i0 * width, rows, head_dim, width, kt, kKeyBlock, nullptr, block_keys, tile, block_keys))
+          if (!product(qh + i0 * width, rows, head_dim, width, kt, kKeyBlock, nullptr, 0.0f, block_keys, tile,
+                       block_keys))
             return false;
           for (int r = 0; r < rows; ++r) {
             for (int jj = 0; jj < nj; ++jj) sh[(i0 + r) * len + j0 + jj] = tile[r * block_keys + jj];
