@@ -84,6 +84,54 @@ inline bool helium_exponentials(float* block, int count, int len) {
 #endif
 }
 
+// v[i] = v[i] / d (divide_by) or 1 / v[i] (reciprocals), four values per step: on the Cortex-M
+// scalar FPU one VDIV each, the four loads and stores as one VLDM and one VSTM (s8-s11, which
+// the calling convention lets a function clobber), where the loop spent a load, a store and a
+// test per value. The same divisions, each rounded once.
+#if defined(__arm__) && defined(__ARM_FP) && !defined(TRAJMICRO_FLOAT_SIMD)
+inline void divide4(float* v, float d) {
+  __asm__ volatile(
+      "vldmia %[v], {s8-s11}\n\t"
+      "vdiv.f32 s8, s8, %[d]\n\t"
+      "vdiv.f32 s9, s9, %[d]\n\t"
+      "vdiv.f32 s10, s10, %[d]\n\t"
+      "vdiv.f32 s11, s11, %[d]\n\t"
+      "vstmia %[v], {s8-s11}"
+      :
+      : [v] "r"(v), [d] "t"(d)
+      : "s8", "s9", "s10", "s11", "memory");
+}
+inline void reciprocal4(float* v) {
+  __asm__ volatile(
+      "vldmia %[v], {s8-s11}\n\t"
+      "vdiv.f32 s8, %[one], s8\n\t"
+      "vdiv.f32 s9, %[one], s9\n\t"
+      "vdiv.f32 s10, %[one], s10\n\t"
+      "vdiv.f32 s11, %[one], s11\n\t"
+      "vstmia %[v], {s8-s11}"
+      :
+      : [v] "r"(v), [one] "t"(1.0f)
+      : "s8", "s9", "s10", "s11", "memory");
+}
+#else
+inline void divide4(float* v, float d) {
+  for (int l = 0; l < 4; ++l) v[l] = v[l] / d;
+}
+inline void reciprocal4(float* v) {
+  for (int l = 0; l < 4; ++l) v[l] = 1.0f / v[l];
+}
+#endif
+inline void divide_by(float* v, int count, float d) {
+  int i = 0;
+  for (; i + 4 <= count; i += 4) divide4(v + i, d);
+  for (; i < count; ++i) v[i] = v[i] / d;
+}
+inline void reciprocals(float* v, int count) {
+  int i = 0;
+  for (; i + 4 <= count; i += 4) reciprocal4(v + i);
+  for (; i < count; ++i) v[i] = 1.0f / v[i];
+}
+
 }  // namespace
 
 void softmax_rows(float* x, int rows, int len) {
@@ -102,7 +150,7 @@ void softmax_rows(float* x, int rows, int len) {
     block_row_sums(block, count, len, s);
     for (int q = 0; q < count; ++q) {
       float* row = block + q * len;
-      for (int j = 0; j < len; ++j) row[j] = row[j] / s[q];
+      divide_by(row, len, s[q]);
     }
   }
 }
@@ -116,7 +164,7 @@ void sigmoid(float* v, int count) {
   for (int i = done; i < count; ++i) v[i] = -v[i];
   det::exp_n(v + done, v + done, count - done);
   for (int i = done; i < count; ++i) v[i] = 1.0f + v[i];
-  for (int i = 0; i < count; ++i) v[i] = 1.0f / v[i];
+  reciprocals(v, count);
 #else
   for (int i = 0; i < count; ++i) v[i] = -v[i];
   det::exp_n(v, v, count);
@@ -147,7 +195,7 @@ void zero_softmax(const float* a, const float* m, int rows, int len, float* z) {
     for (int q = 0; q < count; ++q) {
       const float denominator = s[q] + 1e-5f;
       float* zr = zb + q * len;
-      for (int j = 0; j < len; ++j) zr[j] = zr[j] / denominator;
+      divide_by(zr, len, denominator);
     }
   }
 }

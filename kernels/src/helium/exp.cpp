@@ -35,7 +35,7 @@ float32x4_t exp_normal_range(float32x4_t x) {
   // det::exp's kf >= 0 ? 0.5 : -0.5 as 0.5 with kf's sign bit (two bitwise operations where the
   // compare and select took six): they differ only at kf = -0, where both round to k = 0.
   const uint32x4_t sign = vandq_u32(vreinterpretq_u32_f32(kf), vdupq_n_u32(0x80000000u));
-  const float32x4_t rounding = vreinterpretq_f32_u32(vorrq_u32(sign, vdupq_n_u32(0x3f000000u)));
+  const float32x4_t rounding = vreinterpretq_f32_u32(vorrq_n_u32(sign, 0x3f000000u));  // VORR immediate
   const int32x4_t k = vcvtq_s32_f32(vaddq_f32(kf, rounding));
   const float32x4_t kk = vcvtq_f32_s32(k);
   const float32x4_t r = vsubq_f32(vsubq_f32(x, vmulq_n_f32(kk, kLn2Hi)), vmulq_n_f32(kk, kLn2Lo));
