@@ -113,14 +113,6 @@ inline void reciprocal4(float* v) {
       : [v] "r"(v), [one] "t"(1.0f)
       : "s8", "s9", "s10", "s11", "memory");
 }
-#else
-inline void divide4(float* v, float d) {
-  for (int l = 0; l < 4; ++l) v[l] = v[l] / d;
-}
-inline void reciprocal4(float* v) {
-  for (int l = 0; l < 4; ++l) v[l] = 1.0f / v[l];
-}
-#endif
 inline void divide_by(float* v, int count, float d) {
   int i = 0;
   for (; i + 4 <= count; i += 4) divide4(v + i, d);
@@ -131,6 +123,14 @@ inline void reciprocals(float* v, int count) {
   for (; i + 4 <= count; i += 4) reciprocal4(v + i);
   for (; i < count; ++i) v[i] = 1.0f / v[i];
 }
+#else  // elsewhere the plain loops, which the SIMD targets' compilers vectorise themselves
+inline void divide_by(float* v, int count, float d) {
+  for (int i = 0; i < count; ++i) v[i] = v[i] / d;
+}
+inline void reciprocals(float* v, int count) {
+  for (int i = 0; i < count; ++i) v[i] = 1.0f / v[i];
+}
+#endif
 
 }  // namespace
 
