@@ -118,7 +118,7 @@ inline void divide_by(float* v, int count, float d) {
   for (; i + 4 <= count; i += 4) divide4(v + i, d);
   for (; i < count; ++i) v[i] = v[i] / d;
 }
-inline void reciprocals(float* v, int count) {
+[[maybe_unused]] inline void reciprocals(float* v, int count) {  // sigmoid's, on Helium only
   int i = 0;
   for (; i + 4 <= count; i += 4) reciprocal4(v + i);
   for (; i < count; ++i) v[i] = 1.0f / v[i];
@@ -127,7 +127,7 @@ inline void reciprocals(float* v, int count) {
 inline void divide_by(float* v, int count, float d) {
   for (int i = 0; i < count; ++i) v[i] = v[i] / d;
 }
-inline void reciprocals(float* v, int count) {
+[[maybe_unused]] inline void reciprocals(float* v, int count) {  // sigmoid's, on Helium only
   for (int i = 0; i < count; ++i) v[i] = 1.0f / v[i];
 }
 #endif

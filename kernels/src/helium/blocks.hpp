@@ -19,6 +19,10 @@ inline float32x4_t prelu4(float32x4_t v, float slope) {
 
 // max(v, slope * v): prelu4's bits for 0 < slope <= 1 (see Prelu).
 inline float32x4_t max_form_prelu(float32x4_t v, float slope) { return vmaxnmq_f32(v, vmulq_n_f32(v, slope)); }
+template <class... V>
+inline void max_form_prelu_all(float slope, V&... v) {
+  ((v = max_form_prelu(v, slope)), ...);
+}
 
 // One call's PReLU. For 0 < slope <= 1 it is max(v, slope * v) by VMAXNM, the same bits as
 // prelu4's (for v > 0 the rounded slope * v is at most v, for v < 0 at least v; zeros keep their

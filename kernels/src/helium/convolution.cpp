@@ -15,6 +15,23 @@
 namespace trajmicro::kernels::helium {
 namespace {
 
+// Core registers for the blocks' LDM lists, which must ascend, so they are fixed: s0, s1, ... in
+// r3, r4, r5, r6, r8, r9, r10, r11, r12 (r7 stays with the frame).
+#define TRAJMICRO_LDM_REGISTERS_4          \
+  register std::uint32_t s0 __asm__("r3"); \
+  register std::uint32_t s1 __asm__("r4"); \
+  register std::uint32_t s2 __asm__("r5"); \
+  register std::uint32_t s3 __asm__("r6");
+#define TRAJMICRO_LDM_REGISTERS_6          \
+  TRAJMICRO_LDM_REGISTERS_4                \
+  register std::uint32_t s4 __asm__("r8"); \
+  register std::uint32_t s5 __asm__("r9");
+#define TRAJMICRO_LDM_REGISTERS_9           \
+  TRAJMICRO_LDM_REGISTERS_6                 \
+  register std::uint32_t s6 __asm__("r10"); \
+  register std::uint32_t s7 __asm__("r11"); \
+  register std::uint32_t s8 __asm__("r12");
+
 // The asymmetric convolution's weights with the 4 output channels side by side, one tap after
 // another: table[tap * 4 + co] = w[co * 12 + tap] for tap = ci * 3 + k, so that one tap's four
 // weights are two LDRDs. One gather load per tap (loads do not flush).
@@ -46,12 +63,6 @@ void four_channel_table(const float* __restrict w, float* __restrict table) {
 #define TRAJMICRO_MASK_OPERANDS                                                                                 \
   [a0] "=&w"(a0), [a1] "=&w"(a1), [a2] "=&w"(a2), [a3] "=&w"(a3), [x] "=&w"(x), [p0] "=&w"(p0), [p1] "=&w"(p1), \
       [s0] "=&r"(s0), [s1] "=&r"(s1), [s2] "=&r"(s2), [s3] "=&r"(s3), [table] "+r"(table)
-// The weights go to fixed core registers because an LDM's list must ascend.
-#define TRAJMICRO_MASK_WEIGHT_REGISTERS    \
-  register std::uint32_t s0 __asm__("r3"); \
-  register std::uint32_t s1 __asm__("r4"); \
-  register std::uint32_t s2 __asm__("r5"); \
-  register std::uint32_t s3 __asm__("r6");
 
 // The 1x3 sums over (ci, kc) plus the bias for the 4 output channels, 4 columns at a time, stored
 // in y, which rows_down then finishes. Two passes, because the eight accumulators both sums need
@@ -70,7 +81,7 @@ __attribute__((noinline)) void image_across(const float* __restrict x_image, int
   for (int r = 0; r < height; ++r) {
     for (int c0 = 0; c0 < width; c0 += 4) {
       float32x4_t a0, a1, a2, a3, x, p0, p1;
-      TRAJMICRO_MASK_WEIGHT_REGISTERS
+      TRAJMICRO_LDM_REGISTERS_4
       const float* table = table13;
       const float* row = x_image + r * width + c0;
 // clang-format off
@@ -133,7 +144,7 @@ __attribute__((noinline)) void rows_down(const float* __restrict x_image, int pl
   for (int r = r_begin; r < r_end; ++r) {
     for (int c0 = 0; c0 < width; c0 += 4) {
       float32x4_t a0, a1, a2, a3, x, p0, p1;
-      TRAJMICRO_MASK_WEIGHT_REGISTERS
+      TRAJMICRO_LDM_REGISTERS_4
       const float* table = table31;
       const float* at = x_image + (r + kKrFirst - 1) * width + c0;
       float* out = y + r * width + c0;
@@ -178,7 +189,6 @@ __attribute__((noinline)) void rows_down(const float* __restrict x_image, int pl
     }
   }
 }
-#undef TRAJMICRO_MASK_WEIGHT_REGISTERS
 #undef TRAJMICRO_MASK_OPERANDS
 #undef TRAJMICRO_MASK_ZERO
 #undef TRAJMICRO_MASK_TAP
@@ -234,15 +244,7 @@ template <int kKr>
 inline void conv3x3_kernel_row(const float* centre, const float*& table, float32x4_t& a0, float32x4_t& a1,
                                float32x4_t& a2, float32x4_t& a3, float32x4_t& a4, float32x4_t& a5) {
   constexpr int kOffset = (kKr - 1) * (kTcnWidth + 2) * 4;  // bytes from centre to the tap row
-  register std::uint32_t s0 __asm__("r3");
-  register std::uint32_t s1 __asm__("r4");
-  register std::uint32_t s2 __asm__("r5");
-  register std::uint32_t s3 __asm__("r6");
-  register std::uint32_t s4 __asm__("r8");
-  register std::uint32_t s5 __asm__("r9");
-  register std::uint32_t s6 __asm__("r10");
-  register std::uint32_t s7 __asm__("r11");
-  register std::uint32_t s8 __asm__("r12");
+  TRAJMICRO_LDM_REGISTERS_9
   float32x4_t x, p;
 // clang-format off
 #define TRAJMICRO_CONV3X3_PRODUCT(s, a)      \
@@ -305,13 +307,8 @@ void conv3x3_block(const Conv3x3Rows& s, int co, int count, int r, int c0, const
     // All six channels with the maximum-form PReLU (the common case) in one statement: their
     // biases by one LDM, then per channel VADD of the bias, VMUL and VMAXNM, the residual, the
     // store; GCC 12 spent three more instructions per channel on it.
-    register std::uint32_t b0 __asm__("r3");
-    register std::uint32_t b1 __asm__("r4");
-    register std::uint32_t b2 __asm__("r5");
-    register std::uint32_t b3 __asm__("r6");
-    register std::uint32_t b4 __asm__("r8");
-    register std::uint32_t b5 __asm__("r9");
-    const float* bias = s.b + co;
+    TRAJMICRO_LDM_REGISTERS_6  // the biases
+        const float* bias = s.b + co;
     float* out = s.y + co * plane + r * kTcnWidth + c0;
     const float* own = s.x + co * plane + r * kTcnWidth + c0;
     float32x4_t x, p;
@@ -331,8 +328,8 @@ void conv3x3_block(const Conv3x3Rows& s, int co, int count, int r, int c0, const
                    TRAJMICRO_CONV3X3_FINISH("a2", "b2", r2) TRAJMICRO_CONV3X3_FINISH("a3", "b3", r3)       \
                    TRAJMICRO_CONV3X3_FINISH("a4", "b4", r4) TRAJMICRO_CONV3X3_FINISH("a5", "b5", r5)       \
                    : [a0] "+&w"(a0), [a1] "+&w"(a1), [a2] "+&w"(a2), [a3] "+&w"(a3), [a4] "+&w"(a4),       \
-                     [a5] "+&w"(a5), [x] "=&w"(x), [p] "=&w"(p), [b0] "=&r"(b0), [b1] "=&r"(b1),           \
-                     [b2] "=&r"(b2), [b3] "=&r"(b3), [b4] "=&r"(b4), [b5] "=&r"(b5), [out] "+&r"(out),     \
+                     [a5] "+&w"(a5), [x] "=&w"(x), [p] "=&w"(p), [b0] "=&r"(s0), [b1] "=&r"(s1),           \
+                     [b2] "=&r"(s2), [b3] "=&r"(s3), [b4] "=&r"(s4), [b5] "=&r"(s5), [out] "+&r"(out),     \
                      [own] "+&r"(own)                                                                       \
                    : [bias] "r"(bias), [slope] "r"(s.prelu.slope()), [plane] "r"(plane * 4)                \
                    : "memory")
@@ -408,5 +405,9 @@ bool conv3x3_prelu(const float* x, int in_channels, int height, int width, const
   }
   return !check.flushed();
 }
+
+#undef TRAJMICRO_LDM_REGISTERS_9
+#undef TRAJMICRO_LDM_REGISTERS_6
+#undef TRAJMICRO_LDM_REGISTERS_4
 
 }  // namespace trajmicro::kernels::helium

@@ -119,15 +119,7 @@ __attribute__((always_inline)) inline void linear_block_3x8(const float* __restr
     a20 = vaddq_f32(a20, b0);
     a21 = vaddq_f32(a21, b1);
   }
-  if constexpr (kPrelu) {
-    const float s = slope;
-    a00 = max_form_prelu(a00, s);
-    a01 = max_form_prelu(a01, s);
-    a10 = max_form_prelu(a10, s);
-    a11 = max_form_prelu(a11, s);
-    a20 = max_form_prelu(a20, s);
-    a21 = max_form_prelu(a21, s);
-  }
+  if constexpr (kPrelu) max_form_prelu_all(slope, a00, a01, a10, a11, a20, a21);
   vst1q_f32(y + o, a00);
   vst1q_f32(y + o + 4, a01);
   vst1q_f32(y + y_row_stride + o, a10);
@@ -161,13 +153,7 @@ __attribute__((always_inline)) inline void linear_block_2x8(const float* __restr
     a10 = vaddq_f32(a10, b0);
     a11 = vaddq_f32(a11, b1);
   }
-  if constexpr (kPrelu) {
-    const float s = slope;
-    a00 = max_form_prelu(a00, s);
-    a01 = max_form_prelu(a01, s);
-    a10 = max_form_prelu(a10, s);
-    a11 = max_form_prelu(a11, s);
-  }
+  if constexpr (kPrelu) max_form_prelu_all(slope, a00, a01, a10, a11);
   vst1q_f32(y + o, a00);
   vst1q_f32(y + o + 4, a01);
   vst1q_f32(y + y_row_stride + o, a10);
