@@ -70,7 +70,8 @@ bool aggregate(const float* z, int rows, int len, const float* x, int x_row_stri
 // in_channels <= kConv3x3TableChannels.
 bool conv3x3_prelu(const float* x, int in_channels, int height, int width, const float* w, const float* b,
                    int out_channels, float slope, bool residual, float* y);
-// fast::asymmetric_conv's; takes channels == kMaskChannels, width % 4 == 0, width <= kMaxRowLength.
+// fast::asymmetric_conv's (x and y apart); takes channels == kMaskChannels, height >= 2, width % 4 == 0,
+// width <= kMaxRowLength and 0 < slope <= 1.
 bool asymmetric_conv(const float* x, int channels, int height, int width, const float* w31, const float* w13,
                      const float* b13, float slope, float* y);
 // attention_scores' scores before the softmax: scores[h][i][j] = (sum over c < head_dim of
